@@ -1,0 +1,288 @@
+//! Domain types <-> `lander_msgs` wire types.
+//!
+//! Domain to wire never fails. Wire to domain rejects what the domain cannot hold (an unknown
+//! enum value, a non-finite number) with a [`WireError`] instead of panicking; the world also
+//! re-checks every action against the step in progress.
+
+use hopswarm_msgs::builtin_interfaces::Time;
+use hopswarm_msgs::geometry_msgs::{Point, Vector3};
+use hopswarm_msgs::lander_msgs as w;
+use hopswarm_msgs::std_msgs::Header;
+use hopswarm_proto as d;
+use thiserror::Error;
+
+/// A wire message the domain cannot accept.
+#[derive(Debug, Error, Clone, PartialEq, Eq)]
+pub enum WireError {
+    #[error("unknown {field} value {value}")]
+    UnknownEnum { field: &'static str, value: u8 },
+    #[error("non-finite value in {field}")]
+    NonFinite { field: &'static str },
+}
+
+fn p2(v: d::V2) -> Point {
+    Point { x: v[0], y: v[1], z: 0.0 }
+}
+fn v3(v: d::V2) -> Vector3 {
+    Vector3 { x: v[0], y: v[1], z: 0.0 }
+}
+fn from_p(p: &Point, field: &'static str) -> Result<d::V2, WireError> {
+    finite(field, &[p.x, p.y, p.z])?;
+    Ok([p.x, p.y])
+}
+fn from_v(p: &Vector3, field: &'static str) -> Result<d::V2, WireError> {
+    finite(field, &[p.x, p.y, p.z])?;
+    Ok([p.x, p.y])
+}
+fn finite(field: &'static str, vs: &[f64]) -> Result<(), WireError> {
+    if vs.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(WireError::NonFinite { field })
+    }
+}
+
+pub fn header(stamp_ns: u64) -> Header {
+    Header { stamp: Time::from_nanos(stamp_ns), frame_id: crate::names::MAP_FRAME.to_string() }
+}
+
+pub fn beacon_to_wire(b: &d::Beacon) -> w::Beacon {
+    w::Beacon { lander_id: b.lander_id, position: p2(b.position_m), heading_rad: b.heading_rad, degree: b.degree }
+}
+pub fn beacon_from_wire(b: &w::Beacon) -> Result<d::Beacon, WireError> {
+    finite("beacon.heading_rad", &[b.heading_rad])?;
+    Ok(d::Beacon {
+        lander_id: b.lander_id,
+        position_m: from_p(&b.position, "beacon.position")?,
+        heading_rad: b.heading_rad,
+        degree: b.degree,
+    })
+}
+
+pub fn report_to_wire(r: &d::LanderReport) -> w::LanderReport {
+    w::LanderReport {
+        lander_id: r.lander_id,
+        step: r.step,
+        position: p2(r.position_m),
+        degree: r.degree,
+        settled: r.settled,
+    }
+}
+pub fn report_from_wire(r: &w::LanderReport) -> Result<d::LanderReport, WireError> {
+    Ok(d::LanderReport {
+        lander_id: r.lander_id,
+        step: r.step,
+        position_m: from_p(&r.position, "report.position")?,
+        degree: r.degree,
+        settled: r.settled,
+    })
+}
+
+pub fn mission_to_wire(m: &d::Mission) -> w::Mission {
+    let mut out = w::Mission { issued_step: m.issued_step, ..Default::default() };
+    match m.goal {
+        d::MissionGoal::None => out.mode = w::Mission::MODE_NONE,
+        d::MissionGoal::Coverage { area } => {
+            out.mode = w::Mission::MODE_COVERAGE;
+            out.area_min = p2(area.min_m);
+            out.area_max = p2(area.max_m);
+        }
+        d::MissionGoal::Ring { area, site_m, safe_radius_m } => {
+            out.mode = w::Mission::MODE_RING;
+            out.area_min = p2(area.min_m);
+            out.area_max = p2(area.max_m);
+            out.site = p2(site_m);
+            out.safe_radius_m = safe_radius_m;
+        }
+    }
+    out
+}
+pub fn mission_from_wire(m: &w::Mission) -> Result<d::Mission, WireError> {
+    let area = || -> Result<d::Area, WireError> {
+        Ok(d::Area { min_m: from_p(&m.area_min, "mission.area_min")?, max_m: from_p(&m.area_max, "mission.area_max")? })
+    };
+    let goal = match m.mode {
+        w::Mission::MODE_NONE => d::MissionGoal::None,
+        w::Mission::MODE_COVERAGE => d::MissionGoal::Coverage { area: area()? },
+        w::Mission::MODE_RING => {
+            finite("mission.safe_radius_m", &[m.safe_radius_m])?;
+            d::MissionGoal::Ring {
+                area: area()?,
+                site_m: from_p(&m.site, "mission.site")?,
+                safe_radius_m: m.safe_radius_m,
+            }
+        }
+        value => return Err(WireError::UnknownEnum { field: "mission.mode", value }),
+    };
+    Ok(d::Mission { goal, issued_step: m.issued_step })
+}
+
+pub fn tick_to_wire(t: &d::LanderTick) -> w::LanderTick {
+    w::LanderTick {
+        header: header(t.time_ns),
+        step: t.step,
+        dt_ns: t.dt_ns,
+        lander_id: t.lander_id,
+        shutdown: t.shutdown,
+        position: p2(t.position_m),
+        velocity: v3(t.velocity_m_s),
+        heading_rad: t.heading_rad,
+        neighbours: t.neighbours.iter().map(beacon_to_wire).collect(),
+        ranges: t
+            .ranges
+            .iter()
+            .map(|r| w::RangeReading {
+                kind: match r.kind {
+                    d::RangeKind::Obstacle => w::RangeReading::KIND_OBSTACLE,
+                    d::RangeKind::Wall => w::RangeReading::KIND_WALL,
+                },
+                offset: v3(r.offset_m),
+            })
+            .collect(),
+        mission: mission_to_wire(&t.mission),
+    }
+}
+pub fn tick_from_wire(t: &w::LanderTick) -> Result<d::LanderTick, WireError> {
+    finite("tick.heading_rad", &[t.heading_rad])?;
+    let mut ranges = Vec::with_capacity(t.ranges.len());
+    for r in &t.ranges {
+        let kind = match r.kind {
+            w::RangeReading::KIND_OBSTACLE => d::RangeKind::Obstacle,
+            w::RangeReading::KIND_WALL => d::RangeKind::Wall,
+            value => return Err(WireError::UnknownEnum { field: "range.kind", value }),
+        };
+        ranges.push(d::RangeReading { kind, offset_m: from_v(&r.offset, "range.offset")? });
+    }
+    Ok(d::LanderTick {
+        step: t.step,
+        time_ns: t.header.stamp.to_nanos(),
+        dt_ns: t.dt_ns,
+        lander_id: t.lander_id,
+        shutdown: t.shutdown,
+        position_m: from_p(&t.position, "tick.position")?,
+        velocity_m_s: from_v(&t.velocity, "tick.velocity")?,
+        heading_rad: t.heading_rad,
+        neighbours: t.neighbours.iter().map(beacon_from_wire).collect::<Result<_, _>>()?,
+        ranges,
+        mission: mission_from_wire(&t.mission)?,
+    })
+}
+
+pub fn action_to_wire(a: &d::LanderAction, stamp_ns: u64) -> w::LanderAction {
+    w::LanderAction {
+        header: header(stamp_ns),
+        step: a.step,
+        lander_id: a.lander_id,
+        force: v3(a.force_n),
+        beacon: beacon_to_wire(&a.beacon),
+        report: report_to_wire(&a.report),
+    }
+}
+pub fn action_from_wire(a: &w::LanderAction) -> Result<d::LanderAction, WireError> {
+    Ok(d::LanderAction {
+        step: a.step,
+        lander_id: a.lander_id,
+        force_n: from_v(&a.force, "action.force")?,
+        beacon: beacon_from_wire(&a.beacon)?,
+        report: report_from_wire(&a.report)?,
+    })
+}
+
+pub fn ms_tick_to_wire(t: &d::MothershipTick) -> w::MothershipTick {
+    w::MothershipTick {
+        header: header(t.time_ns),
+        step: t.step,
+        dt_ns: t.dt_ns,
+        shutdown: t.shutdown,
+        reports: t.reports.iter().map(report_to_wire).collect(),
+        lost_landers: t.lost_landers.clone(),
+    }
+}
+pub fn ms_tick_from_wire(t: &w::MothershipTick) -> Result<d::MothershipTick, WireError> {
+    Ok(d::MothershipTick {
+        step: t.step,
+        time_ns: t.header.stamp.to_nanos(),
+        dt_ns: t.dt_ns,
+        shutdown: t.shutdown,
+        reports: t.reports.iter().map(report_from_wire).collect::<Result<_, _>>()?,
+        lost_landers: t.lost_landers.clone(),
+    })
+}
+
+pub fn ms_action_to_wire(a: &d::MothershipAction, stamp_ns: u64) -> w::MothershipAction {
+    w::MothershipAction {
+        header: header(stamp_ns),
+        step: a.step,
+        issue_mission: a.issue.is_some(),
+        mission: mission_to_wire(&a.issue.unwrap_or(d::Mission::NONE)),
+    }
+}
+pub fn ms_action_from_wire(a: &w::MothershipAction) -> Result<d::MothershipAction, WireError> {
+    let issue = if a.issue_mission { Some(mission_from_wire(&a.mission)?) } else { None };
+    Ok(d::MothershipAction { step: a.step, issue })
+}
+
+pub fn metrics_to_wire(m: &hopswarm_world::SwarmMetrics, stamp_ns: u64) -> w::SwarmMetrics {
+    w::SwarmMetrics {
+        header: header(stamp_ns),
+        step: m.step,
+        coverage: m.coverage,
+        coverage_error: m.coverage_error,
+        eq13_area_m2: m.eq13_area_m2,
+        mean_degree: m.mean_degree,
+        min_degree: m.min_degree,
+        components: m.components,
+        landers_live: m.landers_live,
+        landers_settled: m.landers_settled,
+        landers_unresponsive: m.landers_unresponsive,
+        cumulative_displacement_m: m.cumulative_displacement_m,
+        cumulative_energy_j: m.cumulative_energy_j,
+        hops: m.hops,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tick() -> d::LanderTick {
+        d::LanderTick {
+            step: 3,
+            time_ns: 3_000_000_000,
+            dt_ns: 1_000_000_000,
+            lander_id: 2,
+            shutdown: false,
+            position_m: [1.5, -0.25],
+            velocity_m_s: [0.1, 0.2],
+            heading_rad: 0.3,
+            neighbours: vec![d::Beacon { lander_id: 4, position_m: [2.0, 1.0], heading_rad: 1.0, degree: 3 }],
+            ranges: vec![d::RangeReading { kind: d::RangeKind::Wall, offset_m: [0.0, 1.0] }],
+            mission: d::Mission {
+                goal: d::MissionGoal::Ring {
+                    area: d::Area { min_m: [-15.0, -15.0], max_m: [15.0, 15.0] },
+                    site_m: [3.0, -1.0],
+                    safe_radius_m: 6.0,
+                },
+                issued_step: 1,
+            },
+        }
+    }
+
+    #[test]
+    fn ticks_round_trip_exactly_through_cdr() {
+        let t = tick();
+        let bytes = hopswarm_msgs::encode(&tick_to_wire(&t));
+        let back: w::LanderTick = hopswarm_msgs::decode(&bytes).unwrap();
+        assert_eq!(tick_from_wire(&back).unwrap(), t);
+    }
+
+    #[test]
+    fn malformed_wire_values_are_rejected() {
+        let mut wt = tick_to_wire(&tick());
+        wt.mission.mode = 9;
+        assert!(matches!(tick_from_wire(&wt), Err(WireError::UnknownEnum { .. })));
+        let mut wt = tick_to_wire(&tick());
+        wt.position.x = f64::NAN;
+        assert!(matches!(tick_from_wire(&wt), Err(WireError::NonFinite { .. })));
+    }
+}

@@ -1,0 +1,110 @@
+//! ROS 2 wiring shared by the node binaries: the participant on the chosen domain, the QoS
+//! profiles, the topic names, and the conversions between the cores' domain types and the
+//! `lander_msgs` wire types (which reject malformed values instead of panicking).
+
+pub mod convert;
+pub mod names;
+pub mod qos;
+
+use anyhow::Context as _;
+use hopswarm_msgs::RosMessage;
+pub use qos::QosDesc;
+use ros2_client::{
+    Context, ContextOptions, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, Subscription,
+};
+
+/// The default `HOPSWARM_LOG` filter: warnings, without ros2-client's ROS_DISTRO notice.
+pub const DEFAULT_LOG_FILTER: &str = "warn,ros2_client::distributions=error";
+
+/// The ROS domain id: `--domain` if given, else `ROS_DOMAIN_ID`, else 0.
+pub fn domain_id(flag: Option<u16>) -> anyhow::Result<u16> {
+    if let Some(d) = flag {
+        return check_domain(d);
+    }
+    match std::env::var("ROS_DOMAIN_ID") {
+        Ok(v) if !v.trim().is_empty() => {
+            let d: u16 = v
+                .trim()
+                .parse()
+                .map_err(|_| anyhow::anyhow!("ROS_DOMAIN_ID = {v:?} is not a domain id (allowed: 0..=232)"))?;
+            check_domain(d)
+        }
+        _ => Ok(0),
+    }
+}
+
+fn check_domain(d: u16) -> anyhow::Result<u16> {
+    if d > 232 {
+        anyhow::bail!("domain id {d} is out of range (allowed: 0..=232)");
+    }
+    Ok(d)
+}
+
+/// One DDS participant on `domain`.
+pub fn context(domain: u16) -> anyhow::Result<Context> {
+    Context::with_options(ContextOptions::new().domain_id(domain))
+        .with_context(|| format!("cannot create a DDS participant on domain {domain} (too many on this host?)"))
+}
+
+/// A node with rosout and parameter services off (they multiply discovery traffic).
+pub fn node(ctx: &Context, namespace: &str, name: &str) -> anyhow::Result<Node> {
+    let node_name =
+        NodeName::new(namespace, name).map_err(|e| anyhow::anyhow!("bad node name {namespace}/{name}: {e:?}"))?;
+    ctx.new_node(node_name, NodeOptions::new().enable_rosout(false).start_parameter_services(false))
+        .with_context(|| format!("cannot create node {namespace}/{name}"))
+}
+
+fn topic_name(full: &str) -> anyhow::Result<Name> {
+    let (ns, base) = full.rsplit_once('/').ok_or_else(|| anyhow::anyhow!("topic {full} is not absolute"))?;
+    let ns = if ns.is_empty() { "/" } else { ns };
+    Name::new(ns, base).map_err(|e| anyhow::anyhow!("bad topic name {full}: {e:?}"))
+}
+
+/// A publisher of `M` on the absolute topic `full` with `qos`.
+pub fn publisher<M: RosMessage>(node: &mut Node, full: &str, q: QosDesc) -> anyhow::Result<Publisher<M>> {
+    let qos = &qos::profile(&q);
+    let (pkg, ty) = M::package_and_type();
+    let topic = node
+        .create_topic(&topic_name(full)?, MessageTypeName::new(pkg, ty), qos)
+        .with_context(|| format!("cannot create topic {full}"))?;
+    node.create_publisher::<M>(&topic, Some(qos.clone())).with_context(|| format!("cannot publish {full}"))
+}
+
+/// A subscription to `M` on the absolute topic `full` with `qos`.
+pub fn subscription<M: RosMessage>(node: &mut Node, full: &str, q: QosDesc) -> anyhow::Result<Subscription<M>> {
+    let qos = &qos::profile(&q);
+    let (pkg, ty) = M::package_and_type();
+    let topic = node
+        .create_topic(&topic_name(full)?, MessageTypeName::new(pkg, ty), qos)
+        .with_context(|| format!("cannot create topic {full}"))?;
+    node.create_subscription::<M>(&topic, Some(qos.clone())).with_context(|| format!("cannot subscribe {full}"))
+}
+
+/// Read and parse a scenario file, exiting with code 2 and a one-line message on any error
+/// (the documented exit code for bad input).
+pub fn load_scenario_or_exit(path: &std::path::Path, program: &str) -> hopswarm_scenario::Scenario {
+    let file = path.display().to_string();
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("{program}: {file}: cannot read scenario: {e}");
+            std::process::exit(2);
+        }
+    };
+    match hopswarm_scenario::Scenario::from_toml(&text, &file) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{program}: {e}");
+            std::process::exit(2);
+        }
+    }
+}
+
+/// Resolves on SIGINT or SIGTERM.
+pub async fn shutdown_signal() {
+    let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()).expect("SIGTERM handler");
+    tokio::select! {
+        _ = tokio::signal::ctrl_c() => {}
+        _ = term.recv() => {}
+    }
+}

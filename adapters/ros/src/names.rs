@@ -1,0 +1,30 @@
+//! The ROS names users see: one namespace per lander, swarm-wide topics absolute.
+
+use hopswarm_proto::{lander_namespace, LanderId};
+
+pub fn lander_ns(id: LanderId) -> String {
+    format!("/{}", lander_namespace(id))
+}
+pub fn tick(id: LanderId) -> String {
+    format!("/{}/tick", lander_namespace(id))
+}
+pub fn action(id: LanderId) -> String {
+    format!("/{}/action", lander_namespace(id))
+}
+pub fn odom(id: LanderId) -> String {
+    format!("/{}/odom", lander_namespace(id))
+}
+/// The TF frame of lander `id`'s body.
+pub fn base_link(id: LanderId) -> String {
+    format!("{}/base_link", lander_namespace(id))
+}
+pub const MOTHERSHIP_NS: &str = "/mothership";
+pub const MOTHERSHIP_TICK: &str = "/mothership/tick";
+pub const MOTHERSHIP_ACTION: &str = "/mothership/action";
+pub const CLOCK: &str = "/clock";
+pub const TF: &str = "/tf";
+pub const TF_STATIC: &str = "/tf_static";
+pub const METRICS: &str = "/swarm/metrics";
+pub const MARKERS: &str = "/swarm/markers";
+pub const DIAGNOSTICS: &str = "/diagnostics";
+pub const MAP_FRAME: &str = "map";

@@ -1,0 +1,288 @@
+//! The lander's local virtual-force planner: paper eqs (8)-(11) with the reading of
+//! READING-NOTES section 2.
+//!
+//! A lander knows only what its tick tells it: its own state, the beacons it heard (neighbours
+//! within R_c, as the world's radio delivered them), its rangefinder returns (obstacles and walls
+//! within R_s) and the mission. From those alone it computes a net virtual force:
+//!
+//! - eq (8) repulsion `C_cov / r` from every neighbour heard;
+//! - eq (9) spring attraction `C_com r` to critical neighbours: when the lander hears at most D
+//!   neighbours, losing any one would drop it below D, so all of them are critical
+//!   (Poduri & Sukhatme 2004). The paper's sum over all N landers is not implementable by a
+//!   lander that only hears its neighbours, and makes distant landers pull hardest;
+//! - a link guard ([`plan`]): the force is scaled back so the lander's predicted position stays
+//!   within reach of its D nearest neighbours' beacons, so no step can break a critical link
+//!   (the paper's "attracting landers when they are on the verge of losing connection");
+//! - eq (10) repulsion `C_obs / r` from each rangefinder return (obstacles and walls);
+//! - in a ring mission, a push of `C_site` away from the impact site while within the safe
+//!   radius plus a margin;
+//!
+//! and saturates the sum at `max_force_n`. [`Lander::step`] wraps that as the lander's
+//! `tick -> action` process; the node binary and the in-process twin both call it.
+
+use hopswarm_proto::{Beacon, LanderAction, LanderId, LanderReport, LanderTick, MissionGoal, RangeReading, V2};
+
+/// Planner constants (see the scenario's `[planner]` table for meanings and defaults).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlannerParams {
+    pub degree: u16,
+    pub c_cov: f64,
+    pub c_com: f64,
+    pub c_obs: f64,
+    pub c_site: f64,
+    pub site_margin_m: f64,
+    pub max_force_n: f64,
+    pub min_force_n: f64,
+    pub settle_speed_m_s: f64,
+    /// The lander's radio range R_c, m.
+    pub comm_range_m: f64,
+    /// The lander's own dynamics (eq 12), used to predict where a force takes it.
+    pub mass_kg: f64,
+    pub damping_n_s_per_m: f64,
+    pub dt_s: f64,
+}
+
+impl PlannerParams {
+    /// The planner constants of a scenario.
+    pub fn from_scenario(s: &hopswarm_scenario::Scenario) -> Self {
+        let p = &s.planner;
+        PlannerParams {
+            degree: p.degree,
+            c_cov: p.c_cov,
+            c_com: p.c_com,
+            c_obs: p.c_obs,
+            c_site: p.c_site,
+            site_margin_m: p.site_margin_m,
+            max_force_n: p.max_force_n,
+            min_force_n: p.min_force_n,
+            settle_speed_m_s: p.settle_speed_m_s,
+            comm_range_m: s.radio.comm_range_m,
+            mass_kg: s.dynamics.mass_kg,
+            damping_n_s_per_m: s.dynamics.damping_n_s_per_m,
+            dt_s: s.dynamics.dt_s,
+        }
+    }
+
+    /// The most a lander can move in one step: its speed never exceeds `max_force / damping`.
+    pub fn max_step_m(&self) -> f64 {
+        self.max_force_n / self.damping_n_s_per_m * self.dt_s
+    }
+
+    /// Critical links are kept within this distance of the neighbour's last beacon: R_c less
+    /// two steps of motion (the beacon is one step old and the neighbour moves one more).
+    pub fn keep_range_m(&self) -> f64 {
+        self.comm_range_m - 2.0 * self.max_step_m()
+    }
+}
+
+/// The planner's decision for one step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plan {
+    /// Net virtual force after saturation, N.
+    pub force_n: V2,
+    /// Number of neighbours heard.
+    pub degree: u16,
+}
+
+/// Distances below this are treated as coincident (direction taken from the ids).
+const COINCIDENT_M: f64 = 1e-9;
+
+/// The critical neighbours among those heard: all of them when there are at most D, else the
+/// D nearest (ties broken by id). Losing one of them would take the lander below D.
+pub fn critical_neighbours<'a>(p: &PlannerParams, position_m: V2, heard: &[&'a Beacon]) -> Vec<&'a Beacon> {
+    if p.degree == 0 {
+        return Vec::new();
+    }
+    let mut by_distance: Vec<(f64, &Beacon)> = heard.iter().map(|b| (dist2(position_m, b.position_m), *b)).collect();
+    by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.lander_id.cmp(&b.1.lander_id)));
+    by_distance.into_iter().take(usize::from(p.degree)).map(|(_, b)| b).collect()
+}
+
+/// Net virtual force on a lander at `position_m` (eq 11, range-limited), saturated.
+pub fn virtual_force(
+    p: &PlannerParams,
+    own_id: LanderId,
+    position_m: V2,
+    neighbours: &[Beacon],
+    ranges: &[RangeReading],
+    goal: &MissionGoal,
+) -> Plan {
+    let heard: Vec<&Beacon> = neighbours.iter().filter(|b| b.lander_id != own_id).collect();
+    let degree = heard.len().min(u16::MAX as usize) as u16;
+    if matches!(goal, MissionGoal::None) {
+        return Plan { force_n: [0.0, 0.0], degree };
+    }
+    // eq (9) acts while the lander hears at most D neighbours: then every one is critical.
+    let attract = p.degree > 0 && degree <= p.degree;
+    let mut f = [0.0f64; 2];
+    for b in &heard {
+        let (u, r) = away(position_m, b.position_m, own_id, b.lander_id);
+        // eq (8): repulsion C_cov / r along r_i - r_j
+        let mut mag = p.c_cov / r.max(COINCIDENT_M.sqrt());
+        // eq (9): attraction C_com r towards a critical neighbour
+        if attract {
+            mag -= p.c_com * r;
+        }
+        f[0] += mag * u[0];
+        f[1] += mag * u[1];
+    }
+    for rr in ranges {
+        // eq (10): the return points from the lander to the obstacle; push the other way
+        let r = (rr.offset_m[0] * rr.offset_m[0] + rr.offset_m[1] * rr.offset_m[1]).sqrt();
+        if r < COINCIDENT_M {
+            continue;
+        }
+        let mag = p.c_obs / r;
+        f[0] -= mag * rr.offset_m[0] / r;
+        f[1] -= mag * rr.offset_m[1] / r;
+    }
+    if let MissionGoal::Ring { site_m, safe_radius_m, .. } = *goal {
+        let (u, r) = away(position_m, site_m, own_id, LanderId::MAX);
+        if r < safe_radius_m + p.site_margin_m {
+            f[0] += p.c_site * u[0];
+            f[1] += p.c_site * u[1];
+        }
+    }
+    let f = saturate(f, p.max_force_n);
+    // deadband: a lander does not move for a net force below min_force_n (a hop has a
+    // minimum size, and this is what lets the swarm settle instead of chattering)
+    let force_n = if (f[0] * f[0] + f[1] * f[1]).sqrt() < p.min_force_n { [0.0, 0.0] } else { f };
+    Plan { force_n, degree }
+}
+
+/// Where eq (12) takes a lander at `x` with velocity `v` under force `f` in one step.
+pub fn predict(p: &PlannerParams, x: V2, v: V2, f: V2) -> V2 {
+    let tau = p.mass_kg / p.damping_n_s_per_m;
+    let decay = (-p.dt_s / tau).exp();
+    let mut out = x;
+    for k in 0..2 {
+        let v_inf = f[k] / p.damping_n_s_per_m;
+        out[k] += v_inf * p.dt_s + (v[k] - v_inf) * tau * (1.0 - decay);
+    }
+    out
+}
+
+/// The planner's full decision: the virtual force, then scaled back so that the predicted
+/// position stays within [`PlannerParams::keep_range_m`] of every critical neighbour's beacon
+/// (or at least gets no farther from one already beyond it). This keeps every lander's
+/// degree at or above min(D, degree) however its neighbours move. When even coasting breaks a
+/// link, the lander brakes at full force.
+pub fn plan(
+    p: &PlannerParams,
+    own_id: LanderId,
+    position_m: V2,
+    velocity_m_s: V2,
+    neighbours: &[Beacon],
+    ranges: &[RangeReading],
+    goal: &MissionGoal,
+) -> Plan {
+    let free = virtual_force(p, own_id, position_m, neighbours, ranges, goal);
+    let keep = p.keep_range_m();
+    if matches!(goal, MissionGoal::None) || keep <= 0.0 {
+        return free;
+    }
+    let heard: Vec<&Beacon> = neighbours.iter().filter(|b| b.lander_id != own_id).collect();
+    let critical = critical_neighbours(p, position_m, &heard);
+    let keep2 = keep * keep;
+    let ok = |f: V2| {
+        let x = predict(p, position_m, velocity_m_s, f);
+        critical.iter().all(|b| {
+            let d2 = dist2(x, b.position_m);
+            d2 <= keep2 || d2 <= dist2(position_m, b.position_m)
+        })
+    };
+    if ok(free.force_n) {
+        return free;
+    }
+    let scaled = |s: f64| [free.force_n[0] * s, free.force_n[1] * s];
+    if ok([0.0, 0.0]) {
+        // largest admissible fraction of the free force, by bisection
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if ok(scaled(mid)) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        return Plan { force_n: scaled(lo), degree: free.degree };
+    }
+    // coasting alone breaks a link: brake (full force against the velocity)
+    let v = velocity_m_s;
+    let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
+    let force_n =
+        if speed > COINCIDENT_M { [-v[0] / speed * p.max_force_n, -v[1] / speed * p.max_force_n] } else { [0.0, 0.0] };
+    Plan { force_n, degree: free.degree }
+}
+
+fn dist2(a: V2, b: V2) -> f64 {
+    (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1])
+}
+
+fn saturate(f: V2, max: f64) -> V2 {
+    let norm = (f[0] * f[0] + f[1] * f[1]).sqrt();
+    if norm > max {
+        let s = max / norm;
+        [f[0] * s, f[1] * s]
+    } else {
+        f
+    }
+}
+
+/// Unit vector from `from` to `at` (i.e. along r_i - r_j) and the distance. Coincident points
+/// get a deterministic direction from the two ids, so the result is never NaN.
+fn away(at: V2, from: V2, id_a: LanderId, id_b: LanderId) -> (V2, f64) {
+    let d = [at[0] - from[0], at[1] - from[1]];
+    let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+    if r < COINCIDENT_M {
+        let angle = (u32::from(id_a) * 7919 + u32::from(id_b) * 104_729) as f64 * 0.618_033_988_75;
+        return ([angle.cos(), angle.sin()], r);
+    }
+    ([d[0] / r, d[1] / r], r)
+}
+
+/// One lander's decision process: `tick -> action`, nothing else in or out.
+#[derive(Clone, Debug)]
+pub struct Lander {
+    pub id: LanderId,
+    pub params: PlannerParams,
+}
+
+impl Lander {
+    pub fn new(id: LanderId, params: PlannerParams) -> Self {
+        Lander { id, params }
+    }
+
+    /// Answer the tick for step k.
+    pub fn step(&mut self, tick: &LanderTick) -> LanderAction {
+        let plan = plan(
+            &self.params,
+            self.id,
+            tick.position_m,
+            tick.velocity_m_s,
+            &tick.neighbours,
+            &tick.ranges,
+            &tick.mission.goal,
+        );
+        let v = tick.velocity_m_s;
+        let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
+        let beacon = Beacon {
+            lander_id: self.id,
+            position_m: tick.position_m,
+            heading_rad: tick.heading_rad,
+            degree: plan.degree,
+        };
+        let report = LanderReport {
+            lander_id: self.id,
+            step: tick.step,
+            position_m: tick.position_m,
+            degree: plan.degree,
+            settled: speed < self.params.settle_speed_m_s,
+        };
+        LanderAction { step: tick.step, lander_id: self.id, force_n: plan.force_n, beacon, report }
+    }
+}
+
+#[cfg(test)]
+mod tests;

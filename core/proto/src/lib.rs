@@ -1,0 +1,174 @@
+//! Domain types of the lockstep protocol between the world, the landers and the mothership.
+//!
+//! These are the physics-shaped types the cores exchange. They mirror the `lander_msgs` wire
+//! types one to one (the ROS adapter converts, rejecting non-finite values), but carry no wire
+//! format: the in-process twin passes them directly, the distributed run passes them over ROS 2.
+//!
+//! Conventions: planar model, map frame, SI units (metres, seconds, newtons), lander ids are
+//! `0..N`, sim time is integer nanoseconds, and every message names the step it belongs to.
+
+/// A lander's id: `0..N` for a swarm of N landers.
+pub type LanderId = u16;
+
+/// A 2-D vector in the map frame.
+pub type V2 = [f64; 2];
+
+/// A lander's radio beacon (sent in step k, delivered in step k+1 to landers within R_c).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Beacon {
+    pub lander_id: LanderId,
+    pub position_m: V2,
+    pub heading_rad: f64,
+    pub degree: u16,
+}
+
+/// What a laser rangefinder return points at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RangeKind {
+    Obstacle,
+    Wall,
+}
+
+/// One rangefinder return: the nearest point of an obstacle or wall within R_s, as an offset
+/// from the lander.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RangeReading {
+    pub kind: RangeKind,
+    pub offset_m: V2,
+}
+
+/// An axis-aligned rectangle in the map frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Area {
+    pub min_m: V2,
+    pub max_m: V2,
+}
+
+impl Area {
+    /// Whether `p` lies inside or on the boundary.
+    pub fn contains(&self, p: V2) -> bool {
+        p[0] >= self.min_m[0] && p[0] <= self.max_m[0] && p[1] >= self.min_m[1] && p[1] <= self.max_m[1]
+    }
+}
+
+/// The mission the mothership issues to the swarm.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MissionGoal {
+    /// No mission yet: landers hold still.
+    None,
+    /// Spread out to cover `area` (paper Figs 15-16).
+    Coverage { area: Area },
+    /// Cover `area` while keeping out of the disc of `safe_radius_m` around `site`,
+    /// ringing it (paper Fig 17).
+    Ring { area: Area, site_m: V2, safe_radius_m: f64 },
+}
+
+/// A mission with the step at which the mothership issued it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mission {
+    pub goal: MissionGoal,
+    pub issued_step: u64,
+}
+
+impl Mission {
+    /// The "no mission yet" value.
+    pub const NONE: Mission = Mission { goal: MissionGoal::None, issued_step: 0 };
+}
+
+/// A lander's status report to the mothership.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LanderReport {
+    pub lander_id: LanderId,
+    pub step: u64,
+    pub position_m: V2,
+    pub degree: u16,
+    pub settled: bool,
+}
+
+/// The world's tick to one lander for step `step`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LanderTick {
+    pub step: u64,
+    /// Sim time at the start of the step.
+    pub time_ns: u64,
+    pub dt_ns: u64,
+    pub lander_id: LanderId,
+    /// The run is over: answer nothing and exit.
+    pub shutdown: bool,
+    pub position_m: V2,
+    pub velocity_m_s: V2,
+    pub heading_rad: f64,
+    /// Beacons heard, sorted by lander id.
+    pub neighbours: Vec<Beacon>,
+    pub ranges: Vec<RangeReading>,
+    pub mission: Mission,
+}
+
+/// A lander's answer for step `step`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LanderAction {
+    pub step: u64,
+    pub lander_id: LanderId,
+    /// Planar model: the planner's net virtual force (eq 11), newtons.
+    pub force_n: V2,
+    pub beacon: Beacon,
+    pub report: LanderReport,
+}
+
+/// The world's tick to the mothership for step `step`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MothershipTick {
+    pub step: u64,
+    pub time_ns: u64,
+    pub dt_ns: u64,
+    pub shutdown: bool,
+    /// Reports that reached the mothership (sent in step-1), sorted by lander id.
+    pub reports: Vec<LanderReport>,
+    /// Landers the world counts as lost, sorted.
+    pub lost_landers: Vec<LanderId>,
+}
+
+/// The mothership's answer for step `step`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MothershipAction {
+    pub step: u64,
+    /// A new mission to broadcast to every lander, if any.
+    pub issue: Option<Mission>,
+}
+
+/// Whether every float in an action is finite (the world rejects the rest).
+pub fn action_is_finite(a: &LanderAction) -> bool {
+    a.force_n.iter().all(|v| v.is_finite())
+        && a.beacon.position_m.iter().all(|v| v.is_finite())
+        && a.beacon.heading_rad.is_finite()
+        && a.report.position_m.iter().all(|v| v.is_finite())
+}
+
+/// The ROS namespace of lander `id`: ids are zero-padded to a fixed width of three digits so
+/// every swarm up to 1000 landers sorts the same way (`lander_007`).
+pub fn lander_namespace(id: LanderId) -> String {
+    format!("lander_{id:03}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn namespaces_are_fixed_width() {
+        assert_eq!(lander_namespace(7), "lander_007");
+        assert_eq!(lander_namespace(126), "lander_126");
+    }
+
+    #[test]
+    fn non_finite_actions_are_detected() {
+        let b = Beacon { lander_id: 1, position_m: [0.0, 0.0], heading_rad: 0.0, degree: 0 };
+        let r = LanderReport { lander_id: 1, step: 0, position_m: [0.0, 0.0], degree: 0, settled: false };
+        let mut a = LanderAction { step: 0, lander_id: 1, force_n: [1.0, 2.0], beacon: b, report: r };
+        assert!(action_is_finite(&a));
+        a.force_n[1] = f64::NAN;
+        assert!(!action_is_finite(&a));
+        a.force_n[1] = f64::INFINITY;
+        assert!(!action_is_finite(&a));
+    }
+}

@@ -1,0 +1,90 @@
+//! The seeded layout of a run: obstacle discs and the landers' initial positions.
+//!
+//! Obstacles: `count` discs, radius uniform in [radius_min, radius_max], centre uniform in the
+//! area (drawn from the `Obstacles` stream). Landers: uniform in the deploy square (the `Deploy`
+//! stream), rejected when closer than `lander_radius + 0.05 m` to an obstacle's edge or closer
+//! than `min_separation_m` to an earlier lander.
+
+use crate::seeds::{stream, Purpose};
+use crate::{Scenario, ScenarioError};
+use rand::Rng;
+
+/// An obstacle: a disc in the map frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleDisc {
+    pub center_m: [f64; 2],
+    pub radius_m: f64,
+}
+
+/// Everything seeded about a run's starting state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    pub obstacles: Vec<ObstacleDisc>,
+    /// Initial position of lander i at index i.
+    pub positions_m: Vec<[f64; 2]>,
+}
+
+/// Attempts per lander before deployment is declared impossible.
+const MAX_TRIES: usize = 10_000;
+
+impl Layout {
+    /// Build the layout for `s`; `file` names the scenario in errors.
+    pub fn generate(s: &Scenario, file: &str) -> Result<Layout, ScenarioError> {
+        let mut rng = stream(s.seed, Purpose::Obstacles, 0);
+        let (amin, amax) = (s.area.min_m, s.area.max_m);
+        let o = &s.obstacles;
+        let obstacles: Vec<ObstacleDisc> = (0..o.count)
+            .map(|_| {
+                let radius_m = if o.radius_max_m > o.radius_min_m {
+                    rng.random_range(o.radius_min_m..o.radius_max_m)
+                } else {
+                    o.radius_min_m
+                };
+                let center_m = [rng.random_range(amin[0]..amax[0]), rng.random_range(amin[1]..amax[1])];
+                ObstacleDisc { center_m, radius_m }
+            })
+            .collect();
+
+        let mut rng = stream(s.seed, Purpose::Deploy, 0);
+        let (dmin, dmax) = (s.deploy.min_m, s.deploy.max_m);
+        let clearance = s.dynamics.lander_radius_m + 0.05;
+        let sep2 = s.deploy.min_separation_m * s.deploy.min_separation_m;
+        let mut positions_m: Vec<[f64; 2]> = Vec::with_capacity(s.landers.into());
+        for id in 0..s.landers {
+            let mut placed = false;
+            for _ in 0..MAX_TRIES {
+                let p = [uniform(&mut rng, dmin[0], dmax[0]), uniform(&mut rng, dmin[1], dmax[1])];
+                let clear_of_obstacles = obstacles.iter().all(|ob| {
+                    let d = ((p[0] - ob.center_m[0]).powi(2) + (p[1] - ob.center_m[1]).powi(2)).sqrt();
+                    d > ob.radius_m + clearance
+                });
+                let clear_of_landers =
+                    positions_m.iter().all(|q| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) >= sep2);
+                if clear_of_obstacles && clear_of_landers {
+                    positions_m.push(p);
+                    placed = true;
+                    break;
+                }
+            }
+            if !placed {
+                return Err(ScenarioError::Layout {
+                    file: file.to_string(),
+                    message: format!(
+                        "cannot deploy lander {id} of {}: the deploy square {:?}..{:?} has no room at \
+                         deploy.min_separation_m = {} clear of obstacles (enlarge the square or lower the separation)",
+                        s.landers, dmin, dmax, s.deploy.min_separation_m
+                    ),
+                });
+            }
+        }
+        Ok(Layout { obstacles, positions_m })
+    }
+}
+
+fn uniform(rng: &mut impl Rng, lo: f64, hi: f64) -> f64 {
+    if hi > lo {
+        rng.random_range(lo..hi)
+    } else {
+        lo
+    }
+}

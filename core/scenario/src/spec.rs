@@ -1,0 +1,293 @@
+//! The scenario schema: serde structs with documented defaults. Every table rejects unknown keys.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole run. Defaults reproduce the paper's coverage experiment (Sec. 6, Figs 15-16).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name, used for run folders and in the recording.
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Master seed: obstacles, deployment and every other random stream derive from it.
+    #[serde(default = "d_seed")]
+    pub seed: u64,
+    /// Number of lockstep steps (one step = one planner iteration of the paper's Table 1).
+    #[serde(default = "d_steps")]
+    pub steps: u64,
+    /// Number of landers, ids 0..landers.
+    #[serde(default = "d_landers")]
+    pub landers: u16,
+    /// Frame of every position in this file and on the wire. Only `map` (REP-105) for now.
+    #[serde(default = "d_frame")]
+    pub frame: String,
+    /// Length unit of this file. Only `m`.
+    #[serde(default = "d_units")]
+    pub units: String,
+    #[serde(default)]
+    pub dynamics: Dynamics,
+    #[serde(default)]
+    pub radio: Radio,
+    #[serde(default)]
+    pub sensing: Sensing,
+    #[serde(default)]
+    pub planner: Planner,
+    #[serde(default)]
+    pub area: AreaSpec,
+    #[serde(default)]
+    pub obstacles: Obstacles,
+    #[serde(default)]
+    pub deploy: Deploy,
+    #[serde(default)]
+    pub mission: MissionSpec,
+    #[serde(default)]
+    pub lockstep: Lockstep,
+    #[serde(default)]
+    pub telemetry: Telemetry,
+    #[serde(default)]
+    pub metrics: Metrics,
+}
+
+/// Which dynamics model the world integrates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    /// The paper's eq (12): point masses in the plane, `m r'' + mu r' = F`.
+    Planar,
+}
+
+/// Dynamics of the landers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Dynamics {
+    pub model: Model,
+    /// Duration of one step, seconds.
+    pub dt_s: f64,
+    /// Lander mass m in eq (12), kg.
+    pub mass_kg: f64,
+    /// Damping mu in eq (12), N s / m.
+    pub damping_n_s_per_m: f64,
+    /// Radius of a lander's footprint for collisions, m (a 1U lander: 0.1 m cube).
+    pub lander_radius_m: f64,
+}
+
+impl Default for Dynamics {
+    fn default() -> Self {
+        Dynamics { model: Model::Planar, dt_s: 1.0, mass_kg: 1.0, damping_n_s_per_m: 2.0, lander_radius_m: 0.1 }
+    }
+}
+
+/// The world's radio channel model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Radio {
+    /// Communication range R_c, m.
+    pub comm_range_m: f64,
+}
+
+impl Default for Radio {
+    fn default() -> Self {
+        Radio { comm_range_m: 5.0 }
+    }
+}
+
+/// Sensing: the coverage footprint and the rangefinder.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sensing {
+    /// Sensor range R_s, m: the radius of the coverage disc and the rangefinder's reach.
+    pub sensing_range_m: f64,
+}
+
+impl Default for Sensing {
+    fn default() -> Self {
+        Sensing { sensing_range_m: 2.5 }
+    }
+}
+
+/// The virtual-force planner (eqs 8-11, with the reading in READING-NOTES section 2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Planner {
+    /// Required degree D: landers with at most D neighbours attract them (critical neighbours).
+    pub degree: u16,
+    /// C_cov in eq (8): repulsion between neighbours heard, N m.
+    pub c_cov: f64,
+    /// C_com in eq (9): spring attraction to critical neighbours, N / m.
+    pub c_com: f64,
+    /// C_obs in eq (10): repulsion from obstacles and walls seen by the rangefinder, N m.
+    pub c_obs: f64,
+    /// Repulsion from the impact site in a ring mission, N (a constant push while inside
+    /// the keep-out margin, growing as 1/distance beyond the safe radius).
+    pub c_site: f64,
+    /// Margin beyond the safe radius within which the site still repels, m.
+    pub site_margin_m: f64,
+    /// Saturation of the planner's net force, N.
+    pub max_force_n: f64,
+    /// Deadband: a net force below this moves nothing (a hop has a minimum size), N.
+    pub min_force_n: f64,
+    /// A lander reports itself settled when its speed is below this, m/s.
+    pub settle_speed_m_s: f64,
+}
+
+impl Default for Planner {
+    fn default() -> Self {
+        Planner {
+            degree: 3,
+            c_cov: 1.0,
+            c_com: 0.05,
+            c_obs: 1.0,
+            c_site: 2.0,
+            site_margin_m: 1.0,
+            max_force_n: 1.0,
+            min_force_n: 0.05,
+            settle_speed_m_s: 0.01,
+        }
+    }
+}
+
+/// The target area: an axis-aligned rectangle whose edges are walls.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AreaSpec {
+    pub min_m: [f64; 2],
+    pub max_m: [f64; 2],
+}
+
+impl Default for AreaSpec {
+    fn default() -> Self {
+        AreaSpec { min_m: [-15.0, -15.0], max_m: [15.0, 15.0] }
+    }
+}
+
+/// Seeded random obstacles: discs of random radius at random positions inside the area.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Obstacles {
+    pub count: u32,
+    pub radius_min_m: f64,
+    pub radius_max_m: f64,
+}
+
+impl Default for Obstacles {
+    fn default() -> Self {
+        Obstacles { count: 8, radius_min_m: 0.3, radius_max_m: 1.0 }
+    }
+}
+
+/// Where landers start: uniformly at random in a square, clear of obstacles and of each other.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Deploy {
+    pub min_m: [f64; 2],
+    pub max_m: [f64; 2],
+    /// Minimum distance between two landers at deployment, m.
+    pub min_separation_m: f64,
+}
+
+impl Default for Deploy {
+    fn default() -> Self {
+        Deploy { min_m: [-5.0, -5.0], max_m: [5.0, 5.0], min_separation_m: 0.5 }
+    }
+}
+
+/// What the mothership asks of the swarm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MissionKind {
+    /// Cover the target area (Figs 15-16).
+    Coverage,
+    /// Ring an impact site at a safe radius (Fig 17).
+    Ring,
+}
+
+/// The mission the mothership issues.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MissionSpec {
+    pub kind: MissionKind,
+    /// Step at which the mothership issues the mission.
+    pub issue_step: u64,
+    /// Impact site (ring missions), m.
+    pub site_m: [f64; 2],
+    /// No lander may end closer than this to the site (ring missions), m.
+    pub safe_radius_m: f64,
+}
+
+impl Default for MissionSpec {
+    fn default() -> Self {
+        MissionSpec { kind: MissionKind::Coverage, issue_step: 0, site_m: [3.0, -1.0], safe_radius_m: 6.0 }
+    }
+}
+
+/// The lockstep barrier between the world and the other nodes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Lockstep {
+    /// How long the world waits for a step's answers before marking the missing ones
+    /// unresponsive for that step, ms.
+    pub timeout_ms: u64,
+    /// After this many consecutive missed steps a lander is counted lost and no longer waited for.
+    pub lost_after_missed: u32,
+    /// How long the world waits for every node to be matched before step 0, s.
+    pub discovery_timeout_s: u64,
+    /// A lander or mothership that hears no tick for this long after its first exits, s.
+    pub idle_timeout_s: u64,
+}
+
+impl Default for Lockstep {
+    fn default() -> Self {
+        Lockstep { timeout_ms: 2000, lost_after_missed: 3, discovery_timeout_s: 120, idle_timeout_s: 30 }
+    }
+}
+
+/// How often the world publishes the views for people and tools.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Telemetry {
+    /// `/lander_NNN/odom` every this many steps.
+    pub odom_every: u64,
+    /// `/swarm/markers` every this many steps.
+    pub markers_every: u64,
+    /// `/diagnostics` every this many steps.
+    pub diagnostics_every: u64,
+}
+
+impl Default for Telemetry {
+    fn default() -> Self {
+        Telemetry { odom_every: 1, markers_every: 10, diagnostics_every: 10 }
+    }
+}
+
+/// Ground-truth metrics settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Metrics {
+    /// Scanlines over the area's height for the coverage integral (exact along each line).
+    pub coverage_rows: u32,
+    /// A lander counts as settled in the ground truth when it moved less than this in a step, m.
+    pub settle_displacement_m: f64,
+}
+
+impl Default for Metrics {
+    fn default() -> Self {
+        Metrics { coverage_rows: 1000, settle_displacement_m: 0.01 }
+    }
+}
+
+fn d_seed() -> u64 {
+    1
+}
+fn d_steps() -> u64 {
+    200
+}
+fn d_landers() -> u16 {
+    40
+}
+fn d_frame() -> String {
+    "map".to_string()
+}
+fn d_units() -> String {
+    "m".to_string()
+}

@@ -1,0 +1,108 @@
+use super::*;
+use crate::layout::Layout;
+
+const MINIMAL: &str = "name = \"t\"\n";
+
+#[test]
+fn defaults_are_the_papers_coverage_experiment() {
+    let s = Scenario::from_toml(MINIMAL, "t.toml").unwrap();
+    assert_eq!(s.landers, 40);
+    assert_eq!(s.radio.comm_range_m, 5.0);
+    assert_eq!(s.sensing.sensing_range_m, 2.5);
+    assert_eq!(s.planner.degree, 3);
+    assert_eq!(s.area.max_m[0] - s.area.min_m[0], 30.0);
+    assert_eq!(s.steps, 200);
+}
+
+#[test]
+fn canonical_text_round_trips() {
+    let s = Scenario::from_toml("name = \"t\"\nseed = 9\n[planner]\ndegree = 5\n", "t.toml").unwrap();
+    let again = Scenario::from_toml(&s.to_toml(), "canonical").unwrap();
+    assert_eq!(s, again);
+}
+
+#[test]
+fn unknown_key_names_file_and_key_on_one_line() {
+    let e = Scenario::from_toml("name = \"t\"\n[planner]\ndegre = 3\n", "bad.toml").unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.starts_with("bad.toml: "), "{msg}");
+    assert!(msg.contains("degre"), "{msg}");
+    assert!(msg.contains("line 3"), "{msg}");
+    assert!(!msg.contains('\n'), "{msg}");
+}
+
+#[test]
+fn out_of_range_names_key_value_and_range() {
+    let e = Scenario::from_toml("name = \"t\"\n[planner]\ndegree = 9\n", "bad.toml").unwrap_err();
+    assert_eq!(e.to_string(), "bad.toml: key `planner.degree` = 9 is out of range (allowed: 0..=7)");
+    let e = Scenario::from_toml("name = \"t\"\n[dynamics]\nmass_kg = -1.0\n", "bad.toml").unwrap_err();
+    assert_eq!(e.to_string(), "bad.toml: key `dynamics.mass_kg` = -1 is out of range (allowed: 0 < x <= 1000000)");
+    let e = Scenario::from_toml("name = \"t\"\nlanders = 0\n", "bad.toml").unwrap_err();
+    assert!(e.to_string().contains("`landers` = 0"), "{e}");
+}
+
+#[test]
+fn wrong_type_is_a_parse_error_with_the_key() {
+    let e = Scenario::from_toml("name = \"t\"\n[radio]\ncomm_range_m = \"far\"\n", "bad.toml").unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("radio.comm_range_m"), "{msg}");
+}
+
+#[test]
+fn overrides_apply_and_revalidate() {
+    let s = Scenario::from_toml(MINIMAL, "t.toml").unwrap();
+    let o = Overrides { landers: Some(10), steps: Some(50), seed: Some(3) };
+    let s2 = s.clone().with_overrides(&o, "t.toml").unwrap();
+    assert_eq!((s2.landers, s2.steps, s2.seed), (10, 50, 3));
+    let bad = Overrides { landers: Some(0), ..Default::default() };
+    assert!(s.with_overrides(&bad, "t.toml").is_err());
+}
+
+#[test]
+fn layout_is_seeded_and_respects_clearances() {
+    let s = Scenario::from_toml(MINIMAL, "t.toml").unwrap();
+    let a = Layout::generate(&s, "t").unwrap();
+    let b = Layout::generate(&s, "t").unwrap();
+    assert_eq!(a, b);
+    assert_eq!(a.positions_m.len(), 40);
+    for (i, p) in a.positions_m.iter().enumerate() {
+        for q in &a.positions_m[..i] {
+            let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+            assert!(d >= s.deploy.min_separation_m);
+        }
+        for o in &a.obstacles {
+            let d = ((p[0] - o.center_m[0]).powi(2) + (p[1] - o.center_m[1]).powi(2)).sqrt();
+            assert!(d > o.radius_m + s.dynamics.lander_radius_m);
+        }
+    }
+    let s3 = s.clone().with_overrides(&Overrides { seed: Some(2), ..Default::default() }, "t").unwrap();
+    assert_ne!(Layout::generate(&s3, "t").unwrap(), a);
+}
+
+#[test]
+fn impossible_deployment_is_a_clear_error() {
+    let text = "name = \"t\"\nlanders = 500\n[deploy]\nmin_m = [0.0, 0.0]\nmax_m = [1.0, 1.0]\n";
+    let s = Scenario::from_toml(text, "t.toml").unwrap();
+    let e = Layout::generate(&s, "t.toml").unwrap_err().to_string();
+    assert!(e.starts_with("t.toml: cannot deploy lander"), "{e}");
+}
+
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn arbitrary_text_never_panics(text in ".{0,200}") {
+            let _ = Scenario::from_toml(&text, "fuzz.toml");
+        }
+
+        #[test]
+        fn arbitrary_numbers_either_validate_or_error(d in any::<u16>(), m in any::<f64>(), n in any::<u16>()) {
+            let text = format!("name = \"t\"\nlanders = {n}\n[planner]\ndegree = {d}\n[dynamics]\nmass_kg = {m:?}\n");
+            if let Ok(s) = Scenario::from_toml(&text, "fuzz.toml") {
+                prop_assert!(s.planner.degree <= 7 && s.dynamics.mass_kg > 0.0 && s.landers >= 1);
+            }
+        }
+    }
+}

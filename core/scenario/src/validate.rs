@@ -1,0 +1,147 @@
+//! Range checks: every numeric key has an allowed range, stated in the error.
+
+use crate::{MissionKind, Scenario, ScenarioError};
+
+struct Checker<'a> {
+    file: &'a str,
+}
+
+impl Checker<'_> {
+    fn err(&self, key: &str, value: impl ToString, allowed: &str) -> ScenarioError {
+        ScenarioError::OutOfRange {
+            file: self.file.to_string(),
+            key: key.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
+    }
+
+    /// `lo < v <= hi` (or `lo <= v` when `closed_lo`), and finite.
+    fn f(&self, key: &str, v: f64, lo: f64, hi: f64, closed_lo: bool) -> Result<(), ScenarioError> {
+        let ok_lo = if closed_lo { v >= lo } else { v > lo };
+        if v.is_finite() && ok_lo && v <= hi {
+            Ok(())
+        } else {
+            let allowed = if closed_lo { format!("{lo} <= x <= {hi}") } else { format!("{lo} < x <= {hi}") };
+            Err(self.err(key, v, &allowed))
+        }
+    }
+
+    fn i(&self, key: &str, v: u64, lo: u64, hi: u64) -> Result<(), ScenarioError> {
+        if v >= lo && v <= hi {
+            Ok(())
+        } else {
+            Err(self.err(key, v, &format!("{lo}..={hi}")))
+        }
+    }
+
+    fn finite2(&self, key: &str, v: [f64; 2]) -> Result<(), ScenarioError> {
+        for (i, x) in v.iter().enumerate() {
+            self.f(&format!("{key}[{i}]"), *x, -1e6, 1e6, true)?;
+        }
+        Ok(())
+    }
+}
+
+/// The largest swarm: ids are three digits wide.
+pub const MAX_LANDERS: u16 = 999;
+
+pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
+    let c = Checker { file };
+    if s.name.is_empty() || !s.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-') {
+        return Err(c.err("name", format!("{:?}", s.name), "non-empty, letters, digits, '_' or '-'"));
+    }
+    if s.frame != "map" {
+        return Err(c.err("frame", format!("{:?}", s.frame), "\"map\""));
+    }
+    if s.units != "m" {
+        return Err(c.err("units", format!("{:?}", s.units), "\"m\""));
+    }
+    c.i("landers", s.landers.into(), 1, MAX_LANDERS.into())?;
+    c.i("steps", s.steps, 1, 100_000_000)?;
+
+    let d = &s.dynamics;
+    c.f("dynamics.dt_s", d.dt_s, 1e-6, 3600.0, true)?;
+    c.f("dynamics.mass_kg", d.mass_kg, 0.0, 1e6, false)?;
+    c.f("dynamics.damping_n_s_per_m", d.damping_n_s_per_m, 0.0, 1e6, false)?;
+    c.f("dynamics.lander_radius_m", d.lander_radius_m, 0.0, 10.0, true)?;
+
+    c.f("radio.comm_range_m", s.radio.comm_range_m, 0.0, 1e5, false)?;
+    c.f("sensing.sensing_range_m", s.sensing.sensing_range_m, 0.0, 1e5, false)?;
+
+    let p = &s.planner;
+    c.i("planner.degree", p.degree.into(), 0, 7)?;
+    c.f("planner.c_cov", p.c_cov, 0.0, 1e6, true)?;
+    c.f("planner.c_com", p.c_com, 0.0, 1e6, true)?;
+    c.f("planner.c_obs", p.c_obs, 0.0, 1e6, true)?;
+    c.f("planner.c_site", p.c_site, 0.0, 1e6, true)?;
+    c.f("planner.site_margin_m", p.site_margin_m, 0.0, 1e5, true)?;
+    c.f("planner.max_force_n", p.max_force_n, 0.0, 1e6, false)?;
+    c.f("planner.min_force_n", p.min_force_n, 0.0, p.max_force_n, true)?;
+    c.f("planner.settle_speed_m_s", p.settle_speed_m_s, 0.0, 1e3, true)?;
+
+    let a = &s.area;
+    c.finite2("area.min_m", a.min_m)?;
+    c.finite2("area.max_m", a.max_m)?;
+    for i in 0..2 {
+        if a.max_m[i] <= a.min_m[i] {
+            return Err(c.err(&format!("area.max_m[{i}]"), a.max_m[i], &format!("> area.min_m[{i}] = {}", a.min_m[i])));
+        }
+    }
+
+    let o = &s.obstacles;
+    c.i("obstacles.count", o.count.into(), 0, 10_000)?;
+    c.f("obstacles.radius_min_m", o.radius_min_m, 0.0, 1e4, false)?;
+    c.f("obstacles.radius_max_m", o.radius_max_m, o.radius_min_m, 1e4, true)?;
+
+    let dep = &s.deploy;
+    c.finite2("deploy.min_m", dep.min_m)?;
+    c.finite2("deploy.max_m", dep.max_m)?;
+    for i in 0..2 {
+        let allowed = format!("{} <= x <= {} (inside the area)", a.min_m[i], a.max_m[i]);
+        if dep.min_m[i] < a.min_m[i] || dep.min_m[i] > a.max_m[i] {
+            return Err(c.err(&format!("deploy.min_m[{i}]"), dep.min_m[i], &allowed));
+        }
+        if dep.max_m[i] < dep.min_m[i] || dep.max_m[i] > a.max_m[i] {
+            return Err(c.err(
+                &format!("deploy.max_m[{i}]"),
+                dep.max_m[i],
+                &format!("deploy.min_m[{i}] <= x <= {}", a.max_m[i]),
+            ));
+        }
+    }
+    c.f("deploy.min_separation_m", dep.min_separation_m, 0.0, 1e4, true)?;
+
+    let m = &s.mission;
+    if m.issue_step >= s.steps {
+        return Err(c.err("mission.issue_step", m.issue_step, &format!("0..{} (before the last step)", s.steps)));
+    }
+    if m.kind == MissionKind::Ring {
+        c.finite2("mission.site_m", m.site_m)?;
+        for i in 0..2 {
+            if m.site_m[i] < a.min_m[i] || m.site_m[i] > a.max_m[i] {
+                return Err(c.err(
+                    &format!("mission.site_m[{i}]"),
+                    m.site_m[i],
+                    &format!("{} <= x <= {} (inside the area)", a.min_m[i], a.max_m[i]),
+                ));
+            }
+        }
+        c.f("mission.safe_radius_m", m.safe_radius_m, 0.0, 1e5, false)?;
+    }
+
+    let l = &s.lockstep;
+    c.i("lockstep.timeout_ms", l.timeout_ms, 1, 600_000)?;
+    c.i("lockstep.lost_after_missed", l.lost_after_missed.into(), 1, 1_000_000)?;
+    c.i("lockstep.discovery_timeout_s", l.discovery_timeout_s, 1, 3600)?;
+    c.i("lockstep.idle_timeout_s", l.idle_timeout_s, 1, 3600)?;
+
+    let t = &s.telemetry;
+    c.i("telemetry.odom_every", t.odom_every, 1, 1_000_000)?;
+    c.i("telemetry.markers_every", t.markers_every, 1, 1_000_000)?;
+    c.i("telemetry.diagnostics_every", t.diagnostics_every, 1, 1_000_000)?;
+
+    c.i("metrics.coverage_rows", s.metrics.coverage_rows.into(), 10, 1_000_000)?;
+    c.f("metrics.settle_displacement_m", s.metrics.settle_displacement_m, 0.0, 1e3, true)?;
+    Ok(())
+}

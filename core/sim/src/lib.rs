@@ -1,0 +1,82 @@
+//! The in-process twin: the same lockstep as the distributed run, in one thread.
+//!
+//! [`Sim`] owns a [`World`], one [`Lander`] per id and the [`Mothership`], and performs exactly
+//! the protocol the nodes perform over ROS 2: ticks for the expected landers, answers applied in
+//! lander-id order, mission relayed through the world. Because the cores are the same code and
+//! every value crosses the wire as an exact `f64`, a distributed run whose answers all arrive in
+//! time gives the same bits as this twin.
+
+use hopswarm_mission::Mothership;
+use hopswarm_planner::{Lander, PlannerParams};
+use hopswarm_proto::{LanderAction, LanderId};
+use hopswarm_scenario::{Scenario, ScenarioError};
+use hopswarm_world::{scenario_goal, StepOutcome, SwarmMetrics, World};
+
+/// The in-process twin of a run.
+#[derive(Clone, Debug)]
+pub struct Sim {
+    world: World,
+    landers: Vec<Lander>,
+    mothership: Mothership,
+    /// `silenced[i]`: lander i no longer answers (a failed lander, for fault studies).
+    silenced: Vec<bool>,
+}
+
+impl Sim {
+    /// Build the twin of `scenario`; `file` names it in errors.
+    pub fn new(scenario: &Scenario, file: &str) -> Result<Sim, ScenarioError> {
+        let world = World::new(scenario, file)?;
+        let params = PlannerParams::from_scenario(scenario);
+        let landers = (0..scenario.landers).map(|id| Lander::new(id, params)).collect();
+        let mothership = Mothership::new(scenario_goal(scenario), scenario.mission.issue_step);
+        Ok(Sim { world, landers, mothership, silenced: vec![false; usize::from(scenario.landers)] })
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+    pub fn mothership(&self) -> &Mothership {
+        &self.mothership
+    }
+    pub fn is_done(&self) -> bool {
+        self.world.is_done()
+    }
+
+    /// Stop lander `id` from answering from now on (it is then handled as unresponsive, and
+    /// lost after the scenario's `lost_after_missed` steps).
+    pub fn silence(&mut self, id: LanderId) {
+        self.silenced[usize::from(id)] = true;
+    }
+
+    /// Perform one lockstep step.
+    pub fn step(&mut self) -> StepOutcome {
+        let n = self.world.lander_count();
+        let mut answers: Vec<Option<LanderAction>> = vec![None; n];
+        for id in self.world.expected_landers() {
+            let i = usize::from(id);
+            if self.silenced[i] {
+                continue;
+            }
+            let tick = self.world.lander_tick(id);
+            answers[i] = Some(self.landers[i].step(&tick));
+        }
+        let ms_action = self.mothership.step(&self.world.mothership_tick());
+        self.world.advance(&answers, Some(&ms_action))
+    }
+
+    /// Run to the end, calling `observe` after every step with the world and the outcome.
+    pub fn run(&mut self, mut observe: impl FnMut(&World, &StepOutcome)) -> Option<SwarmMetrics> {
+        let mut last = None;
+        while !self.world.is_done() {
+            let out = self.step();
+            observe(&self.world, &out);
+            last = Some(out.metrics);
+        }
+        last
+    }
+
+    /// Current positions of every lander, by id.
+    pub fn positions(&self) -> Vec<[f64; 2]> {
+        self.world.bodies().iter().map(|b| b.position_m).collect()
+    }
+}

@@ -1,0 +1,377 @@
+//! The world core: the physics authority and the radio channel of a run, with no I/O.
+//!
+//! One [`World`] holds every lander's body, the obstacle field, the messages in flight and the
+//! metrics accumulators. The lockstep protocol around it is, for each step k:
+//!
+//! 1. [`World::lander_tick`] for every id in [`World::expected_landers`] and
+//!    [`World::mothership_tick`]: the state at the start of step k, the beacons sent in step k-1
+//!    that reached each lander, its rangefinder returns, and the latest relayed mission;
+//! 2. the landers and the mothership answer; [`World::check_action`] rejects malformed answers;
+//! 3. [`World::advance`] applies the answers in lander-id order (a missing answer is zero
+//!    actuation), integrates eq (12) for one step, resolves contacts, routes the new beacons and
+//!    reports through the channel model, and returns the step's metrics.
+//!
+//! Everything here is deterministic: no hash maps, no clocks, answers indexed by lander id.
+
+mod dynamics;
+mod radio;
+
+pub use dynamics::{integrate_planar, resolve_contacts, Body};
+
+use hopswarm_metrics::{components, convex_hull_area, degrees, CoverageGrid, Disc, Rect};
+use hopswarm_proto::{
+    action_is_finite, Area, Beacon, LanderAction, LanderId, LanderReport, LanderTick, Mission, MissionGoal,
+    MothershipAction, MothershipTick,
+};
+use hopswarm_scenario::layout::{Layout, ObstacleDisc};
+use hopswarm_scenario::{MissionKind, Scenario, ScenarioError};
+
+/// Why an answer was refused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reject {
+    /// A value is NaN or infinite.
+    NonFinite,
+    /// The answer is for another step than the one in progress.
+    WrongStep,
+    /// The answer names another lander than the topic it came on.
+    WrongLander,
+    /// The commanded force exceeds the actuator limit.
+    OutOfRange,
+    /// The lander is lost or not part of the scenario.
+    NotExpected,
+}
+
+impl Reject {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Reject::NonFinite => "non_finite",
+            Reject::WrongStep => "wrong_step",
+            Reject::WrongLander => "wrong_lander",
+            Reject::OutOfRange => "out_of_range",
+            Reject::NotExpected => "not_expected",
+        }
+    }
+}
+
+/// Ground-truth metrics after a step (the content of `/swarm/metrics`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SwarmMetrics {
+    /// The step that was just integrated.
+    pub step: u64,
+    pub coverage: f64,
+    pub coverage_error: f64,
+    pub eq13_area_m2: f64,
+    pub mean_degree: f64,
+    pub min_degree: u16,
+    pub components: u16,
+    pub landers_live: u16,
+    pub landers_settled: u16,
+    pub landers_unresponsive: u16,
+    pub cumulative_displacement_m: f64,
+    pub cumulative_energy_j: f64,
+    pub hops: u64,
+}
+
+/// What happened in one step besides the new state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepOutcome {
+    pub metrics: SwarmMetrics,
+    /// Landers that did not answer (or were rejected) this step, sorted.
+    pub unresponsive: Vec<LanderId>,
+    /// Landers that became lost this step, sorted.
+    pub newly_lost: Vec<LanderId>,
+}
+
+/// A lander's standing in the lockstep.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Standing {
+    Active,
+    /// Counted lost at this step (missed too many steps): no longer ticked or waited for.
+    Lost {
+        at_step: u64,
+    },
+}
+
+/// The whole simulated world of one run.
+#[derive(Clone, Debug)]
+pub struct World {
+    scenario: Scenario,
+    obstacles: Vec<ObstacleDisc>,
+    area: Area,
+    dt_ns: u64,
+    step: u64,
+    bodies: Vec<Body>,
+    standing: Vec<Standing>,
+    missed: Vec<u32>,
+    /// Beacons heard by each lander, to deliver in the next tick (index = receiver).
+    inbox: Vec<Vec<Beacon>>,
+    /// Reports for the mothership's next tick, sorted by lander id.
+    ms_inbox: Vec<LanderReport>,
+    mission: Mission,
+    coverage: CoverageGrid,
+    totals: Totals,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Totals {
+    displacement_m: f64,
+    energy_j: f64,
+    hops: u64,
+}
+
+impl World {
+    /// Build the world of `scenario` (layout from its seed); `file` names it in errors.
+    pub fn new(scenario: &Scenario, file: &str) -> Result<World, ScenarioError> {
+        let layout = Layout::generate(scenario, file)?;
+        let n = usize::from(scenario.landers);
+        let area = Area { min_m: scenario.area.min_m, max_m: scenario.area.max_m };
+        let discs: Vec<Disc> =
+            layout.obstacles.iter().map(|o| Disc { center: o.center_m, radius: o.radius_m }).collect();
+        let coverage = CoverageGrid::new(
+            Rect { min: area.min_m, max: area.max_m },
+            &discs,
+            scenario.metrics.coverage_rows as usize,
+        );
+        Ok(World {
+            scenario: scenario.clone(),
+            obstacles: layout.obstacles,
+            area,
+            dt_ns: scenario.dt_ns(),
+            step: 0,
+            bodies: layout.positions_m.iter().map(|&p| Body::at_rest(p)).collect(),
+            standing: vec![Standing::Active; n],
+            missed: vec![0; n],
+            inbox: vec![Vec::new(); n],
+            ms_inbox: Vec::new(),
+            mission: Mission::NONE,
+            coverage,
+            totals: Totals::default(),
+        })
+    }
+
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+    /// The step in progress (the next one to be integrated).
+    pub fn step(&self) -> u64 {
+        self.step
+    }
+    /// Sim time at the start of the step in progress, ns.
+    pub fn time_ns(&self) -> u64 {
+        self.step * self.dt_ns
+    }
+    pub fn dt_ns(&self) -> u64 {
+        self.dt_ns
+    }
+    /// Whether every step of the scenario has been integrated.
+    pub fn is_done(&self) -> bool {
+        self.step >= self.scenario.steps
+    }
+    pub fn lander_count(&self) -> usize {
+        self.bodies.len()
+    }
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+    pub fn standing(&self) -> &[Standing] {
+        &self.standing
+    }
+    pub fn obstacles(&self) -> &[ObstacleDisc] {
+        &self.obstacles
+    }
+    pub fn area(&self) -> Area {
+        self.area
+    }
+    pub fn mission(&self) -> Mission {
+        self.mission
+    }
+
+    /// Landers expected to answer the step in progress, ascending.
+    pub fn expected_landers(&self) -> Vec<LanderId> {
+        (0..self.bodies.len()).filter(|&i| self.standing[i] == Standing::Active).map(|i| i as LanderId).collect()
+    }
+
+    /// Landers counted lost, ascending.
+    pub fn lost_landers(&self) -> Vec<LanderId> {
+        (0..self.bodies.len())
+            .filter(|&i| matches!(self.standing[i], Standing::Lost { .. }))
+            .map(|i| i as LanderId)
+            .collect()
+    }
+
+    /// The tick for lander `id` for the step in progress (`shutdown` once the run is done).
+    pub fn lander_tick(&self, id: LanderId) -> LanderTick {
+        let i = usize::from(id);
+        let b = &self.bodies[i];
+        LanderTick {
+            step: self.step,
+            time_ns: self.time_ns(),
+            dt_ns: self.dt_ns,
+            lander_id: id,
+            shutdown: self.is_done(),
+            position_m: b.position_m,
+            velocity_m_s: b.velocity_m_s,
+            heading_rad: b.heading_rad,
+            neighbours: self.inbox[i].clone(),
+            ranges: radio::rangefinder(
+                b.position_m,
+                self.scenario.sensing.sensing_range_m,
+                &self.obstacles,
+                &self.area,
+            ),
+            mission: self.mission,
+        }
+    }
+
+    /// The tick for the mothership for the step in progress.
+    pub fn mothership_tick(&self) -> MothershipTick {
+        MothershipTick {
+            step: self.step,
+            time_ns: self.time_ns(),
+            dt_ns: self.dt_ns,
+            shutdown: self.is_done(),
+            reports: self.ms_inbox.clone(),
+            lost_landers: self.lost_landers(),
+        }
+    }
+
+    /// Whether `action`, received on lander `from`'s action topic, may be applied this step.
+    pub fn check_action(&self, from: LanderId, action: &LanderAction) -> Result<(), Reject> {
+        let i = usize::from(from);
+        if i >= self.bodies.len() || self.standing[i] != Standing::Active {
+            return Err(Reject::NotExpected);
+        }
+        if action.lander_id != from || action.beacon.lander_id != from || action.report.lander_id != from {
+            return Err(Reject::WrongLander);
+        }
+        if action.step != self.step {
+            return Err(Reject::WrongStep);
+        }
+        if !action_is_finite(action) {
+            return Err(Reject::NonFinite);
+        }
+        let f = action.force_n;
+        if (f[0] * f[0] + f[1] * f[1]).sqrt() > self.scenario.planner.max_force_n * (1.0 + 1e-9) {
+            return Err(Reject::OutOfRange);
+        }
+        Ok(())
+    }
+
+    /// Apply the step's answers and integrate it.
+    ///
+    /// `answers[i]` is lander i's accepted answer (None: no answer, zero actuation). Answers
+    /// must already have passed [`World::check_action`]; one that does not is treated as None.
+    pub fn advance(&mut self, answers: &[Option<LanderAction>], ms: Option<&MothershipAction>) -> StepOutcome {
+        let n = self.bodies.len();
+        let mut unresponsive = Vec::new();
+        let mut newly_lost = Vec::new();
+        let mut forces = vec![[0.0f64; 2]; n];
+        let mut sent: Vec<(usize, Beacon)> = Vec::new();
+        let mut reports: Vec<LanderReport> = Vec::new();
+        for i in 0..n {
+            if self.standing[i] != Standing::Active {
+                continue;
+            }
+            let accepted =
+                answers.get(i).and_then(|a| a.as_ref()).filter(|a| self.check_action(i as LanderId, a).is_ok());
+            match accepted {
+                Some(a) => {
+                    self.missed[i] = 0;
+                    forces[i] = a.force_n;
+                    sent.push((i, a.beacon));
+                    reports.push(a.report);
+                }
+                None => {
+                    unresponsive.push(i as LanderId);
+                    self.missed[i] += 1;
+                    if self.missed[i] >= self.scenario.lockstep.lost_after_missed {
+                        self.standing[i] = Standing::Lost { at_step: self.step };
+                        newly_lost.push(i as LanderId);
+                    }
+                }
+            }
+        }
+
+        // Radio: beacons sent this step reach landers within R_c of the sender, judged on the
+        // positions at transmission time (the start of the step); delivered next tick.
+        let start: Vec<[f64; 2]> = self.bodies.iter().map(|b| b.position_m).collect();
+        let receivers: Vec<usize> = (0..n).filter(|&i| self.standing[i] == Standing::Active).collect();
+        self.inbox = radio::route_beacons(&start, &sent, &receivers, self.scenario.radio.comm_range_m, n);
+        self.ms_inbox = reports;
+
+        // Dynamics: eq (12) with the commanded forces, then contacts.
+        let d = &self.scenario.dynamics;
+        let dt_s = self.dt_ns as f64 * 1e-9;
+        for (b, f) in self.bodies.iter_mut().zip(&forces) {
+            integrate_planar(b, *f, d.mass_kg, d.damping_n_s_per_m, dt_s);
+        }
+        resolve_contacts(&mut self.bodies, &self.obstacles, &self.area, d.lander_radius_m);
+
+        // Bookkeeping and metrics.
+        let settle = self.scenario.metrics.settle_displacement_m;
+        let mut settled = 0u16;
+        for (i, b) in self.bodies.iter().enumerate() {
+            if self.standing[i] != Standing::Active {
+                continue;
+            }
+            let dx = [b.position_m[0] - start[i][0], b.position_m[1] - start[i][1]];
+            let dist = (dx[0] * dx[0] + dx[1] * dx[1]).sqrt();
+            self.totals.displacement_m += dist;
+            self.totals.energy_j += (forces[i][0] * dx[0] + forces[i][1] * dx[1]).abs();
+            if dist > settle {
+                self.totals.hops += 1;
+            } else {
+                settled += 1;
+            }
+        }
+        if let Some(m) = ms.and_then(|m| if m.step == self.step { m.issue } else { None }) {
+            self.mission = m;
+        }
+        let metrics = self.metrics(settled, unresponsive.len() as u16);
+        self.step += 1;
+        StepOutcome { metrics, unresponsive, newly_lost }
+    }
+
+    fn metrics(&self, settled: u16, unresponsive: u16) -> SwarmMetrics {
+        let live: Vec<[f64; 2]> = self
+            .bodies
+            .iter()
+            .zip(&self.standing)
+            .filter(|(_, s)| **s == Standing::Active)
+            .map(|(b, _)| b.position_m)
+            .collect();
+        let cov = self.coverage.coverage(&live, self.scenario.sensing.sensing_range_m);
+        let deg = degrees(&live, self.scenario.radio.comm_range_m);
+        let mean_degree =
+            if deg.is_empty() { 0.0 } else { deg.iter().map(|&d| f64::from(d)).sum::<f64>() / deg.len() as f64 };
+        SwarmMetrics {
+            step: self.step,
+            coverage: cov.fraction,
+            coverage_error: cov.error_bound,
+            eq13_area_m2: convex_hull_area(&live),
+            mean_degree,
+            min_degree: deg.iter().copied().min().unwrap_or(0),
+            components: components(&live, self.scenario.radio.comm_range_m) as u16,
+            landers_live: live.len() as u16,
+            landers_settled: settled,
+            landers_unresponsive: unresponsive,
+            cumulative_displacement_m: self.totals.displacement_m,
+            cumulative_energy_j: self.totals.energy_j,
+            hops: self.totals.hops,
+        }
+    }
+}
+
+/// The mission the scenario asks the mothership to issue.
+pub fn scenario_goal(s: &Scenario) -> MissionGoal {
+    let area = Area { min_m: s.area.min_m, max_m: s.area.max_m };
+    match s.mission.kind {
+        MissionKind::Coverage => MissionGoal::Coverage { area },
+        MissionKind::Ring => {
+            MissionGoal::Ring { area, site_m: s.mission.site_m, safe_radius_m: s.mission.safe_radius_m }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,145 @@
+#!/usr/bin/env bash
+# Start a whole hopswarm run from one scenario file: the world, the mothership and one
+# lander_node process per lander, all on one ROS 2 domain; wait for the run to finish.
+#
+# usage: launch_scripts/swarm.sh SCENARIO.toml [--landers N] [--steps K] [--seed S]
+#                                [--record FILE.mcap] [--domain ID] [--run-dir DIR]
+#                                [--batch N] [--batch-interval S] [--no-build]
+#
+#   --record FILE   MCAP recording (default: RUN_DIR/run.mcap)
+#   --domain ID     ROS domain id (default: $ROS_DOMAIN_ID, else 0)
+#   --run-dir DIR   where the resolved scenario, logs, summary and recording go
+#                   (default: runs/NAME-YYYYmmdd-HHMMSS)
+#   --batch N       start landers N at a time (default 10) ...
+#   --batch-interval S  ... S seconds apart (default 0.3): staggering avoids a discovery storm
+#   --no-build      do not run `cargo build --release` first
+#
+# Exit codes: 0 run complete; the world's code if it failed (1 runtime, 2 bad input);
+# 1 if the mothership failed; 130 when stopped by Ctrl-C/SIGTERM (children stopped, recording
+# finished). A lander process that dies is reported here and the world carries on without it.
+set -uo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+
+[ $# -ge 1 ] || usage
+scenario="$1"; shift
+case "$scenario" in -h|--help) usage ;; esac
+overrides=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --landers|--steps|--seed) [ $# -ge 2 ] || usage; overrides+=("$1" "$2"); shift 2 ;;
+    --record) [ $# -ge 2 ] || usage; record="$2"; shift 2 ;;
+    --domain) [ $# -ge 2 ] || usage; domain="$2"; shift 2 ;;
+    --run-dir) [ $# -ge 2 ] || usage; run_dir="$2"; shift 2 ;;
+    --batch) [ $# -ge 2 ] || usage; batch="$2"; shift 2 ;;
+    --batch-interval) [ $# -ge 2 ] || usage; interval="$2"; shift 2 ;;
+    --no-build) build=0; shift ;;
+    -h|--help) usage ;;
+    *) echo "swarm.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
+  esac
+done
+[ -f "$scenario" ] || { echo "swarm.sh: $scenario: no such scenario file" >&2; exit 2; }
+domain="${domain:-${ROS_DOMAIN_ID:-0}}"
+case "$domain" in ''|*[!0-9]*) echo "swarm.sh: --domain $domain is not a domain id (allowed: 0..=232)" >&2; exit 2 ;; esac
+[ "$domain" -le 232 ] || { echo "swarm.sh: --domain $domain is out of range (allowed: 0..=232)" >&2; exit 2; }
+case "$batch" in ''|*[!0-9]*|0) echo "swarm.sh: --batch $batch must be a positive integer" >&2; exit 2 ;; esac
+
+if [ $build -eq 1 ]; then
+  (cd "$root" && cargo build --release --quiet --bins) || { echo "swarm.sh: build failed" >&2; exit 1; }
+fi
+bin="${CARGO_TARGET_DIR:-$root/target}/release"
+for b in world_node lander_node mothership_node hopswarm; do
+  [ -x "$bin/$b" ] || { echo "swarm.sh: $bin/$b is missing (build with cargo build --release)" >&2; exit 1; }
+done
+
+name="$(basename "$scenario" .toml)"
+run_dir="${run_dir:-$root/runs/$name-$(date +%Y%m%d-%H%M%S)}"
+mkdir -p "$run_dir" || exit 1
+resolved="$run_dir/scenario.toml"
+"$bin/hopswarm" scenario resolve "$scenario" "${overrides[@]}" --out "$resolved" || exit 2
+landers="$(sed -n 's/^landers = \([0-9]*\)$/\1/p' "$resolved" | head -1)"
+record="${record:-$run_dir/run.mcap}"
+mkdir -p "$(dirname "$record")"
+
+pids=()
+world_pid="" ms_pid=""
+declare -A lander_of_pid=()
+stopping=0
+stop_all() {
+  stopping=1
+  echo "swarm.sh: stopping ${#pids[@]} processes" >&2
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  # the world finishes its recording on SIGTERM; give everyone a moment, then force
+  for _ in $(seq 1 100); do
+    alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+  wait 2>/dev/null
+  echo "swarm.sh: stopped; logs and recording in $run_dir" >&2
+  exit 130
+}
+trap stop_all INT TERM
+
+echo "swarm.sh: run $name with $landers landers on domain $domain; logs in $run_dir" >&2
+"$bin/world_node" --scenario "$resolved" --domain "$domain" --record "$record" \
+  --summary "$run_dir/summary.json" 2> >(tee "$run_dir/world.log" >&2) &
+world_pid=$!; pids+=("$world_pid")
+"$bin/mothership_node" --scenario "$resolved" --domain "$domain" >"$run_dir/mothership.log" 2>&1 &
+ms_pid=$!; pids+=("$ms_pid")
+for ((i = 0; i < landers; i++)); do
+  [ $stopping -eq 1 ] && break
+  log="$run_dir/$(printf 'lander_%03d' "$i").log"
+  "$bin/lander_node" --scenario "$resolved" --id "$i" --domain "$domain" >"$log" 2>&1 &
+  lander_of_pid[$!]=$i; pids+=("$!")
+  if (( (i + 1) % batch == 0 && i + 1 < landers )); then sleep "$interval"; fi
+done
+
+world_code="" ms_code=""
+while [ -z "$world_code" ]; do
+  wait -n -p done_pid "${pids[@]}" 2>/dev/null
+  code=$?
+  [ -n "${done_pid:-}" ] || { sleep 0.1; continue; }
+  if [ "$done_pid" = "$world_pid" ]; then
+    world_code=$code
+  elif [ "$done_pid" = "$ms_pid" ]; then
+    ms_code=$code
+    [ "$code" -ne 0 ] && echo "swarm.sh: mothership exited with code $code (see $run_dir/mothership.log)" >&2
+  elif [ -n "${lander_of_pid[$done_pid]:-}" ]; then
+    [ "$code" -ne 0 ] && echo "swarm.sh: lander ${lander_of_pid[$done_pid]} (pid $done_pid) exited with code $code; the world carries on without it" >&2
+  fi
+  pids=($(for p in "${pids[@]}"; do [ "$p" != "$done_pid" ] && echo "$p"; done))
+  unset done_pid
+done
+
+# The world has sent every node its shutdown tick; give them a few seconds to exit.
+for _ in $(seq 1 50); do
+  alive=0
+  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+  [ $alive -eq 0 ] && break
+  sleep 0.1
+done
+for p in "${pids[@]}"; do
+  if kill -0 "$p" 2>/dev/null; then
+    kill -TERM "$p" 2>/dev/null
+  fi
+done
+for p in "${pids[@]}"; do
+  wait "$p" 2>/dev/null
+  code=$?
+  if [ "$p" = "$ms_pid" ]; then ms_code=$code; fi
+done
+
+if [ "$world_code" -ne 0 ]; then
+  echo "swarm.sh: world_node failed with code $world_code (see $run_dir/world.log)" >&2
+  exit "$world_code"
+fi
+if [ -n "$ms_code" ] && [ "$ms_code" -ne 0 ]; then
+  echo "swarm.sh: mothership_node failed with code $ms_code" >&2
+  exit 1
+fi
+echo "swarm.sh: run complete; recording $record, summary $run_dir/summary.json" >&2
+exit 0

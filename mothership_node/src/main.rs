@@ -1,0 +1,117 @@
+//! `mothership_node`: the mission coordinator (`/mothership/mothership`).
+//!
+//! It takes part in the lockstep like a lander: `/mothership/tick` in, `/mothership/action`
+//! out. It issues the scenario's mission at its step (the world relays it to every lander in
+//! the next tick), collects the lander reports the world's channel delivered, and reports
+//! landers the world counts lost. Exit codes: 0 at the end of the run, 1 runtime failure,
+//! 2 bad input.
+
+use anyhow::Context as _;
+use clap::Parser;
+use futures::StreamExt;
+use hopswarm_mission::Mothership;
+use hopswarm_msgs::lander_msgs::{MothershipAction, MothershipTick};
+use hopswarm_ros::{convert, names, qos};
+use std::path::PathBuf;
+use std::time::Duration;
+
+#[derive(Parser, Debug)]
+#[command(version, about = "The hopswarm mothership: mission coordinator, as a ROS 2 node")]
+struct Args {
+    /// The scenario file (the same one every process of the run reads).
+    #[arg(long)]
+    scenario: PathBuf,
+    /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
+    #[arg(long)]
+    domain: Option<u16>,
+}
+
+fn main() {
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG")
+                .unwrap_or_else(|_| hopswarm_ros::DEFAULT_LOG_FILTER.into()),
+        )
+        .init();
+    let args = Args::parse();
+    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "mothership_node");
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
+    if let Err(e) = rt.block_on(run(args, scenario)) {
+        eprintln!("mothership_node: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Result<()> {
+    let domain = hopswarm_ros::domain_id(args.domain)?;
+    let ctx = hopswarm_ros::context(domain)?;
+    let mut node = hopswarm_ros::node(&ctx, names::MOTHERSHIP_NS, "mothership")?;
+    let ticks = hopswarm_ros::subscription::<MothershipTick>(&mut node, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
+    let actions = hopswarm_ros::publisher::<MothershipAction>(&mut node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
+    let spin = tokio::spawn(node.spinner().context("node spinner")?.spin());
+
+    let mut ms = Mothership::new(hopswarm_world::scenario_goal(&scenario), scenario.mission.issue_step);
+    let first_wait = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
+    let idle = Duration::from_secs(scenario.lockstep.idle_timeout_s);
+    let mut stream = Box::pin(ticks.async_stream());
+    let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
+    let mut last_step: Option<u64> = None;
+    let mut known_lost: Vec<u16> = Vec::new();
+    let outcome = loop {
+        let wait = if last_step.is_some() { idle } else { first_wait };
+        let next = tokio::select! {
+            n = tokio::time::timeout(wait, stream.next()) => n,
+            _ = &mut stop => break Ok(()),
+        };
+        let msg = match next {
+            Err(_) => {
+                break Err(anyhow::anyhow!("no tick from the world for {} s (last step {last_step:?})", wait.as_secs()))
+            }
+            Ok(None) => break Err(anyhow::anyhow!("tick stream closed")),
+            Ok(Some(Err(e))) => {
+                tracing::warn!("unreadable tick rejected: {e:?}");
+                continue;
+            }
+            Ok(Some(Ok((msg, _)))) => msg,
+        };
+        let tick = match convert::ms_tick_from_wire(&msg) {
+            Ok(t) => t,
+            Err(e) => {
+                tracing::warn!("malformed tick rejected: {e}");
+                continue;
+            }
+        };
+        if tick.shutdown {
+            eprintln!(
+                "mothership_node: run over at step {}: {} reports received from {} landers, {} lost",
+                tick.step,
+                ms.reports_received(),
+                ms.latest_reports().len(),
+                tick.lost_landers.len()
+            );
+            break Ok(());
+        }
+        if last_step.is_some_and(|s| tick.step <= s) {
+            continue;
+        }
+        let action = ms.step(&tick);
+        for id in ms.lost() {
+            if !known_lost.contains(id) {
+                eprintln!("mothership_node: lander {id} reported lost by the world at step {}", tick.step);
+                known_lost.push(*id);
+            }
+        }
+        if let Some(m) = &action.issue {
+            eprintln!("mothership_node: issuing mission {:?} at step {}", m.goal, tick.step);
+        }
+        last_step = Some(tick.step);
+        if let Err(e) = actions.async_publish(convert::ms_action_to_wire(&action, tick.time_ns)).await {
+            tracing::warn!("cannot publish action for step {}: {e:?}", tick.step);
+        }
+    };
+    drop(stream);
+    tokio::time::sleep(Duration::from_millis(50)).await;
+    spin.abort();
+    outcome
+}

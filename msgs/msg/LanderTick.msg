@@ -1,0 +1,18 @@
+# Lockstep tick: the world to lander `lander_id` for step `step`.
+# header.stamp = sim time at the start of the step; header.frame_id = "map".
+std_msgs/Header header
+uint64 step
+uint64 dt_ns
+uint16 lander_id
+# true on the last tick of a run: answer nothing and exit
+bool shutdown
+# the lander's own state at the start of the step (navigation solution)
+geometry_msgs/Point position
+geometry_msgs/Vector3 velocity
+float64 heading_rad
+# beacons heard (sent in step-1, within R_c), sorted by lander_id
+Beacon[] neighbours
+# rangefinder returns within R_s
+RangeReading[] ranges
+# latest mission relayed from the mothership (mode NONE until one arrives)
+Mission mission

@@ -1,0 +1,10 @@
+# Lockstep tick: the world to the mothership for step `step`.
+std_msgs/Header header
+uint64 step
+uint64 dt_ns
+# true on the last tick of a run: answer nothing and exit
+bool shutdown
+# lander reports that reached the mothership (sent in step-1), sorted by lander_id
+LanderReport[] reports
+# ids of landers the world counts as lost (never answered or process gone), sorted
+uint16[] lost_landers

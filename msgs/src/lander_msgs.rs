@@ -1,0 +1,125 @@
+//! `lander_msgs`: the swarm simulator's own interface package (`msgs/msg/`).
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry_msgs::{Point, Vector3};
+use crate::std_msgs::Header;
+
+/// `lander_msgs/msg/Beacon`: a lander's radio beacon (map frame, metres).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Beacon {
+    pub lander_id: u16,
+    pub position: Point,
+    pub heading_rad: f64,
+    pub degree: u16,
+}
+
+/// `lander_msgs/msg/RangeReading`: nearest obstacle or wall point within R_s,
+/// as an offset from the lander (map frame, metres).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct RangeReading {
+    /// [`Self::KIND_OBSTACLE`] or [`Self::KIND_WALL`].
+    pub kind: u8,
+    pub offset: Vector3,
+}
+
+impl RangeReading {
+    pub const KIND_OBSTACLE: u8 = 0;
+    pub const KIND_WALL: u8 = 1;
+}
+
+/// `lander_msgs/msg/Mission`: the mothership's mission, relayed by the world.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Mission {
+    /// [`Self::MODE_NONE`], [`Self::MODE_COVERAGE`] or [`Self::MODE_RING`].
+    pub mode: u8,
+    pub issued_step: u64,
+    pub area_min: Point,
+    pub area_max: Point,
+    pub site: Point,
+    pub safe_radius_m: f64,
+}
+
+impl Mission {
+    pub const MODE_NONE: u8 = 0;
+    pub const MODE_COVERAGE: u8 = 1;
+    pub const MODE_RING: u8 = 2;
+}
+
+/// `lander_msgs/msg/LanderReport`: a lander's status for the mothership.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct LanderReport {
+    pub lander_id: u16,
+    pub step: u64,
+    pub position: Point,
+    pub degree: u16,
+    pub settled: bool,
+}
+
+/// `lander_msgs/msg/LanderTick`: world to lander, start of step `step`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct LanderTick {
+    pub header: Header,
+    pub step: u64,
+    pub dt_ns: u64,
+    pub lander_id: u16,
+    /// True on the last tick of a run: answer nothing and exit.
+    pub shutdown: bool,
+    pub position: Point,
+    pub velocity: Vector3,
+    pub heading_rad: f64,
+    pub neighbours: Vec<Beacon>,
+    pub ranges: Vec<RangeReading>,
+    pub mission: Mission,
+}
+
+/// `lander_msgs/msg/LanderAction`: lander to world, answer for step `step`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct LanderAction {
+    pub header: Header,
+    pub step: u64,
+    pub lander_id: u16,
+    pub force: Vector3,
+    pub beacon: Beacon,
+    pub report: LanderReport,
+}
+
+/// `lander_msgs/msg/MothershipTick`: world to mothership, start of step `step`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MothershipTick {
+    pub header: Header,
+    pub step: u64,
+    pub dt_ns: u64,
+    /// True on the last tick of a run: answer nothing and exit.
+    pub shutdown: bool,
+    pub reports: Vec<LanderReport>,
+    pub lost_landers: Vec<u16>,
+}
+
+/// `lander_msgs/msg/MothershipAction`: mothership to world, answer for step `step`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MothershipAction {
+    pub header: Header,
+    pub step: u64,
+    pub issue_mission: bool,
+    pub mission: Mission,
+}
+
+/// `lander_msgs/msg/SwarmMetrics`: ground-truth metrics after step `step`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SwarmMetrics {
+    pub header: Header,
+    pub step: u64,
+    pub coverage: f64,
+    pub coverage_error: f64,
+    pub eq13_area_m2: f64,
+    pub mean_degree: f64,
+    pub min_degree: u16,
+    pub components: u16,
+    pub landers_live: u16,
+    pub landers_settled: u16,
+    pub landers_unresponsive: u16,
+    pub cumulative_displacement_m: f64,
+    pub cumulative_energy_j: f64,
+    pub hops: u64,
+}

@@ -1,0 +1,256 @@
+//! One non-trivial sample value of every message type, for tests here and in
+//! other crates (odd-length strings, nested sequences, full covariances).
+//!
+//! Float values are exact in binary so that independent decoders can compare
+//! them with `==`.
+
+use crate::builtin_interfaces::{Duration, Time};
+use crate::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
+use crate::geometry_msgs::{
+    Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist, TwistWithCovariance,
+    Vector3,
+};
+use crate::lander_msgs::{
+    Beacon, LanderAction, LanderReport, LanderTick, Mission, MothershipAction, MothershipTick, RangeReading,
+    SwarmMetrics,
+};
+use crate::nav_msgs::Odometry;
+use crate::rosgraph_msgs::Clock;
+use crate::sensor_msgs::{CompressedImage, Imu};
+use crate::std_msgs::{ColorRGBA, Header};
+use crate::tf2_msgs::TFMessage;
+use crate::visualization_msgs::{Marker, MarkerArray, MeshFile, UVCoordinate};
+use crate::{Covariance36, RosMessage};
+
+/// Receives one sample value per message type.
+pub trait SampleVisitor {
+    fn visit<M: RosMessage>(&mut self, sample: &M);
+}
+
+/// Calls `visitor.visit(&sample)` once for every message type of the crate.
+pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
+    visitor.visit(&time());
+    visitor.visit(&Duration { sec: -2, nanosec: 300_000_000 });
+    visitor.visit(&header("base_link"));
+    visitor.visit(&ColorRGBA::new(0.25, 0.5, 0.75, 1.0));
+    visitor.visit(&point(1.5, -2.25, 1e-3));
+    visitor.visit(&Vector3::new(-0.125, 7.0, 1.0e10));
+    visitor.visit(&quaternion());
+    visitor.visit(&pose());
+    visitor.visit(&pose_with_covariance());
+    visitor.visit(&PoseStamped { header: header("map"), pose: pose() });
+    visitor.visit(&twist());
+    visitor.visit(&twist_with_covariance());
+    visitor.visit(&transform());
+    visitor.visit(&transform_stamped("lander_7"));
+    visitor.visit(&Odometry {
+        header: header("odom"),
+        child_frame_id: "lander_12/base".to_string(),
+        pose: pose_with_covariance(),
+        twist: twist_with_covariance(),
+    });
+    visitor.visit(&Clock { clock: Time::from_nanos(42_000_000_123) });
+    visitor.visit(&TFMessage { transforms: vec![transform_stamped("a"), transform_stamped("lander_10")] });
+    visitor.visit(&compressed_image());
+    visitor.visit(&imu());
+    visitor.visit(&UVCoordinate { u: 0.5, v: 0.875 });
+    visitor.visit(&mesh_file());
+    visitor.visit(&marker(3));
+    visitor.visit(&MarkerArray { markers: vec![marker(1), marker(2)] });
+    visitor.visit(&key_value("a", "three"));
+    visitor.visit(&diagnostic_status());
+    visitor.visit(&DiagnosticArray {
+        header: header("diag"),
+        status: vec![diagnostic_status(), DiagnosticStatus::default()],
+    });
+    visitor.visit(&beacon(3));
+    visitor.visit(&range_reading(RangeReading::KIND_WALL));
+    visitor.visit(&mission());
+    visitor.visit(&report(9));
+    visitor.visit(&LanderTick {
+        header: header("map"),
+        step: 1234,
+        dt_ns: 50_000_000,
+        lander_id: 7,
+        shutdown: false,
+        position: point(10.5, -3.25, 0.0),
+        velocity: Vector3::new(0.5, -0.25, 0.0),
+        heading_rad: 1.25,
+        neighbours: vec![beacon(2), beacon(11), beacon(65535)],
+        ranges: vec![range_reading(RangeReading::KIND_OBSTACLE), range_reading(RangeReading::KIND_WALL)],
+        mission: mission(),
+    });
+    visitor.visit(&LanderAction {
+        header: header("map"),
+        step: 1234,
+        lander_id: 7,
+        force: Vector3::new(-1.5, 2.75, 0.0),
+        beacon: beacon(7),
+        report: report(7),
+    });
+    visitor.visit(&MothershipTick {
+        header: header("mothership"),
+        step: u64::MAX - 1,
+        dt_ns: 50_000_000,
+        shutdown: true,
+        reports: vec![report(1), report(4), report(5)],
+        lost_landers: vec![2, 3, 65535],
+    });
+    visitor.visit(&MothershipAction { header: header("m"), step: 99, issue_mission: true, mission: mission() });
+    visitor.visit(&SwarmMetrics {
+        header: header("map"),
+        step: 5000,
+        coverage: 0.6875,
+        coverage_error: 0.001953125,
+        eq13_area_m2: 1234.5,
+        mean_degree: 4.25,
+        min_degree: 2,
+        components: 1,
+        landers_live: 30,
+        landers_settled: 28,
+        landers_unresponsive: 1,
+        cumulative_displacement_m: 987.625,
+        cumulative_energy_j: 12.5,
+        hops: 4321,
+    });
+}
+
+fn time() -> Time {
+    Time { sec: 1_700_000_123, nanosec: 999_999_999 }
+}
+
+fn header(frame_id: &str) -> Header {
+    Header { stamp: time(), frame_id: frame_id.to_string() }
+}
+
+fn point(x: f64, y: f64, z: f64) -> Point {
+    Point::new(x, y, z)
+}
+
+fn quaternion() -> Quaternion {
+    Quaternion { x: 0.5, y: -0.5, z: 0.5, w: -0.5 }
+}
+
+fn pose() -> Pose {
+    Pose { position: point(-4.0, 0.0625, 3.5), orientation: quaternion() }
+}
+
+fn covariance(offset: f64) -> Covariance36 {
+    Covariance36::from(std::array::from_fn(|i| offset + i as f64 * 0.5))
+}
+
+fn pose_with_covariance() -> PoseWithCovariance {
+    PoseWithCovariance { pose: pose(), covariance: covariance(-9.0) }
+}
+
+fn twist() -> Twist {
+    Twist { linear: Vector3::new(1.0, 2.0, 3.0), angular: Vector3::new(-0.5, -0.25, -0.125) }
+}
+
+fn twist_with_covariance() -> TwistWithCovariance {
+    TwistWithCovariance { twist: twist(), covariance: covariance(100.0) }
+}
+
+fn transform() -> Transform {
+    Transform { translation: Vector3::new(0.75, -1.0, 2.5), rotation: Quaternion::identity() }
+}
+
+fn transform_stamped(child: &str) -> TransformStamped {
+    TransformStamped { header: header("world"), child_frame_id: child.to_string(), transform: transform() }
+}
+
+fn compressed_image() -> CompressedImage {
+    CompressedImage {
+        header: header("camera_optical"),
+        format: "png".to_string(),
+        data: vec![0x89, b'P', b'N', b'G', 0, 255, 7],
+    }
+}
+
+fn imu() -> Imu {
+    Imu {
+        header: header("imu_link"),
+        orientation: quaternion(),
+        orientation_covariance: std::array::from_fn(|i| i as f64),
+        angular_velocity: Vector3::new(0.01, -0.02, 0.03),
+        angular_velocity_covariance: std::array::from_fn(|i| -(i as f64) * 0.25),
+        linear_acceleration: Vector3::new(0.0, 0.0, 9.81),
+        linear_acceleration_covariance: [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    }
+}
+
+fn mesh_file() -> MeshFile {
+    MeshFile { filename: "rock.stl".to_string(), data: b"solid rock\nendsolid".to_vec() }
+}
+
+fn marker(id: i32) -> Marker {
+    Marker {
+        header: header("map"),
+        ns: "landers".to_string(),
+        id,
+        r#type: Marker::SPHERE_LIST,
+        action: Marker::ADD,
+        pose: pose(),
+        scale: Vector3::new(0.5, 0.5, 0.5),
+        color: ColorRGBA::new(1.0, 0.5, 0.0, 0.75),
+        lifetime: Duration { sec: 1, nanosec: 500_000_000 },
+        frame_locked: true,
+        points: vec![point(1.0, 2.0, 0.0), point(-1.0, 0.5, 0.0)],
+        colors: vec![ColorRGBA::new(0.0, 1.0, 0.0, 1.0)],
+        texture_resource: "embedded://tex".to_string(),
+        texture: compressed_image(),
+        uv_coordinates: vec![UVCoordinate { u: 0.0, v: 1.0 }, UVCoordinate { u: 0.25, v: 0.5 }],
+        text: "λ lander #3".to_string(),
+        mesh_resource: "embedded://rock".to_string(),
+        mesh_file: mesh_file(),
+        mesh_use_embedded_materials: true,
+    }
+}
+
+fn key_value(key: &str, value: &str) -> KeyValue {
+    KeyValue { key: key.to_string(), value: value.to_string() }
+}
+
+fn diagnostic_status() -> DiagnosticStatus {
+    DiagnosticStatus {
+        level: DiagnosticStatus::WARN,
+        name: "world/step".to_string(),
+        message: "late by 3 ms".to_string(),
+        hardware_id: "".to_string(),
+        values: vec![key_value("late_ms", "3"), key_value("x", "")],
+    }
+}
+
+fn beacon(id: u16) -> Beacon {
+    Beacon {
+        lander_id: id,
+        position: point(f64::from(id), -f64::from(id) / 4.0, 0.0),
+        heading_rad: -3.0,
+        degree: id % 7,
+    }
+}
+
+fn range_reading(kind: u8) -> RangeReading {
+    RangeReading { kind, offset: Vector3::new(-0.5, 1.75, 0.0) }
+}
+
+fn mission() -> Mission {
+    Mission {
+        mode: Mission::MODE_RING,
+        issued_step: 17,
+        area_min: point(-50.0, -40.0, 0.0),
+        area_max: point(50.0, 40.0, 0.0),
+        site: point(12.5, -7.25, 0.0),
+        safe_radius_m: 15.5,
+    }
+}
+
+fn report(id: u16) -> LanderReport {
+    LanderReport {
+        lander_id: id,
+        step: 1233,
+        position: point(3.0, f64::from(id), 0.0),
+        degree: 3,
+        settled: id % 2 == 1,
+    }
+}

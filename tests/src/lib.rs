@@ -1,0 +1,1 @@
+//! Process-level tests that start the real binaries

@@ -1,0 +1,157 @@
+//! `hopswarm`: command-line tools around the simulation.
+//!
+//! - `hopswarm scenario check FILE` validates a scenario;
+//! - `hopswarm scenario resolve FILE [--landers N] [--steps K] [--seed S] [-o OUT]` writes the
+//!   canonical scenario with the overrides applied (what the launcher hands to every process);
+//! - `hopswarm sim FILE` runs the in-process twin and prints the final metrics.
+//!
+//! Exit codes: 0 success, 1 runtime failure, 2 bad input (a one-line message on stderr).
+
+use clap::{Args, Parser, Subcommand};
+use hopswarm_scenario::{Overrides, Scenario};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(version, about = "hopswarm command-line tools")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Scenario files.
+    #[command(subcommand)]
+    Scenario(ScenarioCmd),
+    /// Run a scenario with the in-process twin (same cores as the distributed run).
+    Sim {
+        file: PathBuf,
+        #[command(flatten)]
+        overrides: OverrideArgs,
+        /// Write one CSV line of metrics per step to this file.
+        #[arg(long)]
+        metrics_csv: Option<PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
+enum ScenarioCmd {
+    /// Validate a scenario file.
+    Check { file: PathBuf },
+    /// Write the canonical scenario with overrides applied.
+    Resolve {
+        file: PathBuf,
+        #[command(flatten)]
+        overrides: OverrideArgs,
+        /// Output file (default: stdout).
+        #[arg(short, long)]
+        out: Option<PathBuf>,
+    },
+}
+
+#[derive(Args, Clone, Debug, Default)]
+struct OverrideArgs {
+    /// Number of landers.
+    #[arg(long)]
+    landers: Option<u16>,
+    /// Number of steps.
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Master seed.
+    #[arg(long)]
+    seed: Option<u64>,
+}
+
+impl OverrideArgs {
+    fn get(&self) -> Overrides {
+        Overrides { landers: self.landers, steps: self.steps, seed: self.seed }
+    }
+}
+
+fn bad_input(msg: impl std::fmt::Display) -> ! {
+    eprintln!("hopswarm: {msg}");
+    std::process::exit(2);
+}
+
+fn load(path: &Path, o: &OverrideArgs) -> Scenario {
+    let file = path.display().to_string();
+    let text =
+        std::fs::read_to_string(path).unwrap_or_else(|e| bad_input(format!("{file}: cannot read scenario: {e}")));
+    let s = Scenario::from_toml(&text, &file).unwrap_or_else(|e| bad_input(e));
+    let s = s.with_overrides(&o.get(), &file).unwrap_or_else(|e| bad_input(e));
+    hopswarm_scenario::layout::Layout::generate(&s, &file).unwrap_or_else(|e| bad_input(e));
+    s
+}
+
+fn main() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Scenario(ScenarioCmd::Check { file }) => {
+            let s = load(&file, &OverrideArgs::default());
+            println!(
+                "{}: ok (`{}`, {} landers, {} steps, seed {})",
+                file.display(),
+                s.name,
+                s.landers,
+                s.steps,
+                s.seed
+            );
+        }
+        Command::Scenario(ScenarioCmd::Resolve { file, overrides, out }) => {
+            let s = load(&file, &overrides);
+            let text = format!(
+                "# Resolved from {} by `hopswarm scenario resolve`: every key spelled out.\n{}",
+                file.display(),
+                s.to_toml()
+            );
+            match out {
+                Some(p) => {
+                    std::fs::write(&p, text).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", p.display()))?
+                }
+                None => print!("{text}"),
+            }
+        }
+        Command::Sim { file, overrides, metrics_csv } => {
+            let s = load(&file, &overrides);
+            let mut sim = hopswarm_sim::Sim::new(&s, &file.display().to_string()).unwrap_or_else(|e| bad_input(e));
+            let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(s.steps));
+            let mut csv = String::from("step,coverage,mean_degree,min_degree,components,settled,hops\n");
+            let t0 = Instant::now();
+            let last = sim.run(|_, o| {
+                let m = &o.metrics;
+                if metrics_csv.is_some() {
+                    csv.push_str(&format!(
+                        "{},{},{},{},{},{},{}\n",
+                        m.step, m.coverage, m.mean_degree, m.min_degree, m.components, m.landers_settled, m.hops
+                    ));
+                }
+                if let Some(b) = &bar {
+                    b.set_position(m.step + 1);
+                }
+            });
+            let dt = t0.elapsed().as_secs_f64();
+            if let Some(b) = bar {
+                b.finish_and_clear();
+            }
+            if let Some(p) = metrics_csv {
+                std::fs::write(&p, csv).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", p.display()))?;
+            }
+            if let Some(m) = last {
+                println!(
+                    "{}: {} steps in {:.3} s ({:.0} steps/s); coverage {:.4} mean degree {:.2} min degree {} components {}",
+                    s.name,
+                    s.steps,
+                    dt,
+                    s.steps as f64 / dt,
+                    m.coverage,
+                    m.mean_degree,
+                    m.min_degree,
+                    m.components
+                );
+            }
+        }
+    }
+    Ok(())
+}

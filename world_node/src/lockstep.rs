@@ -1,0 +1,460 @@
+//! The world's lockstep loop over ROS 2, with recording.
+
+use crate::views::{self, Counters};
+use crate::Args;
+use anyhow::Context as _;
+use futures::StreamExt;
+use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
+use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick, MothershipAction, MothershipTick, SwarmMetrics};
+use hopswarm_msgs::nav_msgs::Odometry;
+use hopswarm_msgs::rosgraph_msgs::Clock;
+use hopswarm_msgs::tf2_msgs::TFMessage;
+use hopswarm_msgs::visualization_msgs::MarkerArray;
+use hopswarm_msgs::RosMessage;
+use hopswarm_proto::{LanderId, MothershipAction as DomainMsAction};
+use hopswarm_record::{Channel, Recorder};
+use hopswarm_ros::{convert, names, qos, QosDesc};
+use hopswarm_scenario::Scenario;
+use hopswarm_world::{Reject, World};
+use ros2_client::{Gid, Node, Publisher};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::io::IsTerminal;
+use std::time::{Duration, Instant};
+use tokio::sync::mpsc;
+
+/// How a run ended.
+pub enum End {
+    Complete,
+    Signalled,
+}
+
+enum Inbound {
+    Lander { id: LanderId, msg: LanderAction, writer: Gid },
+    LanderUnreadable { id: LanderId },
+    Mothership { msg: MothershipAction },
+}
+
+/// A publisher paired with its recording channel.
+struct Out<M: RosMessage> {
+    publisher: Publisher<M>,
+    channel: Option<Channel>,
+}
+
+struct Rec {
+    recorder: Option<Recorder<BufWriter<File>>>,
+}
+
+impl Rec {
+    fn channel<M: RosMessage>(&mut self, topic: &str, q: QosDesc) -> anyhow::Result<Option<Channel>> {
+        match &mut self.recorder {
+            Some(r) => Ok(Some(r.channel::<M>(topic, q)?)),
+            None => Ok(None),
+        }
+    }
+    fn write<M: RosMessage>(&mut self, ch: Option<Channel>, t: u64, m: &M) -> anyhow::Result<()> {
+        if let (Some(r), Some(ch)) = (&mut self.recorder, ch) {
+            r.write(ch, t, m)?;
+        }
+        Ok(())
+    }
+}
+
+fn out<M: RosMessage>(node: &mut Node, rec: &mut Rec, topic: &str, q: QosDesc) -> anyhow::Result<Out<M>> {
+    Ok(Out { publisher: hopswarm_ros::publisher::<M>(node, topic, q)?, channel: rec.channel::<M>(topic, q)? })
+}
+
+impl<M: RosMessage> Out<M> {
+    /// Publish and record `m` at sim time `t`.
+    async fn send(&self, rec: &mut Rec, t: u64, m: M) -> anyhow::Result<()> {
+        rec.write(self.channel, t, &m)?;
+        if let Err(e) = self.publisher.async_publish(m).await {
+            tracing::warn!("publish failed: {e:?}");
+        }
+        Ok(())
+    }
+}
+
+fn metadata(scenario: &Scenario, path: &std::path::Path) -> BTreeMap<String, String> {
+    let mut m = BTreeMap::new();
+    m.insert("scenario_name".to_string(), scenario.name.clone());
+    m.insert("scenario_file".to_string(), path.display().to_string());
+    m.insert("scenario_toml".to_string(), scenario.to_toml());
+    m.insert("seed".to_string(), scenario.seed.to_string());
+    m.insert("landers".to_string(), scenario.landers.to_string());
+    m.insert("steps".to_string(), scenario.steps.to_string());
+    m.insert("hopswarm_version".to_string(), env!("CARGO_PKG_VERSION").to_string());
+    m
+}
+
+pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
+    let file = args.scenario.display().to_string();
+    let mut world = match World::new(&scenario, &file) {
+        Ok(w) => w,
+        Err(e) => {
+            eprintln!("world_node: {e}");
+            std::process::exit(2);
+        }
+    };
+    let n = world.lander_count();
+    let domain = hopswarm_ros::domain_id(args.domain)?;
+    let mut rec = Rec {
+        recorder: match &args.record {
+            Some(p) => Some(Recorder::create(p, &metadata(&scenario, &args.scenario))?),
+            None => None,
+        },
+    };
+
+    let ctx = hopswarm_ros::context(domain)?;
+    let mut node = hopswarm_ros::node(&ctx, "/", "world")?;
+    let (tx, mut rx) = mpsc::unbounded_channel::<Inbound>();
+
+    let mut ticks = Vec::with_capacity(n);
+    let mut odoms = Vec::with_capacity(n);
+    let mut action_subs = Vec::with_capacity(n);
+    let mut action_channels = Vec::with_capacity(n);
+    for i in 0..n {
+        let id = i as LanderId;
+        ticks.push(out::<LanderTick>(&mut node, &mut rec, &names::tick(id), qos::LOCKSTEP)?);
+        odoms.push(out::<Odometry>(&mut node, &mut rec, &names::odom(id), qos::TELEMETRY)?);
+        action_subs.push(hopswarm_ros::subscription::<LanderAction>(&mut node, &names::action(id), qos::LOCKSTEP)?);
+        action_channels.push(rec.channel::<LanderAction>(&names::action(id), qos::LOCKSTEP)?);
+    }
+    let ms_tick = out::<MothershipTick>(&mut node, &mut rec, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
+    let ms_sub = hopswarm_ros::subscription::<MothershipAction>(&mut node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
+    let ms_channel = rec.channel::<MothershipAction>(names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
+    let clock = out::<Clock>(&mut node, &mut rec, names::CLOCK, qos::CLOCK)?;
+    let tf = out::<TFMessage>(&mut node, &mut rec, names::TF, qos::TF)?;
+    let metrics = out::<SwarmMetrics>(&mut node, &mut rec, names::METRICS, qos::TELEMETRY)?;
+    let markers = out::<MarkerArray>(&mut node, &mut rec, names::MARKERS, qos::TELEMETRY)?;
+    let diagnostics = out::<DiagnosticArray>(&mut node, &mut rec, names::DIAGNOSTICS, qos::TELEMETRY)?;
+
+    let spinner = node.spinner().context("node spinner")?;
+    let spin = tokio::spawn(spinner.spin());
+
+    // Discovery: every lander's tick reader and action writer, and the mothership's, matched.
+    let started = Instant::now();
+    let deadline = started + Duration::from_secs(scenario.lockstep.discovery_timeout_s);
+    let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
+    let mut last_reported = usize::MAX;
+    loop {
+        let missing: Vec<usize> = (0..n)
+            .filter(|&i| {
+                ticks[i].publisher.get_subscription_count(&node) == 0 || action_subs[i].get_publisher_count(&node) == 0
+            })
+            .collect();
+        let ms_ok = ms_tick.publisher.get_subscription_count(&node) > 0 && ms_sub.get_publisher_count(&node) > 0;
+        let found = n - missing.len();
+        if found != last_reported {
+            eprintln!("world_node: discovered {found}/{n} landers{}", if ms_ok { ", mothership" } else { "" });
+            last_reported = found;
+        }
+        if missing.is_empty() && ms_ok {
+            break;
+        }
+        if Instant::now() > deadline {
+            let list: Vec<String> = missing.iter().take(20).map(|i| i.to_string()).collect();
+            anyhow::bail!(
+                "only {found}/{n} landers{} appeared within lockstep.discovery_timeout_s = {} s on domain {domain}; missing: {}{}",
+                if ms_ok { " and the mothership" } else { " (and no mothership)" },
+                scenario.lockstep.discovery_timeout_s,
+                list.join(", "),
+                if missing.len() > 20 { ", ..." } else { "" }
+            );
+        }
+        tokio::select! {
+            _ = tokio::time::sleep(Duration::from_millis(100)) => {}
+            _ = &mut stop => return Ok(End::Signalled),
+        }
+    }
+    let discovery_s = started.elapsed().as_secs_f64();
+    eprintln!("world_node: all {n} landers and the mothership matched in {discovery_s:.1} s; stepping");
+
+    // Forward every answer into one queue; the first writer of a lander's action topic owns it.
+    let mut forwarders = Vec::new();
+    for (i, sub) in action_subs.into_iter().enumerate() {
+        let tx = tx.clone();
+        forwarders.push(tokio::spawn(async move {
+            let mut s = Box::pin(sub.async_stream());
+            while let Some(r) = s.next().await {
+                let m = match r {
+                    Ok((msg, info)) => Inbound::Lander { id: i as LanderId, msg, writer: info.publisher_gid() },
+                    Err(_) => Inbound::LanderUnreadable { id: i as LanderId },
+                };
+                if tx.send(m).is_err() {
+                    break;
+                }
+            }
+        }));
+    }
+    {
+        let tx = tx.clone();
+        forwarders.push(tokio::spawn(async move {
+            let mut s = Box::pin(ms_sub.async_stream());
+            while let Some(r) = s.next().await {
+                if let Ok((msg, _)) = r {
+                    if tx.send(Inbound::Mothership { msg }).is_err() {
+                        break;
+                    }
+                }
+            }
+        }));
+    }
+    drop(tx);
+
+    let mut counters = Counters::default();
+    let mut owners: BTreeMap<LanderId, Gid> = BTreeMap::new();
+    let timeout = Duration::from_millis(scenario.lockstep.timeout_ms);
+    let t = &scenario.telemetry;
+    let flush_every = 50u64;
+    let progress = Progress::new(scenario.steps);
+    let loop_started = Instant::now();
+    let mut signalled = false;
+    let mut last_metrics = None;
+
+    while !world.is_done() {
+        let k = world.step();
+        let now_ns = world.time_ns();
+        let expected = world.expected_landers();
+        clock
+            .send(&mut rec, now_ns, Clock { clock: hopswarm_msgs::builtin_interfaces::Time::from_nanos(now_ns) })
+            .await?;
+        for &id in &expected {
+            ticks[usize::from(id)].send(&mut rec, now_ns, convert::tick_to_wire(&world.lander_tick(id))).await?;
+        }
+        ms_tick.send(&mut rec, now_ns, convert::ms_tick_to_wire(&world.mothership_tick())).await?;
+
+        // Barrier: every expected lander and the mothership, or the timeout.
+        let mut answers: Vec<Option<hopswarm_proto::LanderAction>> = vec![None; n];
+        let mut wire_answers: Vec<Option<LanderAction>> = vec![None; n];
+        let mut pending = expected.len();
+        let mut ms_answer: Option<(DomainMsAction, MothershipAction)> = None;
+        let step_deadline = tokio::time::Instant::now() + timeout;
+        while pending > 0 || ms_answer.is_none() {
+            let msg = tokio::select! {
+                m = tokio::time::timeout_at(step_deadline, rx.recv()) => m,
+                _ = &mut stop => { signalled = true; break; }
+            };
+            let msg = match msg {
+                Err(_) => break, // timeout
+                Ok(None) => anyhow::bail!("all subscriptions closed"),
+                Ok(Some(m)) => m,
+            };
+            match msg {
+                Inbound::LanderUnreadable { id } => {
+                    counters.rejected_malformed += 1;
+                    tracing::warn!("lander {id}: unreadable action rejected");
+                }
+                Inbound::Mothership { msg } => match convert::ms_action_from_wire(&msg) {
+                    Ok(a) if a.step == k => ms_answer = Some((a, msg)),
+                    Ok(a) => tracing::debug!("mothership answer for step {} ignored at step {k}", a.step),
+                    Err(e) => tracing::warn!("mothership: malformed action rejected: {e}"),
+                },
+                Inbound::Lander { id, msg, writer } => {
+                    let owner = *owners.entry(id).or_insert(writer);
+                    if owner != writer {
+                        counters.rejected_impostor += 1;
+                        tracing::warn!("lander {id}: action from a second writer rejected (bound to the first)");
+                        continue;
+                    }
+                    let action = match convert::action_from_wire(&msg) {
+                        Ok(a) => a,
+                        Err(e) => {
+                            counters.rejected_non_finite += 1;
+                            tracing::warn!("lander {id}: action rejected: {e}");
+                            continue;
+                        }
+                    };
+                    match world.check_action(id, &action) {
+                        Ok(()) => {
+                            let slot = &mut answers[usize::from(id)];
+                            if slot.is_some() {
+                                counters.duplicate_answers += 1;
+                            } else {
+                                *slot = Some(action);
+                                wire_answers[usize::from(id)] = Some(msg);
+                                pending -= 1;
+                            }
+                        }
+                        Err(Reject::WrongStep) if action.step < k => {
+                            // a late answer for a step already closed
+                            counters.rejected_wrong_step += 1;
+                        }
+                        Err(r) => {
+                            match r {
+                                Reject::NonFinite => counters.rejected_non_finite += 1,
+                                Reject::WrongStep => counters.rejected_wrong_step += 1,
+                                Reject::WrongLander => counters.rejected_wrong_lander += 1,
+                                Reject::OutOfRange => counters.rejected_out_of_range += 1,
+                                Reject::NotExpected => counters.rejected_not_expected += 1,
+                            }
+                            tracing::warn!("lander {id}: action for step {} rejected: {}", action.step, r.as_str());
+                        }
+                    }
+                }
+            }
+        }
+        if signalled {
+            break;
+        }
+        // Record the accepted answers in lander-id order (arrival order never reaches the file).
+        for (i, a) in wire_answers.iter().enumerate() {
+            if let Some(a) = a {
+                rec.write(action_channels[i], now_ns, a)?;
+            }
+        }
+        if let Some((_, wire)) = &ms_answer {
+            rec.write(ms_channel, now_ns, wire)?;
+        }
+        let outcome = world.advance(&answers, ms_answer.as_ref().map(|(a, _)| a));
+        counters.unresponsive += outcome.unresponsive.len() as u64;
+        for id in &outcome.newly_lost {
+            eprintln!(
+                "world_node: lander {id} lost at step {k} (no answer for {} steps)",
+                scenario.lockstep.lost_after_missed
+            );
+        }
+        if ms_answer.is_none() {
+            tracing::warn!("step {k}: no answer from the mothership");
+        }
+
+        let after_ns = world.time_ns();
+        tf.send(&mut rec, after_ns, views::tf(&world, after_ns)).await?;
+        if k % t.odom_every == 0 {
+            for (i, b) in world.bodies().iter().enumerate() {
+                odoms[i].send(&mut rec, after_ns, views::odom(i as LanderId, b, after_ns)).await?;
+            }
+        }
+        metrics.send(&mut rec, after_ns, convert::metrics_to_wire(&outcome.metrics, after_ns)).await?;
+        if k % t.markers_every == 0 || world.is_done() {
+            markers.send(&mut rec, after_ns, views::markers(&world, after_ns)).await?;
+        }
+        if k % t.diagnostics_every == 0 || world.is_done() {
+            diagnostics.send(&mut rec, after_ns, views::diagnostics(&world, &counters, after_ns)).await?;
+        }
+        if k % flush_every == flush_every - 1 {
+            if let Some(r) = &mut rec.recorder {
+                r.flush()?;
+            }
+        }
+        last_metrics = Some(outcome.metrics);
+        progress.step(k + 1, &outcome.metrics);
+    }
+    let loop_s = loop_started.elapsed().as_secs_f64();
+    progress.finish();
+
+    // Tell every node the run is over (also after a signal, so they exit at once).
+    for id in world.expected_landers() {
+        let mut tick = world.lander_tick(id);
+        tick.shutdown = true;
+        let _ = ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
+    }
+    let mut mt = world.mothership_tick();
+    mt.shutdown = true;
+    let _ = ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&mt)).await;
+
+    let messages = match rec.recorder.take() {
+        Some(r) => Some(r.finish().context("finishing the recording")?),
+        None => None,
+    };
+    let steps_done = world.step();
+    let rate = steps_done as f64 / loop_s.max(1e-9);
+    eprintln!(
+        "world_node: {steps_done}/{} steps in {loop_s:.2} s ({rate:.0} steps/s) after {discovery_s:.1} s discovery{}",
+        scenario.steps,
+        match (&args.record, messages) {
+            (Some(p), Some(m)) => format!("; recorded {m} messages to {}", p.display()),
+            _ => String::new(),
+        }
+    );
+    if let Some(m) = &last_metrics {
+        eprintln!(
+            "world_node: final coverage {:.3} (±{:.1e}), mean degree {:.2}, min degree {}, {} component(s), {} lost, {} rejected",
+            m.coverage,
+            m.coverage_error,
+            m.mean_degree,
+            m.min_degree,
+            m.components,
+            world.lost_landers().len(),
+            counters.rejected_total()
+        );
+    }
+    if let Some(path) = &args.summary {
+        let summary = serde_json::json!({
+            "scenario": scenario.name,
+            "landers": n,
+            "steps": steps_done,
+            "discovery_s": discovery_s,
+            "loop_s": loop_s,
+            "steps_per_s": rate,
+            "recorded_messages": messages,
+            "lost": world.lost_landers(),
+            "unresponsive_answers": counters.unresponsive,
+            "rejected_total": counters.rejected_total(),
+            "rejected_non_finite": counters.rejected_non_finite,
+            "rejected_impostor": counters.rejected_impostor,
+            "final_coverage": last_metrics.map(|m| m.coverage),
+            "final_min_degree": last_metrics.map(|m| m.min_degree),
+        });
+        std::fs::write(path, serde_json::to_string_pretty(&summary)?)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    // Let the shutdown ticks go out before the participant says goodbye.
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    for f in forwarders {
+        f.abort();
+    }
+    spin.abort();
+    drop((ticks, odoms, ms_tick, clock, tf, metrics, markers, diagnostics));
+    drop(node);
+    drop(ctx);
+    Ok(if signalled { End::Signalled } else { End::Complete })
+}
+
+/// Progress on stderr: a bar on a terminal, a line every 10 % otherwise.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    total: u64,
+}
+
+impl Progress {
+    fn new(total: u64) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let b = indicatif::ProgressBar::new(total);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{elapsed_precise} [{bar:40}] {pos}/{len} steps {per_sec} {msg}",
+                )
+                .expect("template")
+                .progress_chars("=> "),
+            );
+            b
+        });
+        Progress { bar, total }
+    }
+    fn step(&self, done: u64, m: &hopswarm_world::SwarmMetrics) {
+        match &self.bar {
+            Some(b) => {
+                b.set_position(done);
+                if done % 10 == 0 {
+                    b.set_message(format!("coverage {:.3} min degree {}", m.coverage, m.min_degree));
+                }
+            }
+            None => {
+                let tenth = (self.total / 10).max(1);
+                if done % tenth == 0 || done == self.total {
+                    eprintln!(
+                        "world_node: step {done}/{} coverage {:.3} mean degree {:.2} min degree {}",
+                        self.total, m.coverage, m.mean_degree, m.min_degree
+                    );
+                }
+            }
+        }
+    }
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}

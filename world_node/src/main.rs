@@ -1,0 +1,54 @@
+//! `world_node`: the physics authority, the radio channel and the recorder of a run.
+//!
+//! It owns the [`hopswarm_world::World`] core and drives the lockstep over ROS 2: for each step
+//! it publishes `/lander_NNN/tick` to every live lander and `/mothership/tick`, waits for every
+//! answer (up to the scenario's timeout), applies them in lander-id order, integrates, and
+//! publishes `/clock`, `/tf`, `/lander_NNN/odom`, `/swarm/metrics`, `/swarm/markers` and
+//! `/diagnostics`. Everything it publishes or accepts goes to the MCAP recording, in step order.
+//!
+//! Exit codes: 0 run complete, 1 runtime failure (nodes never appeared, recording failed),
+//! 2 bad input, 130 stopped by a signal (the recording is still finished and indexed).
+
+mod lockstep;
+mod views;
+
+use clap::Parser;
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(version, about = "The hopswarm world: physics authority, radio channel and recorder")]
+pub struct Args {
+    /// The scenario file (the same one every process of the run reads).
+    #[arg(long)]
+    scenario: PathBuf,
+    /// Record every topic to this MCAP file.
+    #[arg(long)]
+    record: Option<PathBuf>,
+    /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
+    #[arg(long)]
+    domain: Option<u16>,
+    /// Write a JSON summary of the run (timings, final metrics, counters) to this file.
+    #[arg(long)]
+    summary: Option<PathBuf>,
+}
+
+fn main() {
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG")
+                .unwrap_or_else(|_| hopswarm_ros::DEFAULT_LOG_FILTER.into()),
+        )
+        .init();
+    let args = Args::parse();
+    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "world_node");
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
+    match rt.block_on(lockstep::run(args, scenario)) {
+        Ok(lockstep::End::Complete) => {}
+        Ok(lockstep::End::Signalled) => std::process::exit(130),
+        Err(e) => {
+            eprintln!("world_node: {e:#}");
+            std::process::exit(1);
+        }
+    }
+}

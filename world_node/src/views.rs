@@ -1,0 +1,213 @@
+//! The standard views of the world for people and tools: `/tf`, odometry, markers,
+//! diagnostics, built from the world core's state. Pure functions, no I/O.
+
+use hopswarm_msgs::builtin_interfaces::{Duration, Time};
+use hopswarm_msgs::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
+use hopswarm_msgs::geometry_msgs::{
+    Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist, TwistWithCovariance, Vector3,
+};
+use hopswarm_msgs::nav_msgs::Odometry;
+use hopswarm_msgs::std_msgs::{ColorRGBA, Header};
+use hopswarm_msgs::tf2_msgs::TFMessage;
+use hopswarm_msgs::visualization_msgs::{Marker, MarkerArray};
+use hopswarm_proto::{LanderId, MissionGoal};
+use hopswarm_ros::names;
+use hopswarm_world::{Body, Standing, World};
+
+fn header(stamp_ns: u64) -> Header {
+    Header { stamp: Time::from_nanos(stamp_ns), frame_id: names::MAP_FRAME.to_string() }
+}
+
+fn point(p: [f64; 2]) -> Point {
+    Point { x: p[0], y: p[1], z: 0.0 }
+}
+
+/// One `TFMessage` with every lander's `base_link` under `map`.
+pub fn tf(world: &World, stamp_ns: u64) -> TFMessage {
+    let transforms = world
+        .bodies()
+        .iter()
+        .enumerate()
+        .map(|(i, b)| TransformStamped {
+            header: header(stamp_ns),
+            child_frame_id: names::base_link(i as LanderId),
+            transform: Transform {
+                translation: Vector3 { x: b.position_m[0], y: b.position_m[1], z: 0.0 },
+                rotation: Quaternion::from_yaw(b.heading_rad),
+            },
+        })
+        .collect();
+    TFMessage { transforms }
+}
+
+/// Lander `id`'s odometry in `map`.
+pub fn odom(id: LanderId, b: &Body, stamp_ns: u64) -> Odometry {
+    Odometry {
+        header: header(stamp_ns),
+        child_frame_id: names::base_link(id),
+        pose: PoseWithCovariance {
+            pose: Pose { position: point(b.position_m), orientation: Quaternion::from_yaw(b.heading_rad) },
+            ..Default::default()
+        },
+        twist: TwistWithCovariance {
+            twist: Twist {
+                linear: Vector3 { x: b.velocity_m_s[0], y: b.velocity_m_s[1], z: 0.0 },
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    }
+}
+
+fn marker(stamp_ns: u64, ns: &str, id: i32, kind: i32, color: ColorRGBA) -> Marker {
+    Marker {
+        header: header(stamp_ns),
+        ns: ns.to_string(),
+        id,
+        r#type: kind,
+        action: Marker::ADD,
+        pose: Pose::default(),
+        scale: Vector3 { x: 1.0, y: 1.0, z: 1.0 },
+        color,
+        lifetime: Duration::default(),
+        ..Default::default()
+    }
+}
+
+/// Landers, links, obstacles, the target area and the impact site.
+pub fn markers(world: &World, stamp_ns: u64) -> MarkerArray {
+    let s = world.scenario();
+    let mut out = Vec::new();
+    let live: Vec<[f64; 2]> = world
+        .bodies()
+        .iter()
+        .zip(world.standing())
+        .filter(|(_, st)| **st == Standing::Active)
+        .map(|(b, _)| b.position_m)
+        .collect();
+    let mut landers = marker(stamp_ns, "landers", 0, Marker::SPHERE_LIST, ColorRGBA::new(0.1, 0.1, 0.1, 1.0));
+    landers.scale = Vector3 { x: 0.4, y: 0.4, z: 0.4 };
+    landers.points = live.iter().map(|&p| point(p)).collect();
+    out.push(landers);
+    let mut links = marker(stamp_ns, "links", 0, Marker::LINE_LIST, ColorRGBA::new(0.2, 0.4, 0.9, 0.8));
+    links.scale = Vector3 { x: 0.05, y: 0.0, z: 0.0 };
+    let rc2 = s.radio.comm_range_m * s.radio.comm_range_m;
+    for (i, p) in live.iter().enumerate() {
+        for q in &live[i + 1..] {
+            if (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) <= rc2 {
+                links.points.push(point(*p));
+                links.points.push(point(*q));
+            }
+        }
+    }
+    out.push(links);
+    for (k, o) in world.obstacles().iter().enumerate() {
+        let mut m = marker(stamp_ns, "obstacles", k as i32, Marker::CYLINDER, ColorRGBA::new(0.85, 0.1, 0.1, 1.0));
+        m.pose.position = point(o.center_m);
+        m.scale = Vector3 { x: 2.0 * o.radius_m, y: 2.0 * o.radius_m, z: 0.5 };
+        out.push(m);
+    }
+    let a = world.area();
+    let mut area = marker(stamp_ns, "area", 0, Marker::LINE_STRIP, ColorRGBA::new(0.5, 0.5, 0.5, 1.0));
+    area.scale = Vector3 { x: 0.08, y: 0.0, z: 0.0 };
+    area.points = [
+        [a.min_m[0], a.min_m[1]],
+        [a.max_m[0], a.min_m[1]],
+        [a.max_m[0], a.max_m[1]],
+        [a.min_m[0], a.max_m[1]],
+        a.min_m,
+    ]
+    .iter()
+    .map(|&p| point(p))
+    .collect();
+    out.push(area);
+    if let MissionGoal::Ring { site_m, safe_radius_m, .. } = world.mission().goal {
+        let mut m = marker(stamp_ns, "impact_site", 0, Marker::CYLINDER, ColorRGBA::new(1.0, 0.6, 0.0, 0.3));
+        m.pose.position = point(site_m);
+        m.scale = Vector3 { x: 2.0 * safe_radius_m, y: 2.0 * safe_radius_m, z: 0.05 };
+        out.push(m);
+    }
+    MarkerArray { markers: out }
+}
+
+/// Counters the world keeps about the lockstep and the input it refused.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    pub unresponsive: u64,
+    pub rejected_non_finite: u64,
+    pub rejected_wrong_step: u64,
+    pub rejected_wrong_lander: u64,
+    pub rejected_out_of_range: u64,
+    pub rejected_not_expected: u64,
+    pub rejected_impostor: u64,
+    pub rejected_malformed: u64,
+    pub duplicate_answers: u64,
+}
+
+impl Counters {
+    pub fn rejected_total(&self) -> u64 {
+        self.rejected_non_finite
+            + self.rejected_wrong_step
+            + self.rejected_wrong_lander
+            + self.rejected_out_of_range
+            + self.rejected_not_expected
+            + self.rejected_impostor
+            + self.rejected_malformed
+    }
+}
+
+fn kv(key: &str, value: impl ToString) -> KeyValue {
+    KeyValue { key: key.to_string(), value: value.to_string() }
+}
+
+/// `/diagnostics`: the lockstep's health and one entry per lost lander.
+pub fn diagnostics(world: &World, c: &Counters, stamp_ns: u64) -> DiagnosticArray {
+    let lost = world.lost_landers();
+    let level = if c.rejected_total() > 0 || !lost.is_empty() || c.unresponsive > 0 {
+        DiagnosticStatus::WARN
+    } else {
+        DiagnosticStatus::OK
+    };
+    let message = if level == DiagnosticStatus::OK {
+        "all landers answering".to_string()
+    } else {
+        format!(
+            "{} lost, {} unresponsive answers, {} rejected messages",
+            lost.len(),
+            c.unresponsive,
+            c.rejected_total()
+        )
+    };
+    let mut status = vec![DiagnosticStatus {
+        level,
+        name: "world_node: lockstep".to_string(),
+        message,
+        hardware_id: "world".to_string(),
+        values: vec![
+            kv("step", world.step()),
+            kv("landers_expected", world.expected_landers().len()),
+            kv("landers_lost", lost.len()),
+            kv("unresponsive_answers", c.unresponsive),
+            kv("rejected_non_finite", c.rejected_non_finite),
+            kv("rejected_wrong_step", c.rejected_wrong_step),
+            kv("rejected_wrong_lander", c.rejected_wrong_lander),
+            kv("rejected_out_of_range", c.rejected_out_of_range),
+            kv("rejected_not_expected", c.rejected_not_expected),
+            kv("rejected_impostor", c.rejected_impostor),
+            kv("rejected_malformed", c.rejected_malformed),
+            kv("duplicate_answers", c.duplicate_answers),
+        ],
+    }];
+    for (i, st) in world.standing().iter().enumerate() {
+        if let Standing::Lost { at_step } = st {
+            status.push(DiagnosticStatus {
+                level: DiagnosticStatus::ERROR,
+                name: format!("world_node: {}", names::lander_ns(i as LanderId)),
+                message: format!("lost at step {at_step}"),
+                hardware_id: names::lander_ns(i as LanderId),
+                values: vec![kv("lost_at_step", at_step)],
+            });
+        }
+    }
+    DiagnosticArray { header: header(stamp_ns), status }
+}
