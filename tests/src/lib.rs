@@ -1,1 +1,92 @@
-//! Process-level tests that start the real binaries
+//! Helpers for the process-level tests: locate the release binaries, give every test its own
+//! ROS domain id and temp dir, run the launcher, and read recordings back.
+//!
+//! The binaries must be built first (`cargo build --release --bins`, which the README's test
+//! command does); a missing binary fails the test with that instruction.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ has a parent").to_path_buf()
+}
+
+/// The directory holding the release binaries.
+pub fn bin_dir() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+    let target = if target.is_relative() { root().join(target) } else { target };
+    target.join("release")
+}
+
+/// Path of a release binary, failing clearly if it has not been built.
+pub fn bin(name: &str) -> PathBuf {
+    let p = bin_dir().join(name);
+    assert!(p.exists(), "{} is missing: run `cargo build --release --bins` first (tests/run.sh does)", p.display());
+    p
+}
+
+/// A ROS domain id for one test: distinct per test name, in 100..=199, away from the default
+/// 0 and from the launcher's examples.
+pub fn domain_for(test: &str) -> u16 {
+    let h = test.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3));
+    100 + (h % 100) as u16
+}
+
+/// Run `launch_scripts/swarm.sh` with `args` on `domain`, without rebuilding.
+pub fn launch(scenario: &Path, domain: u16, run_dir: &Path, args: &[&str]) -> Output {
+    let mut cmd = Command::new(root().join("launch_scripts/swarm.sh"));
+    cmd.arg(scenario)
+        .args(args)
+        .arg("--domain")
+        .arg(domain.to_string())
+        .arg("--run-dir")
+        .arg(run_dir)
+        .arg("--no-build");
+    cmd.env("HOPSWARM_LOG", "error");
+    cmd.output().expect("launch_scripts/swarm.sh runs")
+}
+
+/// All messages of `topic` in a recording, as (log time, raw CDR payload), in file order.
+pub fn messages(mcap_path: &Path, topic: &str) -> Vec<(u64, Vec<u8>)> {
+    let bytes = std::fs::read(mcap_path).expect("recording readable");
+    let mut out = Vec::new();
+    for m in mcap::MessageStream::new(&bytes).expect("valid MCAP") {
+        let m = m.expect("valid message");
+        if m.channel.topic == topic {
+            out.push((m.log_time, m.data.into_owned()));
+        }
+    }
+    out
+}
+
+/// Topic -> message count of a recording.
+pub fn topic_counts(mcap_path: &Path) -> BTreeMap<String, u64> {
+    let bytes = std::fs::read(mcap_path).expect("recording readable");
+    let mut out = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).expect("valid MCAP") {
+        *out.entry(m.expect("valid message").channel.topic.clone()).or_insert(0) += 1;
+    }
+    out
+}
+
+/// The `hopswarm` metadata record of a recording.
+pub fn run_metadata(mcap_path: &Path) -> BTreeMap<String, String> {
+    let bytes = std::fs::read(mcap_path).expect("recording readable");
+    let summary = mcap::Summary::read(&bytes).expect("summary").expect("a summary section");
+    for idx in &summary.metadata_indexes {
+        let meta = mcap::read::metadata(&bytes, idx).expect("metadata record");
+        if meta.name == hopswarm_record::METADATA_NAME {
+            return meta.metadata;
+        }
+    }
+    panic!("no {} metadata record in {}", hopswarm_record::METADATA_NAME, mcap_path.display());
+}
+
+/// The Python interpreter of the test venv (created by tests/python/setup_venv.sh).
+pub fn venv_python() -> PathBuf {
+    let p = root().join(".venv/bin/python");
+    assert!(p.exists(), "{} is missing: run tests/python/setup_venv.sh (tests/run.sh does)", p.display());
+    p
+}

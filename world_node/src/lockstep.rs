@@ -76,10 +76,11 @@ impl<M: RosMessage> Out<M> {
     }
 }
 
-fn metadata(scenario: &Scenario, path: &std::path::Path) -> BTreeMap<String, String> {
+/// The run's metadata record. No paths, hosts or wall-clock times: the same scenario gives the
+/// same recording, byte for byte.
+fn metadata(scenario: &Scenario) -> BTreeMap<String, String> {
     let mut m = BTreeMap::new();
     m.insert("scenario_name".to_string(), scenario.name.clone());
-    m.insert("scenario_file".to_string(), path.display().to_string());
     m.insert("scenario_toml".to_string(), scenario.to_toml());
     m.insert("seed".to_string(), scenario.seed.to_string());
     m.insert("landers".to_string(), scenario.landers.to_string());
@@ -101,7 +102,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     let domain = hopswarm_ros::domain_id(args.domain)?;
     let mut rec = Rec {
         recorder: match &args.record {
-            Some(p) => Some(Recorder::create(p, &metadata(&scenario, &args.scenario))?),
+            Some(p) => Some(Recorder::create(p, &metadata(&scenario))?),
             None => None,
         },
     };
@@ -404,6 +405,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     tokio::time::sleep(Duration::from_millis(300)).await;
     for f in forwarders {
         f.abort();
+        let _ = f.await; // the subscriptions drop with their tasks, before the participant
     }
     spin.abort();
     drop((ticks, odoms, ms_tick, clock, tf, metrics, markers, diagnostics));
@@ -437,13 +439,13 @@ impl Progress {
         match &self.bar {
             Some(b) => {
                 b.set_position(done);
-                if done % 10 == 0 {
+                if done.is_multiple_of(10) {
                     b.set_message(format!("coverage {:.3} min degree {}", m.coverage, m.min_degree));
                 }
             }
             None => {
                 let tenth = (self.total / 10).max(1);
-                if done % tenth == 0 || done == self.total {
+                if done.is_multiple_of(tenth) || done == self.total {
                     eprintln!(
                         "world_node: step {done}/{} coverage {:.3} mean degree {:.2} min degree {}",
                         self.total, m.coverage, m.mean_degree, m.min_degree

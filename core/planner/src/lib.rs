@@ -181,6 +181,12 @@ pub fn plan(
     if matches!(goal, MissionGoal::None) || keep <= 0.0 {
         return free;
     }
+    // Leaving an impact site's keep-out zone comes before keeping links.
+    if let MissionGoal::Ring { site_m, safe_radius_m, .. } = *goal {
+        if dist2(position_m, site_m) < (safe_radius_m + p.site_margin_m).powi(2) {
+            return free;
+        }
+    }
     let heard: Vec<&Beacon> = neighbours.iter().filter(|b| b.lander_id != own_id).collect();
     let critical = critical_neighbours(p, position_m, &heard);
     let keep2 = keep * keep;

@@ -1,0 +1,133 @@
+//! The paper's qualitative coverage results (Sec. 6, Figs 15-17), on the in-process twin,
+//! over several seeds. Sources: the paper's text for Figs 15-17, and READING-NOTES section 1
+//! (Coverage) for the disc-area bound 785.4 / 900 = 87.3 %.
+
+use hopswarm_scenario::Scenario;
+use hopswarm_sim::Sim;
+
+const SEEDS: [u64; 4] = [1, 2, 3, 4];
+
+fn scenario(file: &str, seed: u64, degree: u16) -> Scenario {
+    let text = std::fs::read_to_string(format!("{}/../../scenarios/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let mut s = Scenario::from_toml(&text, file).unwrap();
+    s.seed = seed;
+    s.planner.degree = degree;
+    s
+}
+
+fn degrees(s: &Scenario, sim: &Sim) -> Vec<u16> {
+    hopswarm_metrics::degrees(&sim.positions(), s.radio.comm_range_m)
+}
+
+#[test]
+fn the_swarm_spreads_out_and_every_lander_keeps_d_neighbours() {
+    for seed in SEEDS {
+        let s = scenario("coverage.toml", seed, 3);
+        let mut sim = Sim::new(&s, "coverage.toml").unwrap();
+        let initial = degrees(&s, &sim);
+        let first_cov = sim.step().metrics.coverage;
+        let mut last = None;
+        let (mut short, mut total) = (0u32, 0u32);
+        while !sim.is_done() {
+            let out = sim.step();
+            let deg = degrees(&s, &sim);
+            for (&d, &d0) in deg.iter().zip(&initial) {
+                total += 1;
+                if d < d0.min(s.planner.degree) {
+                    short += 1;
+                }
+            }
+            last = Some(out.metrics);
+        }
+        // At the end every lander has min(D, its starting degree) neighbours; on the way a
+        // lander may briefly drop one (a neighbour's beacon is a step old), rarely.
+        let deg = degrees(&s, &sim);
+        for (i, (&d, &d0)) in deg.iter().zip(&initial).enumerate() {
+            assert!(d >= d0.min(s.planner.degree), "seed {seed}: lander {i} ends with {d} neighbours < min(D, {d0})");
+        }
+        eprintln!("seed {seed}: {short} of {total} lander-steps below min(D, start degree)");
+        assert!(f64::from(short) < 0.01 * f64::from(total), "seed {seed}: {short} of {total} lander-steps short");
+        let m = last.unwrap();
+        assert!(
+            m.coverage > 2.0 * first_cov,
+            "seed {seed}: coverage {first_cov:.3} -> {:.3} did not spread",
+            m.coverage
+        );
+        assert_eq!(m.components, 1, "seed {seed}: the swarm split");
+    }
+}
+
+#[test]
+fn final_coverage_falls_as_the_required_degree_rises() {
+    // Fig. 16: D = 2..6, mean over seeds.
+    let mut means = Vec::new();
+    for d in 2..=6u16 {
+        let mut sum = 0.0;
+        for seed in SEEDS {
+            let s = scenario("coverage.toml", seed, d);
+            let mut sim = Sim::new(&s, "coverage.toml").unwrap();
+            sum += sim.run(|_, _| {}).unwrap().coverage;
+        }
+        means.push(sum / SEEDS.len() as f64);
+    }
+    for w in means.windows(2) {
+        assert!(w[1] < w[0], "coverage by D = 2..6 is not falling: {means:?}");
+    }
+}
+
+#[test]
+fn coverage_never_exceeds_the_disc_area_bound() {
+    // 40 discs of radius 2.5 cover at most 785.4 / 900 of the area (READING-NOTES, Coverage);
+    // obstacles only lower the free area, so the bound on the free-area fraction is
+    // 785.4 / (900 - obstacle area) at most; we check the paper's 87.3 % plus the error bound
+    // against the free area, which is the stricter of the two claims made in the issue.
+    for seed in SEEDS {
+        let s = scenario("coverage.toml", seed, 2);
+        let mut sim = Sim::new(&s, "coverage.toml").unwrap();
+        let disc = std::f64::consts::PI * 2.5 * 2.5 * 40.0;
+        sim.run(|w, o| {
+            let free: f64 =
+                900.0 - w.obstacles().iter().map(|ob| std::f64::consts::PI * ob.radius_m * ob.radius_m).sum::<f64>();
+            let bound = (disc / free).min(1.0);
+            assert!(o.metrics.coverage <= bound + o.metrics.coverage_error, "seed {seed}: {}", o.metrics.coverage);
+            assert!(o.metrics.coverage <= 785.4 / 900.0 + 0.05);
+        });
+    }
+}
+
+#[test]
+fn in_the_donut_no_lander_ends_inside_the_safe_radius_and_they_ring_the_site() {
+    // Fig. 17: landers keep out of the safe radius and surround it: landers within 5 m of the
+    // keep-out circle in at least 6 of 8 azimuth sectors.
+    for seed in SEEDS {
+        let s = scenario("donut.toml", seed, 3);
+        let mut sim = Sim::new(&s, "donut.toml").unwrap();
+        sim.run(|_, _| {});
+        let site = s.mission.site_m;
+        let mut sectors = [0u32; 8];
+        for (i, p) in sim.positions().iter().enumerate() {
+            let (dx, dy) = (p[0] - site[0], p[1] - site[1]);
+            let r = (dx * dx + dy * dy).sqrt();
+            assert!(r >= s.mission.safe_radius_m, "seed {seed}: lander {i} ends {r:.2} m from the site");
+            if r <= s.mission.safe_radius_m + 5.0 {
+                let a = dy.atan2(dx) + std::f64::consts::PI;
+                sectors[((a / (std::f64::consts::TAU / 8.0)) as usize).min(7)] += 1;
+            }
+        }
+        let occupied = sectors.iter().filter(|&&c| c > 0).count();
+        assert!(occupied >= 6, "seed {seed}: only {occupied} of 8 sectors around the site held: {sectors:?}");
+    }
+}
+
+#[test]
+fn the_twin_is_deterministic() {
+    let s = scenario("coverage.toml", 7, 3);
+    let mut a = Sim::new(&s, "coverage.toml").unwrap();
+    let mut b = Sim::new(&s, "coverage.toml").unwrap();
+    while !a.is_done() {
+        let (ma, mb) = (a.step(), b.step());
+        assert_eq!(ma, mb);
+        let (pa, pb) = (a.positions(), b.positions());
+        assert!(pa.iter().flatten().zip(pb.iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
+}

@@ -1,0 +1,280 @@
+#!/usr/bin/env python3
+"""An independent DDS peer (Eclipse Cyclone DDS from PyPI) for the interoperability test.
+
+Usage: cyclone_peer.py DOMAIN OUT.json [--samples N] [--timeout S] [--idle S]
+                       [--odom-topic TOPIC] [--expect TOPIC ...]
+
+Joins DDS domain DOMAIN, and until it is done
+  * lists every remote writer it discovers through the builtin DCPSPublication topic, as
+    ROS names (writers of one topic with different types are listed as "A | B"): DDS topic `rt/lander_000/odom` -> `/lander_000/odom`, DDS type
+    `nav_msgs::msg::dds_::Odometry_` -> `nav_msgs/msg/Odometry`;
+  * subscribes to `rt/clock` (rosgraph_msgs/msg/Clock, best effort, keep last 1) and to
+    `rt/lander_000/odom` (nav_msgs/msg/Odometry, reliable, volatile, keep last 10) with IDL
+    types defined here, independently of the Rust message definitions.
+
+It prints `ready` on stdout once its readers exist, so a caller can start the swarm then.
+It stops when it has N (default 20) samples of each topic and has seen every --expect topic,
+when samples stopped arriving for --idle seconds (default 5) after the first one, or after
+--timeout seconds (default 60). It then writes OUT.json:
+
+    {"topics": {"/clock": "rosgraph_msgs/msg/Clock", ...},
+     "dds_topics": {"rt/clock": "rosgraph_msgs::msg::dds_::Clock_", ...},
+     "dds_reader_topics": {...the same for remote readers, for diagnostics...},
+     "clock_ns": [...],
+     "odom": [{"stamp_ns": ..., "frame_id": ..., "child_frame_id": ..., "x": ..., "y": ...}, ...]}
+
+Exit status: 0 with samples of both topics; 1 if no remote writer was discovered at all;
+3 if writers were discovered but a topic delivered no sample (OUT.json is still written);
+2 on bad usage.
+"""
+
+# No `from __future__ import annotations`: cyclonedds.idl resolves string annotations such as
+# "types.int32" against the wrong `types` module.
+import argparse
+import json
+import sys
+import time
+from dataclasses import dataclass
+
+from cyclonedds.builtin import BuiltinDataReader, BuiltinTopicDcpsPublication, BuiltinTopicDcpsSubscription
+from cyclonedds.core import Policy, Qos
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.idl import IdlStruct
+from cyclonedds.idl import types
+from cyclonedds.sub import DataReader
+from cyclonedds.topic import Topic
+from cyclonedds.util import duration
+
+# --- IDL types, as rosidl generates them for DDS (module pkg::msg::dds_, struct Name_) ---
+
+
+@dataclass
+class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
+    sec: types.int32
+    nanosec: types.uint32
+
+
+@dataclass
+class Clock(IdlStruct, typename="rosgraph_msgs::msg::dds_::Clock_"):
+    clock: Time
+
+
+@dataclass
+class Header(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
+    stamp: Time
+    frame_id: str
+
+
+@dataclass
+class Point(IdlStruct, typename="geometry_msgs::msg::dds_::Point_"):
+    x: types.float64
+    y: types.float64
+    z: types.float64
+
+
+@dataclass
+class Quaternion(IdlStruct, typename="geometry_msgs::msg::dds_::Quaternion_"):
+    x: types.float64
+    y: types.float64
+    z: types.float64
+    w: types.float64
+
+
+@dataclass
+class Pose(IdlStruct, typename="geometry_msgs::msg::dds_::Pose_"):
+    position: Point
+    orientation: Quaternion
+
+
+@dataclass
+class PoseWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::PoseWithCovariance_"):
+    pose: Pose
+    covariance: types.array[types.float64, 36]
+
+
+@dataclass
+class Vector3(IdlStruct, typename="geometry_msgs::msg::dds_::Vector3_"):
+    x: types.float64
+    y: types.float64
+    z: types.float64
+
+
+@dataclass
+class Twist(IdlStruct, typename="geometry_msgs::msg::dds_::Twist_"):
+    linear: Vector3
+    angular: Vector3
+
+
+@dataclass
+class TwistWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::TwistWithCovariance_"):
+    twist: Twist
+    covariance: types.array[types.float64, 36]
+
+
+@dataclass
+class Odometry(IdlStruct, typename="nav_msgs::msg::dds_::Odometry_"):
+    header: Header
+    child_frame_id: str
+    pose: PoseWithCovariance
+    twist: TwistWithCovariance
+
+
+# --- names ---
+
+
+def ros_topic_name(dds_name: str) -> str | None:
+    """`rt/lander_000/odom` -> `/lander_000/odom`; None for non-topic names (services, DDS-only)."""
+    if dds_name.startswith("rt/"):
+        return "/" + dds_name[len("rt/"):]
+    return None
+
+
+def ros_type_name(dds_type: str) -> str:
+    """`nav_msgs::msg::dds_::Odometry_` -> `nav_msgs/msg/Odometry`; other names unchanged."""
+    parts = dds_type.split("::")
+    if len(parts) == 4 and parts[2] == "dds_" and parts[3].endswith("_"):
+        return f"{parts[0]}/{parts[1]}/{parts[3][:-1]}"
+    return dds_type
+
+
+def stamp_ns(t: Time) -> int:
+    return t.sec * 1_000_000_000 + t.nanosec
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("domain", type=int)
+    ap.add_argument("out")
+    ap.add_argument("--samples", type=int, default=20, help="stop after this many samples of each topic")
+    ap.add_argument("--timeout", type=float, default=60.0, help="hard limit in seconds")
+    ap.add_argument("--idle", type=float, default=5.0, help="stop this long after the last sample")
+    ap.add_argument("--odom-topic", default="/lander_000/odom")
+    ap.add_argument("--expect", action="append", default=[], help="ROS topic that must be discovered first")
+    args = ap.parse_args()
+    if not 0 <= args.domain <= 232:
+        print(f"cyclone_peer: domain {args.domain} out of range 0..=232", file=sys.stderr)
+        return 2
+
+    dp = DomainParticipant(args.domain)
+    publications = BuiltinDataReader(dp, BuiltinTopicDcpsPublication)
+    subscriptions = BuiltinDataReader(dp, BuiltinTopicDcpsSubscription)
+    clock_reader = DataReader(
+        dp,
+        Topic(dp, "rt/clock", Clock),
+        qos=Qos(Policy.Reliability.BestEffort, Policy.Durability.Volatile, Policy.History.KeepLast(1)),
+    )
+    odom_dds = "rt/" + args.odom_topic.lstrip("/")
+    odom_reader = DataReader(
+        dp,
+        Topic(dp, odom_dds, Odometry),
+        qos=Qos(
+            Policy.Reliability.Reliable(duration(seconds=1)),
+            Policy.Durability.Volatile,
+            Policy.History.KeepLast(10),
+        ),
+    )
+    print("ready", flush=True)
+
+    own = dp.get_guid()
+    writer_types: dict[str, set[str]] = {}  # DDS topic -> DDS type names of its remote writers
+    reader_types: dict[str, set[str]] = {}  # the same for remote readers (diagnostics only)
+    topics: dict[str, str] = {}
+    dds_topics: dict[str, str] = {}
+    participants: set[str] = set()
+    clock_ns: list[int] = []
+    odom: list[dict] = []
+    started = time.monotonic()
+    last_sample = None
+    reason = "timeout"
+    while True:
+        for ep in publications.take(N=256):
+            # Samples without data report a writer that went away (instance disposed).
+            if not ep.sample_info.valid_data or ep.topic_name is None or ep.participant_key == own:
+                continue
+            participants.add(str(ep.participant_key))
+            writer_types.setdefault(ep.topic_name, set()).add(ep.type_name)
+        for ep in subscriptions.take(N=256):
+            if not ep.sample_info.valid_data or ep.topic_name is None or ep.participant_key == own:
+                continue
+            reader_types.setdefault(ep.topic_name, set()).add(ep.type_name)
+        dds_topics = {k: " | ".join(sorted(v)) for k, v in writer_types.items()}
+        topics = {
+            ros_topic_name(k): " | ".join(sorted(ros_type_name(t) for t in v))
+            for k, v in writer_types.items()
+            if ros_topic_name(k) is not None
+        }
+        got = False
+        for s in clock_reader.take(N=256):
+            if isinstance(s, Clock):  # invalid samples (instance state changes) are skipped
+                clock_ns.append(stamp_ns(s.clock))
+                got = True
+        for s in odom_reader.take(N=256):
+            if isinstance(s, Odometry):
+                odom.append(
+                    {
+                        "stamp_ns": stamp_ns(s.header.stamp),
+                        "frame_id": s.header.frame_id,
+                        "child_frame_id": s.child_frame_id,
+                        "x": s.pose.pose.position.x,
+                        "y": s.pose.pose.position.y,
+                    }
+                )
+                got = True
+        now = time.monotonic()
+        if got:
+            last_sample = now
+        if (
+            len(clock_ns) >= args.samples
+            and len(odom) >= args.samples
+            and all(t in topics for t in args.expect)
+        ):
+            reason = "enough samples"
+            break
+        if last_sample is not None and now - last_sample > args.idle:
+            reason = f"no sample for {args.idle} s"
+            break
+        if now - started > args.timeout:
+            break
+        time.sleep(0.005)
+
+    elapsed = time.monotonic() - started
+    with open(args.out, "w", encoding="utf-8") as f:
+        json.dump(
+            {
+                "topics": dict(sorted(topics.items())),
+                "dds_topics": dict(sorted(dds_topics.items())),
+                "dds_reader_topics": {k: " | ".join(sorted(v)) for k, v in sorted(reader_types.items())},
+                "clock_ns": clock_ns,
+                "odom": odom,
+            },
+            f,
+            indent=1,
+        )
+    print(
+        f"cyclone_peer: stopped after {elapsed:.1f} s ({reason}): {len(participants)} remote participants, "
+        f"{len(topics)} ROS topics, {len(clock_ns)} clock and {len(odom)} odom samples",
+        file=sys.stderr,
+    )
+    for name, ty in sorted(topics.items()):
+        if " | " in ty:
+            print(f"cyclone_peer: writers of {name} disagree on its type: {ty}", file=sys.stderr)
+    if not dds_topics:
+        print(
+            f"cyclone_peer: discovered no remote writer on domain {args.domain} within {elapsed:.1f} s "
+            "(is the swarm running on this domain? is multicast on the host's interface working?)",
+            file=sys.stderr,
+        )
+        return 1
+    missing = [t for t, n in (("rt/clock", clock_ns), (odom_dds, odom)) if not n]
+    if missing:
+        known = ", ".join(f"{k} [{v}]" for k, v in sorted(dds_topics.items()) if k in ("rt/clock", odom_dds))
+        print(
+            f"cyclone_peer: no sample received on {', '.join(missing)}; writers seen for them: {known or 'none'}",
+            file=sys.stderr,
+        )
+        return 3
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The project's one test command (CI runs exactly this): formatting, lints with warnings
+# denied, the layering rule, then every test, unit to process-level, in release mode (the
+# process-level tests start the real release binaries). Installs the Python test peers into
+# .venv first. Run from anywhere; takes a few minutes on 2 cores from a clean checkout.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+step() { echo "== $*" >&2; }
+
+step "python test peers (.venv)"
+tests/python/setup_venv.sh
+step "cargo fmt --check"
+cargo fmt --all --check
+step "cargo clippy (warnings denied)"
+cargo clippy --release --workspace --all-targets --quiet -- -D warnings
+step "layering"
+tests/check_layering.sh
+step "build the binaries"
+cargo build --release --workspace --bins --quiet
+step "tests"
+# Process-level tests start whole swarms; one test binary at a time keeps them within the
+# 2-core budget, and each uses its own ROS domain id and temp dir.
+cargo test --release --workspace --quiet -- --test-threads 2

@@ -1,0 +1,52 @@
+//! Bad input is refused with exit code 2 and one line naming what is wrong.
+
+use hopswarm_tests::{bin, domain_for, launch, root};
+use std::process::Command;
+
+fn write(dir: &std::path::Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn an_unknown_key_exits_2_with_file_key_and_allowed_keys() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = write(tmp.path(), "bad.toml", "name = \"x\"\n[planner]\ndegre = 3\n");
+    let out = launch(&f, domain_for("bad_key"), &tmp.path().join("run"), &[]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let line = err.lines().find(|l| l.contains("bad.toml")).expect("a line naming the file");
+    assert!(line.contains("planner.degre") && line.contains("expected one of") && line.contains("`degree`"), "{line}");
+}
+
+#[test]
+fn an_out_of_range_value_exits_2_with_key_value_and_range() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = write(tmp.path(), "bad.toml", "name = \"x\"\n[radio]\ncomm_range_m = -5.0\n");
+    for program in ["world_node", "mothership_node"] {
+        let out = Command::new(bin(program)).arg("--scenario").arg(&f).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{program}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            err.trim(),
+            format!(
+                "{program}: {}: key `radio.comm_range_m` = -5 is out of range (allowed: 0 < x <= 100000)",
+                f.display()
+            )
+        );
+    }
+}
+
+#[test]
+fn a_lander_id_the_scenario_lacks_exits_2() {
+    let out = Command::new(bin("lander_node"))
+        .arg("--scenario")
+        .arg(root().join("scenarios/coverage.toml"))
+        .args(["--id", "40"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--id 40 is not a lander") && err.contains("ids 0..=39"), "{err}");
+}

@@ -1,0 +1,54 @@
+//! Determinism, bitwise, with the real binaries: the distributed run (one process per lander)
+//! matches the in-process twin at every step, and two runs of one scenario record the same file
+//! content.
+
+use hopswarm_msgs::tf2_msgs::TFMessage;
+use hopswarm_scenario::Scenario;
+use hopswarm_sim::Sim;
+use hopswarm_tests::{domain_for, launch, messages, root, run_metadata, topic_counts};
+use std::path::Path;
+
+fn run(dir: &Path, domain: u16) {
+    let out = launch(&root().join("scenarios/coverage.toml"), domain, dir, &["--landers", "10", "--steps", "60"]);
+    assert!(out.status.success(), "swarm.sh failed ({}):\n{}", out.status, String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn distributed_run_matches_the_in_process_twin_bit_for_bit_and_recordings_repeat() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    run(&a, domain_for("determinism_a"));
+    run(&b, domain_for("determinism_b"));
+
+    // The in-process twin of the resolved scenario the processes read.
+    let resolved = std::fs::read_to_string(a.join("scenario.toml")).unwrap();
+    let s = Scenario::from_toml(&resolved, "scenario.toml").unwrap();
+    let mut sim = Sim::new(&s, "scenario.toml").unwrap();
+    let tf = messages(&a.join("run.mcap"), "/tf");
+    assert_eq!(tf.len() as u64, s.steps, "one /tf per step");
+    for (k, (_, payload)) in tf.iter().enumerate() {
+        sim.step();
+        let msg: TFMessage = hopswarm_msgs::decode(payload).unwrap();
+        for (i, (t, p)) in msg.transforms.iter().zip(sim.positions()).enumerate() {
+            let got = [t.transform.translation.x, t.transform.translation.y];
+            assert!(
+                got[0].to_bits() == p[0].to_bits() && got[1].to_bits() == p[1].to_bits(),
+                "step {k}, lander {i}: distributed {got:?} != in-process {p:?}"
+            );
+        }
+    }
+
+    // Two runs: every topic, every message, same bytes at the same sim times.
+    let (ca, cb) = (topic_counts(&a.join("run.mcap")), topic_counts(&b.join("run.mcap")));
+    assert_eq!(ca, cb);
+    for topic in ca.keys() {
+        let (ma, mb) = (messages(&a.join("run.mcap"), topic), messages(&b.join("run.mcap"), topic));
+        for (j, (x, y)) in ma.iter().zip(&mb).enumerate() {
+            assert!(x == y, "{topic}: message {j} differs between two runs (log times {} / {})", x.0, y.0);
+        }
+    }
+    let meta = run_metadata(&a.join("run.mcap"));
+    assert_eq!(meta["seed"], s.seed.to_string());
+    assert_eq!(meta["scenario_toml"], s.to_toml());
+    assert_eq!(meta, run_metadata(&b.join("run.mcap")));
+}
