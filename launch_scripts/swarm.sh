@@ -7,12 +7,14 @@
 #                                [--batch N] [--batch-interval S] [--no-build]
 #
 #   --record FILE   MCAP recording (default: RUN_DIR/run.mcap)
+#   --no-record     do not record (for benchmarks)
 #   --domain ID     ROS domain id (default: $ROS_DOMAIN_ID, else 0)
 #   --run-dir DIR   where the resolved scenario, logs, summary and recording go
 #                   (default: runs/NAME-YYYYmmdd-HHMMSS)
 #   --batch N       start landers N at a time (default 10) ...
 #   --batch-interval S  ... S seconds apart (default 0.3): staggering avoids a discovery storm
 #   --no-build      do not run `cargo build --release` first
+#   --lander-args ID:ARGS  extra arguments for lander ID's process (test hooks)
 #
 # Exit codes: 0 run complete; the world's code if it failed (1 runtime, 2 bad input);
 # 1 if the mothership failed; 130 when stopped by Ctrl-C/SIGTERM (children stopped, recording
@@ -20,11 +22,12 @@
 set -uo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 
 [ $# -ge 1 ] || usage
 scenario="$1"; shift
 case "$scenario" in -h|--help) usage ;; esac
+declare -A lander_extra=()
 overrides=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -34,7 +37,9 @@ while [ $# -gt 0 ]; do
     --run-dir) [ $# -ge 2 ] || usage; run_dir="$2"; shift 2 ;;
     --batch) [ $# -ge 2 ] || usage; batch="$2"; shift 2 ;;
     --batch-interval) [ $# -ge 2 ] || usage; interval="$2"; shift 2 ;;
+    --lander-args) [ $# -ge 2 ] || usage; lander_extra["${2%%:*}"]="${2#*:}"; shift 2 ;;
     --no-build) build=0; shift ;;
+    --no-record) record="-"; shift ;;
     -h|--help) usage ;;
     *) echo "swarm.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
@@ -60,7 +65,11 @@ resolved="$run_dir/scenario.toml"
 "$bin/hopswarm" scenario resolve "$scenario" "${overrides[@]}" --out "$resolved" || exit 2
 landers="$(sed -n 's/^landers = \([0-9]*\)$/\1/p' "$resolved" | head -1)"
 record="${record:-$run_dir/run.mcap}"
-mkdir -p "$(dirname "$record")"
+record_args=()
+if [ "$record" != "-" ]; then
+  mkdir -p "$(dirname "$record")"
+  record_args=(--record "$record")
+fi
 
 pids=()
 world_pid="" ms_pid=""
@@ -85,7 +94,7 @@ stop_all() {
 trap stop_all INT TERM
 
 echo "swarm.sh: run $name with $landers landers on domain $domain; logs in $run_dir" >&2
-"$bin/world_node" --scenario "$resolved" --domain "$domain" --record "$record" \
+"$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" \
   --summary "$run_dir/summary.json" 2> >(tee "$run_dir/world.log" >&2) &
 world_pid=$!; pids+=("$world_pid")
 "$bin/mothership_node" --scenario "$resolved" --domain "$domain" >"$run_dir/mothership.log" 2>&1 &
@@ -93,7 +102,8 @@ ms_pid=$!; pids+=("$ms_pid")
 for ((i = 0; i < landers; i++)); do
   [ $stopping -eq 1 ] && break
   log="$run_dir/$(printf 'lander_%03d' "$i").log"
-  "$bin/lander_node" --scenario "$resolved" --id "$i" --domain "$domain" >"$log" 2>&1 &
+  # shellcheck disable=SC2086
+  "$bin/lander_node" --scenario "$resolved" --id "$i" --domain "$domain" ${lander_extra[$i]:-} >"$log" 2>&1 &
   lander_of_pid[$!]=$i; pids+=("$!")
   if (( (i + 1) % batch == 0 && i + 1 < landers )); then sleep "$interval"; fi
 done
@@ -141,5 +151,5 @@ if [ -n "$ms_code" ] && [ "$ms_code" -ne 0 ]; then
   echo "swarm.sh: mothership_node failed with code $ms_code" >&2
   exit 1
 fi
-echo "swarm.sh: run complete; recording $record, summary $run_dir/summary.json" >&2
+echo "swarm.sh: run complete; recording ${record_args[1]:-(none)}, summary $run_dir/summary.json" >&2
 exit 0

@@ -28,6 +28,10 @@ struct Args {
     /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
     #[arg(long)]
     domain: Option<u16>,
+    /// Test hook: from this step on, answer with a NaN force (a broken lander), so tests can
+    /// check that the world rejects and counts such answers.
+    #[arg(long, hide = true)]
+    nan_from_step: Option<u64>,
 }
 
 fn main() {
@@ -117,7 +121,10 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
         if last_step.is_some_and(|s| tick.step <= s) {
             continue; // a repeat of a step already answered
         }
-        let action = lander.step(&tick);
+        let mut action = lander.step(&tick);
+        if args.nan_from_step.is_some_and(|s| tick.step >= s) {
+            action.force_n = [f64::NAN, f64::INFINITY];
+        }
         last_step = Some(tick.step);
         if let Err(e) = actions.async_publish(convert::action_to_wire(&action, tick.time_ns)).await {
             tracing::warn!("lander {id}: cannot publish action for step {}: {e:?}", tick.step);

@@ -6,8 +6,9 @@ Usage: cyclone_peer.py DOMAIN OUT.json [--samples N] [--timeout S] [--idle S]
 
 Joins DDS domain DOMAIN, and until it is done
   * lists every remote writer it discovers through the builtin DCPSPublication topic, as
-    ROS names (writers of one topic with different types are listed as "A | B"): DDS topic `rt/lander_000/odom` -> `/lander_000/odom`, DDS type
-    `nav_msgs::msg::dds_::Odometry_` -> `nav_msgs/msg/Odometry`;
+    ROS names: DDS topic `rt/lander_000/odom` -> `/lander_000/odom`, DDS type
+    `nav_msgs::msg::dds_::Odometry_` -> `nav_msgs/msg/Odometry` (writers of one topic with
+    different types are listed as "A | B");
   * subscribes to `rt/clock` (rosgraph_msgs/msg/Clock, best effort, keep last 1) and to
     `rt/lander_000/odom` (nav_msgs/msg/Odometry, reliable, volatile, keep last 10) with IDL
     types defined here, independently of the Rust message definitions.

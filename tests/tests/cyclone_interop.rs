@@ -69,9 +69,10 @@ fn read_text(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| format!("<{}: {e}>", path.display()))
 }
 
-/// The last `n` lines of a log.
+/// The last `n` lines of a log, without the DDS libraries' tracing lines (which drown the
+/// launcher's and the nodes' own messages).
 fn tail(text: &str, n: usize) -> String {
-    let lines: Vec<&str> = text.lines().collect();
+    let lines: Vec<&str> = text.lines().filter(|l| !l.contains("rustdds::") && !l.contains("ros2_client::")).collect();
     lines[lines.len().saturating_sub(n)..].join("\n")
 }
 
@@ -136,7 +137,8 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
     children.swarm = Some(swarm_cmd.spawn().expect("launch_scripts/swarm.sh starts"));
 
     // 3. Both finish on their own: the peer once it has its samples, the swarm after its steps.
-    let deadline = Instant::now() + Duration::from_secs(120);
+    let limit = Duration::from_secs(120);
+    let deadline = Instant::now() + limit;
     let mut peer_status: Option<ExitStatus> = None;
     let mut swarm_status: Option<ExitStatus> = None;
     while peer_status.is_none() || swarm_status.is_none() {
@@ -148,7 +150,7 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
         }
         assert!(
             Instant::now() < deadline,
-            "not finished within 120 s (peer {peer_status:?}, swarm {swarm_status:?}); peer stderr:\n{}\nswarm log:\n{}",
+            "not finished within {limit:?} (peer {peer_status:?}, swarm {swarm_status:?}); peer stderr:\n{}\nswarm log:\n{}",
             read_text(&peer_err),
             tail(&read_text(&swarm_log), 30)
         );

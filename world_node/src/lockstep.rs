@@ -206,6 +206,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
 
     let mut counters = Counters::default();
     let mut owners: BTreeMap<LanderId, Gid> = BTreeMap::new();
+    let mut impostors_reported = std::collections::BTreeSet::new();
     let timeout = Duration::from_millis(scenario.lockstep.timeout_ms);
     let t = &scenario.telemetry;
     let flush_every = 50u64;
@@ -229,6 +230,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         // Barrier: every expected lander and the mothership, or the timeout.
         let mut answers: Vec<Option<hopswarm_proto::LanderAction>> = vec![None; n];
         let mut wire_answers: Vec<Option<LanderAction>> = vec![None; n];
+        let mut answered = vec![false; n];
         let mut pending = expected.len();
         let mut ms_answer: Option<(DomainMsAction, MothershipAction)> = None;
         let step_deadline = tokio::time::Instant::now() + timeout;
@@ -256,33 +258,47 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
                     let owner = *owners.entry(id).or_insert(writer);
                     if owner != writer {
                         counters.rejected_impostor += 1;
-                        tracing::warn!("lander {id}: action from a second writer rejected (bound to the first)");
+                        if impostors_reported.insert(id) {
+                            eprintln!(
+                                "world_node: lander {id}: a second process publishes {}; its answers are rejected \
+                                 (the topic is bound to its first writer)",
+                                names::action(id)
+                            );
+                        }
                         continue;
                     }
-                    let action = match convert::action_from_wire(&msg) {
-                        Ok(a) => a,
-                        Err(e) => {
-                            counters.rejected_non_finite += 1;
-                            tracing::warn!("lander {id}: action rejected: {e}");
-                            continue;
+                    let i = usize::from(id);
+                    // a malformed answer is no answer: the lander is not waited for any longer
+                    let close = |answered: &mut [bool], pending: &mut usize| {
+                        if msg.step == k && msg.lander_id == id && i < n && !answered[i] {
+                            answered[i] = true;
+                            *pending = pending.saturating_sub(1);
                         }
                     };
-                    match world.check_action(id, &action) {
-                        Ok(()) => {
-                            let slot = &mut answers[usize::from(id)];
-                            if slot.is_some() {
+                    let checked = convert::action_from_wire(&msg)
+                        .map_err(|_| Reject::NonFinite)
+                        .and_then(|a| world.check_action(id, &a).map(|()| a));
+                    match checked {
+                        Ok(action) => {
+                            if answered[i] {
                                 counters.duplicate_answers += 1;
                             } else {
-                                *slot = Some(action);
-                                wire_answers[usize::from(id)] = Some(msg);
+                                answered[i] = true;
+                                answers[i] = Some(action);
+                                wire_answers[i] = Some(msg);
                                 pending -= 1;
                             }
                         }
-                        Err(Reject::WrongStep) if action.step < k => {
+                        Err(Reject::WrongStep) if msg.step < k => {
                             // a late answer for a step already closed
                             counters.rejected_wrong_step += 1;
                         }
                         Err(r) => {
+                            if r == Reject::NonFinite && counters.rejected_non_finite == 0 {
+                                eprintln!(
+                                    "world_node: lander {id}: action with non-finite values rejected at step {k}"
+                                );
+                            }
                             match r {
                                 Reject::NonFinite => counters.rejected_non_finite += 1,
                                 Reject::WrongStep => counters.rejected_wrong_step += 1,
@@ -290,7 +306,10 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
                                 Reject::OutOfRange => counters.rejected_out_of_range += 1,
                                 Reject::NotExpected => counters.rejected_not_expected += 1,
                             }
-                            tracing::warn!("lander {id}: action for step {} rejected: {}", action.step, r.as_str());
+                            tracing::warn!("lander {id}: action for step {} rejected: {}", msg.step, r.as_str());
+                            if r != Reject::WrongLander && r != Reject::NotExpected {
+                                close(&mut answered, &mut pending);
+                            }
                         }
                     }
                 }
