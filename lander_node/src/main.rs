@@ -6,7 +6,6 @@
 //! the tick, never from the wall clock. Exit codes: 0 at the end of the run, 1 on a runtime
 //! failure (the world vanished), 2 on bad input.
 
-use anyhow::Context as _;
 use clap::Parser;
 use futures::StreamExt;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
@@ -70,8 +69,8 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
     let mut node = hopswarm_ros::node(&ctx, &names::lander_ns(id), "lander")?;
     let ticks = hopswarm_ros::subscription::<LanderTick>(&mut node, &names::tick(id), qos::LOCKSTEP)?;
     let actions = hopswarm_ros::publisher::<LanderAction>(&mut node, &names::action(id), qos::LOCKSTEP)?;
-    let spinner = node.spinner().context("node spinner")?;
-    let spin = tokio::spawn(spinner.spin());
+    // No spinner: it would add ros2-client's own /clock reader, and a lander needs no graph
+    // events. The node subscribes to its tick and nothing else.
 
     let mut lander = Lander::new(id, PlannerParams::from_scenario(&scenario));
     let first_wait = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
@@ -133,7 +132,6 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
     drop(stream);
     // let the last action's acknowledgement and the participant's goodbye go out
     tokio::time::sleep(Duration::from_millis(50)).await;
-    spin.abort();
     drop(actions);
     drop(ticks);
     drop(node);

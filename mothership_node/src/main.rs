@@ -6,7 +6,6 @@
 //! landers the world counts lost. Exit codes: 0 at the end of the run, 1 runtime failure,
 //! 2 bad input.
 
-use anyhow::Context as _;
 use clap::Parser;
 use futures::StreamExt;
 use hopswarm_mission::Mothership;
@@ -49,7 +48,7 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
     let mut node = hopswarm_ros::node(&ctx, names::MOTHERSHIP_NS, "mothership")?;
     let ticks = hopswarm_ros::subscription::<MothershipTick>(&mut node, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
     let actions = hopswarm_ros::publisher::<MothershipAction>(&mut node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
-    let spin = tokio::spawn(node.spinner().context("node spinner")?.spin());
+    // No spinner: it would add ros2-client's own /clock reader; the node needs no graph events.
 
     let mut ms = Mothership::new(hopswarm_world::scenario_goal(&scenario), scenario.mission.issue_step);
     let first_wait = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
@@ -112,6 +111,5 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
     };
     drop(stream);
     tokio::time::sleep(Duration::from_millis(50)).await;
-    spin.abort();
     outcome
 }

@@ -3,26 +3,43 @@
 
 Usage: cyclone_peer.py DOMAIN OUT.json [--samples N] [--timeout S] [--idle S]
                        [--odom-topic TOPIC] [--expect TOPIC ...]
+                       [--participants N] [--settle S]
 
 Joins DDS domain DOMAIN, and until it is done
   * lists every remote writer it discovers through the builtin DCPSPublication topic, as
     ROS names: DDS topic `rt/lander_000/odom` -> `/lander_000/odom`, DDS type
     `nav_msgs::msg::dds_::Odometry_` -> `nav_msgs/msg/Odometry` (writers of one topic with
     different types are listed as "A | B");
+  * records the ROS graph per remote participant: which (topic, type) pairs it writes
+    (builtin DCPSPublication) and reads (builtin DCPSSubscription). ros2-client's own
+    `ros_discovery_info` and `/parameter_events` endpoints are listed apart, as
+    "infrastructure"; any other DDS-level name (services `rq/...`, `rr/...`, plain DDS
+    topics) is kept as it is in the user lists;
   * subscribes to `rt/clock` (rosgraph_msgs/msg/Clock, best effort, keep last 1) and to
     `rt/lander_000/odom` (nav_msgs/msg/Odometry, reliable, volatile, keep last 10) with IDL
     types defined here, independently of the Rust message definitions.
 
 It prints `ready` on stdout once its readers exist, so a caller can start the swarm then.
-It stops when it has N (default 20) samples of each topic and has seen every --expect topic,
-when samples stopped arriving for --idle seconds (default 5) after the first one, or after
---timeout seconds (default 60). It then writes OUT.json:
+It stops when it has N (default 20) samples of each topic, has seen every --expect topic and
+at least --participants remote participants (default 0) and no new endpoint for --settle
+seconds (default 1), so that the graph is complete; or when samples stopped arriving for
+--idle seconds (default 5) after the first one; or after --timeout seconds (default 60).
+It then writes OUT.json:
 
     {"topics": {"/clock": "rosgraph_msgs/msg/Clock", ...},
      "dds_topics": {"rt/clock": "rosgraph_msgs::msg::dds_::Clock_", ...},
      "dds_reader_topics": {...the same for remote readers, for diagnostics...},
      "clock_ns": [...],
-     "odom": [{"stamp_ns": ..., "frame_id": ..., "child_frame_id": ..., "x": ..., "y": ...}, ...]}
+     "odom": [{"stamp_ns": ..., "frame_id": ..., "child_frame_id": ..., "x": ..., "y": ...,
+               "x_bits": ..., "y_bits": ...}, ...],
+     "graph": {"<participant key>": {
+         "writes": [["/lander_000/action", "lander_msgs/msg/LanderAction"], ...],
+         "reads": [["/lander_000/tick", "lander_msgs/msg/LanderTick"]],
+         "infrastructure_writes": [["/parameter_events", "rcl_interfaces/msg/ParameterEvent"],
+                                   ["ros_discovery_info", "rmw_dds_common/msg/ParticipantEntitiesInfo"]],
+         "infrastructure_reads": []}, ...}}
+
+(each list sorted, without duplicates; ROS names for `rt/` topics, DDS names otherwise).
 
 Exit status: 0 with samples of both topics; 1 if no remote writer was discovered at all;
 3 if writers were discovered but a topic delivered no sample (OUT.json is still written);
@@ -33,6 +50,7 @@ Exit status: 0 with samples of both topics; 1 if no remote writer was discovered
 # "types.int32" against the wrong `types` module.
 import argparse
 import json
+import struct
 import sys
 import time
 from dataclasses import dataclass
@@ -138,8 +156,37 @@ def ros_type_name(dds_type: str) -> str:
     return dds_type
 
 
+# ros2-client's own endpoints, not the application's: the graph bookkeeping of every
+# participant, and the /parameter_events writer that ros2-client 0.12 gives every Node
+# unconditionally (as rclcpp does).
+INFRASTRUCTURE_TOPICS = ("ros_discovery_info", "rt/parameter_events")
+
+
+def graph_entry(dds_topic: str, dds_type: str) -> tuple[bool, tuple[str, str]]:
+    """(is infrastructure, (topic, type)) for one endpoint, with ROS names where they apply."""
+    ros = ros_topic_name(dds_topic)
+    return dds_topic in INFRASTRUCTURE_TOPICS, (ros if ros is not None else dds_topic, ros_type_name(dds_type))
+
+
+def f64_bits(x: float) -> int:
+    return struct.unpack("<Q", struct.pack("<d", x))[0]
+
+
 def stamp_ns(t: Time) -> int:
     return t.sec * 1_000_000_000 + t.nanosec
+
+
+def add_to_graph(graph: dict, participant: str, kind: str, dds_topic: str, dds_type: str) -> bool:
+    """Record one endpoint of `participant` (`kind` "writes" or "reads"); True if it is new."""
+    infra, pair = graph_entry(dds_topic, dds_type)
+    lists = graph.setdefault(
+        participant, {"writes": set(), "reads": set(), "infrastructure_writes": set(), "infrastructure_reads": set()}
+    )
+    bucket = lists[("infrastructure_" + kind) if infra else kind]
+    if pair in bucket:
+        return False
+    bucket.add(pair)
+    return True
 
 
 def main() -> int:
@@ -151,6 +198,8 @@ def main() -> int:
     ap.add_argument("--idle", type=float, default=5.0, help="stop this long after the last sample")
     ap.add_argument("--odom-topic", default="/lander_000/odom")
     ap.add_argument("--expect", action="append", default=[], help="ROS topic that must be discovered first")
+    ap.add_argument("--participants", type=int, default=0, help="remote participants to discover first")
+    ap.add_argument("--settle", type=float, default=1.0, help="and then no new endpoint for this long")
     args = ap.parse_args()
     if not 0 <= args.domain <= 232:
         print(f"cyclone_peer: domain {args.domain} out of range 0..=232", file=sys.stderr)
@@ -182,6 +231,9 @@ def main() -> int:
     topics: dict[str, str] = {}
     dds_topics: dict[str, str] = {}
     participants: set[str] = set()
+    # participant key -> "writes" / "reads" / "infrastructure_writes" / "infrastructure_reads" -> pairs
+    graph: dict[str, dict[str, set[tuple[str, str]]]] = {}
+    last_endpoint = time.monotonic()
     clock_ns: list[int] = []
     odom: list[dict] = []
     started = time.monotonic()
@@ -192,12 +244,16 @@ def main() -> int:
             # Samples without data report a writer that went away (instance disposed).
             if not ep.sample_info.valid_data or ep.topic_name is None or ep.participant_key == own:
                 continue
-            participants.add(str(ep.participant_key))
             writer_types.setdefault(ep.topic_name, set()).add(ep.type_name)
+            if add_to_graph(graph, str(ep.participant_key), "writes", ep.topic_name, ep.type_name):
+                last_endpoint = time.monotonic()
         for ep in subscriptions.take(N=256):
             if not ep.sample_info.valid_data or ep.topic_name is None or ep.participant_key == own:
                 continue
             reader_types.setdefault(ep.topic_name, set()).add(ep.type_name)
+            if add_to_graph(graph, str(ep.participant_key), "reads", ep.topic_name, ep.type_name):
+                last_endpoint = time.monotonic()
+        participants = set(graph)
         dds_topics = {k: " | ".join(sorted(v)) for k, v in writer_types.items()}
         topics = {
             ros_topic_name(k): " | ".join(sorted(ros_type_name(t) for t in v))
@@ -218,6 +274,10 @@ def main() -> int:
                         "child_frame_id": s.child_frame_id,
                         "x": s.pose.pose.position.x,
                         "y": s.pose.pose.position.y,
+                        # the IEEE-754 bits too, for an exact comparison whatever the reader's
+                        # float parser does
+                        "x_bits": f64_bits(s.pose.pose.position.x),
+                        "y_bits": f64_bits(s.pose.pose.position.y),
                     }
                 )
                 got = True
@@ -228,6 +288,8 @@ def main() -> int:
             len(clock_ns) >= args.samples
             and len(odom) >= args.samples
             and all(t in topics for t in args.expect)
+            and len(participants) >= args.participants
+            and now - last_endpoint >= args.settle
         ):
             reason = "enough samples"
             break
@@ -247,15 +309,25 @@ def main() -> int:
                 "dds_reader_topics": {k: " | ".join(sorted(v)) for k, v in sorted(reader_types.items())},
                 "clock_ns": clock_ns,
                 "odom": odom,
+                "graph": {
+                    key: {kind: sorted(pairs) for kind, pairs in sorted(lists.items())}
+                    for key, lists in sorted(graph.items())
+                },
             },
             f,
             indent=1,
         )
     print(
         f"cyclone_peer: stopped after {elapsed:.1f} s ({reason}): {len(participants)} remote participants, "
-        f"{len(topics)} ROS topics, {len(clock_ns)} clock and {len(odom)} odom samples",
+        f"{len(topics)} ROS topics, {len(clock_ns)} clock and {len(odom)} odom samples; "
+        f"last new endpoint {last_endpoint - started:.1f} s after start",
         file=sys.stderr,
     )
+    if len(participants) < args.participants:
+        print(
+            f"cyclone_peer: saw only {len(participants)} of {args.participants} expected remote participants",
+            file=sys.stderr,
+        )
     for name, ty in sorted(topics.items()):
         if " | " in ty:
             print(f"cyclone_peer: writers of {name} disagree on its type: {ty}", file=sys.stderr)

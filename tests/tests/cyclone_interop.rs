@@ -4,6 +4,11 @@
 //! and `/clock` as published by the Rust nodes. The decoded values must equal the run's own
 //! recording bit for bit.
 //!
+//! The same run proves, from the ROS graph as Cyclone DDS discovered it (every remote
+//! participant's readers and writers), that a lander subscribes to nothing but its own tick
+//! (the mission reaches it inside the tick) and publishes nothing but its own action, that the
+//! mothership reads only its tick, and that only the world reads the landers' actions.
+//!
 //! The peer (`tests/python/cyclone_peer.py`) starts first so that its readers exist before the
 //! world starts stepping; the swarm then runs long enough (3000 steps, a few seconds) for the
 //! peer to collect its samples.
@@ -17,8 +22,9 @@ use std::time::{Duration, Instant};
 use hopswarm_msgs::nav_msgs::Odometry;
 use hopswarm_msgs::rosgraph_msgs::Clock;
 use hopswarm_tests::{bin, domain_for, messages, root, venv_python};
+use serde_json::Value;
 
-const LANDERS: &str = "10";
+const LANDERS: u32 = 10;
 const STEPS: &str = "3000";
 /// Samples of each topic the peer collects before it stops.
 const SAMPLES: usize = 50;
@@ -31,6 +37,14 @@ const EXPECTED_TOPICS: [(&str, &str); 4] = [
     ("/swarm/metrics", "lander_msgs/msg/SwarmMetrics"),
     ("/lander_003/tick", "lander_msgs/msg/LanderTick"),
 ];
+/// Remote participants of the run: the world, the mothership and one per lander.
+const PARTICIPANTS: usize = 2 + LANDERS as usize;
+/// ros2-client's graph topic, which every participant may write and read besides its own
+/// topics; the peer lists it apart, as infrastructure.
+const DISCOVERY_INFO: (&str, &str) = ("ros_discovery_info", "rmw_dds_common/msg/ParticipantEntitiesInfo");
+/// The writer ros2-client 0.12 creates for every Node unconditionally (`Node::new`; rclcpp
+/// nodes have one too); the peer lists it as infrastructure. Nobody may read it.
+const PARAMETER_EVENTS: (&str, &str) = ("/parameter_events", "rcl_interfaces/msg/ParameterEvent");
 
 /// The peer and the launcher; whatever is still running when this is dropped (a failed
 /// assertion, a timeout) is stopped.
@@ -102,6 +116,12 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
         "5",
         "--odom-topic",
         ODOM_TOPIC,
+        // wait for every participant's endpoints, so that the graph below is complete (a lost
+        // discovery packet is resent after a RustDDS heartbeat, at most 1 s apart)
+        "--participants",
+        &PARTICIPANTS.to_string(),
+        "--settle",
+        "2",
     ]);
     for (topic, _) in EXPECTED_TOPICS {
         peer_cmd.args(["--expect", topic]);
@@ -126,7 +146,7 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
     let mut swarm_cmd = Command::new(root().join("launch_scripts/swarm.sh"));
     swarm_cmd
         .arg(root().join("scenarios/coverage.toml"))
-        .args(["--landers", LANDERS, "--steps", STEPS, "--domain", &domain.to_string(), "--no-build"])
+        .args(["--landers", &LANDERS.to_string(), "--steps", STEPS, "--domain", &domain.to_string(), "--no-build"])
         .arg("--run-dir")
         .arg(&run_dir)
         .env("HOPSWARM_LOG", "error")
@@ -167,12 +187,16 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
     eprint!("{peer_stderr}");
 
     // 4. What the peer saw.
-    let report = Json::parse(&read_text(&peer_json))
+    let report: Value = serde_json::from_str(&read_text(&peer_json))
         .unwrap_or_else(|e| panic!("peer output {} is not JSON: {e}; stderr:\n{peer_stderr}", peer_json.display()));
-    let topics: BTreeMap<&str, &str> =
-        report.get("topics").as_object().iter().map(|(name, ty)| (name.as_str(), ty.as_str())).collect();
+    let topics: BTreeMap<String, String> = serde_json::from_value(field(&report, "topics").clone())
+        .unwrap_or_else(|e| panic!("peer report: \"topics\" is not a map of strings: {e}"));
     for (topic, ty) in EXPECTED_TOPICS {
-        assert_eq!(topics.get(topic).copied(), Some(ty), "topic {topic} as listed by Cyclone DDS; all: {topics:#?}");
+        assert_eq!(
+            topics.get(topic).map(String::as_str),
+            Some(ty),
+            "topic {topic} as listed by Cyclone DDS; all: {topics:#?}"
+        );
     }
 
     let scenario_text = read_text(&run_dir.join("scenario.toml"));
@@ -181,7 +205,8 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
     assert!(dt_ns > 0);
     let mcap = run_dir.join("run.mcap");
 
-    let clock_ns: Vec<u64> = report.get("clock_ns").as_array().iter().map(Json::as_u64).collect();
+    let clock_ns: Vec<u64> = serde_json::from_value(field(&report, "clock_ns").clone())
+        .unwrap_or_else(|e| panic!("peer report: \"clock_ns\" is not a list of u64: {e}"));
     assert!(clock_ns.len() >= MIN_SAMPLES, "only {} /clock samples: {clock_ns:?}", clock_ns.len());
     for c in &clock_ns {
         assert_eq!(c % dt_ns, 0, "/clock {c} ns is not a whole multiple of dt = {dt_ns} ns: {clock_ns:?}");
@@ -195,7 +220,7 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
         assert!(recorded_clock.contains(c), "/clock {c} ns seen by Cyclone DDS is not in the recording");
     }
 
-    let odom = report.get("odom").as_array();
+    let odom = field(&report, "odom").as_array().unwrap_or_else(|| panic!("peer report: \"odom\" is not a list"));
     assert!(odom.len() >= MIN_SAMPLES, "only {} {ODOM_TOPIC} samples", odom.len());
     let recorded: BTreeSet<(u64, u64, u64)> = messages(&mcap, ODOM_TOPIC)
         .iter()
@@ -208,10 +233,11 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
     assert!(!recorded.is_empty(), "no {ODOM_TOPIC} in {}", mcap.display());
     let mut last_stamp = None;
     for o in odom {
-        let stamp = o.get("stamp_ns").as_u64();
-        let (x, y) = (o.get("x").as_f64(), o.get("y").as_f64());
-        assert_eq!(o.get("frame_id").as_str(), "map", "odom header.frame_id");
-        assert_eq!(o.get("child_frame_id").as_str(), "lander_000/base_link", "odom child_frame_id");
+        let stamp = u64_field(o, "stamp_ns");
+        // exact bits as the peer read them (serde_json's default float parsing may be 1 ulp off)
+        let (x, y) = (f64::from_bits(u64_field(o, "x_bits")), f64::from_bits(u64_field(o, "y_bits")));
+        assert_eq!(field(o, "frame_id").as_str(), Some("map"), "odom header.frame_id");
+        assert_eq!(field(o, "child_frame_id").as_str(), Some("lander_000/base_link"), "odom child_frame_id");
         assert!(
             recorded.contains(&(stamp, x.to_bits(), y.to_bits())),
             "odom seen by Cyclone DDS (stamp {stamp} ns, x {x}, y {y}) matches no recorded {ODOM_TOPIC} message"
@@ -219,232 +245,210 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
         assert!(last_stamp < Some(stamp), "odom stamps not strictly increasing at {stamp} ns");
         last_stamp = Some(stamp);
     }
+
+    // 5. The ROS graph.
+    let graph = parse_graph(field(&report, "graph"));
+    check_graph(&graph);
+    eprintln!("cyclone_interop: the ROS graph as Cyclone DDS saw it:");
+    for (key, p) in &graph {
+        eprintln!("{}", describe(key, p));
+    }
     eprintln!(
-        "cyclone_interop: {} ROS topics listed, {} /clock and {} odom samples match the recording; {:.1} s",
+        "cyclone_interop: {} ROS topics listed, {} /clock and {} odom samples match the recording, \
+         graph of {} participants as required; {:.1} s",
         topics.len(),
         clock_ns.len(),
         odom.len(),
+        graph.len(),
         started.elapsed().as_secs_f64()
     );
 }
 
-/// Just enough JSON to read the peer's report (the test crate has no JSON dependency).
-/// Numbers keep their text, so floats parse exactly (Python writes the shortest round trip).
-#[derive(Debug, Clone, PartialEq)]
-enum Json {
-    Null,
-    Bool(bool),
-    Number(String),
-    String(String),
-    Array(Vec<Json>),
-    Object(Vec<(String, Json)>),
+/// A field of a JSON object; panics (naming it) if absent.
+fn field<'a>(v: &'a Value, key: &str) -> &'a Value {
+    v.get(key).unwrap_or_else(|| panic!("peer report: no field {key:?} in {v}"))
 }
 
-impl Json {
-    fn parse(text: &str) -> Result<Json, String> {
-        let mut p = Parser { s: text.as_bytes(), i: 0 };
-        let v = p.value()?;
-        p.ws();
-        if p.i != p.s.len() {
-            return Err(format!("trailing text at byte {}", p.i));
-        }
-        Ok(v)
-    }
+fn u64_field(v: &Value, key: &str) -> u64 {
+    field(v, key).as_u64().unwrap_or_else(|| panic!("peer report: {key:?} is not a u64 in {v}"))
+}
 
-    /// A field of an object; panics (with the path) if absent.
-    fn get(&self, key: &str) -> &Json {
-        match self {
-            Json::Object(fields) => fields
-                .iter()
-                .find(|(k, _)| k == key)
-                .map(|(_, v)| v)
-                .unwrap_or_else(|| panic!("peer report: no field {key:?} in {self:?}")),
-            other => panic!("peer report: expected an object with {key:?}, got {other:?}"),
-        }
-    }
+/// (topic, ROS type) of one endpoint.
+type Endpoint = (String, String);
 
-    fn as_object(&self) -> &[(String, Json)] {
-        match self {
-            Json::Object(fields) => fields,
-            other => panic!("peer report: expected an object, got {other:?}"),
-        }
-    }
+/// One remote participant's endpoints, as the peer reports them.
+#[derive(Debug, Default)]
+struct Participant {
+    writes: BTreeSet<Endpoint>,
+    reads: BTreeSet<Endpoint>,
+    /// ros2-client's own endpoints: `ros_discovery_info` (graph bookkeeping) and the
+    /// `/parameter_events` writer.
+    infrastructure_writes: BTreeSet<Endpoint>,
+    infrastructure_reads: BTreeSet<Endpoint>,
+}
 
-    fn as_array(&self) -> &[Json] {
-        match self {
-            Json::Array(items) => items,
-            other => panic!("peer report: expected an array, got {other:?}"),
-        }
-    }
-
-    fn as_str(&self) -> &str {
-        match self {
-            Json::String(s) => s,
-            other => panic!("peer report: expected a string, got {other:?}"),
-        }
-    }
-
-    fn as_u64(&self) -> u64 {
-        match self {
-            Json::Number(n) => n.parse().unwrap_or_else(|e| panic!("peer report: {n} is not a u64: {e}")),
-            other => panic!("peer report: expected an integer, got {other:?}"),
-        }
-    }
-
-    fn as_f64(&self) -> f64 {
-        match self {
-            Json::Number(n) => n.parse().unwrap_or_else(|e| panic!("peer report: {n} is not a number: {e}")),
-            other => panic!("peer report: expected a number, got {other:?}"),
-        }
+impl Participant {
+    fn writes_topic(&self, topic: &str) -> bool {
+        self.writes.iter().any(|(t, _)| t == topic)
     }
 }
 
-struct Parser<'a> {
-    s: &'a [u8],
-    i: usize,
+fn parse_graph(v: &Value) -> BTreeMap<String, Participant> {
+    let raw: BTreeMap<String, BTreeMap<String, BTreeSet<Endpoint>>> = serde_json::from_value(v.clone())
+        .unwrap_or_else(|e| panic!("peer report: \"graph\" is not participant -> kind -> [[topic, type]]: {e}\n{v}"));
+    raw.into_iter()
+        .map(|(key, mut kinds)| {
+            let mut take = |kind: &str| {
+                kinds.remove(kind).unwrap_or_else(|| panic!("peer report: participant {key} has no {kind:?} list"))
+            };
+            let p = Participant {
+                writes: take("writes"),
+                reads: take("reads"),
+                infrastructure_writes: take("infrastructure_writes"),
+                infrastructure_reads: take("infrastructure_reads"),
+            };
+            assert!(kinds.is_empty(), "peer report: participant {key} has unknown lists {:?}", kinds.keys());
+            (key, p)
+        })
+        .collect()
 }
 
-impl Parser<'_> {
-    fn ws(&mut self) {
-        while self.s.get(self.i).is_some_and(u8::is_ascii_whitespace) {
-            self.i += 1;
-        }
+fn list(endpoints: &BTreeSet<Endpoint>) -> String {
+    if endpoints.is_empty() {
+        return "(none)".into();
+    }
+    endpoints.iter().map(|(t, ty)| format!("{t} [{ty}]")).collect::<Vec<_>>().join(", ")
+}
+
+/// A participant's full read/write lists, for messages.
+fn describe(key: &str, p: &Participant) -> String {
+    format!(
+        "participant {key}\n  writes: {}\n  reads: {}\n  infrastructure writes: {}\n  infrastructure reads: {}",
+        list(&p.writes),
+        list(&p.reads),
+        list(&p.infrastructure_writes),
+        list(&p.infrastructure_reads)
+    )
+}
+
+fn describe_all(graph: &BTreeMap<String, Participant>) -> String {
+    graph.iter().map(|(k, p)| describe(k, p)).collect::<Vec<_>>().join("\n")
+}
+
+/// `/lander_NNN{suffix}` -> NNN (three digits).
+fn lander_topic_id(topic: &str, suffix: &str) -> Option<u32> {
+    let digits = topic.strip_prefix("/lander_")?.strip_suffix(suffix)?;
+    (digits.len() == 3 && digits.bytes().all(|b| b.is_ascii_digit())).then(|| digits.parse().ok()).flatten()
+}
+
+fn endpoint(topic: impl Into<String>, ty: &str) -> Endpoint {
+    (topic.into(), ty.to_string())
+}
+
+fn check_graph(graph: &BTreeMap<String, Participant>) {
+    assert_eq!(
+        graph.len(),
+        PARTICIPANTS,
+        "expected {PARTICIPANTS} remote participants (world, mothership, {LANDERS} landers); the graph:\n{}",
+        describe_all(graph)
+    );
+    // Infrastructure: ros2-client's graph topic both ways, and its /parameter_events writer.
+    let infra_writes = BTreeSet::from([
+        endpoint(DISCOVERY_INFO.0, DISCOVERY_INFO.1),
+        endpoint(PARAMETER_EVENTS.0, PARAMETER_EVENTS.1),
+    ]);
+    let infra_reads = BTreeSet::from([endpoint(DISCOVERY_INFO.0, DISCOVERY_INFO.1)]);
+    for (key, p) in graph {
+        assert!(
+            p.infrastructure_writes.is_subset(&infra_writes) && p.infrastructure_reads.is_subset(&infra_reads),
+            "infrastructure endpoints other than {} writers and readers and {} writers\n{}",
+            DISCOVERY_INFO.0,
+            PARAMETER_EVENTS.0,
+            describe(key, p)
+        );
     }
 
-    fn eat(&mut self, b: u8) -> bool {
-        self.ws();
-        let hit = self.s.get(self.i) == Some(&b);
-        if hit {
-            self.i += 1;
+    // Exactly one participant per lander id writes that lander's action, and nothing else does.
+    let mut landers: BTreeMap<u32, Vec<&str>> = BTreeMap::new();
+    for (key, p) in graph {
+        let ids: BTreeSet<u32> = p.writes.iter().filter_map(|(t, _)| lander_topic_id(t, "/action")).collect();
+        assert!(ids.len() <= 1, "a participant writes the actions of several landers {ids:?}\n{}", describe(key, p));
+        if let Some(&id) = ids.first() {
+            landers.entry(id).or_default().push(key);
         }
-        hit
+    }
+    let writers: usize = landers.values().map(Vec::len).sum();
+    assert_eq!(
+        writers,
+        LANDERS as usize,
+        "expected {LANDERS} participants writing a /lander_NNN/action topic, got {writers}: {landers:?}; the graph:\n{}",
+        describe_all(graph)
+    );
+    assert_eq!(
+        landers.keys().copied().collect::<Vec<_>>(),
+        (0..LANDERS).collect::<Vec<_>>(),
+        "lander ids writing /lander_NNN/action: {landers:?}; the graph:\n{}",
+        describe_all(graph)
+    );
+    for (id, keys) in &landers {
+        assert_eq!(keys.len(), 1, "lander {id:03}'s action written by several participants {keys:?}");
     }
 
-    fn expect(&mut self, b: u8) -> Result<(), String> {
-        if self.eat(b) {
-            Ok(())
+    // Each lander reads its own tick and writes its own action, and nothing else.
+    for (id, keys) in &landers {
+        let key = keys[0];
+        let p = &graph[key];
+        let ns = format!("/lander_{id:03}");
+        assert_eq!(
+            p.reads,
+            BTreeSet::from([endpoint(format!("{ns}/tick"), "lander_msgs/msg/LanderTick")]),
+            "lander {id:03} must read {ns}/tick [lander_msgs/msg/LanderTick] and no other user topic\n{}",
+            describe(key, p)
+        );
+        assert_eq!(
+            p.writes,
+            BTreeSet::from([endpoint(format!("{ns}/action"), "lander_msgs/msg/LanderAction")]),
+            "lander {id:03} must write {ns}/action [lander_msgs/msg/LanderAction] and no other user topic\n{}",
+            describe(key, p)
+        );
+    }
+
+    // The mothership reads only its tick.
+    let motherships: Vec<(&String, &Participant)> =
+        graph.iter().filter(|(_, p)| p.writes_topic("/mothership/action")).collect();
+    assert_eq!(
+        motherships.len(),
+        1,
+        "expected one participant writing /mothership/action; the graph:\n{}",
+        describe_all(graph)
+    );
+    let (ms_key, ms) = motherships[0];
+    assert_eq!(
+        ms.reads,
+        BTreeSet::from([endpoint("/mothership/tick", "lander_msgs/msg/MothershipTick")]),
+        "the mothership must read /mothership/tick [lander_msgs/msg/MothershipTick] and no other user topic\n{}",
+        describe(ms_key, ms)
+    );
+
+    // Only the world (the /clock writer) reads the landers' actions, and it reads all of them.
+    let worlds: Vec<&String> = graph.iter().filter(|(_, p)| p.writes_topic("/clock")).map(|(k, _)| k).collect();
+    assert_eq!(worlds.len(), 1, "expected one participant writing /clock; the graph:\n{}", describe_all(graph));
+    let world = worlds[0];
+    for (key, p) in graph {
+        let reads_actions: BTreeSet<u32> = p.reads.iter().filter_map(|(t, _)| lander_topic_id(t, "/action")).collect();
+        if key == world {
+            assert_eq!(
+                reads_actions,
+                (0..LANDERS).collect::<BTreeSet<_>>(),
+                "the world must read every lander's action\n{}",
+                describe(key, p)
+            );
         } else {
-            Err(format!("expected '{}' at byte {}", b as char, self.i))
+            assert!(
+                reads_actions.is_empty(),
+                "only the world (participant {world}) may read /lander_NNN/action topics\n{}",
+                describe(key, p)
+            );
         }
     }
-
-    fn literal(&mut self, word: &str, v: Json) -> Result<Json, String> {
-        if self.s[self.i..].starts_with(word.as_bytes()) {
-            self.i += word.len();
-            Ok(v)
-        } else {
-            Err(format!("unexpected text at byte {}", self.i))
-        }
-    }
-
-    fn value(&mut self) -> Result<Json, String> {
-        self.ws();
-        match self.s.get(self.i).copied() {
-            None => Err("unexpected end".into()),
-            Some(b'{') => {
-                self.i += 1;
-                let mut fields = Vec::new();
-                if !self.eat(b'}') {
-                    loop {
-                        self.ws();
-                        let k = self.string()?;
-                        self.expect(b':')?;
-                        fields.push((k, self.value()?));
-                        if self.eat(b'}') {
-                            break;
-                        }
-                        self.expect(b',')?;
-                    }
-                }
-                Ok(Json::Object(fields))
-            }
-            Some(b'[') => {
-                self.i += 1;
-                let mut items = Vec::new();
-                if !self.eat(b']') {
-                    loop {
-                        items.push(self.value()?);
-                        if self.eat(b']') {
-                            break;
-                        }
-                        self.expect(b',')?;
-                    }
-                }
-                Ok(Json::Array(items))
-            }
-            Some(b'"') => Ok(Json::String(self.string()?)),
-            Some(b't') => self.literal("true", Json::Bool(true)),
-            Some(b'f') => self.literal("false", Json::Bool(false)),
-            Some(b'n') => self.literal("null", Json::Null),
-            Some(b'-' | b'0'..=b'9') => {
-                let start = self.i;
-                while self.s.get(self.i).is_some_and(|b| b.is_ascii_digit() || b"+-.eE".contains(b)) {
-                    self.i += 1;
-                }
-                Ok(Json::Number(String::from_utf8_lossy(&self.s[start..self.i]).into_owned()))
-            }
-            Some(b) => Err(format!("unexpected '{}' at byte {}", b as char, self.i)),
-        }
-    }
-
-    fn hex4(&mut self) -> Result<u32, String> {
-        let h = self.s.get(self.i..self.i + 4).ok_or("short \\u escape")?;
-        self.i += 4;
-        u32::from_str_radix(std::str::from_utf8(h).map_err(|e| e.to_string())?, 16).map_err(|e| e.to_string())
-    }
-
-    fn string(&mut self) -> Result<String, String> {
-        if self.s.get(self.i) != Some(&b'"') {
-            return Err(format!("expected a string at byte {}", self.i));
-        }
-        self.i += 1;
-        let mut out = Vec::new();
-        loop {
-            let b = *self.s.get(self.i).ok_or("unterminated string")?;
-            self.i += 1;
-            match b {
-                b'"' => return String::from_utf8(out).map_err(|e| e.to_string()),
-                b'\\' => {
-                    let e = *self.s.get(self.i).ok_or("unterminated escape")?;
-                    self.i += 1;
-                    let c = match e {
-                        b'"' => '"',
-                        b'\\' => '\\',
-                        b'/' => '/',
-                        b'b' => '\u{8}',
-                        b'f' => '\u{c}',
-                        b'n' => '\n',
-                        b'r' => '\r',
-                        b't' => '\t',
-                        b'u' => {
-                            let mut cp = self.hex4()?;
-                            if (0xd800..0xdc00).contains(&cp) && self.s[self.i..].starts_with(b"\\u") {
-                                self.i += 2;
-                                let low = self.hex4()?;
-                                cp = 0x10000 + ((cp - 0xd800) << 10) + (low.wrapping_sub(0xdc00) & 0x3ff);
-                            }
-                            char::from_u32(cp).unwrap_or('\u{fffd}')
-                        }
-                        other => return Err(format!("bad escape \\{}", other as char)),
-                    };
-                    out.extend_from_slice(c.encode_utf8(&mut [0; 4]).as_bytes());
-                }
-                _ => out.push(b),
-            }
-        }
-    }
-}
-
-#[test]
-fn the_report_parser_reads_what_python_writes() {
-    let v = Json::parse(r#"{"a": [1, -2.5e-3, 4.761346105428748], "b\u00e9\ud83d\ude00": "x\"y\\", "c": {}, "d": [], "e": [true, false, null]}"#)
-        .expect("valid JSON");
-    let a = v.get("a").as_array();
-    assert_eq!(a[0].as_u64(), 1);
-    assert_eq!(a[1].as_f64(), -2.5e-3);
-    assert_eq!(a[2].as_f64().to_bits(), 4.761346105428748f64.to_bits());
-    assert_eq!(v.get("b\u{e9}\u{1f600}").as_str(), "x\"y\\");
-    assert!(v.get("c").as_object().is_empty() && v.get("d").as_array().is_empty());
-    assert_eq!(v.get("e"), &Json::Array(vec![Json::Bool(true), Json::Bool(false), Json::Null]));
-    assert!(Json::parse("[1,").is_err() && Json::parse("{} x").is_err());
 }

@@ -190,29 +190,34 @@ pub fn plan(
     let heard: Vec<&Beacon> = neighbours.iter().filter(|b| b.lander_id != own_id).collect();
     let critical = critical_neighbours(p, position_m, &heard);
     let keep2 = keep * keep;
-    let ok = |f: V2| {
-        let x = predict(p, position_m, velocity_m_s, f);
-        critical.iter().all(|b| {
-            let d2 = dist2(x, b.position_m);
-            d2 <= keep2 || d2 <= dist2(position_m, b.position_m)
-        })
-    };
-    if ok(free.force_n) {
-        return free;
-    }
-    let scaled = |s: f64| [free.force_n[0] * s, free.force_n[1] * s];
-    if ok([0.0, 0.0]) {
-        // largest admissible fraction of the free force, by bisection
-        let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        for _ in 0..30 {
-            let mid = 0.5 * (lo + hi);
-            if ok(scaled(mid)) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
+    // The predicted position is affine in the force: x(s) = x0 + s d for the force s F. Each
+    // critical neighbour b allows |x(s) - b|^2 <= L = max(keep^2, |x - b|^2): a quadratic in s.
+    let x0 = predict(p, position_m, velocity_m_s, [0.0, 0.0]);
+    let x1 = predict(p, position_m, velocity_m_s, free.force_n);
+    let d = [x1[0] - x0[0], x1[1] - x0[1]];
+    let dd = d[0] * d[0] + d[1] * d[1];
+    let mut s_max = 1.0f64;
+    let mut coasting_breaks = false;
+    for b in &critical {
+        let limit = keep2.max(dist2(position_m, b.position_m));
+        let e = [x0[0] - b.position_m[0], x0[1] - b.position_m[1]];
+        let ee = e[0] * e[0] + e[1] * e[1];
+        if ee > limit {
+            coasting_breaks = true;
+            break;
         }
-        return Plan { force_n: scaled(lo), degree: free.degree };
+        if dist2(x1, b.position_m) <= limit || dd == 0.0 {
+            continue;
+        }
+        let ed = e[0] * d[0] + e[1] * d[1];
+        let disc = (ed * ed - dd * (ee - limit)).max(0.0);
+        s_max = s_max.min(((-ed + disc.sqrt()) / dd).clamp(0.0, 1.0));
+    }
+    if !coasting_breaks {
+        if s_max >= 1.0 {
+            return free;
+        }
+        return Plan { force_n: [free.force_n[0] * s_max, free.force_n[1] * s_max], degree: free.degree };
     }
     // coasting alone breaks a link: brake (full force against the velocity)
     let v = velocity_m_s;
