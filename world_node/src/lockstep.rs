@@ -1,5 +1,6 @@
 //! The world's lockstep loop over ROS 2, with recording.
 
+use crate::recording::Rec;
 use crate::views::{self, Counters};
 use crate::Args;
 use anyhow::Context as _;
@@ -18,8 +19,6 @@ use hopswarm_scenario::Scenario;
 use hopswarm_world::{Reject, World};
 use ros2_client::{Gid, Node, Publisher};
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::BufWriter;
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 use tokio::sync::mpsc;
@@ -42,34 +41,15 @@ struct Out<M: RosMessage> {
     channel: Option<Channel>,
 }
 
-struct Rec {
-    recorder: Option<Recorder<BufWriter<File>>>,
-}
-
-impl Rec {
-    fn channel<M: RosMessage>(&mut self, topic: &str, q: QosDesc) -> anyhow::Result<Option<Channel>> {
-        match &mut self.recorder {
-            Some(r) => Ok(Some(r.channel::<M>(topic, q)?)),
-            None => Ok(None),
-        }
-    }
-    fn write<M: RosMessage>(&mut self, ch: Option<Channel>, t: u64, m: &M) -> anyhow::Result<()> {
-        if let (Some(r), Some(ch)) = (&mut self.recorder, ch) {
-            r.write(ch, t, m)?;
-        }
-        Ok(())
-    }
-}
-
 fn out<M: RosMessage>(node: &mut Node, rec: &mut Rec, topic: &str, q: QosDesc) -> anyhow::Result<Out<M>> {
     Ok(Out { publisher: hopswarm_ros::publisher::<M>(node, topic, q)?, channel: rec.channel::<M>(topic, q)? })
 }
 
 impl<M: RosMessage> Out<M> {
     /// Publish and record `m` at sim time `t`.
-    async fn send(&self, rec: &mut Rec, t: u64, m: M) -> anyhow::Result<()> {
+    fn send(&self, rec: &mut Rec, t: u64, m: M) -> anyhow::Result<()> {
         rec.write(self.channel, t, &m)?;
-        if let Err(e) = self.publisher.async_publish(m).await {
+        if let Err(e) = self.publisher.publish(m) {
             tracing::warn!("publish failed: {e:?}");
         }
         Ok(())
@@ -100,12 +80,10 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     };
     let n = world.lander_count();
     let domain = hopswarm_ros::domain_id(args.domain)?;
-    let mut rec = Rec {
-        recorder: match &args.record {
-            Some(p) => Some(Recorder::create(p, &metadata(&scenario))?),
-            None => None,
-        },
-    };
+    let mut rec = Rec::new(match &args.record {
+        Some(p) => Some(Recorder::create(p, &metadata(&scenario))?),
+        None => None,
+    });
 
     let ctx = hopswarm_ros::context(domain)?;
     let mut node = hopswarm_ros::node(&ctx, "/", "world")?;
@@ -131,6 +109,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     let markers = out::<MarkerArray>(&mut node, &mut rec, names::MARKERS, qos::TELEMETRY)?;
     let diagnostics = out::<DiagnosticArray>(&mut node, &mut rec, names::DIAGNOSTICS, qos::TELEMETRY)?;
 
+    rec.start();
     let spinner = node.spinner().context("node spinner")?;
     let spin = tokio::spawn(spinner.spin());
 
@@ -219,13 +198,11 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         let k = world.step();
         let now_ns = world.time_ns();
         let expected = world.expected_landers();
-        clock
-            .send(&mut rec, now_ns, Clock { clock: hopswarm_msgs::builtin_interfaces::Time::from_nanos(now_ns) })
-            .await?;
+        clock.send(&mut rec, now_ns, Clock { clock: hopswarm_msgs::builtin_interfaces::Time::from_nanos(now_ns) })?;
         for &id in &expected {
-            ticks[usize::from(id)].send(&mut rec, now_ns, convert::tick_to_wire(&world.lander_tick(id))).await?;
+            ticks[usize::from(id)].send(&mut rec, now_ns, convert::tick_to_wire(&world.lander_tick(id)))?;
         }
-        ms_tick.send(&mut rec, now_ns, convert::ms_tick_to_wire(&world.mothership_tick())).await?;
+        ms_tick.send(&mut rec, now_ns, convert::ms_tick_to_wire(&world.mothership_tick()))?;
 
         // Barrier: every expected lander and the mothership, or the timeout.
         let mut answers: Vec<Option<hopswarm_proto::LanderAction>> = vec![None; n];
@@ -340,23 +317,21 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         }
 
         let after_ns = world.time_ns();
-        tf.send(&mut rec, after_ns, views::tf(&world, after_ns)).await?;
+        tf.send(&mut rec, after_ns, views::tf(&world, after_ns))?;
         if k % t.odom_every == 0 {
             for (i, b) in world.bodies().iter().enumerate() {
-                odoms[i].send(&mut rec, after_ns, views::odom(i as LanderId, b, after_ns)).await?;
+                odoms[i].send(&mut rec, after_ns, views::odom(i as LanderId, b, after_ns))?;
             }
         }
-        metrics.send(&mut rec, after_ns, convert::metrics_to_wire(&outcome.metrics, after_ns)).await?;
+        metrics.send(&mut rec, after_ns, convert::metrics_to_wire(&outcome.metrics, after_ns))?;
         if k % t.markers_every == 0 || world.is_done() {
-            markers.send(&mut rec, after_ns, views::markers(&world, after_ns)).await?;
+            markers.send(&mut rec, after_ns, views::markers(&world, after_ns))?;
         }
         if k % t.diagnostics_every == 0 || world.is_done() {
-            diagnostics.send(&mut rec, after_ns, views::diagnostics(&world, &counters, after_ns)).await?;
+            diagnostics.send(&mut rec, after_ns, views::diagnostics(&world, &counters, after_ns))?;
         }
         if k % flush_every == flush_every - 1 {
-            if let Some(r) = &mut rec.recorder {
-                r.flush()?;
-            }
+            rec.flush()?;
         }
         last_metrics = Some(outcome.metrics);
         progress.step(k + 1, &outcome.metrics);
@@ -374,10 +349,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     mt.shutdown = true;
     let _ = ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&mt)).await;
 
-    let messages = match rec.recorder.take() {
-        Some(r) => Some(r.finish().context("finishing the recording")?),
-        None => None,
-    };
+    let messages = rec.finish()?;
     let steps_done = world.step();
     let rate = steps_done as f64 / loop_s.max(1e-9);
     eprintln!(

@@ -10,6 +10,7 @@
 //! 2 bad input, 130 stopped by a signal (the recording is still finished and indexed).
 
 mod lockstep;
+mod recording;
 mod views;
 
 use clap::Parser;

@@ -115,17 +115,21 @@ impl<W: Write + Seek> Recorder<W> {
 
     /// Record `msg` on `ch` at sim time `time_ns`.
     pub fn write<M: RosMessage>(&mut self, ch: Channel, time_ns: u64, msg: &M) -> Result<(), RecordError> {
-        self.buf.clear();
-        hopswarm_msgs::encode_into(msg, &mut self.buf);
-        self.write_raw(ch, time_ns)
+        let mut buf = std::mem::take(&mut self.buf);
+        buf.clear();
+        hopswarm_msgs::encode_into(msg, &mut buf);
+        let r = self.write_encoded(ch, time_ns, &buf);
+        self.buf = buf;
+        r
     }
 
-    fn write_raw(&mut self, ch: Channel, time_ns: u64) -> Result<(), RecordError> {
+    /// Record an already encoded payload (encapsulation header + CDR) on `ch`.
+    pub fn write_encoded(&mut self, ch: Channel, time_ns: u64, payload: &[u8]) -> Result<(), RecordError> {
         let header =
             MessageHeader { channel_id: ch.0, sequence: self.sequence, log_time: time_ns, publish_time: time_ns };
         self.sequence = self.sequence.wrapping_add(1);
         self.messages += 1;
-        self.writer.write_to_known_channel(&header, &self.buf)?;
+        self.writer.write_to_known_channel(&header, payload)?;
         Ok(())
     }
 
