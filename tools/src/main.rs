@@ -33,6 +33,9 @@ enum Command {
         /// Write one CSV line of metrics per step to this file.
         #[arg(long)]
         metrics_csv: Option<PathBuf>,
+        /// Run the scenario this many times and report the best speed (a benchmark).
+        #[arg(long, default_value_t = 1)]
+        repeat: u32,
     },
 }
 
@@ -113,8 +116,35 @@ fn main() -> anyhow::Result<()> {
                 None => print!("{text}"),
             }
         }
-        Command::Sim { file, overrides, metrics_csv } => {
+        Command::Sim { file, overrides, metrics_csv, repeat } => {
             let s = load(&file, &overrides);
+            if repeat > 1 {
+                // benchmark: with per-step ground-truth metrics (as the world node computes
+                // them) and on the fast path (metrics at the end only), best of `repeat`
+                let name = file.display().to_string();
+                let (mut full, mut fast) = (f64::INFINITY, f64::INFINITY);
+                for _ in 0..repeat {
+                    let mut sim = hopswarm_sim::Sim::new(&s, &name).unwrap_or_else(|e| bad_input(e));
+                    let t0 = Instant::now();
+                    sim.run(|_, _| {});
+                    full = full.min(t0.elapsed().as_secs_f64());
+                    let mut sim = hopswarm_sim::Sim::new(&s, &name).unwrap_or_else(|e| bad_input(e));
+                    let t0 = Instant::now();
+                    sim.run_fast();
+                    fast = fast.min(t0.elapsed().as_secs_f64());
+                }
+                let n = s.steps as f64;
+                println!(
+                    "{}: {} landers, {} steps, {repeat} runs: best {:.0} steps/s with per-step metrics, \
+                     {:.0} steps/s fast path",
+                    s.name,
+                    s.landers,
+                    s.steps,
+                    n / full,
+                    n / fast
+                );
+                return Ok(());
+            }
             let mut sim = hopswarm_sim::Sim::new(&s, &file.display().to_string()).unwrap_or_else(|e| bad_input(e));
             let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(s.steps));
             let mut csv = String::from("step,coverage,mean_degree,min_degree,components,settled,hops\n");

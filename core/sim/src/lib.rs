@@ -48,8 +48,28 @@ impl Sim {
         self.silenced[usize::from(id)] = true;
     }
 
-    /// Perform one lockstep step.
+    /// Perform one lockstep step, with the step's ground-truth metrics.
     pub fn step(&mut self) -> StepOutcome {
+        let (answers, ms_action) = self.answers();
+        self.world.advance(&answers, Some(&ms_action))
+    }
+
+    /// One step without computing metrics (the fast path for optimisers); returns the
+    /// landers that did not answer.
+    pub fn step_fast(&mut self) -> Vec<LanderId> {
+        let (answers, ms_action) = self.answers();
+        self.world.advance_physics(&answers, Some(&ms_action)).0
+    }
+
+    /// Run to the end on the fast path; the metrics of the final state.
+    pub fn run_fast(&mut self) -> SwarmMetrics {
+        while !self.world.is_done() {
+            self.step_fast();
+        }
+        self.world.metrics()
+    }
+
+    fn answers(&mut self) -> (Vec<Option<LanderAction>>, hopswarm_proto::MothershipAction) {
         let n = self.world.lander_count();
         let mut answers: Vec<Option<LanderAction>> = vec![None; n];
         for id in self.world.expected_landers() {
@@ -61,7 +81,7 @@ impl Sim {
             answers[i] = Some(self.landers[i].step(&tick));
         }
         let ms_action = self.mothership.step(&self.world.mothership_tick());
-        self.world.advance(&answers, Some(&ms_action))
+        (answers, ms_action)
     }
 
     /// Run to the end, calling `observe` after every step with the world and the outcome.

@@ -131,3 +131,14 @@ fn the_twin_is_deterministic() {
         assert!(pa.iter().flatten().zip(pb.iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
     }
 }
+
+#[test]
+fn the_fast_path_integrates_exactly_what_the_full_path_does() {
+    let s = scenario("coverage.toml", 5, 3);
+    let mut full = Sim::new(&s, "coverage.toml").unwrap();
+    let last = full.run(|_, _| {}).unwrap();
+    let mut fast = Sim::new(&s, "coverage.toml").unwrap();
+    let end = fast.run_fast();
+    assert_eq!(full.positions(), fast.positions());
+    assert_eq!(last, end);
+}

@@ -18,7 +18,7 @@ mod radio;
 
 pub use dynamics::{integrate_planar, resolve_contacts, Body};
 
-use hopswarm_metrics::{components, convex_hull_area, degrees, CoverageGrid, Disc, Rect};
+use hopswarm_metrics::{components, convex_hull_area, degrees, CoverageGrid, CoverageScratch, Disc, Rect};
 use hopswarm_proto::{
     action_is_finite, Area, Beacon, LanderAction, LanderId, LanderReport, LanderTick, Mission, MissionGoal,
     MothershipAction, MothershipTick,
@@ -109,7 +109,10 @@ pub struct World {
     ms_inbox: Vec<LanderReport>,
     mission: Mission,
     coverage: CoverageGrid,
+    scratch: CoverageScratch,
     totals: Totals,
+    last_settled: u16,
+    last_unresponsive: u16,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -145,7 +148,10 @@ impl World {
             ms_inbox: Vec::new(),
             mission: Mission::NONE,
             coverage,
+            scratch: CoverageScratch::default(),
             totals: Totals::default(),
+            last_settled: n as u16,
+            last_unresponsive: 0,
         })
     }
 
@@ -262,6 +268,18 @@ impl World {
     /// `answers[i]` is lander i's accepted answer (None: no answer, zero actuation). Answers
     /// must already have passed [`World::check_action`]; one that does not is treated as None.
     pub fn advance(&mut self, answers: &[Option<LanderAction>], ms: Option<&MothershipAction>) -> StepOutcome {
+        let (unresponsive, newly_lost) = self.advance_physics(answers, ms);
+        StepOutcome { metrics: self.metrics(), unresponsive, newly_lost }
+    }
+
+    /// [`World::advance`] without computing the step's metrics (the fast path of the
+    /// in-process twin); returns the unresponsive and the newly lost landers.
+    /// [`World::metrics`] gives the metrics of the current state at any time.
+    pub fn advance_physics(
+        &mut self,
+        answers: &[Option<LanderAction>],
+        ms: Option<&MothershipAction>,
+    ) -> (Vec<LanderId>, Vec<LanderId>) {
         let n = self.bodies.len();
         let mut unresponsive = Vec::new();
         let mut newly_lost = Vec::new();
@@ -327,12 +345,15 @@ impl World {
         if let Some(m) = ms.and_then(|m| if m.step == self.step { m.issue } else { None }) {
             self.mission = m;
         }
-        let metrics = self.metrics(settled, unresponsive.len() as u16);
+        self.last_settled = settled;
+        self.last_unresponsive = unresponsive.len() as u16;
         self.step += 1;
-        StepOutcome { metrics, unresponsive, newly_lost }
+        (unresponsive, newly_lost)
     }
 
-    fn metrics(&self, settled: u16, unresponsive: u16) -> SwarmMetrics {
+    /// Ground-truth metrics of the current state (after the last integrated step).
+    pub fn metrics(&mut self) -> SwarmMetrics {
+        let (settled, unresponsive) = (self.last_settled, self.last_unresponsive);
         let live: Vec<[f64; 2]> = self
             .bodies
             .iter()
@@ -340,12 +361,12 @@ impl World {
             .filter(|(_, s)| **s == Standing::Active)
             .map(|(b, _)| b.position_m)
             .collect();
-        let cov = self.coverage.coverage(&live, self.scenario.sensing.sensing_range_m);
+        let cov = self.coverage.coverage_with(&mut self.scratch, &live, self.scenario.sensing.sensing_range_m);
         let deg = degrees(&live, self.scenario.radio.comm_range_m);
         let mean_degree =
             if deg.is_empty() { 0.0 } else { deg.iter().map(|&d| f64::from(d)).sum::<f64>() / deg.len() as f64 };
         SwarmMetrics {
-            step: self.step,
+            step: self.step.saturating_sub(1),
             coverage: cov.fraction,
             coverage_error: cov.error_bound,
             eq13_area_m2: convex_hull_area(&live),

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Benchmarks of issue 2, run as benchmarks (not tests), each against its baseline in the same run:
+#   1. launch-to-step-0 and steps/s, one process per lander, for 10, 40 and 65 landers;
+#   2. the in-process twin on the same 40-lander scenario, and distributed/in-process ratio;
+#   3. recording on versus off (40 landers), alternating, median of REPEATS.
+# usage: launch_scripts/bench.sh [--steps K] [--repeats R] [--domain ID] [--out FILE.md]
+# Prints a markdown table (and writes it to --out). Needs a quiet machine: close other work.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+steps=1000 repeats=3 domain=${ROS_DOMAIN_ID:-60} out=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --steps) steps="$2"; shift 2 ;;
+    --repeats) repeats="$2"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    *) echo "bench.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+(cd "$root" && cargo build --release --quiet --bins)
+bin="${CARGO_TARGET_DIR:-$root/target}/release"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+scenario="$root/scenarios/coverage.toml"
+
+median() { python3 -c "import statistics,sys; print(statistics.median(float(x) for x in sys.argv[1:]))" "$@"; }
+
+# one distributed run; prints "launch_to_step0_s steps_per_s". Launch to step 0 is the world's
+# time from its start (the launcher starts it first) to all nodes matched and step 0 sent.
+run() {
+  local n=$1 k=$2 rec=$3 dir="$tmp/run-$n-$RANDOM"
+  "$root/launch_scripts/swarm.sh" "$scenario" --landers "$n" --steps "$k" --domain "$domain" --run-dir "$dir" \
+    --no-build $rec >/dev/null 2>&1
+  python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"{s['discovery_s']:.2f} {s['steps_per_s']:.1f}\")" \
+    "$dir/summary.json"
+}
+
+echo "bench.sh: $(nproc) cores, $steps steps per run, $repeats repeats; this takes a few minutes" >&2
+table="| benchmark | value | baseline (same run) | ratio | target |\n|---|---|---|---|---|\n"
+
+# 2. the in-process twin first (quiet machine), best of 5
+twin_out=$("$bin/hopswarm" sim "$scenario" --steps "$steps" --repeat 5)
+twin_full=$(echo "$twin_out" | sed -n 's/.*best \([0-9]*\) steps\/s with per-step metrics.*/\1/p')
+twin=$(echo "$twin_out" | sed -n 's/.*metrics, \([0-9]*\) steps\/s fast path.*/\1/p')
+
+declare -A ready rate
+for n in 10 40 65; do
+  r=() s=()
+  for _ in $(seq 1 "$repeats"); do
+    read -r a b < <(run "$n" "$steps" --no-record)
+    r+=("$a"); s+=("$b")
+  done
+  ready[$n]=$(median "${r[@]}"); rate[$n]=$(median "${s[@]}")
+  echo "bench.sh: $n landers: ready ${ready[$n]} s, ${rate[$n]} steps/s (median of $repeats)" >&2
+done
+
+on=() off=()
+for _ in $(seq 1 "$repeats"); do
+  read -r _ b < <(run 40 "$steps" ""); on+=("$b")
+  read -r _ b < <(run 40 "$steps" --no-record); off+=("$b")
+done
+rate_on=$(median "${on[@]}"); rate_off=$(median "${off[@]}")
+
+ratio() { python3 -c "import sys; print(f'{float(sys.argv[1])/float(sys.argv[2]):.3f}')" "$1" "$2"; }
+for n in 10 40 65; do
+  tgt="-"; [ "$n" = 40 ] && tgt=">= 200 steps/s"
+  table+="| $n landers, process per lander: steps/s | ${rate[$n]} | - | - | $tgt |\n"
+  tgt="-"; [ "$n" = 65 ] && tgt="<= 15 s"
+  table+="| $n landers: launch to step 0 (s) | ${ready[$n]} | - | - | $tgt |\n"
+done
+table+="| in-process twin, 40 landers, fast path: steps/s | $twin | - | - | >= 20000 |\n"
+table+="| in-process twin, 40 landers, per-step metrics: steps/s | $twin_full | - | - | - |\n"
+table+="| distributed / in-process speed (40) | ${rate[40]} | $twin | $(ratio "${rate[40]}" "$twin") | - |\n"
+overhead=$(python3 -c "import sys; print(f'{(1-float(sys.argv[1])/float(sys.argv[2]))*100:.1f} %')" "$rate_on" "$rate_off")
+table+="| recording on vs off (40): steps/s | $rate_on | $rate_off | $(ratio "$rate_on" "$rate_off") (overhead $overhead) | overhead <= 5 % |\n"
+printf "%b" "$table"
+[ -n "$out" ] && printf "%b" "$table" > "$out"
+exit 0
