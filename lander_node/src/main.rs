@@ -31,6 +31,9 @@ struct Args {
     /// check that the world rejects and counts such answers.
     #[arg(long, hide = true)]
     nan_from_step: Option<u64>,
+    /// Test hook: crash (exit code 3, no goodbye) on receiving the tick of this step.
+    #[arg(long, hide = true)]
+    crash_at_step: Option<u64>,
 }
 
 fn main() {
@@ -119,6 +122,9 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
         }
         if last_step.is_some_and(|s| tick.step <= s) {
             continue; // a repeat of a step already answered
+        }
+        if args.crash_at_step.is_some_and(|s| tick.step >= s) {
+            std::process::exit(3);
         }
         let mut action = lander.step(&tick);
         if args.nan_from_step.is_some_and(|s| tick.step >= s) {
