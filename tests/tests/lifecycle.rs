@@ -26,7 +26,8 @@ fn a_crashed_lander_is_reported_and_the_world_carries_on_without_it() {
     assert!(err.contains("swarm.sh: lander 1 (pid"), "{err}");
     assert!(err.contains("exited with code 3; the world carries on without it"), "{err}");
     assert!(err.contains("lander 1 lost at step 17"), "{err}");
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["steps"], 40);
     assert_eq!(s["lost"], serde_json::json!([1]));
 }

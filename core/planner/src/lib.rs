@@ -165,8 +165,7 @@ pub fn predict(p: &PlannerParams, x: V2, v: V2, f: V2) -> V2 {
 /// The planner's full decision: the virtual force, then scaled back so that the predicted
 /// position stays within [`PlannerParams::keep_range_m`] of every critical neighbour's beacon
 /// (or at least gets no farther from one already beyond it). This keeps every lander's
-/// degree at or above min(D, degree) however its neighbours move. When even coasting breaks a
-/// link, the lander brakes at full force.
+/// degree at or above min(D, degree) however its neighbours move.
 pub fn plan(
     p: &PlannerParams,
     own_id: LanderId,
@@ -189,43 +188,55 @@ pub fn plan(
     }
     let heard: Vec<&Beacon> = neighbours.iter().filter(|b| b.lander_id != own_id).collect();
     let critical = critical_neighbours(p, position_m, &heard);
-    let keep2 = keep * keep;
-    // The predicted position is affine in the force: x(s) = x0 + s d for the force s F. Each
-    // critical neighbour b allows |x(s) - b|^2 <= L = max(keep^2, |x - b|^2): a quadratic in s.
+    // The predicted position is affine in the force: x(f) = x0 + k f, with k the displacement
+    // per newton over one step. Each critical neighbour b allows |x - b| <= L_b =
+    // max(keep, |x_now - b|): a disc. The lander aims for where the free force would take it,
+    // projected onto the intersection of those discs (cyclic projections), and commands the
+    // force that lands it there, so a lander held by its links comes to rest instead of
+    // chattering.
+    let tau = p.mass_kg / p.damping_n_s_per_m;
+    let k = (p.dt_s - tau * (1.0 - (-p.dt_s / tau).exp())) / p.damping_n_s_per_m;
     let x0 = predict(p, position_m, velocity_m_s, [0.0, 0.0]);
-    let x1 = predict(p, position_m, velocity_m_s, free.force_n);
-    let d = [x1[0] - x0[0], x1[1] - x0[1]];
-    let dd = d[0] * d[0] + d[1] * d[1];
-    let mut s_max = 1.0f64;
-    let mut coasting_breaks = false;
-    for b in &critical {
-        let limit = keep2.max(dist2(position_m, b.position_m));
-        let e = [x0[0] - b.position_m[0], x0[1] - b.position_m[1]];
-        let ee = e[0] * e[0] + e[1] * e[1];
-        if ee > limit {
-            coasting_breaks = true;
-            break;
-        }
-        if dist2(x1, b.position_m) <= limit || dd == 0.0 {
-            continue;
-        }
-        let ed = e[0] * d[0] + e[1] * d[1];
-        let disc = (ed * ed - dd * (ee - limit)).max(0.0);
-        s_max = s_max.min(((-ed + disc.sqrt()) / dd).clamp(0.0, 1.0));
+    let target = [x0[0] + k * free.force_n[0], x0[1] + k * free.force_n[1]];
+    let discs: Vec<(V2, f64)> = critical.iter().map(|b| (b.position_m, keep)).collect();
+    let inside = |x: V2| discs.iter().all(|(c, l)| dist2(x, *c) <= l * l);
+    if inside(target) {
+        return free;
     }
-    if !coasting_breaks {
-        if s_max >= 1.0 {
-            return free;
+    let project = |mut x: V2| {
+        for _ in 0..GUARD_ROUNDS {
+            for (c, l) in &discs {
+                let d = dist2(x, *c).sqrt();
+                if d > *l {
+                    let s = l / d;
+                    x = [c[0] + (x[0] - c[0]) * s, c[1] + (x[1] - c[1]) * s];
+                }
+            }
+            if inside(x) {
+                break;
+            }
         }
-        return Plan { force_n: [free.force_n[0] * s_max, free.force_n[1] * s_max], degree: free.degree };
+        x
+    };
+    let force_to = |x: V2| [(x[0] - x0[0]) / k, (x[1] - x0[1]) / k];
+    let norm = |f: V2| (f[0] * f[0] + f[1] * f[1]).sqrt();
+    let mut goal = project(target);
+    // deadband, as for the free force: a correction smaller than a minimum hop is not made;
+    // the lander stops where it is (within its links) instead
+    if dist2(goal, position_m).sqrt() < p.min_force_n * k {
+        goal = project(position_m);
     }
-    // coasting alone breaks a link: brake (full force against the velocity)
-    let v = velocity_m_s;
-    let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
-    let force_n =
-        if speed > COINCIDENT_M { [-v[0] / speed * p.max_force_n, -v[1] / speed * p.max_force_n] } else { [0.0, 0.0] };
-    Plan { force_n, degree: free.degree }
+    let aim = force_to(goal);
+    if norm(aim) <= p.max_force_n {
+        return Plan { force_n: aim, degree: free.degree };
+    }
+    // Out of reach: keep the links with the smallest correction of the coasting path.
+    let hold = force_to(project(x0));
+    Plan { force_n: saturate(hold, p.max_force_n), degree: free.degree }
 }
+
+/// Rounds of cyclic projection in the link guard.
+const GUARD_ROUNDS: usize = 32;
 
 fn dist2(a: V2, b: V2) -> f64 {
     (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1])
