@@ -75,17 +75,22 @@ pids=()
 world_pid="" ms_pid=""
 declare -A lander_of_pid=()
 stopping=0
+# wait_gone TENTHS: wait up to TENTHS/10 s for every process in pids to exit
+wait_gone() {
+  for _ in $(seq 1 "$1"); do
+    alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && return 0
+    sleep 0.1
+  done
+  return 1
+}
 stop_all() {
   stopping=1
   echo "swarm.sh: stopping ${#pids[@]} processes" >&2
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
   # the world finishes its recording on SIGTERM; give everyone a moment, then force
-  for _ in $(seq 1 100); do
-    alive=0
-    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
-    [ $alive -eq 0 ] && break
-    sleep 0.1
-  done
+  wait_gone 100
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
   wait 2>/dev/null
   echo "swarm.sh: stopped; logs and recording in $run_dir" >&2
@@ -126,12 +131,7 @@ while [ -z "$world_code" ]; do
 done
 
 # The world has sent every node its shutdown tick; give them a few seconds to exit.
-for _ in $(seq 1 50); do
-  alive=0
-  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
-  [ $alive -eq 0 ] && break
-  sleep 0.1
-done
+wait_gone 50
 for p in "${pids[@]}"; do
   if kill -0 "$p" 2>/dev/null; then
     kill -TERM "$p" 2>/dev/null

@@ -7,11 +7,10 @@
 //! failure (the world vanished), 2 on bad input.
 
 use clap::Parser;
-use futures::StreamExt;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
 use hopswarm_planner::{Lander, PlannerParams};
 use hopswarm_proto::LanderId;
-use hopswarm_ros::{convert, names, qos};
+use hopswarm_ros::{convert, names, qos, Next};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -37,7 +36,7 @@ struct Args {
 }
 
 fn main() {
-    tracing_subscriber::fmt().with_writer(std::io::stderr).with_env_filter(env_filter()).init();
+    hopswarm_ros::init_logging();
     let args = Args::parse();
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "lander_node");
     if args.id >= u32::from(scenario.landers) {
@@ -60,11 +59,6 @@ fn main() {
     }
 }
 
-fn env_filter() -> tracing_subscriber::EnvFilter {
-    tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG")
-        .unwrap_or_else(|_| hopswarm_ros::DEFAULT_LOG_FILTER.into())
-}
-
 async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Result<()> {
     let id = args.id as LanderId;
     let domain = hopswarm_ros::domain_id(args.domain)?;
@@ -84,25 +78,21 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
     let mut rejected = 0u64;
     let outcome = loop {
         let wait = if last_step.is_some() { idle } else { first_wait };
-        let next = tokio::select! {
-            n = tokio::time::timeout(wait, stream.next()) => n,
-            _ = &mut stop => break Ok(()),
-        };
-        let msg = match next {
-            Err(_) => {
+        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, wait).await {
+            Next::Tick(m) => m,
+            Next::Signal => break Ok(()),
+            Next::Idle(w) => {
                 break Err(anyhow::anyhow!(
-                    "lander {id}: no tick from the world for {} s (last step {:?}); exiting",
-                    wait.as_secs(),
-                    last_step
+                    "lander {id}: no tick from the world for {} s (last step {last_step:?}); exiting",
+                    w.as_secs()
                 ))
             }
-            Ok(None) => break Err(anyhow::anyhow!("lander {id}: tick stream closed")),
-            Ok(Some(Err(e))) => {
+            Next::Closed => break Err(anyhow::anyhow!("lander {id}: tick stream closed")),
+            Next::Unreadable(e) => {
                 rejected += 1;
-                tracing::warn!("lander {id}: unreadable tick rejected ({e:?}), {rejected} so far");
+                tracing::warn!("lander {id}: unreadable tick rejected ({e}), {rejected} so far");
                 continue;
             }
-            Ok(Some(Ok((msg, _info)))) => msg,
         };
         let tick = match convert::tick_from_wire(&msg) {
             Ok(t) if t.lander_id == id => t,

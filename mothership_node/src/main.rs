@@ -7,10 +7,9 @@
 //! 2 bad input.
 
 use clap::Parser;
-use futures::StreamExt;
 use hopswarm_mission::Mothership;
 use hopswarm_msgs::lander_msgs::{MothershipAction, MothershipTick};
-use hopswarm_ros::{convert, names, qos};
+use hopswarm_ros::{convert, names, qos, Next};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -26,13 +25,7 @@ struct Args {
 }
 
 fn main() {
-    tracing_subscriber::fmt()
-        .with_writer(std::io::stderr)
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG")
-                .unwrap_or_else(|_| hopswarm_ros::DEFAULT_LOG_FILTER.into()),
-        )
-        .init();
+    hopswarm_ros::init_logging();
     let args = Args::parse();
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "mothership_node");
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
@@ -59,20 +52,17 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
     let mut known_lost: Vec<u16> = Vec::new();
     let outcome = loop {
         let wait = if last_step.is_some() { idle } else { first_wait };
-        let next = tokio::select! {
-            n = tokio::time::timeout(wait, stream.next()) => n,
-            _ = &mut stop => break Ok(()),
-        };
-        let msg = match next {
-            Err(_) => {
-                break Err(anyhow::anyhow!("no tick from the world for {} s (last step {last_step:?})", wait.as_secs()))
+        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, wait).await {
+            Next::Tick(m) => m,
+            Next::Signal => break Ok(()),
+            Next::Idle(w) => {
+                break Err(anyhow::anyhow!("no tick from the world for {} s (last step {last_step:?})", w.as_secs()))
             }
-            Ok(None) => break Err(anyhow::anyhow!("tick stream closed")),
-            Ok(Some(Err(e))) => {
-                tracing::warn!("unreadable tick rejected: {e:?}");
+            Next::Closed => break Err(anyhow::anyhow!("tick stream closed")),
+            Next::Unreadable(e) => {
+                tracing::warn!("unreadable tick rejected: {e}");
                 continue;
             }
-            Ok(Some(Ok((msg, _)))) => msg,
         };
         let tick = match convert::ms_tick_from_wire(&msg) {
             Ok(t) => t,

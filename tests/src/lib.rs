@@ -90,3 +90,10 @@ pub fn venv_python() -> PathBuf {
     assert!(p.exists(), "{} is missing: run tests/python/setup_venv.sh (tests/run.sh does)", p.display());
     p
 }
+
+/// The `summary.json` the world wrote into a run folder.
+pub fn summary(run_dir: &Path) -> serde_json::Value {
+    let p = run_dir.join("summary.json");
+    let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    serde_json::from_str(&text).expect("summary.json is JSON")
+}

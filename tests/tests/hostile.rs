@@ -5,12 +5,8 @@ use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_scenario::Scenario;
 use hopswarm_sim::Sim;
-use hopswarm_tests::{bin, domain_for, launch, messages, root};
+use hopswarm_tests::{bin, domain_for, launch, messages, root, summary};
 use std::process::{Command, Stdio};
-
-fn summary(dir: &std::path::Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
-}
 
 #[test]
 fn nan_actions_are_rejected_counted_and_treated_as_no_answer() {

@@ -2,7 +2,7 @@
 //! SIGTERM stops every child and still leaves a finished recording; nodes that never appear
 //! give a clear error.
 
-use hopswarm_tests::{bin, domain_for, launch, root, topic_counts};
+use hopswarm_tests::{bin, domain_for, launch, root, summary, topic_counts};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -26,8 +26,7 @@ fn a_crashed_lander_is_reported_and_the_world_carries_on_without_it() {
     assert!(err.contains("swarm.sh: lander 1 (pid"), "{err}");
     assert!(err.contains("exited with code 3; the world carries on without it"), "{err}");
     assert!(err.contains("lander 1 lost at step 17"), "{err}");
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let s = summary(&dir);
     assert_eq!(s["steps"], 40);
     assert_eq!(s["lost"], serde_json::json!([1]));
 }

@@ -1,5 +1,6 @@
-//! The recording of a real distributed run opens with Python `mcap` + `mcap-ros2-support` and
-//! with `rosbags`, every message decodes with both, and both count what the Rust reader counts.
+//! The acceptance run, `swarm.sh scenarios/coverage.toml --record FILE.mcap` (40 landers as 40
+//! processes, 200 steps): its recording opens with Python `mcap` + `mcap-ros2-support` and with
+//! `rosbags`, every message decodes with both, and both count what the Rust reader counts.
 
 use hopswarm_tests::{domain_for, launch, root, topic_counts, venv_python};
 use std::collections::BTreeMap;
@@ -11,10 +12,10 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
     let dir = tmp.path().join("run");
     let mcap = tmp.path().join("custom.mcap");
     let out = launch(
-        &root().join("scenarios/donut.toml"),
+        &root().join("scenarios/coverage.toml"),
         domain_for("recording_python"),
         &dir,
-        &["--landers", "8", "--steps", "30", "--record", mcap.to_str().unwrap()],
+        &["--record", mcap.to_str().unwrap()],
     );
     assert!(out.status.success(), "swarm.sh failed:\n{}", String::from_utf8_lossy(&out.stderr));
     let json = tmp.path().join("decoded.json");
@@ -36,9 +37,9 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
         "/clock",
         "/tf",
         "/swarm/metrics",
-        "/lander_007/tick",
-        "/lander_007/action",
-        "/lander_007/odom",
+        "/lander_039/tick",
+        "/lander_039/action",
+        "/lander_039/odom",
         "/mothership/tick",
         "/mothership/action",
         "/swarm/markers",
@@ -46,6 +47,7 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
     ] {
         assert!(rust.contains_key(topic), "{topic} missing from the recording");
     }
-    assert_eq!(rust["/clock"], 30);
+    assert_eq!(rust["/clock"], 200);
+    assert_eq!(rust.keys().filter(|t| t.ends_with("/action") && t.starts_with("/lander_")).count(), 40);
     assert_eq!(v["first"]["metrics"]["step"], 0);
 }

@@ -34,13 +34,7 @@ pub struct Args {
 }
 
 fn main() {
-    tracing_subscriber::fmt()
-        .with_writer(std::io::stderr)
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG")
-                .unwrap_or_else(|_| hopswarm_ros::DEFAULT_LOG_FILTER.into()),
-        )
-        .init();
+    hopswarm_ros::init_logging();
     let args = Args::parse();
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "world_node");
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");

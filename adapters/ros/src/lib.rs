@@ -108,3 +108,45 @@ pub async fn shutdown_signal() {
         _ = term.recv() => {}
     }
 }
+
+/// Log to stderr with `HOPSWARM_LOG` (an `EnvFilter` spec), default [`DEFAULT_LOG_FILTER`].
+pub fn init_logging() {
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG").unwrap_or_else(|_| DEFAULT_LOG_FILTER.into()),
+        )
+        .init();
+}
+
+/// What a follower node (lander, mothership) got when it waited for its next tick.
+pub enum Next<M> {
+    /// A tick arrived.
+    Tick(M),
+    /// A sample could not be read (counted and skipped by the caller).
+    Unreadable(String),
+    /// SIGINT or SIGTERM.
+    Signal,
+    /// No tick for `wait`: the world is gone.
+    Idle(std::time::Duration),
+    /// The subscription ended.
+    Closed,
+}
+
+/// Wait for the next sample of `stream`, at most `wait`, or a shutdown signal.
+pub async fn next_tick<M, S, F>(stream: &mut S, stop: &mut F, wait: std::time::Duration) -> Next<M>
+where
+    S: futures::Stream<Item = ros2_client::ReadResult<(M, ros2_client::MessageInfo)>> + Unpin,
+    F: std::future::Future<Output = ()> + Unpin,
+{
+    use futures::StreamExt;
+    tokio::select! {
+        n = tokio::time::timeout(wait, stream.next()) => match n {
+            Err(_) => Next::Idle(wait),
+            Ok(None) => Next::Closed,
+            Ok(Some(Err(e))) => Next::Unreadable(format!("{e:?}")),
+            Ok(Some(Ok((m, _)))) => Next::Tick(m),
+        },
+        _ = stop => Next::Signal,
+    }
+}
