@@ -2,7 +2,7 @@
 //! processes, 200 steps): its recording opens with Python `mcap` + `mcap-ros2-support` and with
 //! `rosbags`, every message decodes with both, and both count what the Rust reader counts.
 
-use hopswarm_tests::{domain_for, launch, root, topic_counts, venv_python};
+use hopswarm_tests::{bin, domain_for, launch, root, topic_counts, venv_python};
 use std::collections::BTreeMap;
 use std::process::Command;
 
@@ -48,6 +48,39 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
         assert!(rust.contains_key(topic), "{topic} missing from the recording");
     }
     assert_eq!(rust["/clock"], 200);
+
+    // `hopswarm info` lists the same topics and counts as the Python mcap reader, with types
+    let info = Command::new(bin("hopswarm")).args(["info", "--json"]).arg(&mcap).output().unwrap();
+    assert!(info.status.success(), "{}", String::from_utf8_lossy(&info.stderr));
+    let info: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    let python: BTreeMap<String, u64> = serde_json::from_value(v["mcap_ros2"].clone()).unwrap();
+    let listed: BTreeMap<String, u64> =
+        info["topics"].as_object().unwrap().iter().map(|(k, t)| (k.clone(), t["count"].as_u64().unwrap())).collect();
+    assert_eq!(listed, python);
+    assert_eq!(info["topics"]["/lander_012/tick"]["type"], "lander_msgs/msg/LanderTick");
+    assert_eq!(info["steps"], 200);
+    assert_eq!(info["metadata"]["scenario_name"], "coverage");
+    assert_eq!(info["complete"], true);
+
+    // a recording cut short (a crash) still reads up to its last complete chunk; a file cut
+    // before any chunk, or not MCAP at all, is a one-line error with exit code 2
+    let bytes = std::fs::read(&mcap).unwrap();
+    let half = tmp.path().join("half.mcap");
+    std::fs::write(&half, &bytes[..bytes.len() / 2]).unwrap();
+    let partial = Command::new(bin("hopswarm")).args(["info", "--json"]).arg(&half).output().unwrap();
+    assert!(partial.status.success());
+    let partial: serde_json::Value = serde_json::from_slice(&partial.stdout).unwrap();
+    assert_eq!(partial["complete"], false);
+    assert!(partial["steps"].as_u64().unwrap() >= 50, "{partial}");
+    for (name, content) in [("cut.mcap", &bytes[..1000]), ("notes.mcap", &b"not a recording"[..])] {
+        let f = tmp.path().join(name);
+        std::fs::write(&f, content).unwrap();
+        let o = Command::new(bin("hopswarm")).arg("info").arg(&f).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(name), "{err}");
+    }
     assert_eq!(rust.keys().filter(|t| t.ends_with("/action") && t.starts_with("/lander_")).count(), 40);
     assert_eq!(v["first"]["metrics"]["step"], 0);
 }

@@ -3,9 +3,12 @@
 //! - `hopswarm scenario check FILE` validates a scenario;
 //! - `hopswarm scenario resolve FILE [--landers N] [--steps K] [--seed S] [-o OUT]` writes the
 //!   canonical scenario with the overrides applied (what the launcher hands to every process);
-//! - `hopswarm sim FILE` runs the in-process twin and prints the final metrics.
+//! - `hopswarm sim FILE` runs the in-process twin and prints the final metrics;
+//! - `hopswarm info RUN.mcap` says what a recording holds, like `ros2 bag info`.
 //!
 //! Exit codes: 0 success, 1 runtime failure, 2 bad input (a one-line message on stderr).
+
+mod info;
 
 use clap::{Args, Parser, Subcommand};
 use hopswarm_scenario::{Overrides, Scenario};
@@ -25,6 +28,13 @@ enum Command {
     /// Scenario files.
     #[command(subcommand)]
     Scenario(ScenarioCmd),
+    /// What a recording holds: duration, steps, topics with types and counts, scenario and seed.
+    Info {
+        file: PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run a scenario with the in-process twin (same cores as the distributed run).
     Sim {
         file: PathBuf,
@@ -78,6 +88,19 @@ fn bad_input(msg: impl std::fmt::Display) -> ! {
     std::process::exit(2);
 }
 
+/// Write results to stdout; a closed pipe (`| head`) ends the program quietly.
+fn out(text: &str) {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    if let Err(e) = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("hopswarm: cannot write to stdout: {e}");
+        std::process::exit(1);
+    }
+}
+
 fn load(path: &Path, o: &OverrideArgs) -> Scenario {
     let file = path.display().to_string();
     let text =
@@ -91,6 +114,23 @@ fn load(path: &Path, o: &OverrideArgs) -> Scenario {
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
+        Command::Info { file, json } => {
+            let info = info::read(&file).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            if json {
+                let topics: serde_json::Map<String, serde_json::Value> = info
+                    .topics
+                    .iter()
+                    .map(|(k, t)| (k.clone(), serde_json::json!({"type": t.ros_type, "count": t.count})))
+                    .collect();
+                let v = serde_json::json!({
+                    "complete": info.complete, "messages": info.messages, "steps": info.steps,
+                    "start_ns": info.start_ns, "end_ns": info.end_ns, "topics": topics, "metadata": info.metadata,
+                });
+                out(&format!("{}\n", serde_json::to_string_pretty(&v)?));
+            } else {
+                out(&info::render(&file, &info));
+            }
+        }
         Command::Scenario(ScenarioCmd::Check { file }) => {
             let s = load(&file, &OverrideArgs::default());
             println!(

@@ -1,0 +1,121 @@
+//! `hopswarm info RUN.mcap`: what a recording holds, like `ros2 bag info`.
+//!
+//! Reads the summary section when the file has one (a finished recording); a file without one
+//! (a run that was killed) is scanned message by message up to its last complete chunk.
+
+use anyhow::Context as _;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// One topic of a recording.
+pub struct TopicInfo {
+    pub ros_type: String,
+    pub count: u64,
+}
+
+/// What `hopswarm info` reports.
+pub struct Info {
+    pub messages: u64,
+    pub start_ns: u64,
+    pub end_ns: u64,
+    pub steps: u64,
+    pub topics: BTreeMap<String, TopicInfo>,
+    pub metadata: BTreeMap<String, String>,
+    pub complete: bool,
+}
+
+pub fn read(path: &Path) -> anyhow::Result<Info> {
+    let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    if bytes.len() < 8 || &bytes[..8] != mcap::MAGIC {
+        anyhow::bail!("{}: not an MCAP file (no MCAP magic at the start)", path.display());
+    }
+    let summary = mcap::Summary::read(&bytes).ok().flatten();
+    let mut info = Info {
+        messages: 0,
+        start_ns: 0,
+        end_ns: 0,
+        steps: 0,
+        topics: BTreeMap::new(),
+        metadata: BTreeMap::new(),
+        complete: false,
+    };
+    match summary.as_ref().and_then(|s| s.stats.as_ref().map(|st| (s, st))) {
+        Some((s, st)) => {
+            info.complete = true;
+            info.messages = st.message_count;
+            info.start_ns = st.message_start_time;
+            info.end_ns = st.message_end_time;
+            for (id, ch) in &s.channels {
+                let count = st.channel_message_counts.get(id).copied().unwrap_or(0);
+                let ros_type = ch.schema.as_ref().map(|sc| sc.name.clone()).unwrap_or_default();
+                info.topics.insert(ch.topic.clone(), TopicInfo { ros_type, count });
+            }
+            for idx in &s.metadata_indexes {
+                if let Ok(m) = mcap::read::metadata(&bytes, idx) {
+                    if m.name == hopswarm_record::METADATA_NAME {
+                        info.metadata = m.metadata;
+                    }
+                }
+            }
+        }
+        None => {
+            // no summary: scan what is readable
+            let (mut start, mut end) = (u64::MAX, 0u64);
+            let stream = mcap::MessageStream::new(&bytes)
+                .with_context(|| format!("{}: not a readable MCAP file", path.display()))?;
+            for m in stream {
+                let Ok(m) = m else { break };
+                start = start.min(m.log_time);
+                end = end.max(m.log_time);
+                info.messages += 1;
+                let ros_type = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
+                info.topics.entry(m.channel.topic.clone()).or_insert(TopicInfo { ros_type, count: 0 }).count += 1;
+            }
+            if info.messages == 0 {
+                anyhow::bail!("{}: truncated MCAP file: no summary and no complete chunk", path.display());
+            }
+            info.start_ns = start;
+            info.end_ns = end;
+        }
+    }
+    info.steps = info.topics.get("/clock").map(|t| t.count).unwrap_or(0);
+    Ok(info)
+}
+
+/// The text report, as `ros2 bag info` lays it out.
+pub fn render(path: &Path, info: &Info) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let secs = |ns: u64| ns as f64 * 1e-9;
+    let _ = writeln!(o, "Files:             {}", path.display());
+    let _ = writeln!(
+        o,
+        "Complete:          {}",
+        if info.complete {
+            "yes (summary and indexes present)"
+        } else {
+            "no (no summary: scanned up to the last readable chunk)"
+        }
+    );
+    if let Some(name) = info.metadata.get("scenario_name") {
+        let _ = writeln!(
+            o,
+            "Scenario:          {name} (seed {}, {} landers)",
+            info.metadata.get("seed").map_or("?", |s| s),
+            info.metadata.get("landers").map_or("?", |s| s)
+        );
+    }
+    if let Some(v) = info.metadata.get("hopswarm_version") {
+        let _ = writeln!(o, "Recorded by:       hopswarm {v}");
+    }
+    let _ = writeln!(o, "Duration:          {:.3} s (sim time)", secs(info.end_ns.saturating_sub(info.start_ns)));
+    let _ = writeln!(o, "Start:             {:.3} s", secs(info.start_ns));
+    let _ = writeln!(o, "End:               {:.3} s", secs(info.end_ns));
+    let _ = writeln!(o, "Steps:             {}", info.steps);
+    let _ = writeln!(o, "Messages:          {}", info.messages);
+    let _ = writeln!(o, "Topics:            {}", info.topics.len());
+    for (topic, t) in &info.topics {
+        let _ = writeln!(o, "  {topic} | Type: {} | Count: {}", t.ros_type, t.count);
+    }
+    o
+}
