@@ -97,3 +97,32 @@ pub fn summary(run_dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     serde_json::from_str(&text).expect("summary.json is JSON")
 }
+
+/// Copy a recording, letting `edit(topic, index_within_topic, payload)` change payloads.
+/// Schemas, channels (with their metadata) and the `hopswarm` metadata record are kept.
+pub fn rewrite_mcap(src: &Path, dst: &Path, mut edit: impl FnMut(&str, usize, &mut Vec<u8>)) {
+    let bytes = std::fs::read(src).expect("recording readable");
+    let meta = run_metadata(src);
+    let mut w = mcap::WriteOptions::new()
+        .profile("ros2")
+        .create(std::io::BufWriter::new(std::fs::File::create(dst).unwrap()))
+        .unwrap();
+    w.write_metadata(&mcap::records::Metadata { name: hopswarm_record::METADATA_NAME.into(), metadata: meta }).unwrap();
+    let mut seen: BTreeMap<String, usize> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let idx = seen.entry(m.channel.topic.clone()).or_insert(0);
+        let mut data = m.data.into_owned();
+        edit(&m.channel.topic, *idx, &mut data);
+        *idx += 1;
+        w.write(&mcap::Message {
+            channel: m.channel.clone(),
+            sequence: m.sequence,
+            log_time: m.log_time,
+            publish_time: m.publish_time,
+            data: std::borrow::Cow::Owned(data),
+        })
+        .unwrap();
+    }
+    w.finish().unwrap();
+}

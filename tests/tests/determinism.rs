@@ -5,8 +5,9 @@
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_scenario::Scenario;
 use hopswarm_sim::Sim;
-use hopswarm_tests::{domain_for, launch, messages, root, run_metadata, topic_counts};
+use hopswarm_tests::{bin, domain_for, launch, messages, rewrite_mcap, root, run_metadata, topic_counts};
 use std::path::Path;
+use std::process::Command;
 
 fn run(dir: &Path, domain: u16) {
     let out = launch(&root().join("scenarios/coverage.toml"), domain, dir, &["--landers", "10", "--steps", "60"]);
@@ -51,4 +52,23 @@ fn distributed_run_matches_the_in_process_twin_bit_for_bit_and_recordings_repeat
     assert_eq!(meta["seed"], s.seed.to_string());
     assert_eq!(meta["scenario_toml"], s.to_toml());
     assert_eq!(meta, run_metadata(&b.join("run.mcap")));
+
+    // `hopswarm resim` re-runs the recording in-process: identical; and a recording with one
+    // value flipped (lander 3's x on /tf at step 20, one ulp) fails naming step, lander, field
+    let ok = Command::new(bin("hopswarm")).arg("resim").arg(a.join("run.mcap")).output().unwrap();
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(String::from_utf8_lossy(&ok.stdout).contains("60 steps of 10 landers re-simulated in-process: identical"));
+    let altered = tmp.path().join("altered.mcap");
+    rewrite_mcap(&a.join("run.mcap"), &altered, |topic, idx, data| {
+        if topic == "/tf" && idx == 20 {
+            let mut m: TFMessage = hopswarm_msgs::decode(data).unwrap();
+            let x = &mut m.transforms[3].transform.translation.x;
+            *x = f64::from_bits(x.to_bits() + 1);
+            *data = hopswarm_msgs::encode(&m);
+        }
+    });
+    let bad = Command::new(bin("hopswarm")).arg("resim").arg(&altered).output().unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("differs at step 20, lander 3: position.x"), "{err}");
 }

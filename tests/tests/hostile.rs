@@ -35,6 +35,10 @@ fn nan_actions_are_rejected_counted_and_treated_as_no_answer() {
     assert_eq!(value("landers_lost"), "1");
     assert!(last.status.iter().any(|st| st.name.ends_with("lander_002") && st.message == "lost at step 12"));
 
+    // `hopswarm resim` replays the recorded silences and agrees
+    let resim = Command::new(bin("hopswarm")).arg("resim").arg(dir.join("run.mcap")).output().unwrap();
+    assert!(resim.status.success(), "{}", String::from_utf8_lossy(&resim.stderr));
+
     // and the twin with lander 2 silent from step 10 gives the same positions: a rejected
     // answer is exactly no answer
     let s = Scenario::from_toml(&std::fs::read_to_string(dir.join("scenario.toml")).unwrap(), "s").unwrap();

@@ -4,11 +4,13 @@
 //! - `hopswarm scenario resolve FILE [--landers N] [--steps K] [--seed S] [-o OUT]` writes the
 //!   canonical scenario with the overrides applied (what the launcher hands to every process);
 //! - `hopswarm sim FILE` runs the in-process twin and prints the final metrics;
-//! - `hopswarm info RUN.mcap` says what a recording holds, like `ros2 bag info`.
+//! - `hopswarm info RUN.mcap` says what a recording holds, like `ros2 bag info`;
+//! - `hopswarm resim RUN.mcap` re-runs the recorded scenario in-process and compares bit for bit.
 //!
 //! Exit codes: 0 success, 1 runtime failure, 2 bad input (a one-line message on stderr).
 
 mod info;
+mod resim;
 
 use clap::{Args, Parser, Subcommand};
 use hopswarm_scenario::{Overrides, Scenario};
@@ -35,6 +37,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Re-run a recording's scenario in-process and compare with the recording bit for bit.
+    Resim { file: PathBuf },
     /// Run a scenario with the in-process twin (same cores as the distributed run).
     Sim {
         file: PathBuf,
@@ -129,6 +133,28 @@ fn main() -> anyhow::Result<()> {
                 out(&format!("{}\n", serde_json::to_string_pretty(&v)?));
             } else {
                 out(&info::render(&file, &info));
+            }
+        }
+        Command::Resim { file } => {
+            let r = resim::run(&file).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            match r.mismatch {
+                None => out(&format!(
+                    "{}: {} steps of {} landers re-simulated in-process: identical, bit for bit\n",
+                    file.display(),
+                    r.steps,
+                    r.landers
+                )),
+                Some(m) => {
+                    eprintln!(
+                        "hopswarm: {}: differs at step {}, {}: recorded {}, re-simulated {}",
+                        file.display(),
+                        m.step,
+                        m.what,
+                        m.recorded,
+                        m.resimulated
+                    );
+                    std::process::exit(1);
+                }
             }
         }
         Command::Scenario(ScenarioCmd::Check { file }) => {

@@ -1,0 +1,122 @@
+//! `hopswarm resim RUN.mcap`: re-run the recorded scenario in-process from the recording's
+//! metadata and compare with the recording bit for bit, reporting the first step, lander and
+//! field that differ.
+//!
+//! Compared per step: every lander's position on `/tf` (x, y), and the world's ground-truth
+//! `/swarm/metrics` (every field). Landers the world counted unresponsive are replayed as
+//! silent from the step the recording shows them missing.
+
+use anyhow::Context as _;
+use hopswarm_msgs::lander_msgs::{LanderAction, SwarmMetrics};
+use hopswarm_msgs::tf2_msgs::TFMessage;
+use hopswarm_scenario::Scenario;
+use hopswarm_sim::Sim;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+/// The first difference found.
+#[derive(Debug, PartialEq)]
+pub struct Mismatch {
+    pub step: u64,
+    pub what: String,
+    pub recorded: String,
+    pub resimulated: String,
+}
+
+/// Outcome of a re-simulation.
+pub struct Report {
+    pub steps: u64,
+    pub landers: usize,
+    pub mismatch: Option<Mismatch>,
+}
+
+pub fn run(path: &Path) -> anyhow::Result<Report> {
+    let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let info = crate::info::read(path)?;
+    let text = info
+        .metadata
+        .get("scenario_toml")
+        .with_context(|| format!("{}: no hopswarm metadata record (not a hopswarm recording?)", path.display()))?;
+    let scenario = Scenario::from_toml(text, &format!("{} (recorded scenario)", path.display()))?;
+    let n = usize::from(scenario.landers);
+
+    // The recorded per-step data, in file order.
+    let mut tf: Vec<TFMessage> = Vec::new();
+    let mut metrics: Vec<SwarmMetrics> = Vec::new();
+    let mut answered: BTreeMap<u64, BTreeSet<u16>> = BTreeMap::new();
+    let stream =
+        mcap::MessageStream::new(&bytes).with_context(|| format!("{}: not a readable MCAP file", path.display()))?;
+    for m in stream {
+        let Ok(m) = m else { break }; // a cut recording: compare what is there
+        let topic = m.channel.topic.as_str();
+        if topic == "/tf" {
+            tf.push(hopswarm_msgs::decode(&m.data).with_context(|| format!("{}: bad /tf message", path.display()))?);
+        } else if topic == "/swarm/metrics" {
+            metrics.push(hopswarm_msgs::decode(&m.data).with_context(|| format!("{}: bad metrics", path.display()))?);
+        } else if topic.starts_with("/lander_") && topic.ends_with("/action") {
+            let a: LanderAction = hopswarm_msgs::decode(&m.data)?;
+            answered.entry(a.step).or_default().insert(a.lander_id);
+        }
+    }
+    let mut sim = Sim::new(&scenario, "recorded scenario")?;
+    let mut silenced = BTreeSet::new();
+    let steps = tf.len().min(metrics.len()) as u64;
+    for k in 0..steps {
+        // replay the recorded silences: a lander expected but absent from the step's answers
+        let heard = answered.get(&k).cloned().unwrap_or_default();
+        for id in sim.world().expected_landers() {
+            if !heard.contains(&id) && silenced.insert(id) {
+                sim.silence(id);
+            }
+        }
+        let out = sim.step();
+        let rec_tf = &tf[k as usize];
+        for (i, b) in sim.world().bodies().iter().enumerate() {
+            let Some(t) = rec_tf.transforms.get(i) else {
+                return Ok(report(steps, n, k, format!("lander {i}: /tf entry"), "missing".into(), "present".into()));
+            };
+            let rec = [t.transform.translation.x, t.transform.translation.y];
+            for (axis, (r, s)) in ["x", "y"].iter().zip(rec.iter().zip(b.position_m.iter())) {
+                if r.to_bits() != s.to_bits() {
+                    return Ok(report(
+                        steps,
+                        n,
+                        k,
+                        format!("lander {i}: position.{axis}"),
+                        format!("{r:?}"),
+                        format!("{s:?}"),
+                    ));
+                }
+            }
+        }
+        let want = out.metrics;
+        let got = &metrics[k as usize];
+        for (name, r, s) in [
+            ("coverage", got.coverage, want.coverage),
+            ("mean_degree", got.mean_degree, want.mean_degree),
+            ("eq13_area_m2", got.eq13_area_m2, want.eq13_area_m2),
+            ("cumulative_displacement_m", got.cumulative_displacement_m, want.cumulative_displacement_m),
+            ("cumulative_energy_j", got.cumulative_energy_j, want.cumulative_energy_j),
+        ] {
+            if r.to_bits() != s.to_bits() {
+                return Ok(report(steps, n, k, format!("/swarm/metrics.{name}"), format!("{r:?}"), format!("{s:?}")));
+            }
+        }
+        for (name, r, s) in [
+            ("min_degree", u64::from(got.min_degree), u64::from(want.min_degree)),
+            ("components", u64::from(got.components), u64::from(want.components)),
+            ("landers_live", u64::from(got.landers_live), u64::from(want.landers_live)),
+            ("landers_settled", u64::from(got.landers_settled), u64::from(want.landers_settled)),
+            ("hops", got.hops, want.hops),
+        ] {
+            if r != s {
+                return Ok(report(steps, n, k, format!("/swarm/metrics.{name}"), r.to_string(), s.to_string()));
+            }
+        }
+    }
+    Ok(Report { steps, landers: n, mismatch: None })
+}
+
+fn report(steps: u64, landers: usize, step: u64, what: String, recorded: String, resimulated: String) -> Report {
+    Report { steps, landers, mismatch: Some(Mismatch { step, what, recorded, resimulated }) }
+}
