@@ -62,6 +62,36 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
     assert_eq!(info["metadata"]["scenario_name"], "coverage");
     assert_eq!(info["complete"], true);
 
+    // pictures: Fig 15 style panels and a Fig 16 style coverage curve, as PNG of the asked size
+    for (kind, extra, size) in
+        [("positions", vec!["--at", "0,15,30,60,100,200"], (1200u32, 800u32)), ("coverage", vec![], (900, 600))]
+    {
+        let png = tmp.path().join(format!("{kind}.png"));
+        let o = Command::new(bin("hopswarm"))
+            .args(["plot", "--kind", kind, "--size", &format!("{}x{}", size.0, size.1), "--out"])
+            .arg(&png)
+            .args(extra)
+            .arg(&mcap)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{kind}: {}", String::from_utf8_lossy(&o.stderr));
+        let bytes = std::fs::read(&png).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{kind}: not a PNG");
+        let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+        let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+        assert_eq!((w, h), size, "{kind}");
+        // a blank canvas of this size compresses to a few kB; axes, text and data make far more
+        assert!(bytes.len() > 20_000, "{kind}: only {} bytes", bytes.len());
+    }
+    let o = Command::new(bin("hopswarm"))
+        .args(["plot", "--kind", "positions", "--at", "999", "--out"])
+        .arg(tmp.path().join("x.png"))
+        .arg(&mcap)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--at 999: the recording holds steps 0..=200"));
+
     // a recording cut short (a crash) still reads up to its last complete chunk; a file cut
     // before any chunk, or not MCAP at all, is a one-line error with exit code 2
     let bytes = std::fs::read(&mcap).unwrap();

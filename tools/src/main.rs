@@ -5,11 +5,13 @@
 //!   canonical scenario with the overrides applied (what the launcher hands to every process);
 //! - `hopswarm sim FILE` runs the in-process twin and prints the final metrics;
 //! - `hopswarm info RUN.mcap` says what a recording holds, like `ros2 bag info`;
-//! - `hopswarm resim RUN.mcap` re-runs the recorded scenario in-process and compares bit for bit.
+//! - `hopswarm resim RUN.mcap` re-runs the recorded scenario in-process and compares bit for bit;
+//! - `hopswarm plot RUN.mcap --kind positions|coverage --out FILE.png` draws it.
 //!
 //! Exit codes: 0 success, 1 runtime failure, 2 bad input (a one-line message on stderr).
 
 mod info;
+mod plot;
 mod resim;
 
 use clap::{Args, Parser, Subcommand};
@@ -37,6 +39,22 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Pictures of recordings (PNG): `positions` (Figs 15, 17) or `coverage` (Fig 16).
+    Plot {
+        /// One recording (`positions`) or several (`coverage`, one line each).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[arg(long, value_enum)]
+        kind: PlotKind,
+        /// Steps to show (`positions`), e.g. 0,15,30,60,100,200; default: first, middle, last.
+        #[arg(long, value_delimiter = ',')]
+        at: Vec<u64>,
+        #[arg(long)]
+        out: PathBuf,
+        /// Image size in pixels, WIDTHxHEIGHT.
+        #[arg(long, default_value = "1200x800")]
+        size: String,
+    },
     /// Re-run a recording's scenario in-process and compare with the recording bit for bit.
     Resim { file: PathBuf },
     /// Run a scenario with the in-process twin (same cores as the distributed run).
@@ -51,6 +69,12 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         repeat: u32,
     },
+}
+
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum PlotKind {
+    Positions,
+    Coverage,
 }
 
 #[derive(Subcommand)]
@@ -134,6 +158,27 @@ fn main() -> anyhow::Result<()> {
             } else {
                 out(&info::render(&file, &info));
             }
+        }
+        Command::Plot { files, kind, at, out: png, size } => {
+            let (w, h) = size
+                .split_once('x')
+                .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)))
+                .filter(|&(w, h)| (200..=8000).contains(&w) && (200..=8000).contains(&h))
+                .unwrap_or_else(|| bad_input(format!("--size {size}: expected WIDTHxHEIGHT, each 200..=8000")));
+            let runs: Vec<plot::Run> =
+                files.iter().map(|f| plot::load(f).unwrap_or_else(|e| bad_input(format!("{e:#}")))).collect();
+            match kind {
+                PlotKind::Positions => {
+                    if runs.len() != 1 {
+                        bad_input("--kind positions takes exactly one recording");
+                    }
+                    let last = runs[0].positions.len() as u64 - 1;
+                    let steps = if at.is_empty() { vec![0, last / 2, last] } else { at };
+                    plot::positions(&runs[0], &steps, &png, (w, h)).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+                }
+                PlotKind::Coverage => plot::coverage(&runs, &png, (w, h))?,
+            }
+            out(&format!("{}\n", png.display()));
         }
         Command::Resim { file } => {
             let r = resim::run(&file).unwrap_or_else(|e| bad_input(format!("{e:#}")));

@@ -1,0 +1,166 @@
+//! `hopswarm plot`: pictures of recordings (PNG, with `plotters`).
+//!
+//! - `positions`: lander positions, radio links (within R_c) and obstacles at chosen steps, one
+//!   panel per step (the paper's Figs 15 and 17; the impact site's safe radius is drawn for ring
+//!   missions);
+//! - `coverage`: coverage against step for one or several recordings (Fig 16, e.g. a D sweep),
+//!   labelled by each run's required degree.
+
+use anyhow::Context as _;
+use hopswarm_msgs::lander_msgs::SwarmMetrics;
+use hopswarm_msgs::tf2_msgs::TFMessage;
+use hopswarm_scenario::layout::Layout;
+use hopswarm_scenario::{MissionKind, Scenario};
+use plotters::prelude::*;
+use std::path::Path;
+
+/// What a plot needs from one recording.
+pub struct Run {
+    pub label: String,
+    pub scenario: Scenario,
+    pub layout: Layout,
+    /// Positions after each step (index k: after step k); index 0 is prepended with the
+    /// deployment positions, so `positions[k]` is the state at the start of step k.
+    pub positions: Vec<Vec<[f64; 2]>>,
+    pub metrics: Vec<SwarmMetrics>,
+}
+
+pub fn load(path: &Path) -> anyhow::Result<Run> {
+    let info = crate::info::read(path)?;
+    let text = info
+        .metadata
+        .get("scenario_toml")
+        .with_context(|| format!("{}: no hopswarm metadata record (not a hopswarm recording?)", path.display()))?;
+    let scenario = Scenario::from_toml(text, &format!("{} (recorded scenario)", path.display()))?;
+    let layout = Layout::generate(&scenario, "recorded scenario")?;
+    let bytes = std::fs::read(path)?;
+    let mut positions = vec![layout.positions_m.clone()];
+    let mut metrics = Vec::new();
+    for m in mcap::MessageStream::new(&bytes)? {
+        let Ok(m) = m else { break };
+        match m.channel.topic.as_str() {
+            "/tf" => {
+                let tf: TFMessage = hopswarm_msgs::decode(&m.data)?;
+                positions.push(
+                    tf.transforms.iter().map(|t| [t.transform.translation.x, t.transform.translation.y]).collect(),
+                );
+            }
+            "/swarm/metrics" => metrics.push(hopswarm_msgs::decode(&m.data)?),
+            _ => {}
+        }
+    }
+    let label = format!("{} D={} seed {}", scenario.name, scenario.planner.degree, scenario.seed);
+    Ok(Run { label, scenario, layout, positions, metrics })
+}
+
+fn err(e: impl std::fmt::Display) -> anyhow::Error {
+    anyhow::anyhow!("drawing: {e}")
+}
+
+/// Fig 15/17 style: one panel per requested step.
+pub fn positions(run: &Run, steps: &[u64], out: &Path, size: (u32, u32)) -> anyhow::Result<()> {
+    let last = run.positions.len() as u64 - 1;
+    for &k in steps {
+        if k > last {
+            anyhow::bail!("--at {k}: the recording holds steps 0..={last}");
+        }
+    }
+    let root = BitMapBackend::new(out, size).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let cols = steps.len().min(3).max(1);
+    let rows = steps.len().div_ceil(cols);
+    let panels = root.split_evenly((rows, cols));
+    let s = &run.scenario;
+    let (min, max) = (s.area.min_m, s.area.max_m);
+    for (panel, &k) in panels.iter().zip(steps) {
+        let mut chart = ChartBuilder::on(panel)
+            .caption(format!("{} — step {k}", run.label), ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(28)
+            .y_label_area_size(36)
+            .build_cartesian_2d(min[0]..max[0], min[1]..max[1])
+            .map_err(err)?;
+        chart.configure_mesh().x_desc("x (m)").y_desc("y (m)").light_line_style(WHITE).draw().map_err(err)?;
+        if s.mission.kind == MissionKind::Ring {
+            let c = s.mission.site_m;
+            let r = s.mission.safe_radius_m;
+            let ring: Vec<(f64, f64)> = (0..=120)
+                .map(|i| {
+                    let a = i as f64 / 120.0 * std::f64::consts::TAU;
+                    (c[0] + r * a.cos(), c[1] + r * a.sin())
+                })
+                .collect();
+            chart.draw_series(LineSeries::new(ring, RGBColor(240, 140, 0).stroke_width(2))).map_err(err)?;
+            chart
+                .draw_series(std::iter::once(Cross::new((c[0], c[1]), 6, RGBColor(240, 140, 0).stroke_width(2))))
+                .map_err(err)?;
+        }
+        let p = &run.positions[k as usize];
+        let rc2 = s.radio.comm_range_m * s.radio.comm_range_m;
+        let mut links = Vec::new();
+        for (i, a) in p.iter().enumerate() {
+            for b in &p[i + 1..] {
+                if (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) <= rc2 {
+                    links.push([(a[0], a[1]), (b[0], b[1])]);
+                }
+            }
+        }
+        chart
+            .draw_series(
+                links.into_iter().map(|l| PathElement::new(l.to_vec(), RGBColor(90, 120, 200).stroke_width(1))),
+            )
+            .map_err(err)?;
+        chart
+            .draw_series(run.layout.obstacles.iter().map(|o| {
+                // radius in pixels from the panel's x scale
+                let (w, _) = panel.dim_in_pixel();
+                let px = (o.radius_m / (max[0] - min[0]) * w as f64).max(2.0) as i32;
+                Circle::new((o.center_m[0], o.center_m[1]), px, RED.filled())
+            }))
+            .map_err(err)?;
+        chart.draw_series(p.iter().map(|a| Circle::new((a[0], a[1]), 3, BLACK.filled()))).map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Fig 16 style: coverage against step, one line per run.
+pub fn coverage(runs: &[Run], out: &Path, size: (u32, u32)) -> anyhow::Result<()> {
+    let root = BitMapBackend::new(out, size).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let steps = runs.iter().map(|r| r.metrics.len()).max().unwrap_or(1).max(1) as f64;
+    let mut chart = ChartBuilder::on(&root)
+        .caption("Coverage of the target area", ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(48)
+        .build_cartesian_2d(0.0..steps, 0.0..1.0)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("step")
+        .y_desc("coverage (fraction of free area)")
+        .light_line_style(WHITE)
+        .draw()
+        .map_err(err)?;
+    for (i, r) in runs.iter().enumerate() {
+        let color = Palette99::pick(i).to_rgba();
+        chart
+            .draw_series(LineSeries::new(
+                r.metrics.iter().map(|m| (m.step as f64 + 1.0, m.coverage)),
+                color.stroke_width(2),
+            ))
+            .map_err(err)?
+            .label(r.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
