@@ -67,7 +67,7 @@ pub fn positions(run: &Run, steps: &[u64], out: &Path, size: (u32, u32)) -> anyh
     }
     let root = BitMapBackend::new(out, size).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let cols = steps.len().min(3).max(1);
+    let cols = steps.len().clamp(1, 3);
     let rows = steps.len().div_ceil(cols);
     let panels = root.split_evenly((rows, cols));
     let s = &run.scenario;
