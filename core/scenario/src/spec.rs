@@ -140,7 +140,7 @@ impl Default for Planner {
             c_obs: 1.0,
             c_site: 2.0,
             site_margin_m: 1.0,
-            max_force_n: 1.0,
+            max_force_n: 0.5,
             min_force_n: 0.05,
             settle_speed_m_s: 0.01,
         }
