@@ -60,7 +60,7 @@ done
 
 name="$(basename "$scenario" .toml)"
 run_dir="${run_dir:-$root/runs/$name-$(date +%Y%m%d-%H%M%S)}"
-mkdir -p "$run_dir" || exit 1
+mkdir -p "$run_dir/logs" || exit 1
 resolved="$run_dir/scenario.toml"
 "$bin/hopswarm" scenario resolve "$scenario" "${overrides[@]}" --out "$resolved" || exit 2
 landers="$(sed -n 's/^landers = \([0-9]*\)$/\1/p' "$resolved" | head -1)"
@@ -100,13 +100,13 @@ trap stop_all INT TERM
 
 echo "swarm.sh: run $name with $landers landers on domain $domain; logs in $run_dir" >&2
 "$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" \
-  --summary "$run_dir/summary.json" 2> >(tee "$run_dir/world.log" >&2) &
+  --summary "$run_dir/summary.json" 2> >(tee "$run_dir/logs/world.log" >&2) &
 world_pid=$!; pids+=("$world_pid")
-"$bin/mothership_node" --scenario "$resolved" --domain "$domain" >"$run_dir/mothership.log" 2>&1 &
+"$bin/mothership_node" --scenario "$resolved" --domain "$domain" >"$run_dir/logs/mothership.log" 2>&1 &
 ms_pid=$!; pids+=("$ms_pid")
 for ((i = 0; i < landers; i++)); do
   [ $stopping -eq 1 ] && break
-  log="$run_dir/$(printf 'lander_%03d' "$i").log"
+  log="$run_dir/logs/$(printf 'lander_%03d' "$i").log"
   # shellcheck disable=SC2086
   "$bin/lander_node" --scenario "$resolved" --id "$i" --domain "$domain" ${lander_extra[$i]:-} >"$log" 2>&1 &
   lander_of_pid[$!]=$i; pids+=("$!")
@@ -122,7 +122,7 @@ while [ -z "$world_code" ]; do
     world_code=$code
   elif [ "$done_pid" = "$ms_pid" ]; then
     ms_code=$code
-    [ "$code" -ne 0 ] && echo "swarm.sh: mothership exited with code $code (see $run_dir/mothership.log)" >&2
+    [ "$code" -ne 0 ] && echo "swarm.sh: mothership exited with code $code (see $run_dir/logs/mothership.log)" >&2
   elif [ -n "${lander_of_pid[$done_pid]:-}" ]; then
     [ "$code" -ne 0 ] && echo "swarm.sh: lander ${lander_of_pid[$done_pid]} (pid $done_pid) exited with code $code; the world carries on without it" >&2
   fi
@@ -144,12 +144,19 @@ for p in "${pids[@]}"; do
 done
 
 if [ "$world_code" -ne 0 ]; then
-  echo "swarm.sh: world_node failed with code $world_code (see $run_dir/world.log)" >&2
+  echo "swarm.sh: world_node failed with code $world_code (see $run_dir/logs/world.log)" >&2
   exit "$world_code"
 fi
 if [ -n "$ms_code" ] && [ "$ms_code" -ne 0 ]; then
   echo "swarm.sh: mothership_node failed with code $ms_code" >&2
   exit 1
+fi
+if [ ${#record_args[@]} -gt 0 ]; then
+  if page="$("$bin/hopswarm" report "$run_dir" --recording "$record" 2>&1)"; then
+    echo "swarm.sh: report $page" >&2
+  else
+    echo "swarm.sh: no report: $page" >&2
+  fi
 fi
 echo "swarm.sh: run complete; recording ${record_args[1]:-(none)}, summary $run_dir/summary.json" >&2
 exit 0

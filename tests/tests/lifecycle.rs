@@ -48,7 +48,7 @@ fn sigterm_stops_every_child_and_leaves_a_finished_recording() {
         .unwrap();
     // wait until the run is stepping
     let t0 = Instant::now();
-    while !std::fs::read_to_string(dir.join("world.log")).unwrap_or_default().contains("stepping") {
+    while !std::fs::read_to_string(dir.join("logs/world.log")).unwrap_or_default().contains("stepping") {
         assert!(t0.elapsed() < Duration::from_secs(60), "the run never started stepping");
         std::thread::sleep(Duration::from_millis(100));
     }

@@ -62,6 +62,15 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
     assert_eq!(info["metadata"]["scenario_name"], "coverage");
     assert_eq!(info["complete"], true);
 
+    // the launcher left an HTML report beside the run whose pictures exist
+    let page = std::fs::read_to_string(dir.join("report.html")).expect("swarm.sh writes report.html");
+    let srcs: Vec<&str> = page.split("src=\"").skip(1).map(|s| s.split('"').next().unwrap()).collect();
+    assert!(srcs.len() >= 2, "{srcs:?}");
+    for src in srcs {
+        assert!(dir.join(src).exists(), "report.html references {src}, which is missing");
+    }
+    assert!(page.contains("final coverage") && page.contains("[planner]"));
+
     // pictures: Fig 15 style panels and a Fig 16 style coverage curve, as PNG of the asked size
     for (kind, extra, size) in
         [("positions", vec!["--at", "0,15,30,60,100,200"], (1200u32, 800u32)), ("coverage", vec![], (900, 600))]

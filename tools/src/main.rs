@@ -6,12 +6,14 @@
 //! - `hopswarm sim FILE` runs the in-process twin and prints the final metrics;
 //! - `hopswarm info RUN.mcap` says what a recording holds, like `ros2 bag info`;
 //! - `hopswarm resim RUN.mcap` re-runs the recorded scenario in-process and compares bit for bit;
-//! - `hopswarm plot RUN.mcap --kind positions|coverage --out FILE.png` draws it.
+//! - `hopswarm plot RUN.mcap --kind positions|coverage --out FILE.png` draws it;
+//! - `hopswarm report RUN_DIR` writes an HTML page of a run (the launcher does it after each run).
 //!
 //! Exit codes: 0 success, 1 runtime failure, 2 bad input (a one-line message on stderr).
 
 mod info;
 mod plot;
+mod report;
 mod resim;
 
 use clap::{Args, Parser, Subcommand};
@@ -54,6 +56,13 @@ enum Command {
         /// Image size in pixels, WIDTHxHEIGHT.
         #[arg(long, default_value = "1200x800")]
         size: String,
+    },
+    /// Write RUN_DIR/report.html (metrics table, pictures, scenario) for a run folder.
+    Report {
+        run_dir: PathBuf,
+        /// The recording (default: RUN_DIR/run.mcap).
+        #[arg(long)]
+        recording: Option<PathBuf>,
     },
     /// Re-run a recording's scenario in-process and compare with the recording bit for bit.
     Resim { file: PathBuf },
@@ -179,6 +188,11 @@ fn main() -> anyhow::Result<()> {
                 PlotKind::Coverage => plot::coverage(&runs, &png, (w, h))?,
             }
             out(&format!("{}\n", png.display()));
+        }
+        Command::Report { run_dir, recording } => {
+            let rec = recording.unwrap_or_else(|| run_dir.join("run.mcap"));
+            let page = report::write(&run_dir, &rec).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            out(&format!("{}\n", page.display()));
         }
         Command::Resim { file } => {
             let r = resim::run(&file).unwrap_or_else(|e| bad_input(format!("{e:#}")));
