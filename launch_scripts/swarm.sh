@@ -64,6 +64,10 @@ mkdir -p "$run_dir/logs" || exit 1
 resolved="$run_dir/scenario.toml"
 "$bin/hopswarm" scenario resolve "$scenario" "${overrides[@]}" --out "$resolved" || exit 2
 landers="$(sed -n 's/^landers = \([0-9]*\)$/\1/p' "$resolved" | head -1)"
+if [ "$landers" -gt 110 ]; then
+  echo "swarm.sh: warning: $landers landers plus world and mothership is more DDS participants than one host" \
+       "allows per domain (about 120); expect 'Could not find free ParticipantId'" >&2
+fi
 record="${record:-$run_dir/run.mcap}"
 record_args=()
 if [ "$record" != "-" ]; then
