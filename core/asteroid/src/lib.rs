@@ -1,0 +1,22 @@
+//! Asteroid shape and exact gravity for hopswarm: a pure core crate (no I/O, no clock, no
+//! threads, no hash maps; same input, same output bits).
+//!
+//! - [`parse_obj`] / [`Mesh::new`]: a closed, consistently outward-oriented triangle mesh in
+//!   metres, validated on load (the first offending face or edge is named in the error), with its
+//!   volume, centroid, inertia tensor, surface area and a stable content hash.
+//! - [`Polyhedron`]: the exact gravity of that mesh at constant density (Werner & Scheeres 1997):
+//!   potential `U > 0` (m^2/s^2), acceleration `+grad U` (m/s^2, into the body) and the
+//!   gravity-gradient tensor (1/s^2), valid inside, on and outside the body.
+//!
+//! Frames: everything is in the mesh's own (body-fixed) frame. Units: SI throughout; OBJ text is
+//! scaled to metres on load.
+
+mod error;
+mod gravity;
+mod mesh;
+mod obj;
+
+pub use error::{AsteroidError, FaceRef, VertexRef};
+pub use gravity::{GravitySample, Polyhedron, GRAVITATIONAL_CONSTANT};
+pub use mesh::Mesh;
+pub use obj::parse_obj;
