@@ -119,3 +119,12 @@ pub fn render(path: &Path, info: &Info) -> String {
     }
     o
 }
+
+/// The scenario a hopswarm recording was made with (from its metadata record).
+pub fn recorded_scenario(path: &Path, info: &Info) -> anyhow::Result<hopswarm_scenario::Scenario> {
+    let text = info
+        .metadata
+        .get("scenario_toml")
+        .with_context(|| format!("{}: no hopswarm metadata record (not a hopswarm recording?)", path.display()))?;
+    Ok(hopswarm_scenario::Scenario::from_toml(text, &format!("{} (recorded scenario)", path.display()))?)
+}

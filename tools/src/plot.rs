@@ -6,7 +6,6 @@
 //! - `coverage`: coverage against step for one or several recordings (Fig 16, e.g. a D sweep),
 //!   labelled by each run's required degree.
 
-use anyhow::Context as _;
 use hopswarm_msgs::lander_msgs::SwarmMetrics;
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_scenario::layout::Layout;
@@ -27,11 +26,7 @@ pub struct Run {
 
 pub fn load(path: &Path) -> anyhow::Result<Run> {
     let info = crate::info::read(path)?;
-    let text = info
-        .metadata
-        .get("scenario_toml")
-        .with_context(|| format!("{}: no hopswarm metadata record (not a hopswarm recording?)", path.display()))?;
-    let scenario = Scenario::from_toml(text, &format!("{} (recorded scenario)", path.display()))?;
+    let scenario = crate::info::recorded_scenario(path, &info)?;
     let layout = Layout::generate(&scenario, "recorded scenario")?;
     let bytes = std::fs::read(path)?;
     let mut positions = vec![layout.positions_m.clone()];

@@ -9,7 +9,6 @@
 use anyhow::Context as _;
 use hopswarm_msgs::lander_msgs::{LanderAction, SwarmMetrics};
 use hopswarm_msgs::tf2_msgs::TFMessage;
-use hopswarm_scenario::Scenario;
 use hopswarm_sim::Sim;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -33,11 +32,7 @@ pub struct Report {
 pub fn run(path: &Path) -> anyhow::Result<Report> {
     let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
     let info = crate::info::read(path)?;
-    let text = info
-        .metadata
-        .get("scenario_toml")
-        .with_context(|| format!("{}: no hopswarm metadata record (not a hopswarm recording?)", path.display()))?;
-    let scenario = Scenario::from_toml(text, &format!("{} (recorded scenario)", path.display()))?;
+    let scenario = crate::info::recorded_scenario(path, &info)?;
     let n = usize::from(scenario.landers);
 
     // The recorded per-step data, in file order.
