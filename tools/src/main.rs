@@ -9,8 +9,12 @@
 //! - `hopswarm plot RUN.mcap --kind positions|coverage --out FILE.png` draws it;
 //! - `hopswarm report RUN_DIR` writes an HTML page of a run (the launcher does it after each run).
 //!
+//! - `hopswarm gravity --shape FILE.obj --units km|m --density D [--points FILE.csv]` evaluates
+//!   the exact polyhedron field at points.
+//!
 //! Exit codes: 0 success, 1 runtime failure, 2 bad input (a one-line message on stderr).
 
+mod gravity;
 mod info;
 mod plot;
 mod report;
@@ -34,6 +38,21 @@ enum Command {
     /// Scenario files.
     #[command(subcommand)]
     Scenario(ScenarioCmd),
+    /// The exact polyhedron gravity of a shape at points read as CSV (`x_m,y_m,z_m`).
+    Gravity {
+        /// Wavefront OBJ shape (closed, outward-oriented triangles).
+        #[arg(long)]
+        shape: PathBuf,
+        /// Length unit of the OBJ file.
+        #[arg(long, value_enum)]
+        units: Units,
+        /// Bulk density, kg/m^3.
+        #[arg(long, allow_negative_numbers = true)]
+        density: f64,
+        /// Points CSV with header `x_m,y_m,z_m` (default: stdin).
+        #[arg(long)]
+        points: Option<PathBuf>,
+    },
     /// What a recording holds: duration, steps, topics with types and counts, scenario and seed.
     Info {
         file: PathBuf,
@@ -78,6 +97,12 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         repeat: u32,
     },
+}
+
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum Units {
+    Km,
+    M,
 }
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -151,6 +176,16 @@ fn load(path: &Path, o: &OverrideArgs) -> Scenario {
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
+        Command::Gravity { shape, units, density, points } => {
+            if !(density.is_finite() && density > 0.0 && density <= 1e5) {
+                bad_input(format!("--density {density} is out of range (allowed: 0 < x <= 100000 kg/m^3)"));
+            }
+            let scale = match units {
+                Units::Km => 1000.0,
+                Units::M => 1.0,
+            };
+            gravity::run(&shape, scale, density, points.as_deref()).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+        }
         Command::Info { file, json } => {
             let info = info::read(&file).unwrap_or_else(|e| bad_input(format!("{e:#}")));
             if json {

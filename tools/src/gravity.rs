@@ -1,0 +1,58 @@
+//! `hopswarm gravity`: the exact polyhedron field of a shape at given points, as CSV.
+//!
+//! Input: CSV with header `x_m,y_m,z_m` (file or stdin), body-fixed frame, metres.
+//! Output: `x_m,y_m,z_m,potential,ax,ay,az`, potential > 0 (m^2/s^2), acceleration = +grad
+//! potential (m/s^2, pointing into the body), full f64 precision.
+
+use anyhow::Context as _;
+use std::io::{BufRead, Write};
+use std::path::Path;
+
+pub fn run(shape: &Path, metres_per_unit: f64, density: f64, points: Option<&Path>) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(shape).with_context(|| format!("{}: cannot read shape", shape.display()))?;
+    let mesh = hopswarm_asteroid::parse_obj(&text, metres_per_unit)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", shape.display()))?;
+    let body = hopswarm_asteroid::Polyhedron::with_codata_g(&mesh, density)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", shape.display()))?;
+    let input: Box<dyn BufRead> = match points {
+        Some(p) => Box::new(std::io::BufReader::new(
+            std::fs::File::open(p).with_context(|| format!("{}: cannot open points", p.display()))?,
+        )),
+        None => Box::new(std::io::stdin().lock()),
+    };
+    let name = points.map_or("stdin".to_string(), |p| p.display().to_string());
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut header_seen = false;
+    for (i, line) in input.lines().enumerate() {
+        let line = line.with_context(|| format!("{name}: cannot read line {}", i + 1))?;
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        if !header_seen {
+            if line.replace(' ', "") != "x_m,y_m,z_m" {
+                anyhow::bail!("{name}: line {}: expected the header `x_m,y_m,z_m`, found `{line}`", i + 1);
+            }
+            header_seen = true;
+            writeln!(out, "x_m,y_m,z_m,potential,ax,ay,az")?;
+            continue;
+        }
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|f| f.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .ok()
+            .filter(|v: &Vec<f64>| v.len() == 3 && v.iter().all(|x| x.is_finite()))
+            .with_context(|| {
+                format!("{name}: line {}: expected three finite numbers x_m,y_m,z_m, found `{line}`", i + 1)
+            })?;
+        let (u, a) = body.accel_potential([v[0], v[1], v[2]]);
+        writeln!(out, "{:?},{:?},{:?},{:?},{:?},{:?},{:?}", v[0], v[1], v[2], u, a[0], a[1], a[2])?;
+    }
+    if !header_seen {
+        anyhow::bail!("{name}: no points (expected a header `x_m,y_m,z_m` and rows)");
+    }
+    out.flush()?;
+    Ok(())
+}
