@@ -71,4 +71,24 @@ fn distributed_run_matches_the_in_process_twin_bit_for_bit_and_recordings_repeat
     assert_eq!(bad.status.code(), Some(1));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("differs at step 20, lander 3: position.x"), "{err}");
+
+    // `resim --lander K` re-runs only lander 3's planner on its recorded ticks
+    let one = Command::new(bin("hopswarm")).args(["resim", "--lander", "3"]).arg(a.join("run.mcap")).output().unwrap();
+    assert!(one.status.success(), "{}", String::from_utf8_lossy(&one.stderr));
+    assert!(String::from_utf8_lossy(&one.stdout).contains("lander 3: 60 recorded actions re-computed"));
+    let tampered = tmp.path().join("tampered.mcap");
+    rewrite_mcap(&a.join("run.mcap"), &tampered, |topic, idx, data| {
+        if topic == "/lander_003/action" && idx == 20 {
+            let mut m: hopswarm_msgs::lander_msgs::LanderAction = hopswarm_msgs::decode(data).unwrap();
+            m.force.x += 1e-3;
+            *data = hopswarm_msgs::encode(&m);
+        }
+    });
+    let bad = Command::new(bin("hopswarm")).args(["resim", "--lander", "3"]).arg(&tampered).output().unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("lander 3 differs at step 20, force.x"));
+    let out_of_range =
+        Command::new(bin("hopswarm")).args(["resim", "--lander", "10"]).arg(a.join("run.mcap")).output().unwrap();
+    assert_eq!(out_of_range.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out_of_range.stderr).contains("--lander 10 is out of range"));
 }

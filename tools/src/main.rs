@@ -19,6 +19,7 @@ mod info;
 mod plot;
 mod report;
 mod resim;
+mod resim_lander;
 
 use clap::{Args, Parser, Subcommand};
 use hopswarm_scenario::{Overrides, Scenario};
@@ -84,7 +85,16 @@ enum Command {
         recording: Option<PathBuf>,
     },
     /// Re-run a recording's scenario in-process and compare with the recording bit for bit.
-    Resim { file: PathBuf },
+    Resim {
+        file: PathBuf,
+        /// Re-run only this lander's planner on its recorded ticks and compare its actions.
+        #[arg(long)]
+        lander: Option<u16>,
+        /// With --lander: take the planner's parameters from this scenario (a what-if) and
+        /// report the differences.
+        #[arg(long, requires = "lander")]
+        with: Option<PathBuf>,
+    },
     /// Run a scenario with the in-process twin (same cores as the distributed run).
     Sim {
         file: PathBuf,
@@ -229,7 +239,33 @@ fn main() -> anyhow::Result<()> {
             let page = report::write(&run_dir, &rec).unwrap_or_else(|e| bad_input(format!("{e:#}")));
             out(&format!("{}\n", page.display()));
         }
-        Command::Resim { file } => {
+        Command::Resim { file, lander: Some(k), with } => {
+            let r = resim_lander::run(&file, k, with.as_deref()).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            match (&with, &r.first_difference) {
+                (None, None) => out(&format!(
+                    "{}: lander {k}: {} recorded actions re-computed from its ticks: identical, bit for bit\n",
+                    file.display(),
+                    r.ticks
+                )),
+                (None, Some((step, field, rec, mine))) => {
+                    eprintln!(
+                        "hopswarm: {}: lander {k} differs at step {step}, {field}: recorded {rec}, re-computed {mine}",
+                        file.display()
+                    );
+                    std::process::exit(1);
+                }
+                (Some(w), first) => out(&format!(
+                    "{}: lander {k} with the planner of {}: {} of {} actions differ; largest force change {:.6} N{}\n",
+                    file.display(),
+                    w.display(),
+                    r.steps_differing,
+                    r.ticks,
+                    r.max_force_change_n,
+                    first.as_ref().map(|(s, f, _, _)| format!("; first at step {s} ({f})")).unwrap_or_default()
+                )),
+            }
+        }
+        Command::Resim { file, .. } => {
             let r = resim::run(&file).unwrap_or_else(|e| bad_input(format!("{e:#}")));
             match r.mismatch {
                 None => out(&format!(
