@@ -5,7 +5,7 @@
 
 use anyhow::Context as _;
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// One topic of a recording.
 pub struct TopicInfo {
@@ -24,12 +24,51 @@ pub struct Info {
     pub complete: bool,
 }
 
+/// A recording read into memory once: its bytes and what its summary (or a scan) says.
+pub struct Recording {
+    pub path: PathBuf,
+    bytes: Vec<u8>,
+    pub info: Info,
+}
+
+impl Recording {
+    pub fn open(path: &Path) -> anyhow::Result<Recording> {
+        let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
+        let info = info_of(path, &bytes)?;
+        Ok(Recording { path: path.to_path_buf(), bytes, info })
+    }
+
+    /// The scenario the recording was made with (from its metadata record).
+    pub fn scenario(&self) -> anyhow::Result<hopswarm_scenario::Scenario> {
+        let text = self.info.metadata.get("scenario_toml").with_context(|| {
+            format!("{}: no hopswarm metadata record (not a hopswarm recording?)", self.path.display())
+        })?;
+        Ok(hopswarm_scenario::Scenario::from_toml(text, &format!("{} (recorded scenario)", self.path.display()))?)
+    }
+
+    /// Call `f(topic, payload)` for every readable message in file order; a cut recording
+    /// ends at its last complete chunk.
+    pub fn for_each(&self, mut f: impl FnMut(&str, &[u8]) -> anyhow::Result<()>) -> anyhow::Result<()> {
+        let stream = mcap::MessageStream::new(&self.bytes)
+            .with_context(|| format!("{}: not a readable MCAP file", self.path.display()))?;
+        for m in stream {
+            let Ok(m) = m else { break };
+            f(&m.channel.topic, &m.data).with_context(|| format!("{}: {}", self.path.display(), m.channel.topic))?;
+        }
+        Ok(())
+    }
+}
+
+/// What a recording holds (see [`Recording::open`]).
 pub fn read(path: &Path) -> anyhow::Result<Info> {
-    let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    Ok(Recording::open(path)?.info)
+}
+
+fn info_of(path: &Path, bytes: &[u8]) -> anyhow::Result<Info> {
     if bytes.len() < 8 || &bytes[..8] != mcap::MAGIC {
         anyhow::bail!("{}: not an MCAP file (no MCAP magic at the start)", path.display());
     }
-    let summary = mcap::Summary::read(&bytes).ok().flatten();
+    let summary = mcap::Summary::read(bytes).ok().flatten();
     let mut info = Info {
         messages: 0,
         start_ns: 0,
@@ -51,7 +90,7 @@ pub fn read(path: &Path) -> anyhow::Result<Info> {
                 info.topics.insert(ch.topic.clone(), TopicInfo { ros_type, count });
             }
             for idx in &s.metadata_indexes {
-                if let Ok(m) = mcap::read::metadata(&bytes, idx) {
+                if let Ok(m) = mcap::read::metadata(bytes, idx) {
                     if m.name == hopswarm_record::METADATA_NAME {
                         info.metadata = m.metadata;
                     }
@@ -61,7 +100,7 @@ pub fn read(path: &Path) -> anyhow::Result<Info> {
         None => {
             // no summary: scan what is readable
             let (mut start, mut end) = (u64::MAX, 0u64);
-            let stream = mcap::MessageStream::new(&bytes)
+            let stream = mcap::MessageStream::new(bytes)
                 .with_context(|| format!("{}: not a readable MCAP file", path.display()))?;
             for m in stream {
                 let Ok(m) = m else { break };
@@ -118,13 +157,4 @@ pub fn render(path: &Path, info: &Info) -> String {
         let _ = writeln!(o, "  {topic} | Type: {} | Count: {}", t.ros_type, t.count);
     }
     o
-}
-
-/// The scenario a hopswarm recording was made with (from its metadata record).
-pub fn recorded_scenario(path: &Path, info: &Info) -> anyhow::Result<hopswarm_scenario::Scenario> {
-    let text = info
-        .metadata
-        .get("scenario_toml")
-        .with_context(|| format!("{}: no hopswarm metadata record (not a hopswarm recording?)", path.display()))?;
-    Ok(hopswarm_scenario::Scenario::from_toml(text, &format!("{} (recorded scenario)", path.display()))?)
 }

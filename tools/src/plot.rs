@@ -6,6 +6,7 @@
 //! - `coverage`: coverage against step for one or several recordings (Fig 16, e.g. a D sweep),
 //!   labelled by each run's required degree.
 
+use crate::info::{Info, Recording};
 use hopswarm_msgs::lander_msgs::SwarmMetrics;
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_scenario::layout::Layout;
@@ -22,30 +23,31 @@ pub struct Run {
     /// deployment positions, so `positions[k]` is the state at the start of step k.
     pub positions: Vec<Vec<[f64; 2]>>,
     pub metrics: Vec<SwarmMetrics>,
+    /// What the recording holds.
+    pub info: Info,
 }
 
 pub fn load(path: &Path) -> anyhow::Result<Run> {
-    let info = crate::info::read(path)?;
-    let scenario = crate::info::recorded_scenario(path, &info)?;
+    let rec = Recording::open(path)?;
+    let scenario = rec.scenario()?;
     let layout = Layout::generate(&scenario, "recorded scenario")?;
-    let bytes = std::fs::read(path)?;
     let mut positions = vec![layout.positions_m.clone()];
     let mut metrics = Vec::new();
-    for m in mcap::MessageStream::new(&bytes)? {
-        let Ok(m) = m else { break };
-        match m.channel.topic.as_str() {
+    rec.for_each(|topic, data| {
+        match topic {
             "/tf" => {
-                let tf: TFMessage = hopswarm_msgs::decode(&m.data)?;
+                let tf: TFMessage = hopswarm_msgs::decode(data)?;
                 positions.push(
                     tf.transforms.iter().map(|t| [t.transform.translation.x, t.transform.translation.y]).collect(),
                 );
             }
-            "/swarm/metrics" => metrics.push(hopswarm_msgs::decode(&m.data)?),
+            "/swarm/metrics" => metrics.push(hopswarm_msgs::decode(data)?),
             _ => {}
         }
-    }
+        Ok(())
+    })?;
     let label = format!("{} D={} seed {}", scenario.name, scenario.planner.degree, scenario.seed);
-    Ok(Run { label, scenario, layout, positions, metrics })
+    Ok(Run { label, scenario, layout, positions, metrics, info: rec.info })
 }
 
 fn err(e: impl std::fmt::Display) -> anyhow::Error {

@@ -13,7 +13,7 @@ fn esc(s: &str) -> String {
 /// (or `recording`), and `summary.json` if present. Returns the page's path.
 pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::PathBuf> {
     let run = crate::plot::load(recording)?;
-    let info = crate::info::read(recording)?;
+    let info = &run.info;
     let last = run.positions.len() as u64 - 1;
     let mut steps = vec![0, last / 4, last / 2, last];
     steps.dedup();

@@ -6,7 +6,6 @@
 //! `/swarm/metrics` (every field). Landers the world counted unresponsive are replayed as
 //! silent from the step the recording shows them missing.
 
-use anyhow::Context as _;
 use hopswarm_msgs::lander_msgs::{LanderAction, SwarmMetrics};
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_sim::Sim;
@@ -30,29 +29,26 @@ pub struct Report {
 }
 
 pub fn run(path: &Path) -> anyhow::Result<Report> {
-    let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    let info = crate::info::read(path)?;
-    let scenario = crate::info::recorded_scenario(path, &info)?;
+    let rec = crate::info::Recording::open(path)?;
+    let scenario = rec.scenario()?;
     let n = usize::from(scenario.landers);
 
     // The recorded per-step data, in file order.
     let mut tf: Vec<TFMessage> = Vec::new();
     let mut metrics: Vec<SwarmMetrics> = Vec::new();
     let mut answered: BTreeMap<u64, BTreeSet<u16>> = BTreeMap::new();
-    let stream =
-        mcap::MessageStream::new(&bytes).with_context(|| format!("{}: not a readable MCAP file", path.display()))?;
-    for m in stream {
-        let Ok(m) = m else { break }; // a cut recording: compare what is there
-        let topic = m.channel.topic.as_str();
+    // a cut recording: compare what is there
+    rec.for_each(|topic, data| {
         if topic == "/tf" {
-            tf.push(hopswarm_msgs::decode(&m.data).with_context(|| format!("{}: bad /tf message", path.display()))?);
+            tf.push(hopswarm_msgs::decode(data)?);
         } else if topic == "/swarm/metrics" {
-            metrics.push(hopswarm_msgs::decode(&m.data).with_context(|| format!("{}: bad metrics", path.display()))?);
+            metrics.push(hopswarm_msgs::decode(data)?);
         } else if topic.starts_with("/lander_") && topic.ends_with("/action") {
-            let a: LanderAction = hopswarm_msgs::decode(&m.data)?;
+            let a: LanderAction = hopswarm_msgs::decode(data)?;
             answered.entry(a.step).or_default().insert(a.lander_id);
         }
-    }
+        Ok(())
+    })?;
     let mut sim = Sim::new(&scenario, "recorded scenario")?;
     let mut silenced = BTreeSet::new();
     let steps = tf.len().min(metrics.len()) as u64;

@@ -21,8 +21,8 @@ pub struct LanderReport {
 }
 
 pub fn run(path: &Path, lander: u16, with: Option<&Path>) -> anyhow::Result<LanderReport> {
-    let info = crate::info::read(path)?;
-    let recorded = crate::info::recorded_scenario(path, &info)?;
+    let rec = crate::info::Recording::open(path)?;
+    let recorded = rec.scenario()?;
     if lander >= recorded.landers {
         anyhow::bail!(
             "{}: --lander {lander} is out of range (the recording has landers 0..={})",
@@ -39,18 +39,17 @@ pub fn run(path: &Path, lander: u16, with: Option<&Path>) -> anyhow::Result<Land
     };
     let ns = lander_namespace(lander);
     let (tick_topic, action_topic) = (format!("/{ns}/tick"), format!("/{ns}/action"));
-    let bytes = std::fs::read(path)?;
     let mut ticks = Vec::new();
     let mut actions: BTreeMap<u64, LanderAction> = BTreeMap::new();
-    for m in mcap::MessageStream::new(&bytes)? {
-        let Ok(m) = m else { break };
-        if m.channel.topic == tick_topic {
-            ticks.push(hopswarm_msgs::decode::<LanderTick>(&m.data)?);
-        } else if m.channel.topic == action_topic {
-            let a: LanderAction = hopswarm_msgs::decode(&m.data)?;
+    rec.for_each(|topic, data| {
+        if topic == tick_topic {
+            ticks.push(hopswarm_msgs::decode::<LanderTick>(data)?);
+        } else if topic == action_topic {
+            let a: LanderAction = hopswarm_msgs::decode(data)?;
             actions.insert(a.step, a);
         }
-    }
+        Ok(())
+    })?;
     let mut brain = Lander::new(lander, PlannerParams::from_scenario(&scenario));
     let mut report = LanderReport { ticks: 0, first_difference: None, steps_differing: 0, max_force_change_n: 0.0 };
     for t in &ticks {
