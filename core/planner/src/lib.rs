@@ -162,10 +162,11 @@ pub fn predict(p: &PlannerParams, x: V2, v: V2, f: V2) -> V2 {
     out
 }
 
-/// The planner's full decision: the virtual force, then scaled back so that the predicted
-/// position stays within [`PlannerParams::keep_range_m`] of every critical neighbour's beacon
-/// (or at least gets no farther from one already beyond it). This keeps every lander's
-/// degree at or above min(D, degree) however its neighbours move.
+/// The planner's full decision: the virtual force, then the link guard. The lander aims where
+/// the free force would take it, projected onto the discs of radius
+/// [`PlannerParams::keep_range_m`] around its critical neighbours' beacons, and commands the
+/// force that lands it there. This keeps every lander's degree at or above min(D, degree)
+/// however its neighbours move.
 pub fn plan(
     p: &PlannerParams,
     own_id: LanderId,
@@ -189,14 +190,12 @@ pub fn plan(
     let heard: Vec<&Beacon> = neighbours.iter().filter(|b| b.lander_id != own_id).collect();
     let critical = critical_neighbours(p, position_m, &heard);
     // The predicted position is affine in the force: x(f) = x0 + k f, with k the displacement
-    // per newton over one step. Each critical neighbour b allows |x - b| <= L_b =
-    // max(keep, |x_now - b|): a disc. The lander aims for where the free force would take it,
-    // projected onto the intersection of those discs (cyclic projections), and commands the
-    // force that lands it there, so a lander held by its links comes to rest instead of
-    // chattering.
-    let tau = p.mass_kg / p.damping_n_s_per_m;
-    let k = (p.dt_s - tau * (1.0 - (-p.dt_s / tau).exp())) / p.damping_n_s_per_m;
+    // per newton over one step. Each critical neighbour b allows |x - b| <= keep: a disc. The
+    // lander aims for where the free force would take it, projected onto the intersection of
+    // those discs (cyclic projections), and commands the force that lands it there, so a
+    // lander held by its links comes to rest instead of chattering.
     let x0 = predict(p, position_m, velocity_m_s, [0.0, 0.0]);
+    let k = predict(p, [0.0, 0.0], [0.0, 0.0], [1.0, 0.0])[0];
     let target = [x0[0] + k * free.force_n[0], x0[1] + k * free.force_n[1]];
     let discs: Vec<(V2, f64)> = critical.iter().map(|b| (b.position_m, keep)).collect();
     let inside = |x: V2| discs.iter().all(|(c, l)| dist2(x, *c) <= l * l);
