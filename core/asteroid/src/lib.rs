@@ -12,11 +12,13 @@
 //! scaled to metres on load.
 
 mod error;
+mod field;
 mod gravity;
 mod mesh;
 mod obj;
 
 pub use error::{AsteroidError, FaceRef, VertexRef};
+pub use field::GravityField;
 pub use gravity::{GravitySample, Polyhedron, GRAVITATIONAL_CONSTANT};
 pub use mesh::Mesh;
 pub use obj::parse_obj;
