@@ -27,6 +27,15 @@ pub struct Scenario {
     pub units: String,
     #[serde(default)]
     pub dynamics: Dynamics,
+    /// The ground rigid-body landers live on (ignored by the planar model).
+    #[serde(default)]
+    pub terrain: TerrainSpec,
+    /// The rigid-body lander: body, wheels, thruster, contact (ignored by the planar model).
+    #[serde(default)]
+    pub lander: LanderSpec,
+    /// The lander's onboard control: attitude PD and manoeuvres (ignored by the planar model).
+    #[serde(default)]
+    pub control: ControlSpec,
     #[serde(default)]
     pub radio: Radio,
     #[serde(default)]
@@ -55,6 +64,9 @@ pub struct Scenario {
 pub enum Model {
     /// The paper's eq (12): point masses in the plane, `m r'' + mu r' = F`.
     Planar,
+    /// 6-DOF landers with spikes, reaction wheels and a thruster on the `[terrain]`; the
+    /// planner's output becomes hops. One step is one control tick.
+    RigidBody,
 }
 
 /// Dynamics of the landers.
@@ -70,11 +82,154 @@ pub struct Dynamics {
     pub damping_n_s_per_m: f64,
     /// Radius of a lander's footprint for collisions, m (a 1U lander: 0.1 m cube).
     pub lander_radius_m: f64,
+    /// Rigid body: physics substeps per step (the step is the control tick).
+    pub substeps: u32,
 }
 
 impl Default for Dynamics {
     fn default() -> Self {
-        Dynamics { model: Model::Planar, dt_s: 1.0, mass_kg: 1.0, damping_n_s_per_m: 2.0, lander_radius_m: 0.1 }
+        Dynamics {
+            model: Model::Planar,
+            dt_s: 1.0,
+            mass_kg: 1.0,
+            damping_n_s_per_m: 2.0,
+            lander_radius_m: 0.1,
+            substeps: 20,
+        }
+    }
+}
+
+/// Which ground the rigid-body landers stand on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TerrainKind {
+    /// A built-in two-lobed body with Castalia's extents and volume (needs no file).
+    TwoLobed,
+    /// The Hudson & Ostro (1994) radar shape model of 4769 Castalia, from `shape_file`.
+    Castalia,
+    /// A plate with uniform gravity `gravity_m_s2`, for the paper's mobility studies.
+    Flat,
+}
+
+/// The terrain of a rigid-body run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TerrainSpec {
+    pub kind: TerrainKind,
+    /// `castalia`: the OBJ shape model. A relative path is relative to the scenario file's
+    /// folder (the launcher's resolved copy holds the absolute path).
+    pub shape_file: String,
+    /// Length unit of `shape_file`: `km` or `m`.
+    pub shape_units: String,
+    /// Bulk density of the body, kg/m^3 (the paper assumes 2.1 g/cm^3 for Castalia).
+    pub density_kg_m3: f64,
+    /// Rotation period about the maximum-moment axis, hours (0 = not rotating).
+    pub spin_period_h: f64,
+    /// `flat`: magnitude of the uniform gravity, m/s^2 (the paper's test value 1e-3).
+    pub gravity_m_s2: f64,
+    /// Where the `map` frame sits: the surface point along this direction from the body's
+    /// centroid (ignored by `flat`, whose map is the plate).
+    pub site_direction: [f64; 3],
+    /// Use the fast gravity field (built once, cached on disk) instead of the exact one.
+    pub fast_gravity: bool,
+    /// Boulders scattered in the target area (obstacles on the surface).
+    pub boulders: u32,
+    pub boulder_radius_min_m: f64,
+    pub boulder_radius_max_m: f64,
+}
+
+impl Default for TerrainSpec {
+    fn default() -> Self {
+        TerrainSpec {
+            kind: TerrainKind::TwoLobed,
+            shape_file: String::new(),
+            shape_units: "km".to_string(),
+            density_kg_m3: 2100.0,
+            spin_period_h: 4.07,
+            gravity_m_s2: 1e-3,
+            site_direction: [1.0, 0.0, 0.0],
+            fast_gravity: true,
+            boulders: 0,
+            boulder_radius_min_m: 0.3,
+            boulder_radius_max_m: 1.0,
+        }
+    }
+}
+
+/// The 1U rigid-body lander (READING-NOTES section 1 for the defaults).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LanderSpec {
+    /// Total mass at launch including propellant, kg.
+    pub mass_kg: f64,
+    /// Propellant on board at the start, kg.
+    pub propellant_kg: f64,
+    /// Edge of the cube, m.
+    pub side_m: f64,
+    /// Length of each corner spike, m.
+    pub spike_length_m: f64,
+    pub wheel_mass_kg: f64,
+    pub wheel_radius_m: f64,
+    /// Largest motor torque of a wheel, N m (the paper's "10 mN").
+    pub wheel_max_torque_nm: f64,
+    /// Wheel speed limit relative to the body, rpm.
+    pub wheel_max_speed_rpm: f64,
+    /// Brake torque of a wheel, N m.
+    pub wheel_brake_torque_nm: f64,
+    /// Thrust along body +z, N.
+    pub thrust_n: f64,
+    /// Specific impulse, s.
+    pub isp_s: f64,
+    /// Coulomb friction coefficient at the spike tips.
+    pub friction_mu: f64,
+}
+
+impl Default for LanderSpec {
+    fn default() -> Self {
+        LanderSpec {
+            mass_kg: 1.0,
+            propellant_kg: 0.05,
+            side_m: 0.1,
+            spike_length_m: 0.1,
+            wheel_mass_kg: 0.1,
+            wheel_radius_m: 0.043,
+            wheel_max_torque_nm: 0.01,
+            wheel_max_speed_rpm: 6000.0,
+            wheel_brake_torque_nm: 0.03,
+            thrust_n: 0.0445,
+            isp_s: 370.0,
+            friction_mu: 1.0,
+        }
+    }
+}
+
+/// Onboard control of a rigid-body lander.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControlSpec {
+    /// PD attitude gains, eq (1) with the corrected sign: N m / rad and N m s / rad.
+    pub kp_nm_per_rad: f64,
+    pub kd_nm_s_per_rad: f64,
+    /// Launch elevation of a thruster hop above the local horizontal, degrees.
+    pub hop_elevation_deg: f64,
+    /// Launch speed cap as a fraction of the local escape speed.
+    pub escape_fraction: f64,
+    /// Longest hop the lander plans in one manoeuvre, m.
+    pub max_hop_m: f64,
+    /// Metres of hop per newton of the planner's virtual force.
+    pub hop_m_per_n: f64,
+}
+
+impl Default for ControlSpec {
+    fn default() -> Self {
+        ControlSpec {
+            kp_nm_per_rad: 0.01,
+            kd_nm_s_per_rad: 0.01,
+            hop_elevation_deg: 45.0,
+            escape_fraction: 0.3,
+            max_hop_m: 3.0,
+            hop_m_per_n: 4.0,
+        }
     }
 }
 

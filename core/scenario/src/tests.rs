@@ -106,3 +106,41 @@ mod fuzz {
         }
     }
 }
+
+#[test]
+fn rigid_body_keys_are_range_checked_with_one_line_errors() {
+    let rb = "name = \"t\"\n[dynamics]\nmodel = \"rigid_body\"\n";
+    let cases = [
+        ("[lander]\nmass_kg = -1.0\n", "bad.toml: key `lander.mass_kg` = -1 is out of range (allowed: 0 < x <= 1000)"),
+        (
+            "[lander]\nwheel_brake_torque_nm = -0.01\n",
+            "bad.toml: key `lander.wheel_brake_torque_nm` = -0.01 is out of range (allowed: 0 <= x <= 100)",
+        ),
+        (
+            "[lander]\nspike_length_m = -0.1\n",
+            "bad.toml: key `lander.spike_length_m` = -0.1 is out of range (allowed: 0 <= x <= 10)",
+        ),
+        (
+            "[lander]\nwheel_max_torque_nm = 0.0\n",
+            "bad.toml: key `lander.wheel_max_torque_nm` = 0 is out of range (allowed: 0 < x <= 100)",
+        ),
+        (
+            "[terrain]\nkind = \"castalia\"\n",
+            "bad.toml: key `terrain.shape_file` = \"\" is out of range (allowed: the path of the Castalia OBJ model \
+             (e.g. ../shared/data/castalia/castalia.obj))",
+        ),
+        (
+            "[terrain]\nshape_units = \"miles\"\n",
+            "bad.toml: key `terrain.shape_units` = \"miles\" is out of range (allowed: \"km\" or \"m\")",
+        ),
+    ];
+    for (table, expected) in cases {
+        let e = Scenario::from_toml(&format!("{rb}{table}"), "bad.toml").unwrap_err();
+        assert_eq!(e.to_string(), expected);
+    }
+    let e = Scenario::from_toml(&format!("{rb}[terrain]\nkind = \"moon\"\n"), "bad.toml").unwrap_err().to_string();
+    assert!(e.starts_with("bad.toml: line 5: key `terrain.kind`: unknown variant `moon`"), "{e}");
+    assert!(e.contains("two_lobed") && e.contains("castalia") && e.contains("flat") && !e.contains('\n'), "{e}");
+    // checked even when the planar model does not use them
+    Scenario::from_toml("name = \"t\"\n[lander]\nmass_kg = -1.0\n", "bad.toml").unwrap_err();
+}

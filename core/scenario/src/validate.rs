@@ -1,6 +1,6 @@
 //! Range checks: every numeric key has an allowed range, stated in the error.
 
-use crate::{MissionKind, Scenario, ScenarioError};
+use crate::{MissionKind, Scenario, ScenarioError, TerrainKind};
 
 struct Checker<'a> {
     file: &'a str,
@@ -65,6 +65,9 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     c.f("dynamics.mass_kg", d.mass_kg, 0.0, 1e6, false)?;
     c.f("dynamics.damping_n_s_per_m", d.damping_n_s_per_m, 0.0, 1e6, false)?;
     c.f("dynamics.lander_radius_m", d.lander_radius_m, 0.0, 10.0, true)?;
+    c.i("dynamics.substeps", d.substeps.into(), 1, 100_000)?;
+    // checked whatever the model, so a bad value never waits for the day it is used
+    validate_rigid_body(&c, s)?;
 
     c.f("radio.comm_range_m", s.radio.comm_range_m, 0.0, 1e5, false)?;
     c.f("sensing.sensing_range_m", s.sensing.sensing_range_m, 0.0, 1e5, false)?;
@@ -143,5 +146,58 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
 
     c.i("metrics.coverage_rows", s.metrics.coverage_rows.into(), 10, 1_000_000)?;
     c.f("metrics.settle_displacement_m", s.metrics.settle_displacement_m, 0.0, 1e3, true)?;
+    Ok(())
+}
+
+/// The `[terrain]`, `[lander]` and `[control]` tables of the rigid-body model.
+fn validate_rigid_body(c: &Checker, s: &Scenario) -> Result<(), ScenarioError> {
+    let t = &s.terrain;
+    if t.kind == TerrainKind::Castalia && t.shape_file.trim().is_empty() {
+        return Err(c.err(
+            "terrain.shape_file",
+            "\"\"",
+            "the path of the Castalia OBJ model (e.g. ../shared/data/castalia/castalia.obj)",
+        ));
+    }
+    if t.shape_units != "km" && t.shape_units != "m" {
+        return Err(c.err("terrain.shape_units", format!("{:?}", t.shape_units), "\"km\" or \"m\""));
+    }
+    c.f("terrain.density_kg_m3", t.density_kg_m3, 0.0, 1e5, false)?;
+    c.f("terrain.spin_period_h", t.spin_period_h, 0.0, 1e6, true)?;
+    if t.spin_period_h > 0.0 && t.spin_period_h < 0.01 {
+        return Err(c.err("terrain.spin_period_h", t.spin_period_h, "0 (no spin) or 0.01 <= x <= 1000000"));
+    }
+    c.f("terrain.gravity_m_s2", t.gravity_m_s2, 0.0, 100.0, true)?;
+    for (i, x) in t.site_direction.iter().enumerate() {
+        c.f(&format!("terrain.site_direction[{i}]"), *x, -1e6, 1e6, true)?;
+    }
+    if t.site_direction.iter().map(|x| x * x).sum::<f64>() < 1e-12 {
+        return Err(c.err("terrain.site_direction", format!("{:?}", t.site_direction), "a non-zero vector"));
+    }
+    c.i("terrain.boulders", t.boulders.into(), 0, 10_000)?;
+    c.f("terrain.boulder_radius_min_m", t.boulder_radius_min_m, 0.0, 1e3, false)?;
+    c.f("terrain.boulder_radius_max_m", t.boulder_radius_max_m, t.boulder_radius_min_m, 1e3, true)?;
+
+    let l = &s.lander;
+    c.f("lander.mass_kg", l.mass_kg, 0.0, 1e3, false)?;
+    c.f("lander.propellant_kg", l.propellant_kg, 0.0, l.mass_kg, true)?;
+    c.f("lander.side_m", l.side_m, 0.0, 10.0, false)?;
+    c.f("lander.spike_length_m", l.spike_length_m, 0.0, 10.0, true)?;
+    c.f("lander.wheel_mass_kg", l.wheel_mass_kg, 0.0, l.mass_kg, false)?;
+    c.f("lander.wheel_radius_m", l.wheel_radius_m, 0.0, l.side_m, false)?;
+    c.f("lander.wheel_max_torque_nm", l.wheel_max_torque_nm, 0.0, 100.0, false)?;
+    c.f("lander.wheel_max_speed_rpm", l.wheel_max_speed_rpm, 0.0, 1e6, false)?;
+    c.f("lander.wheel_brake_torque_nm", l.wheel_brake_torque_nm, 0.0, 100.0, true)?;
+    c.f("lander.thrust_n", l.thrust_n, 0.0, 1e4, true)?;
+    c.f("lander.isp_s", l.isp_s, 0.0, 1e5, false)?;
+    c.f("lander.friction_mu", l.friction_mu, 0.0, 100.0, true)?;
+
+    let k = &s.control;
+    c.f("control.kp_nm_per_rad", k.kp_nm_per_rad, 0.0, 1e3, true)?;
+    c.f("control.kd_nm_s_per_rad", k.kd_nm_s_per_rad, 0.0, 1e3, true)?;
+    c.f("control.hop_elevation_deg", k.hop_elevation_deg, 0.0, 90.0, false)?;
+    c.f("control.escape_fraction", k.escape_fraction, 0.0, 1.0, false)?;
+    c.f("control.max_hop_m", k.max_hop_m, 0.0, 1e4, false)?;
+    c.f("control.hop_m_per_n", k.hop_m_per_n, 0.0, 1e6, false)?;
     Ok(())
 }

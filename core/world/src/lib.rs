@@ -24,7 +24,7 @@ use hopswarm_proto::{
     MothershipAction, MothershipTick,
 };
 use hopswarm_scenario::layout::{Layout, ObstacleDisc};
-use hopswarm_scenario::{MissionKind, Scenario, ScenarioError};
+use hopswarm_scenario::{MissionKind, Model, Scenario, ScenarioError};
 
 /// Why an answer was refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -125,6 +125,14 @@ struct Totals {
 impl World {
     /// Build the world of `scenario` (layout from its seed); `file` names it in errors.
     pub fn new(scenario: &Scenario, file: &str) -> Result<World, ScenarioError> {
+        if scenario.dynamics.model != Model::Planar {
+            return Err(ScenarioError::OutOfRange {
+                file: file.to_string(),
+                key: "dynamics.model".to_string(),
+                value: "\"rigid_body\"".to_string(),
+                allowed: "\"planar\" (this build's world integrates only the planar model)".to_string(),
+            });
+        }
         let layout = Layout::generate(scenario, file)?;
         let n = usize::from(scenario.landers);
         let area = Area { min_m: scenario.area.min_m, max_m: scenario.area.max_m };
