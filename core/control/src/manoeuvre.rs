@@ -1,0 +1,386 @@
+//! The manoeuvre sequencer: a small deterministic state machine the lander steps once per control
+//! tick.
+//!
+//! # Phases
+//! ```text
+//! thruster hop:  Idle -> Orient -> Burn -> Coast -> Settling -> Idle
+//! wheel hop:     Idle -> SpinUp -> Brake -> Coast -> Settling -> Idle
+//! tumbles:       Idle -> (SpinUp -> Brake -> Coast -> Settling) x n -> Idle
+//! ```
+//! - **Orient**: the PD turns body `+z` to the planned thrust direction. It ends when the
+//!   attitude error is below `orient_tolerance_rad` and the body rate below
+//!   `orient_rate_tolerance_rad_s` (the burn starts on that tick), or after `orient_timeout_s`
+//!   (back to Idle with [`Event::TimedOut`], no burn).
+//! - **Burn**: thruster on for `round(burn_s / dt)` ticks (at least one), the PD holding the burn
+//!   attitude. Rounding changes the delta-v by at most `F dt / (2 m)` (1.1 mm/s at 10 Hz, 1.5 % of a
+//!   0.07 m/s hop): run the sequencer at 20 Hz or more where that matters.
+//! - **SpinUp**: the planned wheel's motor at the plan's spin-up torque (the last tick trimmed so
+//!   the speed lands on the target), the other wheels idle; ends when the wheel reaches the planned
+//!   speed, or times out after twice the planned time plus `spin_up_slack_s`.
+//! - **Brake**: that wheel's brake on, no motor torque, until its speed is below `brake_done_rad_s`
+//!   (or a timeout of twice the ideal braking time plus one second).
+//! - **Coast**: no thrust, brakes off; rate damping (the detumble mode) when `coast_detumble`,
+//!   else wheels idle. After `min_coast_s` (so the launch itself is not taken for a landing) a
+//!   reported contact moves to Settling ([`Event::Touchdown`]).
+//! - **Settling**: wheels idle. A tick is *quiet* when at least one spike touches, the body rate is
+//!   below `settle_rate_rad_s` and the velocity estimate (when the caller has one) is below
+//!   `settle_speed_m_s`; any other tick restarts the count. `settle_ticks` quiet ticks in a row end
+//!   the manoeuvre ([`Event::Settled`]) or start the next tumble.
+//!
+//! # Contract
+//! [`Sequencer::step`] takes the tick's sensor data ([`TickInput`]) and returns the actuation for
+//! that tick ([`Actuation`]: wheel motor torques, brake flags, thruster on/off) with the phase and
+//! at most one event. The phase transition for a tick is decided on that tick's input and the new
+//! phase acts on the same tick. No clock: time is the tick count times `dt_s`.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use crate::attitude::{attitude_error, AttitudeController, AttitudeMode};
+use crate::hop::ThrusterHopPlan;
+use crate::wheel_hop::{TumblePlan, WheelHopPlan, WheelSpin};
+
+/// Tuning of the sequencer. Times in seconds, converted to ticks by `dt_s`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SequencerParams {
+    /// Control period, s (the lander's tick).
+    pub dt_s: f64,
+    /// Attitude error below which a burn may start, rad (default 2 deg).
+    pub orient_tolerance_rad: f64,
+    /// Body rate below which a burn may start, rad/s (default 0.5 deg/s).
+    pub orient_rate_tolerance_rad_s: f64,
+    /// Longest Orient phase, s (default 60).
+    pub orient_timeout_s: f64,
+    /// Rate damping during Coast (default true).
+    pub coast_detumble: bool,
+    /// Shortest Coast before a contact counts as a touchdown, s (default 2).
+    pub min_coast_s: f64,
+    /// Settling: body rate below this is quiet, rad/s (default 0.5 deg/s).
+    pub settle_rate_rad_s: f64,
+    /// Settling: speed below this is quiet, m/s (default 2 mm/s).
+    pub settle_speed_m_s: f64,
+    /// Settling: quiet ticks in a row that end it (default 20).
+    pub settle_ticks: u32,
+    /// Brake: a wheel slower than this is stopped, rad/s (default 0.5).
+    pub brake_done_rad_s: f64,
+    /// SpinUp: slack added to twice the planned spin-up time before it times out, s (default 10).
+    pub spin_up_slack_s: f64,
+}
+
+impl SequencerParams {
+    /// Defaults for a control period `dt_s`.
+    pub fn new(dt_s: f64) -> SequencerParams {
+        SequencerParams {
+            dt_s,
+            orient_tolerance_rad: 2f64.to_radians(),
+            orient_rate_tolerance_rad_s: 0.5f64.to_radians(),
+            orient_timeout_s: 60.0,
+            coast_detumble: true,
+            min_coast_s: 2.0,
+            settle_rate_rad_s: 0.5f64.to_radians(),
+            settle_speed_m_s: 2e-3,
+            settle_ticks: 20,
+            brake_done_rad_s: 0.5,
+            spin_up_slack_s: 10.0,
+        }
+    }
+
+    fn ticks(&self, s: f64) -> u64 {
+        (s / self.dt_s).ceil().max(0.0) as u64
+    }
+}
+
+/// A manoeuvre for the sequencer to fly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Plan {
+    Thruster(ThrusterHopPlan),
+    WheelHop(WheelHopPlan),
+    Tumble(TumblePlan),
+}
+
+/// Where the sequencer is; tick counters count ticks spent in the phase so far.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Idle,
+    Orient {
+        ticks: u64,
+    },
+    /// Thruster on this tick; `ticks_left` more burn ticks follow.
+    Burn {
+        ticks_left: u64,
+    },
+    SpinUp {
+        ticks: u64,
+    },
+    Brake {
+        ticks: u64,
+    },
+    Coast {
+        ticks: u64,
+    },
+    Settling {
+        quiet_ticks: u32,
+    },
+}
+
+/// Something that happened on a tick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Event {
+    /// The burn started (this tick has the thruster on).
+    BurnStarted,
+    /// The burn is over (this tick has the thruster off again).
+    BurnEnded,
+    /// The spin-up reached its speed; braking starts this tick.
+    SpunUp,
+    /// The braked wheel stopped.
+    Braked,
+    /// A contact after the coast's minimum time.
+    Touchdown,
+    /// One tumble of several settled; the next spin-up starts this tick.
+    TumbleDone { left: u32 },
+    /// The manoeuvre is over; the sequencer is Idle.
+    Settled,
+    /// A phase ran out of time; the sequencer is Idle (no burn was fired from a failed Orient).
+    TimedOut { phase: Phase },
+}
+
+/// The lander's sensor data for one tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TickInput {
+    pub terrain_from_body: UnitQuaternion<f64>,
+    /// Body rates, body frame, rad/s.
+    pub body_rate_rad_s: Vector3<f64>,
+    /// Wheel speeds relative to the body, rad/s.
+    pub wheel_speed_rad_s: Vector3<f64>,
+    /// Number of spikes (or faces) touching the ground.
+    pub contacts: u8,
+    /// Velocity estimate, terrain frame, m/s, when the lander has one.
+    pub velocity_m_s: Option<Vector3<f64>>,
+}
+
+/// What the lander does this tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Actuation {
+    /// Motor torque per wheel, N m (the body feels the negative).
+    pub wheel_torque_n_m: Vector3<f64>,
+    /// Brake engaged per wheel.
+    pub brake: [bool; 3],
+    pub thruster_on: bool,
+}
+
+impl Actuation {
+    /// Nothing on.
+    pub fn idle() -> Actuation {
+        Actuation { wheel_torque_n_m: Vector3::zeros(), brake: [false; 3], thruster_on: false }
+    }
+}
+
+/// One tick's output.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TickOutput {
+    pub actuation: Actuation,
+    /// The phase after this tick's transition (the one that produced `actuation`).
+    pub phase: Phase,
+    pub event: Option<Event>,
+}
+
+/// Why [`Sequencer::start`] refused a plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the sequencer is busy ({phase:?}); abort it first")]
+pub struct Busy {
+    pub phase: Phase,
+}
+
+/// The per-lander manoeuvre state machine.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sequencer {
+    params: SequencerParams,
+    controller: AttitudeController,
+    phase: Phase,
+    plan: Option<Plan>,
+    tumbles_left: u32,
+}
+
+impl Sequencer {
+    pub fn new(params: SequencerParams, controller: AttitudeController) -> Sequencer {
+        assert!(params.dt_s.is_finite() && params.dt_s > 0.0, "tick must be finite and > 0, got {}", params.dt_s);
+        Sequencer { params, controller, phase: Phase::Idle, plan: None, tumbles_left: 0 }
+    }
+
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    pub fn plan(&self) -> Option<&Plan> {
+        self.plan.as_ref()
+    }
+
+    pub fn params(&self) -> &SequencerParams {
+        &self.params
+    }
+
+    /// Burn ticks for a planned burn: `round(burn_s / dt)`, at least one.
+    pub fn burn_ticks(&self, burn_s: f64) -> u64 {
+        ((burn_s / self.params.dt_s).round() as u64).max(1)
+    }
+
+    /// Starts a manoeuvre (only from Idle). The first phase acts on the next [`Sequencer::step`].
+    pub fn start(&mut self, plan: Plan) -> Result<(), Busy> {
+        if self.phase != Phase::Idle {
+            return Err(Busy { phase: self.phase });
+        }
+        self.phase = match plan {
+            Plan::Thruster(_) => Phase::Orient { ticks: 0 },
+            Plan::WheelHop(_) => Phase::SpinUp { ticks: 0 },
+            Plan::Tumble(t) => {
+                self.tumbles_left = t.tumbles;
+                Phase::SpinUp { ticks: 0 }
+            }
+        };
+        self.plan = Some(plan);
+        Ok(())
+    }
+
+    /// Stops whatever runs: Idle, thruster off on the next tick.
+    pub fn abort(&mut self) {
+        self.phase = Phase::Idle;
+        self.plan = None;
+        self.tumbles_left = 0;
+    }
+
+    fn spin(&self) -> Option<&WheelSpin> {
+        match &self.plan {
+            Some(Plan::WheelHop(h)) => Some(&h.spin),
+            Some(Plan::Tumble(t)) => Some(&t.spin),
+            _ => None,
+        }
+    }
+
+    fn finish(&mut self, event: Event) -> Option<Event> {
+        self.abort();
+        Some(event)
+    }
+
+    /// One control tick.
+    pub fn step(&mut self, input: &TickInput) -> TickOutput {
+        let event = self.transition(input);
+        TickOutput { actuation: self.act(input), phase: self.phase, event }
+    }
+
+    fn transition(&mut self, input: &TickInput) -> Option<Event> {
+        let p = self.params;
+        match self.phase {
+            Phase::Idle => None,
+            Phase::Orient { ticks } => {
+                let Some(Plan::Thruster(plan)) = self.plan else {
+                    return self.finish(Event::TimedOut { phase: self.phase });
+                };
+                let err = attitude_error(&input.terrain_from_body, &plan.terrain_from_body).norm();
+                if err < p.orient_tolerance_rad && input.body_rate_rad_s.norm() < p.orient_rate_tolerance_rad_s {
+                    self.phase = Phase::Burn { ticks_left: self.burn_ticks(plan.burn_s) - 1 };
+                    Some(Event::BurnStarted)
+                } else if ticks >= p.ticks(p.orient_timeout_s) {
+                    self.finish(Event::TimedOut { phase: self.phase })
+                } else {
+                    self.phase = Phase::Orient { ticks: ticks + 1 };
+                    None
+                }
+            }
+            Phase::Burn { ticks_left: 0 } => {
+                self.phase = Phase::Coast { ticks: 0 };
+                Some(Event::BurnEnded)
+            }
+            Phase::Burn { ticks_left } => {
+                self.phase = Phase::Burn { ticks_left: ticks_left - 1 };
+                None
+            }
+            Phase::SpinUp { ticks } => {
+                let spin = *self.spin()?;
+                let speed = input.wheel_speed_rad_s[spin.wheel];
+                if speed * spin.wheel_speed_rad_s.signum() >= spin.wheel_speed_rad_s.abs() * (1.0 - 1e-9) {
+                    self.phase = Phase::Brake { ticks: 0 };
+                    Some(Event::SpunUp)
+                } else if ticks >= p.ticks(2.0 * spin.spin_up_s + p.spin_up_slack_s) {
+                    self.finish(Event::TimedOut { phase: self.phase })
+                } else {
+                    self.phase = Phase::SpinUp { ticks: ticks + 1 };
+                    None
+                }
+            }
+            Phase::Brake { ticks } => {
+                let spin = *self.spin()?;
+                let ideal_s =
+                    self.controller.wheel.inertia_kg_m2 * spin.wheel_speed_rad_s.abs() / spin.brake_torque_n_m;
+                if input.wheel_speed_rad_s[spin.wheel].abs() < p.brake_done_rad_s {
+                    self.phase = Phase::Coast { ticks: 0 };
+                    Some(Event::Braked)
+                } else if ticks >= p.ticks(2.0 * ideal_s + 1.0) {
+                    self.finish(Event::TimedOut { phase: self.phase })
+                } else {
+                    self.phase = Phase::Brake { ticks: ticks + 1 };
+                    None
+                }
+            }
+            Phase::Coast { ticks } => {
+                if ticks >= p.ticks(p.min_coast_s) && input.contacts > 0 {
+                    self.phase = Phase::Settling { quiet_ticks: 0 };
+                    Some(Event::Touchdown)
+                } else {
+                    self.phase = Phase::Coast { ticks: ticks + 1 };
+                    None
+                }
+            }
+            Phase::Settling { quiet_ticks } => {
+                let quiet = input.contacts > 0
+                    && input.body_rate_rad_s.norm() < p.settle_rate_rad_s
+                    && input.velocity_m_s.is_none_or(|v| v.norm() < p.settle_speed_m_s);
+                let quiet_ticks = if quiet { quiet_ticks + 1 } else { 0 };
+                if quiet_ticks < p.settle_ticks {
+                    self.phase = Phase::Settling { quiet_ticks };
+                    None
+                } else if self.tumbles_left > 1 {
+                    self.tumbles_left -= 1;
+                    self.phase = Phase::SpinUp { ticks: 0 };
+                    Some(Event::TumbleDone { left: self.tumbles_left })
+                } else {
+                    self.finish(Event::Settled)
+                }
+            }
+        }
+    }
+
+    fn act(&self, input: &TickInput) -> Actuation {
+        let mut out = Actuation::idle();
+        let ctl = &self.controller;
+        let track = |mode: AttitudeMode| {
+            ctl.command(&mode, &input.terrain_from_body, &input.body_rate_rad_s, &input.wheel_speed_rad_s)
+                .motor_torque_n_m
+        };
+        match self.phase {
+            Phase::Idle | Phase::Settling { .. } => {}
+            Phase::Orient { .. } | Phase::Burn { .. } => {
+                if let Some(Plan::Thruster(plan)) = &self.plan {
+                    out.wheel_torque_n_m = track(AttitudeMode::hold(plan.terrain_from_body));
+                }
+                out.thruster_on = matches!(self.phase, Phase::Burn { .. });
+            }
+            Phase::SpinUp { .. } => {
+                if let Some(spin) = self.spin() {
+                    let need = spin.wheel_speed_rad_s - input.wheel_speed_rad_s[spin.wheel];
+                    let trim = (ctl.wheel.inertia_kg_m2 * need / self.params.dt_s).abs();
+                    out.wheel_torque_n_m[spin.wheel] = spin.spin_up_torque_n_m.abs().min(trim).copysign(need);
+                }
+            }
+            Phase::Brake { .. } => {
+                if let Some(spin) = self.spin() {
+                    out.brake[spin.wheel] = true;
+                }
+            }
+            Phase::Coast { .. } => {
+                if self.params.coast_detumble {
+                    out.wheel_torque_n_m = track(AttitudeMode::Detumble);
+                }
+            }
+        }
+        out
+    }
+}
