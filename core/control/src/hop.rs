@@ -18,7 +18,7 @@
 //! `o = (S - dv T) u`, `S = int_0^T dv(t) dt` (the burn's lag, about -dv T / 2 along `u`): gravity
 //! during the burn is therefore included exactly, not just to first order. The planner solves the
 //! impulsive problem for the target seen from `o`, updates `o`, and repeats until `o` moves less
-//! than a nanometre (a few iterations; `o` is centimetres for metre hops).
+//! than 1e-13 m (a few iterations; `o` is centimetres for metre hops).
 //!
 //! The launch angle ([`LaunchAngle`]):
 //! - `ElevationRad(e)` (default 45 deg, the paper's best-range angle on level ground): the launch
@@ -208,7 +208,7 @@ pub fn plan_thruster_hop(
         let o_new = u * (burn.distance(t) - dv * t);
         let moved = (o_new - o).norm();
         o = o_new;
-        if moved < 1e-9 {
+        if moved < 1e-13 {
             break;
         }
     }

@@ -1,0 +1,160 @@
+//! Reaction-wheel hops and tumbles against the READING-NOTES section 1 table ("Reaction wheels
+//! and mobility", l = 0.1 m, alpha = 45 deg, beta = 0, 100 g disc wheel of r = 4.3 cm, I_s =
+//! 1.667e-3 kg m^2, m = 1 kg). Tolerance: the digits the table prints, i.e. within half a unit of
+//! the last printed digit ([`printed`]).
+
+use hopswarm_control::wheel_hop::{
+    hop_distance_m, hop_wheel_speed_rad_s, longest_hop_m, min_brake_torque_n_m, tumble_min_torque_n_m,
+    tumble_wheel_speed_rad_s,
+};
+use hopswarm_control::{plan_tumble, plan_wheel_hop, BodyParams, WheelHopRequest, WheelParams, RAD_S_PER_RPM};
+use nalgebra::{UnitQuaternion, Vector3};
+
+fn paper() -> (BodyParams, WheelParams) {
+    (BodyParams::default(), WheelParams::disc(0.1, 0.043))
+}
+
+/// Asserts that `value` rounds to `text` (a number as the table prints it): `|value - text|` is at
+/// most half a unit of `text`'s last digit.
+#[track_caller]
+fn printed(value: f64, text: &str) {
+    let (mantissa, exp) = match text.split_once('e') {
+        Some((m, e)) => (m, e.parse::<i32>().unwrap()),
+        None => (text, 0),
+    };
+    let decimals = mantissa.split_once('.').map_or(0, |(_, f)| f.len()) as i32;
+    let half_unit = 0.5 * 10f64.powi(exp - decimals);
+    let want: f64 = text.parse().unwrap();
+    assert!((value - want).abs() <= half_unit * (1.0 + 1e-9), "{value} does not print as {text}");
+}
+
+fn rpm(rad_s: f64) -> f64 {
+    rad_s / RAD_S_PER_RPM
+}
+
+#[test]
+fn eta_is_the_reading_notes_value() {
+    // READING-NOTES s. 1: eta = I_r / (I_s + m l^2 + I_r) = 7.86e-3, I_r = 9.25e-5 kg m^2
+    let (body, wheel) = paper();
+    printed(wheel.inertia_kg_m2, "9.25e-5");
+    printed(body.eta(&wheel), "7.86e-3");
+}
+
+#[test]
+fn tumble_threshold_torque_eq3() {
+    let (body, _) = paper();
+    printed(tumble_min_torque_n_m(&body, 1e-3, 0.0), "7.07e-5");
+    printed(tumble_min_torque_n_m(&body, 1e-4, 0.0), "7.07e-6");
+}
+
+#[test]
+fn tumble_wheel_speed_eq4() {
+    let (body, wheel) = paper();
+    printed(rpm(tumble_wheel_speed_rad_s(&body, &wheel, 1e-3, 0.0)), "85.7");
+    printed(rpm(tumble_wheel_speed_rad_s(&body, &wheel, 1e-4, 0.0)), "27.1");
+}
+
+#[test]
+fn hop_wheel_speed_eq5() {
+    let (body, wheel) = paper();
+    for (g, row) in [(1e-3, ["384", "859", "1215"]), (1e-4, ["121", "272", "384"])] {
+        for (d, text) in [1.0, 5.0, 10.0].into_iter().zip(row) {
+            printed(rpm(hop_wheel_speed_rad_s(&body, &wheel, g, 0.0, d)), text);
+        }
+    }
+}
+
+#[test]
+fn min_braking_torque_eq7() {
+    let (body, wheel) = paper();
+    // mN m
+    for (g, row) in [(1e-3, ["2.1", "10.5", "21"]), (1e-4, ["0.21", "1.05", "2.1"])] {
+        for (d, text) in [1.0, 5.0, 10.0].into_iter().zip(row) {
+            printed(1e3 * min_brake_torque_n_m(&body, &wheel, g, 0.0, d), text);
+        }
+    }
+}
+
+#[test]
+fn longest_hop_at_10_mnm_braking() {
+    let (body, wheel) = paper();
+    printed(longest_hop_m(&body, &wheel, 1e-3, 0.0, 0.01), "4.77");
+    printed(longest_hop_m(&body, &wheel, 1e-4, 0.0, 0.01), "47.7");
+}
+
+#[test]
+fn the_closed_form_tau_min_matches_eq7_maximised() {
+    // READING-NOTES: tau_min(d) = d g (I_s + m l^2) / (0.5611 l^2). That form leaves out I_r
+    // (eta's denominator has it), so it is 0.79 % below the exact maximum of (7): tolerance 1 %.
+    let (body, wheel) = paper();
+    for (g, d) in [(1e-3, 1.0), (1e-4, 5.0), (1e-3, 10.0)] {
+        let notes = d * g * body.pivot_inertia_kg_m2() / (0.5611 * body.pivot_m * body.pivot_m);
+        let exact = min_brake_torque_n_m(&body, &wheel, g, 0.0, d);
+        assert!(((exact - notes) / exact).abs() < 1e-2, "{exact} vs {notes}");
+        // ...and exactly the form with I_r kept (0.5611 to its 4 printed digits: 1e-4)
+        let with_ir =
+            d * g * (body.pivot_inertia_kg_m2() + wheel.inertia_kg_m2) / (0.5611 * body.pivot_m * body.pivot_m);
+        assert!(((exact - with_ir) / exact).abs() < 1e-4, "{exact} vs {with_ir}");
+        // at that torque the best wheel speed hops exactly d
+        let x_best = 0.860333589;
+        let w = (x_best * exact / (body.eta(&wheel) * wheel.inertia_kg_m2)).sqrt();
+        assert!((hop_distance_m(&body, &wheel, g, 0.0, w, exact) - d).abs() < 1e-9 * d);
+    }
+}
+
+#[test]
+fn eq7_tends_to_eq5_for_an_impulsive_brake() {
+    let (body, wheel) = paper();
+    let w = hop_wheel_speed_rad_s(&body, &wheel, 1e-3, 0.0, 5.0);
+    let d = hop_distance_m(&body, &wheel, 1e-3, 0.0, w, 1e3);
+    assert!((d - 5.0).abs() < 1e-4, "{d}");
+}
+
+fn level(d_m: f64, g: f64) -> WheelHopRequest {
+    WheelHopRequest::new(
+        Vector3::new(d_m, 0.0, 0.0),
+        Vector3::new(0.0, 0.0, -g),
+        Vector3::z_axis(),
+        UnitQuaternion::identity(),
+    )
+}
+
+#[test]
+fn the_planner_hops_the_request_with_the_scenario_brake_and_caps_with_a_weak_one() {
+    let (body, mut wheel) = paper();
+    // 30 mN m brake (scenario default) > 21 mN m: a 10 m hop at g = 1e-3 is possible
+    wheel.brake_torque_n_m = 0.03;
+    let p = plan_wheel_hop(&body, &wheel, &level(10.0, 1e-3)).unwrap();
+    assert!(!p.limited);
+    assert!((p.predicted_distance_m - 10.0).abs() < 1e-9);
+    // a finite brake needs more than eq (5)'s impulsive speed (1215 rpm)
+    assert!(p.spin.wheel_speed_rad_s.abs() > p.impulsive_wheel_speed_rad_s);
+    printed(rpm(p.impulsive_wheel_speed_rad_s), "1215");
+    let check = hop_distance_m(&body, &wheel, 1e-3, 0.0, p.spin.wheel_speed_rad_s.abs(), 0.03);
+    assert!((check - 10.0).abs() < 1e-9);
+    // 10 mN m brake: the longest hop is 4.77 m (the table), the plan says so
+    wheel.brake_torque_n_m = 0.01;
+    let p = plan_wheel_hop(&body, &wheel, &level(10.0, 1e-3)).unwrap();
+    assert!(p.limited);
+    printed(p.predicted_distance_m, "4.77");
+    // the wheel speed limit caps too
+    wheel.brake_torque_n_m = 0.03;
+    wheel.max_speed_rad_s = 1000.0 * RAD_S_PER_RPM;
+    let p = plan_wheel_hop(&body, &wheel, &level(10.0, 1e-3)).unwrap();
+    assert!(p.limited && p.spin.wheel_speed_rad_s.abs() <= wheel.max_speed_rad_s);
+    assert!(p.predicted_distance_m < 10.0);
+}
+
+#[test]
+fn the_tumble_plan_uses_eq3_and_eq4() {
+    let (body, wheel) = paper();
+    let t = plan_tumble(&body, &wheel, &level(0.5, 1e-4), 1.2).unwrap();
+    printed(t.min_torque_n_m, "7.07e-6");
+    printed(t.threshold_wheel_speed_rad_s / RAD_S_PER_RPM, "27.1");
+    assert!((t.spin.wheel_speed_rad_s - 1.2 * t.threshold_wheel_speed_rad_s).abs() < 1e-12);
+    // step 2 l sin(alpha) = 0.1414 m: 0.5 m is 4 tumbles
+    assert!((t.step_m - 0.1f64 * 2f64.sqrt()).abs() < 1e-15);
+    assert_eq!(t.tumbles, 4);
+    // spin-up below the tipping torque: the lander stays put while the wheel spins up
+    assert!(t.spin.spin_up_torque_n_m.abs() < t.min_torque_n_m);
+}
