@@ -7,14 +7,41 @@
 //!   closest point), for contact at spike tips and cube faces;
 //! - [`Terrain::gravity`]: the static gravitational acceleration and potential;
 //! - [`Terrain::spin`]: the frame's angular velocity relative to inertial space, so the dynamics
-//!   can add centrifugal and Coriolis terms (zero for `flat`).
+//!   can add centrifugal and Coriolis terms (zero for `flat`);
+//! - [`Terrain::surface_along`]: where a ray first meets the surface (placing landers, charts).
 //!
-//! Frames: right-handed, metres, SI units. Determinism: every query is a pure function of its
-//! input (same input, same bits).
+//! Terrains here:
+//! - [`FlatTerrain`]: the plate `z = 0` with uniform gravity, optionally with [`Boulders`];
+//! - [`MeshTerrain`]: a validated closed mesh ([`hopswarm_asteroid::Mesh`]) with any
+//!   [`hopswarm_asteroid::GravityField`], spin about its maximum-moment axis ([`max_moment_axis`])
+//!   and boulders; [`two_lobed_mesh`] is the built-in body (Castalia's extents and volume, no file
+//!   needed) and [`CASTALIA_SOURCE`] says where the real Castalia model comes from.
+//! - [`SiteFrame`]: the local tangent-plane chart (east, north, up) the 2-D planner uses on a 3-D
+//!   terrain.
+//!
+//! Frames: right-handed, metres, SI units. The spin axis passes through the terrain frame's
+//! origin (for a body, its centre of mass). Determinism: every query is a pure function of its
+//! input and the terrain's construction arguments (same input, same bits).
 
+mod boulders;
+mod castalia;
+mod error;
 mod flat;
+mod mesh_terrain;
+mod rng;
+mod site;
+mod spin;
+mod two_lobed;
 
+pub use boulders::{Boulder, Boulders, Scatter};
+pub use castalia::{load_castalia_text, CASTALIA_DENSITY_KG_M3, CASTALIA_SOURCE, CASTALIA_SPIN_PERIOD_S};
+pub use error::TerrainError;
 pub use flat::FlatTerrain;
+pub use mesh_terrain::MeshTerrain;
+pub use rng::SplitMix64;
+pub use site::SiteFrame;
+pub use spin::{max_moment_axis, spin_from_period};
+pub use two_lobed::{two_lobed_mesh, TWO_LOBED_EXTENTS_M, TWO_LOBED_VOLUME_M3};
 
 use nalgebra::{Point3, Unit, Vector3};
 
@@ -39,6 +66,26 @@ pub struct GravityAt {
     pub accel: Vector3<f64>,
 }
 
+/// Where a ray meets the surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayHit {
+    /// Distance along the (unit) ray direction from its origin, m (>= 0).
+    pub distance_m: f64,
+    /// The hit point, m.
+    pub point: Point3<f64>,
+    /// Outward unit normal of the surface at `point`.
+    pub normal: Unit<Vector3<f64>>,
+}
+
+/// A sphere enclosing all of a bounded terrain's surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Centre, m: the body's centroid for a mesh terrain (site directions start here).
+    pub centre: Point3<f64>,
+    /// Radius, m: every surface point (boulders included) is within it.
+    pub radius_m: f64,
+}
+
 /// The ground a lander lives on, in the terrain frame.
 pub trait Terrain: Send + Sync + std::fmt::Debug {
     /// The surface near `p`, or `None` when `p` is certainly farther than `max_dist_m` outside
@@ -58,5 +105,33 @@ pub trait Terrain: Send + Sync + std::fmt::Debug {
     fn effective_gravity(&self, p: &Point3<f64>) -> Vector3<f64> {
         let w = self.spin();
         self.gravity(p).accel - w.cross(&w.cross(&p.coords))
+    }
+
+    /// The first point at distance `0..=max_dist_m` along the ray `origin + t dir` where it
+    /// crosses the surface (for an origin outside the solid: where it enters), or `None`.
+    ///
+    /// The provided implementation sphere-traces with [`Terrain::probe`] (exact for terrains
+    /// whose probe gives exact distances outside, stopping within 1 micrometre of the surface);
+    /// the terrains of this crate override it with exact ray casts.
+    fn surface_along(&self, origin: &Point3<f64>, dir: &Unit<Vector3<f64>>, max_dist_m: f64) -> Option<RayHit> {
+        const TOUCH_M: f64 = 1e-6;
+        let mut t = 0.0;
+        for _ in 0..100_000 {
+            let p = origin + dir.as_ref() * t;
+            let s = self.probe(&p, max_dist_m - t)?;
+            if s.distance_m <= TOUCH_M {
+                return Some(RayHit { distance_m: t, point: p, normal: s.normal });
+            }
+            t += s.distance_m;
+            if t > max_dist_m {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// A sphere enclosing the whole surface, or `None` for an unbounded terrain (`flat`).
+    fn bounds(&self) -> Option<Bounds> {
+        None
     }
 }

@@ -1,0 +1,228 @@
+//! `MeshTerrain`: a closed triangle mesh (an asteroid's shape) with a gravity field, spin and
+//! boulders.
+//!
+//! Frame: the mesh's body-fixed frame, metres. The spin axis is the mesh's principal axis of
+//! maximum moment ([`max_moment_axis`]) through the frame origin, so a spinning mesh must have
+//! its centroid at the origin (within 1e-3 of its radius; Castalia's is 4 cm off in 860 m).
+//!
+//! Surface queries use parry3d-f64's `TriMesh` (a bounding-volume hierarchy) built with
+//! `TriMeshFlags::ORIENTED`, so the inside/outside test uses angle-weighted pseudo-normals
+//! (Baerentzen & Aanaes 2005), which is exact for a closed, consistently oriented mesh:
+//! - [`Terrain::probe`]: the nearest point of the union of the mesh and the boulders (see
+//!   [`Boulders`] for the union's contract); normal: the face's normal when the nearest point is
+//!   inside a face, the normalised edge pseudo-normal (sum of the two face normals) on an edge,
+//!   the angle-weighted vertex pseudo-normal on a vertex. Reject: a point farther than
+//!   `max_dist_m` outside the mesh's bounding box (and every boulder) gets `None` without
+//!   touching the tree. Inside points always get an answer (the search without a distance limit
+//!   when none is found within `max_dist_m`).
+//! - [`Terrain::surface_along`]: the first crossing of the mesh or a boulder.
+//! - [`Terrain::gravity`]: the given field (mesh frame, SI); spin terms are the caller's, from
+//!   [`Terrain::spin`] (see [`Terrain::effective_gravity`]).
+//!
+//! Determinism: construction and every query are pure functions of the inputs (no threads, no
+//! hash order reaches results: parry's pseudo-normal sums run in face order).
+
+use std::sync::Arc;
+
+use hopswarm_asteroid::{GravityField, Mesh};
+use nalgebra::{Point3, Unit, Vector3};
+use parry3d_f64::query::{PointQueryWithLocation, Ray, RayCast};
+use parry3d_f64::shape::{FeatureId, TriMesh, TriMeshFlags, TrianglePointLocation};
+
+use crate::spin::{max_moment_axis, spin_from_period};
+use crate::{Boulders, Bounds, GravityAt, RayHit, SurfaceProbe, Terrain, TerrainError};
+
+/// A mesh terrain (see the module docs).
+#[derive(Clone)]
+pub struct MeshTerrain {
+    mesh: Mesh,
+    tree: TriMesh,
+    face_normals: Vec<Unit<Vector3<f64>>>,
+    /// Normalised pseudo-normals: per vertex, and per face edge (AB, BC, CA).
+    vertex_normals: Vec<Unit<Vector3<f64>>>,
+    edge_normals: Vec<[Unit<Vector3<f64>>; 3]>,
+    box_lo: Point3<f64>,
+    box_hi: Point3<f64>,
+    centroid: Point3<f64>,
+    mesh_radius_m: f64,
+    gravity: Arc<dyn GravityField>,
+    spin_axis: Unit<Vector3<f64>>,
+    spin_period_s: f64,
+    spin: Vector3<f64>,
+    boulders: Boulders,
+}
+
+impl std::fmt::Debug for MeshTerrain {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MeshTerrain")
+            .field("faces", &self.mesh.faces().len())
+            .field("mesh_hash", &format_args!("{:016x}", self.mesh.content_hash()))
+            .field("box_lo", &self.box_lo)
+            .field("box_hi", &self.box_hi)
+            .field("spin_axis", &self.spin_axis)
+            .field("spin_period_s", &self.spin_period_s)
+            .field("boulders", &self.boulders.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl MeshTerrain {
+    /// A terrain on `mesh` (metres, body frame) with `gravity` (usually the exact
+    /// `Polyhedron` of the same mesh, or a fast field built from it), spinning with period
+    /// `spin_period_s` seconds about the maximum-moment axis (0 or `+inf`: no spin), without
+    /// boulders. Fails on a negative or NaN period, or a spinning mesh whose centroid is off the
+    /// origin.
+    pub fn new(mesh: Mesh, gravity: Arc<dyn GravityField>, spin_period_s: f64) -> Result<MeshTerrain, TerrainError> {
+        let spin_axis = max_moment_axis(&mesh);
+        let spin = spin_from_period(&spin_axis, spin_period_s)?;
+        let c = mesh.centroid_m();
+        let centroid = Point3::new(c[0], c[1], c[2]);
+        let points: Vec<Point3<f64>> = mesh.vertices().iter().map(|v| Point3::new(v[0], v[1], v[2])).collect();
+        let mesh_radius_m = points.iter().map(|p| (p - centroid).norm()).fold(0.0, f64::max);
+        let limit_m = 1e-3 * mesh_radius_m;
+        if spin != Vector3::zeros() && centroid.coords.norm() > limit_m {
+            return Err(TerrainError::OffCentre { x_m: c[0], y_m: c[1], z_m: c[2], limit_m });
+        }
+        let (lo, hi) = mesh.bounding_box_m();
+        let face_normals = (0..mesh.faces().len())
+            .map(|f| {
+                let [a, b, c] = mesh.triangle(f).map(|v| Point3::new(v[0], v[1], v[2]));
+                Unit::new_normalize((b - a).cross(&(c - a)))
+            })
+            .collect::<Vec<_>>();
+        let tree = TriMesh::with_flags(points, mesh.faces().to_vec(), TriMeshFlags::ORIENTED)
+            .map_err(|e| TerrainError::QueryStructure(e.to_string()))?;
+        let pseudo = tree
+            .pseudo_normals_if_oriented()
+            .ok_or_else(|| TerrainError::QueryStructure("parry computed no pseudo-normals".into()))?;
+        let vertex_normals = pseudo.vertices_pseudo_normal.iter().map(|n| Unit::new_normalize(*n)).collect();
+        let edge_normals = pseudo.edges_pseudo_normal.iter().map(|e| e.map(Unit::new_normalize)).collect();
+        Ok(MeshTerrain {
+            tree,
+            face_normals,
+            vertex_normals,
+            edge_normals,
+            box_lo: Point3::from(lo),
+            box_hi: Point3::from(hi),
+            centroid,
+            mesh_radius_m,
+            gravity,
+            spin_axis,
+            spin_period_s,
+            spin,
+            boulders: Boulders::empty(),
+            mesh,
+        })
+    }
+
+    /// The same terrain with `boulders` (replacing any it had).
+    pub fn with_boulders(mut self, boulders: Boulders) -> MeshTerrain {
+        self.boulders = boulders;
+        self
+    }
+
+    /// The shape.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// The gravity model.
+    pub fn gravity_field(&self) -> &Arc<dyn GravityField> {
+        &self.gravity
+    }
+
+    /// The principal axis of maximum moment (the spin axis, also when the period means no spin).
+    pub fn spin_axis(&self) -> Unit<Vector3<f64>> {
+        self.spin_axis
+    }
+
+    /// The spin period as given, s (0 or `+inf`: no spin).
+    pub fn spin_period_s(&self) -> f64 {
+        self.spin_period_s
+    }
+
+    /// The boulders.
+    pub fn boulders(&self) -> &Boulders {
+        &self.boulders
+    }
+
+    /// The volume centroid of the mesh, m.
+    pub fn centroid(&self) -> Point3<f64> {
+        self.centroid
+    }
+
+    /// [`Terrain::probe`] against the mesh alone (no boulders).
+    pub fn probe_mesh(&self, p: &Point3<f64>, max_dist_m: f64) -> Option<SurfaceProbe> {
+        let outside_box = (self.box_lo - p).sup(&(p - self.box_hi)).sup(&Vector3::zeros()).norm();
+        if outside_box > max_dist_m {
+            return None;
+        }
+        let found = if max_dist_m.is_finite() {
+            self.tree.project_local_point_and_get_location_with_max_dist(p, false, max_dist_m.max(0.0))
+        } else {
+            None
+        };
+        // Nothing within max_dist: far outside, or deep inside; the unlimited search decides.
+        let (proj, (tri, location)) = found.unwrap_or_else(|| self.tree.project_local_point_and_get_location(p, false));
+        let tri = tri as usize;
+        let normal = match location {
+            TrianglePointLocation::OnVertex(i) => self.vertex_normals[self.mesh.faces()[tri][i as usize] as usize],
+            TrianglePointLocation::OnEdge(i, _) => self.edge_normals[tri][i as usize],
+            TrianglePointLocation::OnFace(..) | TrianglePointLocation::OnSolid => self.face_normals[tri],
+        };
+        let d = (p - proj.point).norm();
+        Some(SurfaceProbe { distance_m: if proj.is_inside { -d } else { d }, normal, point: proj.point })
+    }
+
+    /// [`Terrain::surface_along`] against the mesh alone (no boulders).
+    pub fn cast_mesh(&self, origin: &Point3<f64>, dir: &Unit<Vector3<f64>>, max_dist_m: f64) -> Option<RayHit> {
+        let ray = Ray::new(*origin, dir.into_inner());
+        let hit = self.tree.cast_local_ray_and_get_normal(&ray, max_dist_m, false)?;
+        let n = self.face_normals.len() as u32;
+        let face = match hit.feature {
+            FeatureId::Face(i) => (i % n) as usize,
+            _ => unreachable!("a triangle-mesh ray hit names a face"),
+        };
+        Some(RayHit {
+            distance_m: hit.time_of_impact,
+            point: origin + dir.as_ref() * hit.time_of_impact,
+            normal: self.face_normals[face],
+        })
+    }
+}
+
+impl Terrain for MeshTerrain {
+    fn probe(&self, p: &Point3<f64>, max_dist_m: f64) -> Option<SurfaceProbe> {
+        let mesh = self.probe_mesh(p, max_dist_m);
+        let below = mesh.map_or(max_dist_m, |s| s.distance_m);
+        self.boulders.nearest(p, below).or(mesh)
+    }
+
+    fn gravity(&self, p: &Point3<f64>) -> GravityAt {
+        let (potential, a) = self.gravity.accel_potential([p.x, p.y, p.z]);
+        GravityAt { potential, accel: Vector3::from(a) }
+    }
+
+    fn spin(&self) -> Vector3<f64> {
+        self.spin
+    }
+
+    fn surface_along(&self, origin: &Point3<f64>, dir: &Unit<Vector3<f64>>, max_dist_m: f64) -> Option<RayHit> {
+        let mesh = self.cast_mesh(origin, dir, max_dist_m);
+        let reach = mesh.map_or(max_dist_m, |h| h.distance_m);
+        match self.boulders.cast(origin, dir, reach) {
+            Some(b) if mesh.is_none_or(|m| b.distance_m < m.distance_m) => Some(b),
+            _ => mesh,
+        }
+    }
+
+    fn bounds(&self) -> Option<Bounds> {
+        let reach = self
+            .boulders
+            .as_slice()
+            .iter()
+            .map(|b| (b.centre - self.centroid).norm() + b.radius_m)
+            .fold(self.mesh_radius_m, f64::max);
+        Some(Bounds { centre: self.centroid, radius_m: reach * (1.0 + 1e-9) })
+    }
+}
