@@ -1,0 +1,105 @@
+//! Penalty contact with stick-slip Coulomb friction at one point (a spike tip or a hull point).
+//!
+//! Normal: a spring-damper on the penetration depth `d = -distance` along the surface's outward
+//! normal `n`, `F_n = max(0, k_n d - c_n v.n)`: it never pulls (no glue) and its damper only acts
+//! while the spring is compressed, so contact can only remove energy in continuous time.
+//!
+//! Tangential (a bristle model that truly sticks): when a point first touches, it leaves an anchor
+//! on the surface; the friction force is a spring-damper towards the anchor in the tangent plane,
+//! `F_t = -k_t s_t - c_t v_t`. While `|F_t| <= mu F_n` the point sticks (a resting lander holds its
+//! place: a constant tangential load gives a constant, tiny spring offset `|F_t| / k_t`, not creep).
+//! Beyond it the point slides: the force is capped at `mu F_n` along the trial force and the anchor
+//! moves so that the spring alone gives that force. Leaving the surface forgets the anchor.
+
+use hopswarm_terrain::Terrain;
+use nalgebra::{Point3, Vector3};
+
+use crate::params::ContactParams;
+use crate::state::ContactMemory;
+
+/// What one contact point did in one substep.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct PointContact {
+    /// Penetration depth, m (0 when not touching).
+    pub penetration_m: f64,
+    /// Force on the lander at the point, terrain frame, N.
+    pub force_n: Vector3<f64>,
+    /// Normal force magnitude, N.
+    pub normal_force_n: f64,
+    /// Touching the surface (penetration > 0).
+    pub touching: bool,
+    /// The friction force hit the Coulomb limit (sliding).
+    pub sliding: bool,
+}
+
+/// Contact force at point `p_m` moving at `v_m_s` (both terrain frame), updating its friction
+/// memory. `probe_margin_m` is passed to [`Terrain::probe`].
+pub fn point_contact(
+    terrain: &dyn Terrain,
+    params: &ContactParams,
+    memory: &mut ContactMemory,
+    p_m: &Point3<f64>,
+    v_m_s: &Vector3<f64>,
+    probe_margin_m: f64,
+) -> PointContact {
+    let probe = match terrain.probe(p_m, probe_margin_m) {
+        Some(s) if s.distance_m < 0.0 => s,
+        _ => {
+            memory.anchor_m = None;
+            return PointContact::default();
+        }
+    };
+    let n = probe.normal.into_inner();
+    let depth = -probe.distance_m;
+    let vn = v_m_s.dot(&n);
+    let fn_mag = (params.normal_stiffness_n_m * depth - params.normal_damping_n_s_m * vn).max(0.0);
+    // The point's projection onto the surface.
+    let surf = probe.point;
+    let anchor = *memory.anchor_m.get_or_insert(surf);
+    let s = surf - anchor;
+    let s_t = s - n * s.dot(&n);
+    let v_t = v_m_s - n * vn;
+    let trial = -s_t * params.tangential_stiffness_n_m - v_t * params.tangential_damping_n_s_m;
+    let limit = params.friction_mu * fn_mag;
+    let trial_sq = trial.norm_squared();
+    let (f_t, sliding) = if trial_sq <= limit * limit {
+        (trial, false)
+    } else {
+        let f_t = if trial_sq > 0.0 { trial * (limit / trial_sq.sqrt()) } else { Vector3::zeros() };
+        // Re-anchor so that the spring alone gives the capped force: -k_t (surf - anchor) = f_t.
+        memory.anchor_m = Some(surf + f_t / params.tangential_stiffness_n_m);
+        (f_t, true)
+    };
+    PointContact { penetration_m: depth, force_n: n * fn_mag + f_t, normal_force_n: fn_mag, touching: true, sliding }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hopswarm_terrain::FlatTerrain;
+
+    #[test]
+    fn sticks_below_the_limit_and_slides_above() {
+        let t = FlatTerrain::new(1e-3);
+        let c = ContactParams::default();
+        let mut m = ContactMemory::default();
+        let p = Point3::new(0.0, 0.0, -1e-3);
+        let f = point_contact(&t, &c, &mut m, &p, &Vector3::zeros(), 0.01);
+        assert!(f.touching && !f.sliding);
+        assert!((f.normal_force_n - 0.5).abs() < 1e-12);
+        // Displaced 0.5 mm: spring 0.25 N < mu N = 0.5 N, sticks and pulls back.
+        let f = point_contact(&t, &c, &mut m, &Point3::new(5e-4, 0.0, -1e-3), &Vector3::zeros(), 0.01);
+        assert!(!f.sliding);
+        assert!((f.force_n.x + 0.25).abs() < 1e-12);
+        // Displaced 2 mm: capped at 0.5 N, anchor follows to 1 mm behind.
+        let f = point_contact(&t, &c, &mut m, &Point3::new(2e-3, 0.0, -1e-3), &Vector3::zeros(), 0.01);
+        assert!(f.sliding);
+        assert!((f.force_n.x + 0.5).abs() < 1e-12);
+        assert!((m.anchor_m.unwrap().x - 1e-3).abs() < 1e-15);
+        // Leaving forgets the anchor; the normal force never pulls.
+        let f = point_contact(&t, &c, &mut m, &Point3::new(0.0, 0.0, -1e-4), &Vector3::new(0.0, 0.0, 1.0), 0.01);
+        assert_eq!(f.normal_force_n, 0.0);
+        let f = point_contact(&t, &c, &mut m, &Point3::new(0.0, 0.0, 1e-4), &Vector3::zeros(), 0.01);
+        assert!(!f.touching && m.anchor_m.is_none());
+    }
+}

@@ -1,0 +1,322 @@
+//! [`step`]: advance one lander by `dt_s` in `substeps` equal substeps.
+//!
+//! Model (terrain frame `T` rotating at `w = terrain.spin()`, constant):
+//! - translation of the centre of mass: `a = (F_contact + F_thrust) / m + g(p) - 2 w x v - w x (w x p)`;
+//! - rotation as a gyrostat with isotropic inertia `J = I_s + I_r`: the state carried inside a
+//!   step is the total angular momentum `H` (body + wheels, about the centre of mass, in terrain
+//!   coordinates) and each rotor's axial momentum `h_k = I_r (w_k + W_k)` (inertial body rate
+//!   component plus wheel speed relative to the body). External (contact) torque changes `H`:
+//!   `dH/dt = tau - w x H`; motor and brake torques are internal: they change `h_k` only. The
+//!   body's inertial rate is `w_i = (R^T H - h) / I_s`;
+//! - thrust `thrust_n` along body +z while propellant lasts; the burn in a substep is capped by
+//!   what is left (the substep's thrust is scaled by the fraction actually burned).
+//!
+//! Integrator: semi-implicit (symplectic) Euler. Each substep evaluates contact, thrust and
+//! gravity at the start-of-substep positions, updates the momenta, then moves the position with
+//! the new velocity and the attitude by the exact rotation `exp(w_rel dt)`. Symplectic Euler keeps
+//! the energy of the undamped parts bounded (no secular gain: a resting lander stays at rest and a
+//! bouncing one does not pump up), the contact dampers only remove energy, and the rotation step
+//! conserves `|H|` and, torque-free, the kinetic energy exactly (the attitude turns about the very
+//! `w_i` used for the energy). Braking is applied per substep as the momentum exchange that would
+//! stop the wheel relative to a free body, capped at `brake_torque * dt`, so it never overshoots.
+//!
+//! Cheap paths: a lander whose centre of mass is farther from the surface than its reach skips
+//! every contact probe; the hull points are probed only when the centre of mass is within the
+//! cube's half-diagonal (plus margin) of the surface; a lander at rest with idle actuation sleeps
+//! (see `rest.rs`) and costs one comparison per step.
+//!
+//! Determinism: plain sequential `f64` arithmetic in a fixed order; same inputs, same bits.
+
+use hopswarm_terrain::Terrain;
+use nalgebra::{UnitQuaternion, Vector3};
+
+use crate::contact::point_contact;
+use crate::params::{LanderParams, CONTACT_POINT_COUNT, SPIKE_COUNT};
+use crate::state::{Actuation, LanderState};
+
+/// Contact state of one spike at the end of a step.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SpikeReport {
+    /// The tip touches the surface.
+    pub touching: bool,
+    /// The tip slid in the step's last substep (friction at the Coulomb limit).
+    pub sliding: bool,
+    /// Normal force, N.
+    pub normal_force_n: f64,
+    /// Penetration depth, m.
+    pub penetration_m: f64,
+}
+
+/// What happened in one step.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct StepReport {
+    /// Each spike at the end of the step.
+    pub spikes: [SpikeReport; SPIKE_COUNT],
+    /// A hull point (cube corner or face centre) touched in the last substep.
+    pub hull_touching: bool,
+    /// Any contact point touched in any substep of the step (touchdown detection).
+    pub touched_during_step: bool,
+    /// Contact points (spikes and hull) touching in the last substep.
+    pub contacts_touching: u32,
+    /// Contact points sliding in the last substep.
+    pub contacts_sliding: u32,
+    /// Largest penetration of any contact point over the step's substeps, m.
+    pub max_penetration_m: f64,
+    /// Mean non-gravitational specific force over the step (contact + thrust) / m, body frame,
+    /// m/s^2: what an ideal accelerometer at the centre of mass reads.
+    pub specific_force_body_m_s2: Vector3<f64>,
+    /// Inertial angular velocity of the body at the end of the step, body frame, rad/s: what an
+    /// ideal gyro reads (relative rate plus the terrain's spin).
+    pub gyro_body_rad_s: Vector3<f64>,
+    /// Propellant burned in the step, kg.
+    pub propellant_used_kg: f64,
+    /// Electrical energy the wheel motors used in the step, J: the integral of `|motor torque x
+    /// wheel speed|` over the three wheels (no regeneration; braking is a mechanical brake and
+    /// costs nothing; speed-governor torque counts as motor torque).
+    pub wheel_energy_j: f64,
+    /// The lander has been still, idle and sticking for `sleep.rest_time_s` ([`crate::is_at_rest`]).
+    pub at_rest: bool,
+    /// The lander was asleep for the whole step (nothing was integrated).
+    pub asleep: bool,
+    /// Substeps integrated (0 when asleep).
+    pub substeps_run: u32,
+}
+
+/// Advances `state` by `dt_s` (> 0) in `substeps` (>= 1) equal substeps under `act` (held for the
+/// whole step) on `terrain`. `params` must have passed [`LanderParams::validate`]; a substep near
+/// [`LanderParams::suggested_substep_s`] or smaller keeps the contact accurate.
+pub fn step(
+    state: &mut LanderState,
+    params: &LanderParams,
+    act: &Actuation,
+    terrain: &dyn Terrain,
+    dt_s: f64,
+    substeps: u32,
+) -> StepReport {
+    if state.sleep.asleep {
+        if act.is_idle(state) {
+            return crate::rest::sleeping_report(state, params, terrain);
+        }
+        state.wake();
+    }
+    let substeps = substeps.max(1);
+    let h = dt_s / substeps as f64;
+    let mut w = Working::load(state, params, terrain);
+    let mut report = StepReport::default();
+    let mut sf_sum = Vector3::zeros();
+    for _ in 0..substeps {
+        sf_sum += w.substep(state, params, act, terrain, h, &mut report);
+    }
+    w.store(state);
+    report.substeps_run = substeps;
+    report.specific_force_body_m_s2 = sf_sum / substeps as f64;
+    report.gyro_body_rad_s = w.omega_inertial_body();
+    crate::rest::update_rest(state, params, act, terrain, dt_s, &mut report);
+    report
+}
+
+/// Margin added to the contact reach in the broad phase, m.
+const BROAD_MARGIN_M: f64 = 0.01;
+
+/// The integration variables inside one step.
+struct Working {
+    pos: nalgebra::Point3<f64>,
+    vel: Vector3<f64>,
+    q: UnitQuaternion<f64>,
+    prop: f64,
+    spin: Vector3<f64>,
+    /// Total angular momentum (body + rotors) about the centre of mass, terrain coordinates.
+    h_total: Vector3<f64>,
+    /// Rotor axial momenta about body x, y, z.
+    h_rotor: Vector3<f64>,
+    i_s: f64,
+    i_r: f64,
+    /// Substeps left in which no contact is possible (broad phase), within this step.
+    free_substeps: u32,
+}
+
+impl Working {
+    fn load(state: &LanderState, params: &LanderParams, terrain: &dyn Terrain) -> Working {
+        let spin = terrain.spin();
+        let i_s = params.body_inertia_kg_m2;
+        let i_r = params.wheel_inertia_kg_m2();
+        let r = &state.terrain_from_body;
+        let omega_i = state.omega_body_rad_s + r.inverse_transform_vector(&spin);
+        let h_rotor = (omega_i + Vector3::from(state.wheel_speed_rad_s)) * i_r;
+        let h_total = r.transform_vector(&(omega_i * i_s + h_rotor));
+        Working {
+            pos: state.pos_m,
+            vel: state.vel_m_s,
+            q: state.terrain_from_body,
+            prop: state.propellant_kg,
+            spin,
+            h_total,
+            h_rotor,
+            i_s,
+            i_r,
+            free_substeps: 0,
+        }
+    }
+
+    /// Inertial angular velocity of the body, body frame.
+    fn omega_inertial_body(&self) -> Vector3<f64> {
+        (self.q.inverse_transform_vector(&self.h_total) - self.h_rotor) / self.i_s
+    }
+
+    fn store(&self, state: &mut LanderState) {
+        state.pos_m = self.pos;
+        state.vel_m_s = self.vel;
+        state.terrain_from_body = self.q;
+        state.propellant_kg = self.prop;
+        let omega_i = self.omega_inertial_body();
+        state.omega_body_rad_s = omega_i - self.q.inverse_transform_vector(&self.spin);
+        for k in 0..3 {
+            state.wheel_speed_rad_s[k] = self.h_rotor[k] / self.i_r - omega_i[k];
+        }
+    }
+
+    /// Contact forces (terrain frame): returns (force, torque about the centre of mass).
+    fn contacts(
+        &mut self,
+        state: &mut LanderState,
+        params: &LanderParams,
+        terrain: &dyn Terrain,
+        h: f64,
+        extra_accel: f64,
+        report: &mut StepReport,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let mut force = Vector3::zeros();
+        let mut torque = Vector3::zeros();
+        report.hull_touching = false;
+        report.contacts_touching = 0;
+        report.contacts_sliding = 0;
+        if self.free_substeps > 0 {
+            self.free_substeps -= 1;
+            report.spikes = [SpikeReport::default(); SPIKE_COUNT];
+            return (force, torque);
+        }
+        let reach = params.reach_m();
+        let hull_reach = 0.5 * params.cube_side_m * 3f64.sqrt();
+        let max_dist = reach + BROAD_MARGIN_M;
+        let d_com = terrain.probe(&self.pos, max_dist).map_or(f64::INFINITY, |s| s.distance_m);
+        let n_points = if d_com > reach + BROAD_MARGIN_M {
+            // No point can touch: forget all anchors and skip probing while the centre of mass
+            // cannot have travelled the free distance (|v| t + a t^2 / 2 <= gap, conservatively).
+            for m in state.contacts.iter_mut() {
+                m.anchor_m = None;
+            }
+            report.spikes = [SpikeReport::default(); SPIKE_COUNT];
+            let gap = if d_com.is_finite() { d_com - reach } else { max_dist - reach };
+            let w = self.spin.norm();
+            let a = terrain.gravity(&self.pos).accel.norm()
+                + extra_accel
+                + w * w * (self.pos.coords.norm() + max_dist)
+                + 2.0 * w * (self.vel.norm() + 1.0);
+            let v = self.vel.norm();
+            let t = 2.0 * gap / (v + (v * v + 2.0 * a * gap).sqrt()).max(1e-300);
+            self.free_substeps = ((t / h).floor() as u32).saturating_sub(1);
+            return (force, torque);
+        } else if d_com > hull_reach + BROAD_MARGIN_M {
+            for m in state.contacts[SPIKE_COUNT..].iter_mut() {
+                m.anchor_m = None;
+            }
+            SPIKE_COUNT
+        } else {
+            CONTACT_POINT_COUNT
+        };
+        let omega_rel_t =
+            self.q.transform_vector(&(self.omega_inertial_body() - self.q.inverse_transform_vector(&self.spin)));
+        for i in 0..n_points {
+            let r_t = self.q.transform_vector(&params.contact_point_body_m(i));
+            let p = self.pos + r_t;
+            let v = self.vel + omega_rel_t.cross(&r_t);
+            let c = point_contact(terrain, &params.contact, &mut state.contacts[i], &p, &v, BROAD_MARGIN_M);
+            if c.touching {
+                force += c.force_n;
+                torque += r_t.cross(&c.force_n);
+                report.touched_during_step = true;
+                report.contacts_touching += 1;
+                report.contacts_sliding += c.sliding as u32;
+                report.max_penetration_m = report.max_penetration_m.max(c.penetration_m);
+                if i >= SPIKE_COUNT {
+                    report.hull_touching = true;
+                }
+            }
+            if i < SPIKE_COUNT {
+                report.spikes[i] = SpikeReport {
+                    touching: c.touching,
+                    sliding: c.sliding,
+                    normal_force_n: c.normal_force_n,
+                    penetration_m: c.penetration_m,
+                };
+            }
+        }
+        (force, torque)
+    }
+
+    /// One semi-implicit Euler substep; returns the non-gravitational specific force (body frame).
+    fn substep(
+        &mut self,
+        state: &mut LanderState,
+        params: &LanderParams,
+        act: &Actuation,
+        terrain: &dyn Terrain,
+        h: f64,
+        report: &mut StepReport,
+    ) -> Vector3<f64> {
+        let m = params.dry_mass_kg + self.prop;
+        let thrust_accel = params.thruster.thrust_n / m;
+        let (f_contact, tau_contact) = self.contacts(state, params, terrain, h, thrust_accel, report);
+        // Thrust, capped by the propellant left.
+        let mut f_thrust = Vector3::zeros();
+        if act.thruster_on && self.prop > 0.0 && params.thruster.thrust_n > 0.0 {
+            let full = params.thruster.mass_flow_kg_s() * h;
+            let dm = full.min(self.prop);
+            self.prop -= dm;
+            report.propellant_used_kg += dm;
+            f_thrust = self.q.transform_vector(&Vector3::new(0.0, 0.0, params.thruster.thrust_n * (dm / full)));
+        }
+        let f_ng = f_contact + f_thrust;
+        // Translation in the rotating terrain frame.
+        let g = terrain.gravity(&self.pos).accel;
+        let w = self.spin;
+        let a = f_ng / m + g - w.cross(&self.vel) * 2.0 - w.cross(&w.cross(&self.pos.coords));
+        self.vel += a * h;
+        // Rotation: external torque changes the total momentum; w x H is the frame's rotation.
+        self.h_total += (tau_contact - w.cross(&self.h_total)) * h;
+        self.wheels(params, act, h, report);
+        let omega_rel = self.omega_inertial_body() - self.q.inverse_transform_vector(&w);
+        let sf_body = self.q.inverse_transform_vector(&(f_ng / m));
+        self.pos += self.vel * h;
+        self.q = UnitQuaternion::new_normalize((self.q * UnitQuaternion::from_scaled_axis(omega_rel * h)).into_inner());
+        sf_body
+    }
+
+    /// Motor, brake and speed governor: internal torques exchanging momentum between each rotor
+    /// and the body (the total `h_total` is unchanged).
+    fn wheels(&mut self, params: &LanderParams, act: &Actuation, h: f64, report: &mut StepReport) {
+        let wp = &params.wheel;
+        // Change of the relative wheel speed per unit of momentum moved from the body to rotor k
+        // (the body's rate about axis k drops by dh / I_s; isotropic inertia decouples the axes).
+        let couple = 1.0 / self.i_r + 1.0 / self.i_s;
+        let omega_i = self.omega_inertial_body();
+        for k in 0..3 {
+            let rel = self.h_rotor[k] / self.i_r - omega_i[k];
+            if act.brake[k] {
+                let cap = wp.brake_torque_nm * h;
+                self.h_rotor[k] += (-rel / couple).clamp(-cap, cap);
+                continue;
+            }
+            let cmd = act.wheel_torque_nm[k];
+            let tau = if cmd.is_finite() { cmd.clamp(-wp.max_torque_nm, wp.max_torque_nm) } else { 0.0 };
+            let mut dh = tau * h;
+            let after = rel + dh * couple;
+            if after.abs() > wp.max_speed_rad_s {
+                dh = (wp.max_speed_rad_s.copysign(after) - rel) / couple;
+            }
+            let after = rel + dh * couple;
+            self.h_rotor[k] += dh;
+            report.wheel_energy_j += (dh * 0.5 * (rel + after)).abs();
+        }
+    }
+}
