@@ -81,7 +81,13 @@ mod tests {
     #[test]
     fn sticks_below_the_limit_and_slides_above() {
         let t = FlatTerrain::new(1e-3);
-        let c = ContactParams::default();
+        let c = ContactParams {
+            normal_stiffness_n_m: 500.0,
+            normal_damping_n_s_m: 5.0,
+            tangential_stiffness_n_m: 500.0,
+            tangential_damping_n_s_m: 5.0,
+            friction_mu: 1.0,
+        };
         let mut m = ContactMemory::default();
         let p = Point3::new(0.0, 0.0, -1e-3);
         let f = point_contact(&t, &c, &mut m, &p, &Vector3::zeros(), 0.01);

@@ -89,14 +89,15 @@ impl Default for ThrusterParams {
 /// Penalty contact at each spike tip and each hull point (see `contact.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactParams {
-    /// Normal spring per contact point, N/m (default 500).
+    /// Normal spring per contact point, N/m (default 5000: stiff enough that the energy the springs
+    /// store during a wheel hop's braking, returned at lift-off, adds < 2 % to the hop).
     pub normal_stiffness_n_m: f64,
-    /// Normal damper per contact point, N s/m (default 5). The normal force never pulls.
+    /// Normal damper per contact point, N s/m (default 10). The normal force never pulls.
     pub normal_damping_n_s_m: f64,
-    /// Tangential (bristle) spring per contact point, N/m (default 500), anchored where the point
+    /// Tangential (bristle) spring per contact point, N/m (default 5000), anchored where the point
     /// stuck.
     pub tangential_stiffness_n_m: f64,
-    /// Tangential damper per contact point, N s/m (default 5).
+    /// Tangential damper per contact point, N s/m (default 10).
     pub tangential_damping_n_s_m: f64,
     /// Coulomb friction coefficient (default 1.0; a 45 deg launch needs >= 1).
     pub friction_mu: f64,
@@ -105,10 +106,10 @@ pub struct ContactParams {
 impl Default for ContactParams {
     fn default() -> ContactParams {
         ContactParams {
-            normal_stiffness_n_m: 500.0,
-            normal_damping_n_s_m: 5.0,
-            tangential_stiffness_n_m: 500.0,
-            tangential_damping_n_s_m: 5.0,
+            normal_stiffness_n_m: 5000.0,
+            normal_damping_n_s_m: 10.0,
+            tangential_stiffness_n_m: 5000.0,
+            tangential_damping_n_s_m: 10.0,
             friction_mu: 1.0,
         }
     }
@@ -282,7 +283,7 @@ impl LanderParams {
     }
 
     /// A substep that keeps the contact springs well resolved, s: a tenth of the period of the
-    /// stiffest contact mode (one spike tip carrying the tip's effective mass). About 6 ms with
+    /// stiffest contact mode (one spike tip carrying the tip's effective mass). About 1.9 ms with
     /// the defaults; the validation tests use 1 ms.
     pub fn suggested_substep_s(&self) -> f64 {
         let m = self.dry_mass_kg;
