@@ -56,7 +56,10 @@ fn run(name: &str, mesh: Mesh) {
     let brute = bench(&near[..200], |p| brute_force(&mesh, p));
     let near_rate = bench(&near, |p| bare.probe(p, 1.0).map_or(0.0, |s| s.distance_m));
     println!("  probe within 0.5 m of the surface (max_dist 1 m):  {near_rate:>12.0} /s");
-    println!("  brute force over every face (baseline):          {brute:>12.0} /s   (probe is {:.0}x faster)", near_rate / brute);
+    println!(
+        "  brute force over every face (baseline):          {brute:>12.0} /s   (probe is {:.0}x faster)",
+        near_rate / brute
+    );
     let r = bench(&near, |p| bare.probe(p, f64::INFINITY).map_or(0.0, |s| s.distance_m));
     println!("  same points, no distance limit:                  {r:>12.0} /s");
     let r = bench(&above, |p| bare.probe(p, 1.0).map_or(0.0, |s| s.distance_m));

@@ -15,6 +15,9 @@
 //!   `max_dist_m` outside the mesh's bounding box (and every boulder) gets `None` without
 //!   touching the tree. Inside points always get an answer (the search without a distance limit
 //!   when none is found within `max_dist_m`).
+//!   A coarse grid of distance lower bounds (48 cells along the longest axis, built once from
+//!   short-range queries at the cell centres) rejects points in the bounding box that are certainly
+//!   farther out than `max_dist_m` (landers in flight) in a few nanoseconds.
 //! - [`Terrain::surface_along`]: the first crossing of the mesh or a boulder.
 //! - [`Terrain::gravity`]: the given field (mesh frame, SI); spin terms are the caller's, from
 //!   [`Terrain::spin`] (see [`Terrain::effective_gravity`]).
@@ -43,6 +46,7 @@ pub struct MeshTerrain {
     edge_normals: Vec<[Unit<Vector3<f64>>; 3]>,
     box_lo: Point3<f64>,
     box_hi: Point3<f64>,
+    far: FarField,
     centroid: Point3<f64>,
     mesh_radius_m: f64,
     gravity: Arc<dyn GravityField>,
@@ -72,6 +76,24 @@ impl MeshTerrain {
     /// `spin_period_s` seconds about the maximum-moment axis (0 or `+inf`: no spin), without
     /// boulders. Fails on a negative or NaN period, or a spinning mesh whose centroid is off the
     /// origin.
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use hopswarm_asteroid::{Polyhedron, GRAVITATIONAL_CONSTANT};
+    /// use hopswarm_terrain::{two_lobed_mesh, MeshTerrain, SiteFrame, Terrain, CASTALIA_SPIN_PERIOD_S};
+    /// use nalgebra::{Point3, Vector3};
+    ///
+    /// let mesh = two_lobed_mesh();
+    /// let gravity = Arc::new(Polyhedron::new(&mesh, 2100.0, GRAVITATIONAL_CONSTANT)?);
+    /// let t = MeshTerrain::new(mesh, gravity, CASTALIA_SPIN_PERIOD_S)?;
+    /// // A site at the tip of the big lobe; a spike tip 2 cm into the ground there.
+    /// let site = SiteFrame::new(&t, &-Vector3::x())?;
+    /// let tip = site.from_map([0.0, 0.0], -0.02);
+    /// let s = t.probe(&tip, 0.5).unwrap();
+    /// assert!((s.distance_m + 0.02).abs() < 1e-3 && s.normal.x < -0.99);
+    /// assert!(t.probe(&Point3::new(0.0, 0.0, 5000.0), 0.5).is_none());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(mesh: Mesh, gravity: Arc<dyn GravityField>, spin_period_s: f64) -> Result<MeshTerrain, TerrainError> {
         let spin_axis = max_moment_axis(&mesh);
         let spin = spin_from_period(&spin_axis, spin_period_s)?;
@@ -97,7 +119,8 @@ impl MeshTerrain {
             .ok_or_else(|| TerrainError::QueryStructure("parry computed no pseudo-normals".into()))?;
         let vertex_normals = pseudo.vertices_pseudo_normal.iter().map(|n| Unit::new_normalize(*n)).collect();
         let edge_normals = pseudo.edges_pseudo_normal.iter().map(|e| e.map(Unit::new_normalize)).collect();
-        Ok(MeshTerrain {
+        let mut terrain = MeshTerrain {
+            far: FarField::default(),
             tree,
             face_normals,
             vertex_normals,
@@ -112,7 +135,9 @@ impl MeshTerrain {
             spin,
             boulders: Boulders::empty(),
             mesh,
-        })
+        };
+        terrain.far = FarField::new(&terrain);
+        Ok(terrain)
     }
 
     /// The same terrain with `boulders` (replacing any it had).
@@ -154,7 +179,7 @@ impl MeshTerrain {
     /// [`Terrain::probe`] against the mesh alone (no boulders).
     pub fn probe_mesh(&self, p: &Point3<f64>, max_dist_m: f64) -> Option<SurfaceProbe> {
         let outside_box = (self.box_lo - p).sup(&(p - self.box_hi)).sup(&Vector3::zeros()).norm();
-        if outside_box > max_dist_m {
+        if outside_box > max_dist_m || self.far.beyond(p, max_dist_m) {
             return None;
         }
         let found = if max_dist_m.is_finite() {
@@ -224,5 +249,72 @@ impl Terrain for MeshTerrain {
             .map(|b| (b.centre - self.centroid).norm() + b.radius_m)
             .fold(self.mesh_radius_m, f64::max);
         Some(Bounds { centre: self.centroid, radius_m: reach * (1.0 + 1e-9) })
+    }
+}
+
+/// Signed distances at the centres of a coarse grid over the mesh's bounding box (plus one cell
+/// each side), for a conservative reject: `|sd(p) - sd(c)| <= |p - c| <= half-diagonal`.
+#[derive(Clone, Debug, Default)]
+struct FarField {
+    origin: Point3<f64>,
+    cell_m: f64,
+    dims: [usize; 3],
+    /// A lower bound on the (outside) distance over each cell; `-inf` where the cell may be
+    /// inside.
+    lower_bound_m: Vec<f64>,
+}
+
+impl FarField {
+    const CELLS_ALONG_LONGEST: f64 = 48.0;
+
+    fn new(t: &MeshTerrain) -> FarField {
+        let extent = t.box_hi - t.box_lo;
+        let cell_m = extent.max() / Self::CELLS_ALONG_LONGEST;
+        let origin = t.box_lo - Vector3::repeat(cell_m);
+        let dims = [0, 1, 2].map(|k| (extent[k] / cell_m).ceil() as usize + 2);
+        let half_diag = 0.5 * 3f64.sqrt() * cell_m;
+        // Exact distances within `reach` of a centre; beyond it a cell is wholly on one side, the
+        // side of the previous cell along z (the surface cannot pass between two neighbouring
+        // centres without coming within one cell of one of them). Each z line starts outside.
+        let reach = 4.0 * cell_m;
+        let mut lower_bound_m = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
+        for i in 0..dims[0] {
+            for j in 0..dims[1] {
+                let mut outside = true;
+                for k in 0..dims[2] {
+                    let c = origin + Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * cell_m;
+                    let bound = match t.tree.project_local_point_and_get_location_with_max_dist(&c, false, reach) {
+                        Some((proj, _)) => {
+                            outside = !proj.is_inside;
+                            let d = (c - proj.point).norm();
+                            if outside {
+                                d - half_diag
+                            } else {
+                                f64::NEG_INFINITY
+                            }
+                        }
+                        None if outside => reach - half_diag,
+                        None => f64::NEG_INFINITY,
+                    };
+                    lower_bound_m.push(bound);
+                }
+            }
+        }
+        FarField { origin, cell_m, dims, lower_bound_m }
+    }
+
+    /// Is `p` certainly outside the mesh and farther than `max_dist_m` from it? (`false` when
+    /// unknown, e.g. outside the grid or before the grid is built.)
+    fn beyond(&self, p: &Point3<f64>, max_dist_m: f64) -> bool {
+        if self.lower_bound_m.is_empty() {
+            return false;
+        }
+        let u = (p - self.origin) / self.cell_m;
+        let idx = [u.x, u.y, u.z];
+        if !idx.iter().zip(&self.dims).all(|(x, &n)| *x >= 0.0 && *x < n as f64) {
+            return false;
+        }
+        let [i, j, k] = idx.map(|x| x as usize);
+        self.lower_bound_m[(i * self.dims[1] + j) * self.dims[2] + k] > max_dist_m.max(0.0)
     }
 }

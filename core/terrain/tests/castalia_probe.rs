@@ -99,6 +99,32 @@ fn probes_exactly_on_vertices_and_edges_are_finite() {
 }
 
 #[test]
+fn rejects_only_points_beyond_max_dist() {
+    // Points from 0 to 400 m above (and a little below) the surface, against several limits:
+    // `None` only when the true distance exceeds the limit (the coarse far-field grid and the
+    // bounding box must stay conservative).
+    let mesh = castalia_mesh();
+    let t = castalia_terrain(0.0);
+    let mut rng = SplitMix64(0xfa7);
+    let mut rejected = 0;
+    for i in 0..300 {
+        let (s, f) = surface_point(&mesh, &mut rng);
+        let p = s + face_normal(&mesh, f) * rng.range(-2.0, 400.0);
+        let want = brute_distance(&mesh, &p);
+        for max_dist in [0.0, 0.5, 5.0, 50.0, 150.0] {
+            match t.probe(&p, max_dist) {
+                None => {
+                    assert!(want > max_dist, "point {i} at {want} m rejected with max_dist {max_dist}");
+                    rejected += 1;
+                }
+                Some(s) => assert!(close(s.distance_m.abs(), want), "point {i}"),
+            }
+        }
+    }
+    assert!(rejected > 500, "{rejected}");
+}
+
+#[test]
 fn far_points_are_rejected_and_deep_points_answered() {
     let mesh = castalia_mesh();
     let t = castalia_terrain(0.0);
