@@ -91,4 +91,18 @@ pub enum AsteroidError {
     /// A gravitational constant that is not positive and finite.
     #[error("gravitational constant {0} m^3/(kg s^2) is not positive and finite")]
     BadGravitationalConstant(f64),
+    /// A [`FastFieldParams`](crate::FastFieldParams) value out of range.
+    #[error("fast field parameter {name} = {value}: {reason}")]
+    BadFieldParam { name: &'static str, value: f64, reason: &'static str },
+    /// A [`Polyhedron`](crate::Polyhedron) and a [`Mesh`](crate::Mesh) that do not belong together.
+    #[error("the polyhedron was built from mesh {expected:016x}, the mesh given hashes to {found:016x}")]
+    MeshMismatch { expected: u64, found: u64 },
+    /// Serialised fast-field bytes that cannot be read (wrong magic or version, truncated,
+    /// checksum mismatch, inconsistent contents).
+    #[error("fast field data: {reason}")]
+    FieldFormat { reason: String },
+    /// Serialised fast-field bytes that are valid but built for another mesh, density,
+    /// gravitational constant or parameters.
+    #[error("fast field data was built for {what} {found}, expected {expected}")]
+    FieldMismatch { what: &'static str, expected: String, found: String },
 }

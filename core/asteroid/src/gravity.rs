@@ -362,7 +362,7 @@ fn atanh_series(x: f64) -> f64 {
 /// triangle's plane (outside the triangle that is the exact value; inside it, the mean of the two
 /// one-sided limits `+-2 pi`) or on a corner.
 #[inline(always)]
-fn solid_angle(w: [[f64; 3]; 3], r: [f64; 3], num: f64) -> f64 {
+pub(crate) fn solid_angle(w: [[f64; 3]; 3], r: [f64; 3], num: f64) -> f64 {
     let rrr = r[0] * r[1] * r[2];
     if num == 0.0 || rrr == 0.0 {
         return 0.0;
@@ -378,7 +378,7 @@ fn solid_angle(w: [[f64; 3]; 3], r: [f64; 3], num: f64) -> f64 {
 /// `1/r` along the edge from the field point. Zero when the point is on the closed edge segment
 /// (where it only ever multiplies a vector that vanishes faster than `L_e` grows).
 #[inline(always)]
-fn edge_log(wa: [f64; 3], ra: f64, wb: [f64; 3], rb: f64, e: f64) -> f64 {
+pub(crate) fn edge_log(wa: [f64; 3], ra: f64, wb: [f64; 3], rb: f64, e: f64) -> f64 {
     let s = ra + rb;
     if e <= SERIES_MAX * s {
         return 2.0 * atanh_series(e / s);

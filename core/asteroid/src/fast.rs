@@ -1,0 +1,644 @@
+//! A fast approximation of the polyhedron field for the hot path: landers within about a hundred
+//! metres of the surface.
+//!
+//! # Design (the split of `READING-NOTES` section 5)
+//! A uniform grid of cubic cells (edge [`FastFieldParams::cell_m`]) covers the band from
+//! [`depth_m`](FastFieldParams::depth_m) below to [`band_m`](FastFieldParams::band_m) above the
+//! surface. For each cell, the *near faces* are those within `near_m + cell_m sqrt(3) / 2` of its
+//! centre, so every face left out is at least [`near_m`](FastFieldParams::near_m) from every point
+//! of the cell. The field of the faces left out (the total minus the near faces' single-layer
+//! terms, see [`facet`](crate::facet)) is harmonic and smooth over the cell: it is interpolated
+//! by a 32-parameter cubic Hermite element from the exact values and gradients at the cell's
+//! 8 corners (potential from `U, grad U`; each acceleration component from `a_i` and row `i` of
+//! the exact gradient tensor), and the near faces are added exactly at run time. The surface's
+//! kinks (the jump of the tensor across faces, its logarithmic divergence at edges) live only in
+//! the exact near terms, so cells need not shrink at the surface.
+//!
+//! Elsewhere: outside the covered cells, the exact [`Polyhedron`]; beyond
+//! [`far_m`](FastFieldParams::far_m) from the centroid, a point mass `GM / r` (relative error
+//! about `(R / r)^2`, 1e-6 at 1000 km for Castalia, where the exact sums' own rounding is 2e-10).
+//!
+//! # Contract
+//! - Input: a point in the mesh frame, metres. Output: potential `U` (m^2/s^2) and acceleration
+//!   `+grad U` (m/s^2), as [`Polyhedron::accel_potential`]. Finite for every finite input,
+//!   including exactly on faces, edges and vertices (the near terms use the exact code's
+//!   conventions there). The interpolant is continuous inside a cell; between cells it may jump by
+//!   up to the interpolation error (neighbouring cells have different near sets).
+//! - Deterministic: [`FastField::build`] gives the same bits whatever the thread count (rayon
+//!   fans out over nodes and cells, results are collected in index order); evaluation is pure.
+//! - Error on Castalia (density 2100 kg/m^3, defaults), measured against the exact field on
+//!   12,000 seeded points 0-100 m above the surface plus 2,000 on it (`tests/fast_field.rs`):
+//!   see the crate README for the figures; the test holds the acceleration to 1e-4 relative.
+
+use rayon::prelude::*;
+
+use crate::error::AsteroidError;
+use crate::facet::Facet;
+use crate::gravity::Polyhedron;
+use crate::hermite;
+use crate::mesh::{dot, norm, sub, Mesh};
+
+/// Build parameters of a [`FastField`]. Part of the cache key: a field built with other
+/// parameters is never loaded in place of this one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastFieldParams {
+    /// Cell edge, m. Default 20. The interpolation error falls as `cell_m^4`; memory and build time
+    /// grow as `1 / cell_m^3`.
+    pub cell_m: f64,
+    /// Minimum distance from any point of a cell to a face that is interpolated instead of summed
+    /// exactly, m. Default 30. The error falls as about `near_m^-3`; the run-time cost grows with
+    /// the number of near faces, about `pi (near_m + 0.87 cell_m)^2` of surface per cell.
+    pub near_m: f64,
+    /// Height above the surface covered by cells, m. Default 110 (the 0-100 m band and a margin).
+    pub band_m: f64,
+    /// Depth below the surface covered by cells, m. Default 5 (points on and just under the
+    /// surface: spikes in the regolith).
+    pub depth_m: f64,
+    /// Beyond this distance from the centroid the field is a point mass, m. Default 1e6.
+    pub far_m: f64,
+}
+
+impl Default for FastFieldParams {
+    fn default() -> Self {
+        FastFieldParams { cell_m: 20.0, near_m: 30.0, band_m: 110.0, depth_m: 5.0, far_m: 1.0e6 }
+    }
+}
+
+impl FastFieldParams {
+    /// The fields in a fixed order (serialisation, cache key, error messages).
+    pub(crate) fn named(&self) -> [(&'static str, f64); 5] {
+        [
+            ("cell_m", self.cell_m),
+            ("near_m", self.near_m),
+            ("band_m", self.band_m),
+            ("depth_m", self.depth_m),
+            ("far_m", self.far_m),
+        ]
+    }
+
+    pub(crate) fn from_values(v: [f64; 5]) -> Self {
+        FastFieldParams { cell_m: v[0], near_m: v[1], band_m: v[2], depth_m: v[3], far_m: v[4] }
+    }
+
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must fail the checks
+    fn validate(&self) -> Result<(), AsteroidError> {
+        let bad = |name, value, reason| Err(AsteroidError::BadFieldParam { name, value, reason });
+        if !(self.cell_m.is_finite() && self.cell_m > 0.0) {
+            return bad("cell_m", self.cell_m, "must be positive and finite");
+        }
+        for (name, value) in [("near_m", self.near_m), ("band_m", self.band_m), ("depth_m", self.depth_m)] {
+            if !(value.is_finite() && value >= 0.0) {
+                return bad(name, value, "must be non-negative and finite");
+            }
+        }
+        if !(self.far_m > 0.0) {
+            return bad("far_m", self.far_m, "must be positive");
+        }
+        Ok(())
+    }
+}
+
+/// What a serialised [`FastField`] must match to be used: the mesh, the density, the
+/// gravitational constant and the build parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastFieldKey {
+    /// [`Mesh::content_hash`] of the mesh.
+    pub mesh_hash: u64,
+    /// Density, kg/m^3.
+    pub density_kg_m3: f64,
+    /// Gravitational constant, m^3 kg^-1 s^-2.
+    pub gravitational_constant: f64,
+    /// Build parameters.
+    pub params: FastFieldParams,
+}
+
+impl FastFieldKey {
+    /// The key of a field built from `poly` with `params`.
+    pub fn new(poly: &Polyhedron, params: &FastFieldParams) -> Self {
+        FastFieldKey {
+            mesh_hash: poly.mesh_hash(),
+            density_kg_m3: poly.density_kg_m3(),
+            gravitational_constant: poly.gravitational_constant(),
+            params: *params,
+        }
+    }
+
+    /// A stable 64-bit digest of the key and the format version (FNV-1a over the bits), e.g. for a
+    /// cache file name. Same key, same digest, on every platform.
+    pub fn digest(&self) -> u64 {
+        let mut h = crate::fast_bytes::Checksum::new();
+        h.word(u64::from(crate::fast_bytes::FORMAT_VERSION));
+        h.word(self.mesh_hash);
+        h.word(self.density_kg_m3.to_bits());
+        h.word(self.gravitational_constant.to_bits());
+        for (_, v) in self.params.named() {
+            h.word(v.to_bits());
+        }
+        h.finish()
+    }
+}
+
+/// Size figures of a built field.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastFieldStats {
+    /// Grid dimensions in cells.
+    pub grid: [u32; 3],
+    /// Cells that carry an interpolant.
+    pub cells: usize,
+    /// Grid nodes where the exact field was evaluated during the build.
+    pub nodes: usize,
+    /// Mean and maximum number of near faces per cell.
+    pub near_faces_mean: f64,
+    pub near_faces_max: usize,
+}
+
+/// Coefficients per cell: potential, then `a_x`, `a_y`, `a_z`, 32 each.
+pub(crate) const COEFS: usize = 4 * hermite::N;
+
+/// Marks an empty grid cell in [`FastField::cell_of`].
+pub(crate) const NO_CELL: u32 = u32::MAX;
+
+/// The fast field; see the module docs.
+///
+/// ```no_run
+/// use hopswarm_asteroid::{parse_obj, FastField, FastFieldParams, GravityField, Polyhedron};
+/// let mesh = parse_obj(&std::fs::read_to_string("castalia.obj").unwrap(), 1000.0)?;
+/// let exact = Polyhedron::with_codata_g(&mesh, 2100.0)?;
+/// let fast = FastField::build(&exact, &mesh, &FastFieldParams::default())?;
+/// let (u, a) = fast.accel_potential([0.0, 0.0, 450.0]);
+/// let bytes = fast.to_bytes();
+/// let again = FastField::from_bytes(&bytes, &fast.key())?;
+/// assert_eq!(again.accel_potential([0.0, 0.0, 450.0]), (u, a));
+/// # Ok::<(), hopswarm_asteroid::AsteroidError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct FastField {
+    pub(crate) key: FastFieldKey,
+    pub(crate) mesh: Mesh,
+    pub(crate) exact: Polyhedron,
+    pub(crate) facets: Vec<Facet>,
+    pub(crate) centroid: [f64; 3],
+    pub(crate) gm: f64,
+    /// Corner of the grid, m.
+    pub(crate) origin: [f64; 3],
+    pub(crate) dims: [u32; 3],
+    /// Linear grid index `(i * ny + j) * nz + k` of each cell, increasing.
+    pub(crate) cells: Vec<u32>,
+    /// Slot in `cells` of each grid cell, or [`NO_CELL`].
+    pub(crate) cell_of: Vec<u32>,
+    /// Near faces of cell `s`: `near[near_start[s]..near_start[s + 1]]`, increasing.
+    pub(crate) near_start: Vec<u32>,
+    pub(crate) near: Vec<u32>,
+    /// Interpolant coefficients, [`COEFS`] per cell, rounded to `f32` (half the memory and
+    /// cache traffic; the rounding adds about 1e-7 of the acceleration).
+    pub(crate) coef: Vec<f32>,
+    pub(crate) nodes: usize,
+}
+
+impl FastField {
+    /// Builds the field of `poly` (which must have been built from `mesh`). Evaluates the exact
+    /// field with its tensor at every corner of every covered cell, in parallel (rayon); the
+    /// result does not depend on the thread count.
+    pub fn build(poly: &Polyhedron, mesh: &Mesh, params: &FastFieldParams) -> Result<FastField, AsteroidError> {
+        params.validate()?;
+        if poly.mesh_hash() != mesh.content_hash() {
+            return Err(AsteroidError::MeshMismatch { expected: poly.mesh_hash(), found: mesh.content_hash() });
+        }
+        let grid = Grid::new(mesh, params)?;
+        let cells = grid.covered_cells(mesh, params);
+        let near = grid.near_faces(mesh, &cells, params);
+        let mut field = FastField::assemble(FastFieldKey::new(poly, params), mesh.clone(), poly.clone(), &grid);
+        field.set_cells(cells, near);
+        field.coef = field.fit(&grid);
+        Ok(field)
+    }
+
+    /// A field with its grid and no cells yet.
+    pub(crate) fn assemble(key: FastFieldKey, mesh: Mesh, exact: Polyhedron, grid: &Grid) -> FastField {
+        let facets = Facet::all(&mesh);
+        FastField {
+            key,
+            centroid: mesh.centroid_m(),
+            gm: exact.gm_m3_s2(),
+            mesh,
+            exact,
+            facets,
+            origin: grid.origin,
+            dims: grid.dims,
+            cells: Vec::new(),
+            cell_of: Vec::new(),
+            near_start: vec![0],
+            near: Vec::new(),
+            coef: Vec::new(),
+            nodes: 0,
+        }
+    }
+
+    pub(crate) fn set_cells(&mut self, cells: Vec<u32>, near: Vec<Vec<u32>>) {
+        let total = self.dims.iter().map(|&d| d as usize).product();
+        self.cell_of = vec![NO_CELL; total];
+        for (s, &c) in cells.iter().enumerate() {
+            self.cell_of[c as usize] = s as u32;
+        }
+        self.near_start = Vec::with_capacity(cells.len() + 1);
+        self.near_start.push(0);
+        self.near.clear();
+        for list in near {
+            self.near.extend(list);
+            self.near_start.push(self.near.len() as u32);
+        }
+        self.cells = cells;
+        self.nodes = self.node_list().len();
+    }
+
+    /// The key this field was built for.
+    pub fn key(&self) -> FastFieldKey {
+        self.key
+    }
+
+    /// The exact field it falls back to.
+    pub fn exact(&self) -> &Polyhedron {
+        &self.exact
+    }
+
+    /// Size figures.
+    pub fn stats(&self) -> FastFieldStats {
+        let counts = self.near_start.windows(2).map(|w| (w[1] - w[0]) as usize);
+        FastFieldStats {
+            grid: self.dims,
+            cells: self.cells.len(),
+            nodes: self.nodes,
+            near_faces_mean: self.near.len() as f64 / self.cells.len().max(1) as f64,
+            near_faces_max: counts.max().unwrap_or(0),
+        }
+    }
+
+    /// Whether `p` falls in a covered cell (interpolated), rather than on the exact or point-mass
+    /// fallback.
+    pub fn covers(&self, p: [f64; 3]) -> bool {
+        self.locate(p).is_some()
+    }
+
+    /// Potential (m^2/s^2) and acceleration (m/s^2) at `p` (metres, mesh frame).
+    #[inline]
+    pub fn accel_potential(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        if let Some((slot, t)) = self.locate(p) {
+            return self.interpolate(slot, t, p);
+        }
+        let d = sub(p, self.centroid);
+        let r = norm(d);
+        if r > self.key.params.far_m {
+            let k = self.gm / (r * r * r);
+            return (self.gm / r, d.map(|x| -k * x));
+        }
+        self.exact.accel_potential(p)
+    }
+
+    /// The covered cell holding `p` and `p` in that cell's unit coordinates.
+    #[inline(always)]
+    fn locate(&self, p: [f64; 3]) -> Option<(usize, [f64; 3])> {
+        let h = self.key.params.cell_m;
+        let mut idx = [0usize; 3];
+        let mut t = [0.0; 3];
+        for k in 0..3 {
+            let x = (p[k] - self.origin[k]) / h;
+            // false for NaN too
+            if !(x >= 0.0 && x < self.dims[k] as f64) {
+                return None;
+            }
+            let i = (x as usize).min(self.dims[k] as usize - 1);
+            idx[k] = i;
+            t[k] = x - i as f64;
+        }
+        let lin = (idx[0] * self.dims[1] as usize + idx[1]) * self.dims[2] as usize + idx[2];
+        let slot = self.cell_of[lin];
+        (slot != NO_CELL).then_some((slot as usize, t))
+    }
+
+    #[inline(always)]
+    fn interpolate(&self, slot: usize, t: [f64; 3], p: [f64; 3]) -> (f64, [f64; 3]) {
+        let m = hermite::monomials(t);
+        let c = &self.coef[slot * COEFS..(slot + 1) * COEFS];
+        let mut q = [0.0; 4];
+        for (k, qk) in q.iter_mut().enumerate() {
+            // four partial sums (a fixed order: same bits everywhere), to shorten the add chain
+            let ck = &c[k * hermite::N..(k + 1) * hermite::N];
+            let mut part = [0.0f64; 4];
+            for (mm, cc) in m.chunks_exact(4).zip(ck.chunks_exact(4)) {
+                for l in 0..4 {
+                    part[l] += mm[l] * f64::from(cc[l]);
+                }
+            }
+            *qk = (part[0] + part[1]) + (part[2] + part[3]);
+        }
+        let gr = self.key.gravitational_constant * self.key.density_kg_m3;
+        let (mut u_near, mut a_near) = (0.0, [0.0; 3]);
+        for &f in &self.near[self.near_start[slot] as usize..self.near_start[slot + 1] as usize] {
+            let facet = &self.facets[f as usize];
+            let (nd, i) = facet.layer(p);
+            u_near += nd * i;
+            let n = facet.normal();
+            for c in 0..3 {
+                a_near[c] -= n[c] * i;
+            }
+        }
+        (q[0] + 0.5 * gr * u_near, [q[1] + gr * a_near[0], q[2] + gr * a_near[1], q[3] + gr * a_near[2]])
+    }
+
+    /// Grid nodes at the corners of covered cells, as linear indices into the `(n + 1)^3` node
+    /// grid, increasing.
+    fn node_list(&self) -> Vec<u32> {
+        let [nx, ny, nz] = self.dims.map(|d| d as usize + 1);
+        let mut used = vec![false; nx * ny * nz];
+        for &c in &self.cells {
+            let [i, j, k] = self.cell_ijk(c);
+            for corner in 0..8 {
+                let [di, dj, dk] = hermite::corner(corner);
+                used[((i + di) * ny + j + dj) * nz + k + dk] = true;
+            }
+        }
+        (0..used.len()).filter(|&n| used[n]).map(|n| n as u32).collect()
+    }
+
+    fn cell_ijk(&self, c: u32) -> [usize; 3] {
+        let (ny, nz) = (self.dims[1] as usize, self.dims[2] as usize);
+        let c = c as usize;
+        [c / (ny * nz), (c / nz) % ny, c % nz]
+    }
+
+    /// Exact samples at the nodes, then each cell's interpolant of the far part.
+    fn fit(&self, grid: &Grid) -> Vec<f32> {
+        let [_, ny, nz] = self.dims.map(|d| d as usize + 1);
+        let nodes = self.node_list();
+        let node_pos = |n: u32| {
+            let n = n as usize;
+            grid.node([n / (ny * nz), (n / nz) % ny, n % nz])
+        };
+        let samples: Vec<crate::GravitySample> = nodes.par_iter().map(|&n| self.exact.eval(node_pos(n))).collect();
+        let inverse = hermite::inverse();
+        let gr = self.key.gravitational_constant * self.key.density_kg_m3;
+        let h = self.key.params.cell_m;
+        let per_cell: Vec<[f32; COEFS]> = (0..self.cells.len())
+            .into_par_iter()
+            .map(|s| {
+                let [i, j, k] = self.cell_ijk(self.cells[s]);
+                let near = &self.near[self.near_start[s] as usize..self.near_start[s + 1] as usize];
+                let mut dof = [[0.0; hermite::N]; 4];
+                for corner in 0..8 {
+                    let [di, dj, dk] = hermite::corner(corner);
+                    let n = (((i + di) * ny + j + dj) * nz + k + dk) as u32;
+                    let x = node_pos(n);
+                    let sample = &samples[nodes.binary_search(&n).expect("corner nodes are sampled")];
+                    let (mut u, mut gu, mut a, mut ga) =
+                        (sample.potential, sample.accel, sample.accel, sample.gradient);
+                    for &f in near {
+                        let facet = &self.facets[f as usize];
+                        let nrm = facet.normal();
+                        let (nd, li, gi) = facet.layer_with_gradient(x);
+                        u -= 0.5 * gr * nd * li;
+                        for c in 0..3 {
+                            gu[c] -= 0.5 * gr * (-nrm[c] * li + nd * gi[c]);
+                            a[c] += gr * nrm[c] * li;
+                            for d in 0..3 {
+                                ga[c][d] += gr * nrm[c] * gi[d];
+                            }
+                        }
+                    }
+                    dof[0][4 * corner] = u;
+                    for d in 0..3 {
+                        dof[0][4 * corner + 1 + d] = h * gu[d];
+                    }
+                    for c in 0..3 {
+                        dof[1 + c][4 * corner] = a[c];
+                        for d in 0..3 {
+                            dof[1 + c][4 * corner + 1 + d] = h * ga[c][d];
+                        }
+                    }
+                }
+                let mut out = [0.0; COEFS];
+                for q in 0..4 {
+                    for r in 0..hermite::N {
+                        out[q * hermite::N + r] = dot_n(&inverse[r], &dof[q]) as f32;
+                    }
+                }
+                out
+            })
+            .collect();
+        per_cell.into_iter().flatten().collect()
+    }
+}
+
+impl crate::field::GravityField for FastField {
+    fn accel_potential(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
+        FastField::accel_potential(self, p)
+    }
+}
+
+fn dot_n(a: &[f64; hermite::N], b: &[f64; hermite::N]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The cell grid: a box around the mesh, padded by the band and one cell.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Grid {
+    pub origin: [f64; 3],
+    pub dims: [u32; 3],
+    pub cell_m: f64,
+}
+
+/// At most this many grid cells (the dense index costs 4 bytes each).
+const MAX_GRID_CELLS: f64 = 1.0e9;
+
+impl Grid {
+    pub(crate) fn new(mesh: &Mesh, params: &FastFieldParams) -> Result<Grid, AsteroidError> {
+        let (lo, hi) = mesh.bounding_box_m();
+        let pad = params.band_m.max(params.depth_m) + params.cell_m;
+        let origin = lo.map(|x| x - pad);
+        let mut dims = [0u32; 3];
+        let mut total = 1.0;
+        for k in 0..3 {
+            let n = ((hi[k] - lo[k] + 2.0 * pad) / params.cell_m).ceil().max(1.0);
+            total *= n;
+            if total > MAX_GRID_CELLS {
+                return Err(AsteroidError::BadFieldParam {
+                    name: "cell_m",
+                    value: params.cell_m,
+                    reason: "too small for this mesh: the grid would exceed 1e9 cells",
+                });
+            }
+            dims[k] = n as u32;
+        }
+        Ok(Grid { origin, dims, cell_m: params.cell_m })
+    }
+
+    pub(crate) fn node(&self, ijk: [usize; 3]) -> [f64; 3] {
+        std::array::from_fn(|k| self.origin[k] + ijk[k] as f64 * self.cell_m)
+    }
+
+    fn centre(&self, ijk: [usize; 3]) -> [f64; 3] {
+        std::array::from_fn(|k| self.origin[k] + (ijk[k] as f64 + 0.5) * self.cell_m)
+    }
+
+    fn half_diagonal(&self) -> f64 {
+        0.5 * 3f64.sqrt() * self.cell_m
+    }
+
+    fn linear(&self, ijk: [usize; 3]) -> u32 {
+        ((ijk[0] * self.dims[1] as usize + ijk[1]) * self.dims[2] as usize + ijk[2]) as u32
+    }
+
+    /// Calls `visit(cell, centre, distance, nearest point)` for each cell whose centre lies within
+    /// `radius` of face `f`, in increasing cell order.
+    fn cells_near_face(&self, tri: [[f64; 3]; 3], radius: f64, mut visit: impl FnMut(u32, [f64; 3], f64, [f64; 3])) {
+        let mut lo = [0usize; 3];
+        let mut hi = [0usize; 3];
+        for k in 0..3 {
+            let a = tri[0][k].min(tri[1][k]).min(tri[2][k]) - radius;
+            let b = tri[0][k].max(tri[1][k]).max(tri[2][k]) + radius;
+            // centres at origin + (i + 0.5) h
+            let first = ((a - self.origin[k]) / self.cell_m - 0.5).ceil().max(0.0) as usize;
+            let last = ((b - self.origin[k]) / self.cell_m - 0.5).floor();
+            if last < 0.0 {
+                return;
+            }
+            lo[k] = first;
+            hi[k] = (last as usize).min(self.dims[k] as usize - 1);
+            if lo[k] > hi[k] {
+                return;
+            }
+        }
+        for i in lo[0]..=hi[0] {
+            for j in lo[1]..=hi[1] {
+                for k in lo[2]..=hi[2] {
+                    let c = self.centre([i, j, k]);
+                    let q = closest_point_on_triangle(c, tri);
+                    let d = norm(sub(c, q));
+                    if d <= radius {
+                        visit(self.linear([i, j, k]), c, d, q);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Cells that hold a point between `depth_m` below and `band_m` above the surface: centre
+    /// within `depth_m + h` of the surface, or within `band_m + h` and outside (by the nearest
+    /// face's normal; a misjudged cell only moves points between the interpolant and the exact
+    /// fallback). Increasing linear indices.
+    fn covered_cells(&self, mesh: &Mesh, params: &FastFieldParams) -> Vec<u32> {
+        let h = self.half_diagonal();
+        let reach = params.band_m.max(params.depth_m) + h;
+        let total: usize = self.dims.iter().map(|&d| d as usize).product();
+        // (distance, outside) of the nearest face seen so far; faces in index order, ties keep the first
+        let mut nearest: Vec<(f64, bool)> = vec![(f64::INFINITY, false); total];
+        for f in 0..mesh.faces().len() {
+            let tri = mesh.triangle(f);
+            let n = unit_normal(tri);
+            self.cells_near_face(tri, reach, |cell, c, d, q| {
+                let slot = &mut nearest[cell as usize];
+                if d < slot.0 {
+                    *slot = (d, dot(n, sub(c, q)) >= 0.0);
+                }
+            });
+        }
+        (0..total as u32)
+            .filter(|&c| {
+                let (d, outside) = nearest[c as usize];
+                d <= params.depth_m + h || (outside && d <= params.band_m + h)
+            })
+            .collect()
+    }
+
+    /// For each of `cells`, the faces within `near_m + h` of its centre, increasing.
+    fn near_faces(&self, mesh: &Mesh, cells: &[u32], params: &FastFieldParams) -> Vec<Vec<u32>> {
+        let radius = params.near_m + self.half_diagonal();
+        let mut out = vec![Vec::new(); cells.len()];
+        for f in 0..mesh.faces().len() {
+            self.cells_near_face(mesh.triangle(f), radius, |cell, _, _, _| {
+                if let Ok(s) = cells.binary_search(&cell) {
+                    out[s].push(f as u32);
+                }
+            });
+        }
+        out
+    }
+}
+
+fn unit_normal(t: [[f64; 3]; 3]) -> [f64; 3] {
+    let n = crate::mesh::cross(sub(t[1], t[0]), sub(t[2], t[0]));
+    let l = norm(n);
+    n.map(|x| x / l)
+}
+
+/// The point of triangle `t` nearest to `p` (Ericson 2005, Real-Time Collision Detection, 5.1.5).
+fn closest_point_on_triangle(p: [f64; 3], t: [[f64; 3]; 3]) -> [f64; 3] {
+    let [a, b, c] = t;
+    let ab = sub(b, a);
+    let ac = sub(c, a);
+    let ap = sub(p, a);
+    let d1 = dot(ab, ap);
+    let d2 = dot(ac, ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = sub(p, b);
+    let d3 = dot(ab, bp);
+    let d4 = dot(ac, bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let along = |o: [f64; 3], d: [f64; 3], s: f64| [o[0] + s * d[0], o[1] + s * d[1], o[2] + s * d[2]];
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return along(a, ab, d1 / (d1 - d3));
+    }
+    let cp = sub(p, c);
+    let d5 = dot(ab, cp);
+    let d6 = dot(ac, cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return along(a, ac, d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return along(b, sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let denom = 1.0 / (va + vb + vc);
+    let v = vb * denom;
+    let w = vc * denom;
+    [a[0] + ab[0] * v + ac[0] * w, a[1] + ab[1] * v + ac[1] * w, a[2] + ab[2] * v + ac[2] * w]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closest_point_regions() {
+        let t = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        assert_eq!(closest_point_on_triangle([0.2, 0.2, 1.0], t), [0.2, 0.2, 0.0]);
+        assert_eq!(closest_point_on_triangle([-1.0, -1.0, 0.0], t), [0.0, 0.0, 0.0]);
+        assert_eq!(closest_point_on_triangle([2.0, -0.5, 0.3], t), [1.0, 0.0, 0.0]);
+        assert_eq!(closest_point_on_triangle([0.5, -2.0, 0.0], t), [0.5, 0.0, 0.0]);
+        let q = closest_point_on_triangle([1.0, 1.0, 0.0], t);
+        assert!((q[0] - 0.5).abs() < 1e-15 && (q[1] - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn params_are_checked() {
+        for (p, name) in [
+            (FastFieldParams { cell_m: 0.0, ..Default::default() }, "cell_m"),
+            (FastFieldParams { near_m: -1.0, ..Default::default() }, "near_m"),
+            (FastFieldParams { band_m: f64::NAN, ..Default::default() }, "band_m"),
+            (FastFieldParams { far_m: 0.0, ..Default::default() }, "far_m"),
+        ] {
+            match p.validate() {
+                Err(AsteroidError::BadFieldParam { name: got, .. }) => assert_eq!(got, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+    }
+}
