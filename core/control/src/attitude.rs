@@ -32,19 +32,23 @@
 //! term `w x (I w + h_wheels)` is zero, so none is fed forward.
 //!
 //! # Gains
-//! Defaults `Kp = 0.01 N m/rad`, `Kd = 0.01 N m s/rad` (the scenario defaults). With the body and
-//! wheels, `I = I_s + I_r = 1.76e-3 kg m^2` about each axis: natural frequency 2.38 rad/s, damping
-//! ratio 1.19 (overdamped, robust to the inertia changing by the ground contact), stable with
-//! margin at 10-20 Hz control. A 90 deg slew settles to 1 deg and 0.1 deg/s within
-//! [`SLEW_90_DEG_SETTLING_S`] (pinned by `tests/slew.rs`).
+//! Defaults `Kp = 0.02 N m/rad`, `Kd = 0.01 N m s/rad`, slew rate limit 1 rad/s. With the body and
+//! wheels, `I = I_s + I_r = 1.76e-3 kg m^2` about each axis: natural frequency 3.37 rad/s, damping
+//! ratio 0.84; `w_n dt = 0.34` at 10 Hz, well inside the sampled loop's stability. The slew rate
+//! limit makes the opening command exactly the 10 mN m motor limit (`Kd * 1 rad/s`) and keeps the
+//! wheels below 20 rad/s in a 90 deg slew. Resting on its spikes the lander turns about a spike
+//! (inertia `I_s + m l^2`, 6.6 times more): the same gains are then slower and less damped
+//! (ratio 0.33) but stable. A free 90 deg slew from rest settles to 1 deg and 0.1 deg/s within
+//! [`SLEW_90_DEG_SETTLING_S`] at 10 and 20 Hz (pinned by `tests/slew.rs` on the rigid-body dynamics).
 
 use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::params::WheelParams;
 
 /// Time within which the default controller, run at 10 Hz, brings a 90 deg slew (about any axis,
-/// from rest) to an error below 1 deg and rates below 0.1 deg/s, s. Pinned by `tests/slew.rs`.
-pub const SLEW_90_DEG_SETTLING_S: f64 = 8.0;
+/// from rest, free flying) to an error below 1 deg and rates below 0.1 deg/s, s. Measured 2.9 s;
+/// pinned by `tests/slew.rs`.
+pub const SLEW_90_DEG_SETTLING_S: f64 = 3.0;
 
 /// PD gains and the slew rate limit.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,9 +66,9 @@ pub struct PdGains {
 impl Default for PdGains {
     fn default() -> Self {
         PdGains {
-            kp_n_m_per_rad: 0.01,
+            kp_n_m_per_rad: 0.02,
             kd_n_m_s_per_rad: 0.01,
-            max_slew_rate_rad_s: 0.5,
+            max_slew_rate_rad_s: 1.0,
             detumble_kd_n_m_s_per_rad: 0.01,
         }
     }
@@ -217,7 +221,7 @@ mod tests {
             c.command(&AttitudeMode::hold(des), &UnitQuaternion::identity(), &Vector3::zeros(), &Vector3::zeros());
         // the body feels -motor torque: +x, towards the desired attitude; the wheel gets the opposite
         let body = -cmd.motor_torque_n_m;
-        assert!((body - Vector3::new(0.01 * 0.2, 0.0, 0.0)).norm() < 1e-15, "{body}");
+        assert!((body - Vector3::new(c.gains.kp_n_m_per_rad * 0.2, 0.0, 0.0)).norm() < 1e-15, "{body}");
         assert_eq!(cmd.body_torque_wanted_n_m, body);
         // a rate towards the target is damped
         let cmd = c.command(
