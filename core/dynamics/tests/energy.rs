@@ -1,0 +1,74 @@
+//! Energy never grows in contact (issue 3, "Contact"): a lander dropped from 0.3 m onto the plate
+//! at g = 1e-3 with a sideways velocity and a tumble bounces, slides, rocks and settles with idle
+//! actuation. Mechanical energy: kinetic + gravitational + the elastic energy in the contact
+//! springs (`hopswarm_dynamics::energy`), sampled after every 10 ms step.
+//!
+//! The continuous model is passive (springs conservative; dampers and Coulomb sliding dissipate).
+//! The semi-implicit Euler discretisation adds a bounded, oscillating O(omega h) error to the
+//! energy stored in a compressed spring (omega = 330 rad/s for one spike tip), never a secular gain.
+//! So the test checks (tolerance 1e-12 J, rounding): the energy on every free-flight sample (no
+//! contact in the step: each between two bounces) is no larger than on the previous free-flight
+//! sample, i.e. no contact episode ever returns more energy than it took; every sample, in contact
+//! or not, is at most the initial energy; the lander ends at rest. It also reports the largest rise
+//! between consecutive samples taken in contact (the discretisation error; 3e-6 of the energy to
+//! dissipate at the tests' 1 ms substep).
+
+mod common;
+
+use common::{flat, lowest_point_z, DT_S};
+use hopswarm_dynamics::{energy, step, Actuation, LanderParams, LanderState, SleepParams};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+
+fn bounce(substeps: u32) {
+    let params = LanderParams { sleep: SleepParams { enabled: false, ..Default::default() }, ..Default::default() };
+    let terrain = flat(1e-3);
+    let q = UnitQuaternion::from_euler_angles(0.3, 0.2, 0.1);
+    let z = 0.3 - lowest_point_z(&params, &q);
+    let mut s = LanderState::new(&params, Point3::new(0.0, 0.0, z), q);
+    s.vel_m_s = Vector3::new(0.02, 0.0, -0.01);
+    s.omega_body_rad_s = Vector3::new(0.0, 0.3, 0.1);
+    let e0 = energy(&s, &params, &terrain).total_j();
+    // Energy to dissipate: the initial kinetic energy plus the drop height's potential energy.
+    let scale = energy(&s, &params, &terrain).kinetic_j + s.mass_kg(&params) * 1e-3 * 0.3;
+    let (mut prev, mut last_free, mut e_max) = (e0, e0, e0);
+    let (mut worst_rise, mut contact_steps, mut bounces, mut in_contact) = (0.0f64, 0, 0, false);
+    let mut t = 0.0;
+    while t < 400.0 {
+        let r = step(&mut s, &params, &Actuation::IDLE, &terrain, DT_S, substeps);
+        t += DT_S;
+        let e = energy(&s, &params, &terrain).total_j();
+        if r.touched_during_step {
+            contact_steps += 1;
+            worst_rise = worst_rise.max(e - prev);
+            in_contact = true;
+        } else {
+            assert!(e <= last_free + 1e-12, "free-flight energy rose at t = {t}: {e} > {last_free}");
+            last_free = e;
+            bounces += in_contact as u32;
+            in_contact = false;
+        }
+        e_max = e_max.max(e);
+        prev = e;
+    }
+    // At rest (the idle rotors keep the spin they had: ideal bearings).
+    assert!(s.vel_m_s.norm() < 1e-9 && s.omega_body_rad_s.norm() < 1e-9, "not at rest: {s:?}");
+    eprintln!(
+        "substep {:.2} ms: {contact_steps} steps in contact, {bounces} bounces; largest rise between contact \
+         samples {:.2e} of the energy to dissipate; max energy / initial - 1 = {:.1e}",
+        DT_S / substeps as f64 * 1e3,
+        worst_rise / scale,
+        e_max / e0 - 1.0
+    );
+    assert!(contact_steps > 1000 && bounces >= 3);
+    assert!(e_max <= e0 + 1e-12);
+}
+
+#[test]
+fn energy_does_not_grow_over_a_bounce_and_settle() {
+    bounce(10);
+}
+
+#[test]
+fn energy_does_not_grow_with_a_finer_substep() {
+    bounce(40);
+}
