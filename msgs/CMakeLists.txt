@@ -10,7 +10,9 @@ find_package(std_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Beacon.msg"
   "msg/LanderAction.msg"
+  "msg/LanderBody.msg"
   "msg/LanderReport.msg"
+  "msg/LanderStatus.msg"
   "msg/LanderTick.msg"
   "msg/Mission.msg"
   "msg/MothershipAction.msg"

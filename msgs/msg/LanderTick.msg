@@ -16,3 +16,6 @@ Beacon[] neighbours
 RangeReading[] ranges
 # latest mission relayed from the mothership (mode NONE until one arrives)
 Mission mission
+# rigid-body model: the full body state (empty in the planar model, where position and
+# velocity above are the state; in the rigid-body model they are its projection on the map plane)
+LanderBody[<=1] body

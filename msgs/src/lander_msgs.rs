@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry_msgs::{Point, Vector3};
+use crate::geometry_msgs::{Point, Quaternion, Vector3};
 use crate::std_msgs::Header;
 
 /// `lander_msgs/msg/Beacon`: a lander's radio beacon (map frame, metres).
@@ -71,6 +71,43 @@ pub struct LanderTick {
     pub neighbours: Vec<Beacon>,
     pub ranges: Vec<RangeReading>,
     pub mission: Mission,
+    /// Rigid-body model: the full body state (at most one element; empty in the planar model).
+    pub body: Vec<LanderBody>,
+}
+
+/// `lander_msgs/msg/LanderBody`: a rigid-body lander's own state (map frame, body axes).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct LanderBody {
+    pub position: Point,
+    pub velocity: Vector3,
+    pub orientation: Quaternion,
+    pub angular_velocity: Vector3,
+    pub specific_force: Vector3,
+    pub wheel_speed_rad_s: [f64; 3],
+    pub propellant_kg: f64,
+    pub mass_kg: f64,
+    pub contacts: u8,
+    pub gravity: Vector3,
+    pub escape_speed_m_s: f64,
+}
+
+/// `lander_msgs/msg/LanderStatus`: a rigid-body lander's actuators and contacts after a step.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct LanderStatus {
+    pub header: Header,
+    pub lander_id: u16,
+    pub wheel_speed_rad_s: [f64; 3],
+    pub wheel_torque_nm: [f64; 3],
+    pub brakes: u8,
+    pub thrust_s: f64,
+    pub propellant_kg: f64,
+    pub mass_kg: f64,
+    pub contacts: u8,
+    pub sliding: bool,
+    pub at_rest: bool,
+    pub propellant_used_kg: f64,
+    pub wheel_energy_j: f64,
+    pub hops: u32,
 }
 
 /// `lander_msgs/msg/LanderAction`: lander to world, answer for step `step`.
@@ -80,6 +117,9 @@ pub struct LanderAction {
     pub step: u64,
     pub lander_id: u16,
     pub force: Vector3,
+    pub wheel_torque_nm: [f64; 3],
+    pub brakes: u8,
+    pub thrust_s: f64,
     pub beacon: Beacon,
     pub report: LanderReport,
 }

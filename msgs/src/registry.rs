@@ -68,6 +68,8 @@ ros_messages! {
     lander_msgs::RangeReading => "lander_msgs", "../msg/RangeReading.msg";
     lander_msgs::Mission => "lander_msgs", "../msg/Mission.msg";
     lander_msgs::LanderReport => "lander_msgs", "../msg/LanderReport.msg";
+    lander_msgs::LanderBody => "lander_msgs", "../msg/LanderBody.msg";
+    lander_msgs::LanderStatus => "lander_msgs", "../msg/LanderStatus.msg";
     lander_msgs::LanderTick => "lander_msgs", "../msg/LanderTick.msg";
     lander_msgs::LanderAction => "lander_msgs", "../msg/LanderAction.msg";
     lander_msgs::MothershipTick => "lander_msgs", "../msg/MothershipTick.msg";

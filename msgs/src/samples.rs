@@ -11,8 +11,8 @@ use crate::geometry_msgs::{
     Vector3,
 };
 use crate::lander_msgs::{
-    Beacon, LanderAction, LanderReport, LanderTick, Mission, MothershipAction, MothershipTick, RangeReading,
-    SwarmMetrics,
+    Beacon, LanderAction, LanderBody, LanderReport, LanderStatus, LanderTick, Mission, MothershipAction,
+    MothershipTick, RangeReading, SwarmMetrics,
 };
 use crate::nav_msgs::Odometry;
 use crate::rosgraph_msgs::Clock;
@@ -79,12 +79,33 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         neighbours: vec![beacon(2), beacon(11), beacon(65535)],
         ranges: vec![range_reading(RangeReading::KIND_OBSTACLE), range_reading(RangeReading::KIND_WALL)],
         mission: mission(),
+        body: vec![lander_body()],
+    });
+    visitor.visit(&lander_body());
+    visitor.visit(&LanderStatus {
+        header: header("map"),
+        lander_id: 12,
+        wheel_speed_rad_s: [125.5, -0.25, 0.0],
+        wheel_torque_nm: [0.01, -0.005, 0.0],
+        brakes: 0b101,
+        thrust_s: 0.0625,
+        propellant_kg: 0.049875,
+        mass_kg: 0.999875,
+        contacts: 0b1001_0110,
+        sliding: true,
+        at_rest: false,
+        propellant_used_kg: 0.000125,
+        wheel_energy_j: 3.5,
+        hops: 17,
     });
     visitor.visit(&LanderAction {
         header: header("map"),
         step: 1234,
         lander_id: 7,
         force: Vector3::new(-1.5, 2.75, 0.0),
+        wheel_torque_nm: [0.0025, -0.01, 0.0],
+        brakes: 0b010,
+        thrust_s: 0.03125,
         beacon: beacon(7),
         report: report(7),
     });
@@ -113,6 +134,22 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         cumulative_energy_j: 12.5,
         hops: 4321,
     });
+}
+
+fn lander_body() -> LanderBody {
+    LanderBody {
+        position: point(1.25, -2.5, 0.1875),
+        velocity: Vector3::new(0.0625, 0.0, -0.015625),
+        orientation: quaternion(),
+        angular_velocity: Vector3::new(0.001, -0.002, 0.5),
+        specific_force: Vector3::new(0.0, 1e-4, 2.5e-4),
+        wheel_speed_rad_s: [100.0, -50.5, 0.125],
+        propellant_kg: 0.0498,
+        mass_kg: 0.9998,
+        contacts: 0b0000_1111,
+        gravity: Vector3::new(1e-6, -2e-6, -2.5e-4),
+        escape_speed_m_s: 0.4375,
+    }
 }
 
 fn time() -> Time {

@@ -274,6 +274,8 @@ fn schema_follows_rosbag2_order() {
             "geometry_msgs/Point",
             "geometry_msgs/Vector3",
             "lander_msgs/Beacon",
+            "lander_msgs/LanderBody",
+            "geometry_msgs/Quaternion",
             "lander_msgs/Mission",
             "lander_msgs/RangeReading",
             "std_msgs/Header",

@@ -5,19 +5,23 @@
 //! re-checks every action against the step in progress.
 
 use hopswarm_msgs::builtin_interfaces::Time;
-use hopswarm_msgs::geometry_msgs::{Point, Vector3};
+use hopswarm_msgs::geometry_msgs::{Point, Quaternion, Vector3};
 use hopswarm_msgs::lander_msgs as w;
 use hopswarm_msgs::std_msgs::Header;
 use hopswarm_proto as d;
 use thiserror::Error;
 
 /// A wire message the domain cannot accept.
-#[derive(Debug, Error, Clone, PartialEq, Eq)]
+#[derive(Debug, Error, Clone, PartialEq)]
 pub enum WireError {
     #[error("unknown {field} value {value}")]
     UnknownEnum { field: &'static str, value: u8 },
     #[error("non-finite value in {field}")]
     NonFinite { field: &'static str },
+    #[error("{field} holds {len} elements (at most {max})")]
+    TooLong { field: &'static str, len: usize, max: usize },
+    #[error("{field} is not a unit quaternion (norm {norm})")]
+    NotUnit { field: &'static str, norm: f64 },
 }
 
 fn p2(v: d::V2) -> Point {
@@ -40,6 +44,61 @@ fn finite(field: &'static str, vs: &[f64]) -> Result<(), WireError> {
     } else {
         Err(WireError::NonFinite { field })
     }
+}
+
+fn p3(v: d::V3) -> Point {
+    Point { x: v[0], y: v[1], z: v[2] }
+}
+fn v3d(v: d::V3) -> Vector3 {
+    Vector3 { x: v[0], y: v[1], z: v[2] }
+}
+fn from_p3(p: &Point, field: &'static str) -> Result<d::V3, WireError> {
+    finite(field, &[p.x, p.y, p.z])?;
+    Ok([p.x, p.y, p.z])
+}
+fn from_v3(p: &Vector3, field: &'static str) -> Result<d::V3, WireError> {
+    finite(field, &[p.x, p.y, p.z])?;
+    Ok([p.x, p.y, p.z])
+}
+
+pub fn body_to_wire(b: &d::BodyState) -> w::LanderBody {
+    let [x, y, z, qw] = b.attitude_xyzw;
+    w::LanderBody {
+        position: p3(b.position_m),
+        velocity: v3d(b.velocity_m_s),
+        orientation: Quaternion { x, y, z, w: qw },
+        angular_velocity: v3d(b.angular_velocity_rad_s),
+        specific_force: v3d(b.specific_force_m_s2),
+        wheel_speed_rad_s: b.wheel_speed_rad_s,
+        propellant_kg: b.propellant_kg,
+        mass_kg: b.mass_kg,
+        contacts: b.contacts,
+        gravity: v3d(b.gravity_m_s2),
+        escape_speed_m_s: b.escape_speed_m_s,
+    }
+}
+pub fn body_from_wire(b: &w::LanderBody) -> Result<d::BodyState, WireError> {
+    let q = &b.orientation;
+    finite("body.orientation", &[q.x, q.y, q.z, q.w])?;
+    let norm = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
+    if (norm - 1.0).abs() > 1e-6 {
+        return Err(WireError::NotUnit { field: "body.orientation", norm });
+    }
+    finite("body.wheel_speed_rad_s", &b.wheel_speed_rad_s)?;
+    finite("body.mass", &[b.propellant_kg, b.mass_kg, b.escape_speed_m_s])?;
+    Ok(d::BodyState {
+        position_m: from_p3(&b.position, "body.position")?,
+        velocity_m_s: from_v3(&b.velocity, "body.velocity")?,
+        attitude_xyzw: [q.x, q.y, q.z, q.w],
+        angular_velocity_rad_s: from_v3(&b.angular_velocity, "body.angular_velocity")?,
+        specific_force_m_s2: from_v3(&b.specific_force, "body.specific_force")?,
+        wheel_speed_rad_s: b.wheel_speed_rad_s,
+        propellant_kg: b.propellant_kg,
+        mass_kg: b.mass_kg,
+        contacts: b.contacts,
+        gravity_m_s2: from_v3(&b.gravity, "body.gravity")?,
+        escape_speed_m_s: b.escape_speed_m_s,
+    })
 }
 
 pub fn header(stamp_ns: u64) -> Header {
@@ -140,6 +199,7 @@ pub fn tick_to_wire(t: &d::LanderTick) -> w::LanderTick {
             })
             .collect(),
         mission: mission_to_wire(&t.mission),
+        body: t.body.iter().map(body_to_wire).collect(),
     }
 }
 pub fn tick_from_wire(t: &w::LanderTick) -> Result<d::LanderTick, WireError> {
@@ -153,6 +213,9 @@ pub fn tick_from_wire(t: &w::LanderTick) -> Result<d::LanderTick, WireError> {
         };
         ranges.push(d::RangeReading { kind, offset_m: from_v(&r.offset, "range.offset")? });
     }
+    if t.body.len() > 1 {
+        return Err(WireError::TooLong { field: "tick.body", len: t.body.len(), max: 1 });
+    }
     Ok(d::LanderTick {
         step: t.step,
         time_ns: t.header.stamp.to_nanos(),
@@ -165,6 +228,7 @@ pub fn tick_from_wire(t: &w::LanderTick) -> Result<d::LanderTick, WireError> {
         neighbours: t.neighbours.iter().map(beacon_from_wire).collect::<Result<_, _>>()?,
         ranges,
         mission: mission_from_wire(&t.mission)?,
+        body: t.body.first().map(body_from_wire).transpose()?,
     })
 }
 
@@ -174,6 +238,9 @@ pub fn action_to_wire(a: &d::LanderAction, stamp_ns: u64) -> w::LanderAction {
         step: a.step,
         lander_id: a.lander_id,
         force: v3(a.force_n),
+        wheel_torque_nm: a.actuation.wheel_torque_nm,
+        brakes: a.actuation.brakes,
+        thrust_s: a.actuation.thrust_s,
         beacon: beacon_to_wire(&a.beacon),
         report: report_to_wire(&a.report),
     }
@@ -183,6 +250,11 @@ pub fn action_from_wire(a: &w::LanderAction) -> Result<d::LanderAction, WireErro
         step: a.step,
         lander_id: a.lander_id,
         force_n: from_v(&a.force, "action.force")?,
+        actuation: {
+            finite("action.wheel_torque_nm", &a.wheel_torque_nm)?;
+            finite("action.thrust_s", &[a.thrust_s])?;
+            d::Actuation { wheel_torque_nm: a.wheel_torque_nm, brakes: a.brakes, thrust_s: a.thrust_s }
+        },
         beacon: beacon_from_wire(&a.beacon)?,
         report: report_from_wire(&a.report)?,
     })
@@ -265,6 +337,19 @@ mod tests {
                 },
                 issued_step: 1,
             },
+            body: Some(d::BodyState {
+                position_m: [1.5, -0.25, 0.125],
+                velocity_m_s: [0.1, 0.2, -0.01],
+                attitude_xyzw: [0.0, 0.6, 0.0, 0.8],
+                angular_velocity_rad_s: [0.01, 0.0, -0.02],
+                specific_force_m_s2: [0.0, 0.0, 1e-4],
+                wheel_speed_rad_s: [10.0, -20.0, 0.5],
+                propellant_kg: 0.05,
+                mass_kg: 1.0,
+                contacts: 0b1111,
+                gravity_m_s2: [0.0, 1e-6, -2e-4],
+                escape_speed_m_s: 0.45,
+            }),
         }
     }
 
@@ -283,6 +368,15 @@ mod tests {
         assert!(matches!(tick_from_wire(&wt), Err(WireError::UnknownEnum { .. })));
         let mut wt = tick_to_wire(&tick());
         wt.position.x = f64::NAN;
+        assert!(matches!(tick_from_wire(&wt), Err(WireError::NonFinite { .. })));
+        let mut wt = tick_to_wire(&tick());
+        wt.body[0].orientation.w = 2.0;
+        assert!(matches!(tick_from_wire(&wt), Err(WireError::NotUnit { .. })));
+        let mut wt = tick_to_wire(&tick());
+        wt.body.push(wt.body[0]);
+        assert!(matches!(tick_from_wire(&wt), Err(WireError::TooLong { .. })));
+        let mut wt = tick_to_wire(&tick());
+        wt.body[0].wheel_speed_rad_s[1] = f64::INFINITY;
         assert!(matches!(tick_from_wire(&wt), Err(WireError::NonFinite { .. })));
     }
 }

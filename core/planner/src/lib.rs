@@ -301,7 +301,14 @@ impl Lander {
             degree: plan.degree,
             settled: speed < self.params.settle_speed_m_s,
         };
-        LanderAction { step: tick.step, lander_id: self.id, force_n: plan.force_n, beacon, report }
+        LanderAction {
+            step: tick.step,
+            lander_id: self.id,
+            force_n: plan.force_n,
+            actuation: Default::default(),
+            beacon,
+            report,
+        }
     }
 }
 

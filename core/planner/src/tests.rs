@@ -113,6 +113,7 @@ fn lander_step_reports_its_state() {
         neighbours: vec![beacon(4, 2.0, 2.0)],
         ranges: vec![],
         mission: Mission { goal: AREA, issued_step: 0 },
+        body: None,
     };
     let a = l.step(&tick);
     assert_eq!((a.step, a.lander_id, a.beacon.lander_id, a.beacon.degree), (5, 3, 3, 1));

@@ -13,6 +13,46 @@ pub type LanderId = u16;
 /// A 2-D vector in the map frame.
 pub type V2 = [f64; 2];
 
+/// A 3-D vector (frame named where used).
+pub type V3 = [f64; 3];
+
+/// Rigid-body model: what a lander's own sensors and navigation tell it at the start of a step.
+/// Positions and velocities are in the `map` frame (the site's tangent-plane chart: x, y on the
+/// plane, z up along the local vertical), relative to the rotating terrain.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyState {
+    pub position_m: V3,
+    pub velocity_m_s: V3,
+    /// Attitude `map_from_body` as a unit quaternion (x, y, z, w).
+    pub attitude_xyzw: [f64; 4],
+    /// Gyro: angular velocity of the body relative to the terrain, body axes, rad/s.
+    pub angular_velocity_rad_s: V3,
+    /// Accelerometer: non-gravitational specific force, body axes, m/s^2.
+    pub specific_force_m_s2: V3,
+    /// Reaction wheel speeds relative to the body, wheels along body x, y, z, rad/s.
+    pub wheel_speed_rad_s: V3,
+    pub propellant_kg: f64,
+    pub mass_kg: f64,
+    /// Bit i set: spike i touches the ground.
+    pub contacts: u8,
+    /// Effective gravity (gravity plus centrifugal) at the lander from the onboard shape model,
+    /// map frame, m/s^2.
+    pub gravity_m_s2: V3,
+    /// Local escape speed from the onboard model, m/s.
+    pub escape_speed_m_s: f64,
+}
+
+/// Rigid-body model: a lander's actuator commands for one step (zero-order hold).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Actuation {
+    /// Motor torque on each wheel (body x, y, z), N m; the body feels the opposite.
+    pub wheel_torque_nm: V3,
+    /// Bit i set: brake wheel i.
+    pub brakes: u8,
+    /// The thruster fires for this long from the start of the step, s (0 ..= step length).
+    pub thrust_s: f64,
+}
+
 /// A lander's radio beacon (sent in step k, delivered in step k+1 to landers within R_c).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Beacon {
@@ -102,6 +142,9 @@ pub struct LanderTick {
     pub neighbours: Vec<Beacon>,
     pub ranges: Vec<RangeReading>,
     pub mission: Mission,
+    /// Rigid-body model only: the full body state (the planar fields above then hold its
+    /// projection on the map plane).
+    pub body: Option<BodyState>,
 }
 
 /// A lander's answer for step `step`.
@@ -111,6 +154,8 @@ pub struct LanderAction {
     pub lander_id: LanderId,
     /// Planar model: the planner's net virtual force (eq 11), newtons.
     pub force_n: V2,
+    /// Rigid-body model: actuator commands (all zero in the planar model).
+    pub actuation: Actuation,
     pub beacon: Beacon,
     pub report: LanderReport,
 }
@@ -142,6 +187,8 @@ pub fn action_is_finite(a: &LanderAction) -> bool {
         && a.beacon.position_m.iter().all(|v| v.is_finite())
         && a.beacon.heading_rad.is_finite()
         && a.report.position_m.iter().all(|v| v.is_finite())
+        && a.actuation.wheel_torque_nm.iter().all(|v| v.is_finite())
+        && a.actuation.thrust_s.is_finite()
 }
 
 /// The ROS namespace of lander `id`: ids are zero-padded to a fixed width of three digits so
@@ -164,11 +211,21 @@ mod tests {
     fn non_finite_actions_are_detected() {
         let b = Beacon { lander_id: 1, position_m: [0.0, 0.0], heading_rad: 0.0, degree: 0 };
         let r = LanderReport { lander_id: 1, step: 0, position_m: [0.0, 0.0], degree: 0, settled: false };
-        let mut a = LanderAction { step: 0, lander_id: 1, force_n: [1.0, 2.0], beacon: b, report: r };
+        let mut a = LanderAction {
+            step: 0,
+            lander_id: 1,
+            force_n: [1.0, 2.0],
+            actuation: Actuation::default(),
+            beacon: b,
+            report: r,
+        };
         assert!(action_is_finite(&a));
         a.force_n[1] = f64::NAN;
         assert!(!action_is_finite(&a));
         a.force_n[1] = f64::INFINITY;
+        assert!(!action_is_finite(&a));
+        a.force_n[1] = 0.0;
+        a.actuation.thrust_s = f64::NAN;
         assert!(!action_is_finite(&a));
     }
 }

@@ -234,6 +234,7 @@ impl World {
                 &self.area,
             ),
             mission: self.mission,
+            body: None,
         }
     }
 
