@@ -23,6 +23,7 @@
 //! origin (for a body, its centre of mass). Determinism: every query is a pure function of its
 //! input and the terrain's construction arguments (same input, same bits).
 
+mod band;
 mod boulders;
 mod castalia;
 mod error;

@@ -18,6 +18,9 @@
 //!   A coarse grid of distance lower bounds (48 cells along the longest axis, built once from
 //!   short-range queries at the cell centres) rejects points in the bounding box that are certainly
 //!   farther out than `max_dist_m` (landers in flight) in a few nanoseconds.
+//!   Contact queries (`max_dist_m` up to the band's 2 m) near the surface first try a uniform
+//!   grid whose cells list the few triangles that can be nearest (see `band.rs`), exact by
+//!   construction, and fall back to the tree when it cannot decide.
 //! - [`Terrain::surface_along`]: the first crossing of the mesh or a boulder.
 //! - [`Terrain::gravity`]: the given field (mesh frame, SI); spin terms are the caller's, from
 //!   [`Terrain::spin`] (see [`Terrain::effective_gravity`]).
@@ -32,6 +35,7 @@ use nalgebra::{Point3, Unit, Vector3};
 use parry3d_f64::query::{PointQueryWithLocation, Ray, RayCast};
 use parry3d_f64::shape::{FeatureId, TriMesh, TriMeshFlags, TrianglePointLocation};
 
+use crate::band::{Band, BandAnswer};
 use crate::spin::{max_moment_axis, spin_from_period};
 use crate::{Boulders, Bounds, GravityAt, RayHit, SurfaceProbe, Terrain, TerrainError};
 
@@ -47,6 +51,7 @@ pub struct MeshTerrain {
     box_lo: Point3<f64>,
     box_hi: Point3<f64>,
     far: FarField,
+    band: Band,
     centroid: Point3<f64>,
     mesh_radius_m: f64,
     gravity: Arc<dyn GravityField>,
@@ -121,6 +126,7 @@ impl MeshTerrain {
         let edge_normals = pseudo.edges_pseudo_normal.iter().map(|e| e.map(Unit::new_normalize)).collect();
         let mut terrain = MeshTerrain {
             far: FarField::default(),
+            band: Band::default(),
             tree,
             face_normals,
             vertex_normals,
@@ -137,6 +143,10 @@ impl MeshTerrain {
             mesh,
         };
         terrain.far = FarField::new(&terrain);
+        let triangles = terrain.tree.triangles().collect();
+        terrain.band = Band::new(triangles, terrain.box_lo, terrain.box_hi, &|p, tri, q, location| {
+            terrain.is_inside(p, tri, q, location)
+        });
         Ok(terrain)
     }
 
@@ -171,6 +181,12 @@ impl MeshTerrain {
         &self.boulders
     }
 
+    /// The largest `max_dist_m` for which [`Terrain::probe`] near the surface takes the fast
+    /// path (the band grid), m (at least 2 m).
+    pub fn contact_band_m(&self) -> f64 {
+        self.band.band_m()
+    }
+
     /// The volume centroid of the mesh, m.
     pub fn centroid(&self) -> Point3<f64> {
         self.centroid
@@ -182,6 +198,14 @@ impl MeshTerrain {
         if outside_box > max_dist_m || self.far.beyond(p, max_dist_m) {
             return None;
         }
+        match self.band.query(p, max_dist_m) {
+            BandAnswer::Nearest(n) => {
+                let s = self.finish(p, n.tri, n.point, n.location);
+                return (s.distance_m <= 0.0 || s.distance_m <= max_dist_m).then_some(s);
+            }
+            BandAnswer::OutsideBeyond => return None,
+            BandAnswer::Unknown => {}
+        }
         let found = if max_dist_m.is_finite() {
             self.tree.project_local_point_and_get_location_with_max_dist(p, false, max_dist_m.max(0.0))
         } else {
@@ -189,14 +213,30 @@ impl MeshTerrain {
         };
         // Nothing within max_dist: far outside, or deep inside; the unlimited search decides.
         let (proj, (tri, location)) = found.unwrap_or_else(|| self.tree.project_local_point_and_get_location(p, false));
+        Some(self.finish(p, tri, proj.point, location))
+    }
+
+    /// The outward normal at a point at `location` on triangle `tri`: the face normal inside the
+    /// face, the normalised pseudo-normal on an edge or a vertex.
+    fn normal_at(&self, tri: u32, location: TrianglePointLocation) -> Unit<Vector3<f64>> {
         let tri = tri as usize;
-        let normal = match location {
+        match location {
             TrianglePointLocation::OnVertex(i) => self.vertex_normals[self.mesh.faces()[tri][i as usize] as usize],
             TrianglePointLocation::OnEdge(i, _) => self.edge_normals[tri][i as usize],
             TrianglePointLocation::OnFace(..) | TrianglePointLocation::OnSolid => self.face_normals[tri],
-        };
-        let d = (p - proj.point).norm();
-        Some(SurfaceProbe { distance_m: if proj.is_inside { -d } else { d }, normal, point: proj.point })
+        }
+    }
+
+    /// Is `p`, whose nearest surface point is `q` at `location` on `tri`, inside? (The
+    /// pseudo-normal test: exact for a closed, consistently oriented mesh.)
+    fn is_inside(&self, p: &Point3<f64>, tri: u32, q: &Point3<f64>, location: TrianglePointLocation) -> bool {
+        (p - q).dot(&self.normal_at(tri, location)) <= 0.0
+    }
+
+    fn finish(&self, p: &Point3<f64>, tri: u32, q: Point3<f64>, location: TrianglePointLocation) -> SurfaceProbe {
+        let d = (p - q).norm();
+        let inside = self.is_inside(p, tri, &q, location);
+        SurfaceProbe { distance_m: if inside { -d } else { d }, normal: self.normal_at(tri, location), point: q }
     }
 
     /// [`Terrain::surface_along`] against the mesh alone (no boulders).

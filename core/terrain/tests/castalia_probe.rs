@@ -51,6 +51,37 @@ fn signed_distance_matches_brute_force_near_the_surface() {
 }
 
 #[test]
+fn contact_queries_match_brute_force() {
+    // Limits up to the contact band take the grid's fast path; points within 3 m of the surface.
+    let mesh = castalia_mesh();
+    let t = castalia_terrain(0.0);
+    assert!(t.contact_band_m() >= 2.0);
+    let mut rng = SplitMix64(0xc0ffee);
+    let (mut answered, mut inside) = (0, 0);
+    for i in 0..600 {
+        let (s, _) = surface_point(&mesh, &mut rng);
+        let p = s + direction(&mut rng) * rng.range(0.0, 3.0);
+        let want = brute_distance(&mesh, &p) * if winding_number(&mesh, &p) > 0.5 { -1.0 } else { 1.0 };
+        for max_dist in [0.05, 1.0, t.contact_band_m()] {
+            match t.probe(&p, max_dist) {
+                Some(s) => {
+                    assert!(
+                        close(s.distance_m.abs(), want.abs()) && (s.distance_m < 0.0) == (want < 0.0),
+                        "point {i}: {} vs {want}",
+                        s.distance_m
+                    );
+                    assert!((p - s.point).dot(&s.normal) * s.distance_m >= 0.0);
+                    answered += 1;
+                    inside += usize::from(want < 0.0);
+                }
+                None => assert!(want > max_dist, "point {i}: rejected at {want} m with max_dist {max_dist}"),
+            }
+        }
+    }
+    assert!(answered > 600 && inside > 300, "{answered} answered, {inside} inside");
+}
+
+#[test]
 fn face_interiors_give_the_face_normal() {
     let mesh = castalia_mesh();
     let t = castalia_terrain(0.0);
