@@ -53,6 +53,10 @@ pub(crate) struct Band {
     inside: Vec<u64>,
 }
 
+/// The pseudo-normal side test: is `p`, whose nearest surface point `q` is at `location` on
+/// triangle `tri`, inside?
+pub(crate) type SideTest<'a> = &'a dyn Fn(&Point3<f64>, u32, &Point3<f64>, TrianglePointLocation) -> bool;
+
 /// The band is at least this thick, m (contact queries ask for centimetres to decimetres).
 const MIN_BAND_M: f64 = 2.0;
 /// Cells per mean edge length, and at most this many cells along the longest axis.
@@ -63,12 +67,7 @@ impl Band {
     /// Builds the band for `triangles` inside the box `lo..hi`; `is_inside(p, tri, q, location)`
     /// is the pseudo-normal side test for `p` whose nearest point `q` on triangle `tri` is at
     /// `location`.
-    pub(crate) fn new(
-        triangles: Vec<Triangle>,
-        lo: Point3<f64>,
-        hi: Point3<f64>,
-        is_inside: &dyn Fn(&Point3<f64>, u32, &Point3<f64>, TrianglePointLocation) -> bool,
-    ) -> Band {
+    pub(crate) fn new(triangles: Vec<Triangle>, lo: Point3<f64>, hi: Point3<f64>, is_inside: SideTest<'_>) -> Band {
         let extent = hi - lo;
         let edge_sum: f64 =
             triangles.iter().map(|t| (t.b - t.a).norm() + (t.c - t.b).norm() + (t.a - t.c).norm()).sum();
