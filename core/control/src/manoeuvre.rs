@@ -7,7 +7,11 @@
 //! wheel hop:     Idle -> SpinUp -> Brake -> Coast -> Settling -> Idle
 //! tumbles:       Idle -> (SpinUp -> Brake -> Coast -> Settling) x n -> Idle
 //! ```
-//! - **Orient**: the PD turns body `+z` to the planned thrust direction. It ends when the
+//! - **Orient**: the PD turns body `+z` to the planned thrust direction. While a spike touches the
+//!   ground the slew rate is limited to `ground_slew_rate_rad_s` (default 0.02 rad/s): the lander
+//!   then turns about its spikes, and a fast turn would throw it off the ground (a reaction-wheel
+//!   hop: the centripetal acceleration `w^2 l` must stay below `g`; 0.02 rad/s is safe for
+//!   g >= 1e-4 m/s^2 with l <= 0.17 m). It ends when the
 //!   attitude error is below `orient_tolerance_rad` and the body rate below
 //!   `orient_rate_tolerance_rad_s` (the burn starts on that tick), or after `orient_timeout_s`
 //!   (back to Idle with [`Event::TimedOut`], no burn).
@@ -22,7 +26,10 @@
 //! - **Coast**: no thrust, brakes off; rate damping (the detumble mode) when `coast_detumble`,
 //!   else wheels idle. After `min_coast_s` (so the launch itself is not taken for a landing) a
 //!   reported contact moves to Settling ([`Event::Touchdown`]).
-//! - **Settling**: wheels idle. A tick is *quiet* when at least one spike touches, the body rate is
+//! - **Settling**: wheels idle. `min_coast_s` without any contact is a bounce: back to Coast
+//!   (rate damping), whose next contact is another [`Event::Touchdown`]; shorter gaps (spikes
+//!   chattering in a slide) only restart the quiet count. A tick is *quiet* when at least one
+//!   spike touches, the body rate is
 //!   below `settle_rate_rad_s` and the velocity estimate (when the caller has one) is below
 //!   `settle_speed_m_s`; any other tick restarts the count. `settle_ticks` quiet ticks in a row end
 //!   the manoeuvre ([`Event::Settled`]) or start the next tumble.
@@ -48,8 +55,10 @@ pub struct SequencerParams {
     pub orient_tolerance_rad: f64,
     /// Body rate below which a burn may start, rad/s (default 0.5 deg/s).
     pub orient_rate_tolerance_rad_s: f64,
-    /// Longest Orient phase, s (default 60).
+    /// Longest Orient phase, s (default 300: a 90 deg turn on the ground takes 80 s).
     pub orient_timeout_s: f64,
+    /// Slew rate limit of Orient and Burn while a spike touches the ground, rad/s (default 0.02).
+    pub ground_slew_rate_rad_s: f64,
     /// Rate damping during Coast (default true).
     pub coast_detumble: bool,
     /// Shortest Coast before a contact counts as a touchdown, s (default 2).
@@ -73,7 +82,8 @@ impl SequencerParams {
             dt_s,
             orient_tolerance_rad: 2f64.to_radians(),
             orient_rate_tolerance_rad_s: 0.5f64.to_radians(),
-            orient_timeout_s: 60.0,
+            orient_timeout_s: 300.0,
+            ground_slew_rate_rad_s: 0.02,
             coast_detumble: true,
             min_coast_s: 2.0,
             settle_rate_rad_s: 0.5f64.to_radians(),
@@ -117,8 +127,10 @@ pub enum Phase {
     Coast {
         ticks: u64,
     },
+    /// `airborne_ticks`: ticks in a row without contact (a bounce when it reaches `min_coast_s`).
     Settling {
         quiet_ticks: u32,
+        airborne_ticks: u32,
     },
 }
 
@@ -322,20 +334,29 @@ impl Sequencer {
             }
             Phase::Coast { ticks } => {
                 if ticks >= p.ticks(p.min_coast_s) && input.contacts > 0 {
-                    self.phase = Phase::Settling { quiet_ticks: 0 };
+                    self.phase = Phase::Settling { quiet_ticks: 0, airborne_ticks: 0 };
                     Some(Event::Touchdown)
                 } else {
                     self.phase = Phase::Coast { ticks: ticks + 1 };
                     None
                 }
             }
-            Phase::Settling { quiet_ticks } => {
+            Phase::Settling { airborne_ticks, .. } if input.contacts == 0 => {
+                let airborne_ticks = airborne_ticks + 1;
+                self.phase = if u64::from(airborne_ticks) >= p.ticks(p.min_coast_s) {
+                    Phase::Coast { ticks: p.ticks(p.min_coast_s) }
+                } else {
+                    Phase::Settling { quiet_ticks: 0, airborne_ticks }
+                };
+                None
+            }
+            Phase::Settling { quiet_ticks, .. } => {
                 let quiet = input.contacts > 0
                     && input.body_rate_rad_s.norm() < p.settle_rate_rad_s
                     && input.velocity_m_s.is_none_or(|v| v.norm() < p.settle_speed_m_s);
                 let quiet_ticks = if quiet { quiet_ticks + 1 } else { 0 };
                 if quiet_ticks < p.settle_ticks {
-                    self.phase = Phase::Settling { quiet_ticks };
+                    self.phase = Phase::Settling { quiet_ticks, airborne_ticks: 0 };
                     None
                 } else if self.tumbles_left > 1 {
                     self.tumbles_left -= 1;
@@ -350,7 +371,11 @@ impl Sequencer {
 
     fn act(&self, input: &TickInput) -> Actuation {
         let mut out = Actuation::idle();
-        let ctl = &self.controller;
+        let mut ctl = self.controller;
+        if input.contacts > 0 && matches!(self.phase, Phase::Orient { .. } | Phase::Burn { .. }) {
+            let rate = &mut ctl.gains.max_slew_rate_rad_s;
+            *rate = rate.min(self.params.ground_slew_rate_rad_s);
+        }
         let track = |mode: AttitudeMode| {
             ctl.command(&mode, &input.terrain_from_body, &input.body_rate_rad_s, &input.wheel_speed_rad_s)
                 .motor_torque_n_m

@@ -86,12 +86,12 @@ fn a_thruster_hop_orients_burns_its_ticks_coasts_and_settles() {
     }
     let mut moving = still(hop.terrain_from_body, 1);
     moving.velocity_m_s = Some(Vector3::new(0.01, 0.0, 0.0));
-    assert_eq!(s.step(&moving).phase, Phase::Settling { quiet_ticks: 0 });
+    assert_eq!(s.step(&moving).phase, Phase::Settling { quiet_ticks: 0, airborne_ticks: 0 });
     let mut settled = None;
     for k in 1..=20 {
         let out = s.step(&still(hop.terrain_from_body, 3));
         if k < 20 {
-            assert_eq!(out.phase, Phase::Settling { quiet_ticks: k });
+            assert_eq!(out.phase, Phase::Settling { quiet_ticks: k, airborne_ticks: 0 });
         } else {
             settled = out.event;
             assert_eq!(out.phase, Phase::Idle);
@@ -223,4 +223,30 @@ fn the_sequencer_is_deterministic() {
         (0..50).map(|k| s.step(&still(q.powf(k as f64 / 50.0), (k % 3) as u8))).collect::<Vec<_>>()
     };
     assert_eq!(run(), run());
+}
+
+#[test]
+fn a_bounce_goes_back_to_coast_and_chatter_does_not() {
+    let mut s = sequencer();
+    let plan = thruster_plan();
+    let Plan::Thruster(hop) = plan else { unreachable!() };
+    s.start(plan).unwrap();
+    let q = hop.terrain_from_body;
+    while !matches!(s.step(&still(q, 0)).phase, Phase::Coast { .. }) {}
+    while s.step(&still(q, 0)).event.is_none() || s.phase() == Phase::Idle {
+        // coast until the first contact after min_coast_s
+        if s.step(&still(q, 2)).event == Some(Event::Touchdown) {
+            break;
+        }
+    }
+    assert!(matches!(s.phase(), Phase::Settling { .. }));
+    // a one-tick gap (chatter) stays in Settling
+    assert_eq!(s.step(&still(q, 0)).phase, Phase::Settling { quiet_ticks: 0, airborne_ticks: 1 });
+    assert_eq!(s.step(&still(q, 1)).phase, Phase::Settling { quiet_ticks: 1, airborne_ticks: 0 });
+    // 2 s without contact: a bounce, rate damping again, and the next contact is a touchdown
+    for _ in 0..20 {
+        s.step(&still(q, 0));
+    }
+    assert!(matches!(s.phase(), Phase::Coast { .. }));
+    assert_eq!(s.step(&still(q, 3)).event, Some(Event::Touchdown));
 }

@@ -1,0 +1,127 @@
+//! Manoeuvres flown end to end: the planner's plan, the sequencer at 20 Hz and the rigid-body
+//! dynamics (`hopswarm-dynamics`, full spike contact) on the paper's `flat` plate at g = 1e-3 m/s^2.
+//! The lander starts at rest on its four bottom spikes (`rest_on`), turns on its spikes to the burn
+//! attitude, burns, coasts with rate damping, lands and settles. The sensors are ideal: the
+//! dynamics' attitude, gyro, wheel speeds, spike contacts and velocity.
+
+use hopswarm_control::{
+    plan_thruster_hop, AttitudeController, Event, HopSite, PdGains, Phase, Plan, Sequencer, SequencerParams,
+    ThrusterHopRequest, ThrusterParams, TickInput, WheelParams,
+};
+use hopswarm_dynamics::{rest_on, spikes_touching, step, Actuation, LanderParams, LanderState, StepReport};
+use hopswarm_terrain::{FlatTerrain, Terrain};
+use nalgebra::{Point3, Vector3};
+
+const DT_S: f64 = 0.05;
+const SUBSTEPS: u32 = 50;
+
+fn control_wheel(params: &LanderParams) -> WheelParams {
+    WheelParams {
+        inertia_kg_m2: params.wheel_inertia_kg_m2(),
+        max_torque_n_m: params.wheel.max_torque_nm,
+        max_speed_rad_s: params.wheel.max_speed_rad_s,
+        brake_torque_n_m: params.wheel.brake_torque_nm,
+    }
+}
+
+fn input(state: &LanderState, report: &StepReport) -> TickInput {
+    TickInput {
+        terrain_from_body: state.terrain_from_body,
+        body_rate_rad_s: report.gyro_body_rad_s,
+        wheel_speed_rad_s: Vector3::from(state.wheel_speed_rad_s),
+        // any contact in any substep of the last step counts (spikes chatter on a slide)
+        contacts: if report.touched_during_step { spikes_touching(report).max(1) as u8 } else { 0 },
+        velocity_m_s: Some(state.vel_m_s),
+    }
+}
+
+struct Flown {
+    events: Vec<(f64, Event)>,
+    /// Centre of mass at the first touchdown.
+    touchdown_m: Option<Point3<f64>>,
+    start_m: Point3<f64>,
+    end_m: Point3<f64>,
+    max_speed_m_s: f64,
+    propellant_used_kg: f64,
+}
+
+fn fly(params: &LanderParams, terrain: &dyn Terrain, mut state: LanderState, plan: Plan, limit_s: f64) -> Flown {
+    let ctl = AttitudeController::new(PdGains::default(), control_wheel(params), DT_S);
+    let mut seq = Sequencer::new(SequencerParams::new(DT_S), ctl);
+    seq.start(plan).unwrap();
+    let start_m = state.pos_m;
+    let propellant0 = state.propellant_kg;
+    let mut report = step(&mut state, params, &Actuation::IDLE, terrain, DT_S, SUBSTEPS);
+    let mut events = vec![];
+    let mut touchdown_m = None;
+    let mut max_speed = 0.0f64;
+    let mut t = 0.0;
+    while t < limit_s {
+        let out = seq.step(&input(&state, &report));
+        if let Some(e) = out.event {
+            events.push((t, e));
+            if e == Event::Touchdown && touchdown_m.is_none() {
+                touchdown_m = Some(state.pos_m);
+            }
+        }
+        if out.phase == Phase::Idle {
+            break;
+        }
+        let a = out.actuation;
+        let act = Actuation { wheel_torque_nm: a.wheel_torque_n_m.into(), brake: a.brake, thruster_on: a.thruster_on };
+        report = step(&mut state, params, &act, terrain, DT_S, SUBSTEPS);
+        max_speed = max_speed.max(state.vel_m_s.norm());
+        t += DT_S;
+    }
+    Flown {
+        events,
+        touchdown_m,
+        start_m,
+        end_m: state.pos_m,
+        max_speed_m_s: max_speed,
+        propellant_used_kg: propellant0 - state.propellant_kg,
+    }
+}
+
+#[test]
+fn a_planned_thruster_hop_lands_near_its_target() {
+    let params = LanderParams::default();
+    let terrain = FlatTerrain::new(1e-3);
+    let state = rest_on(&terrain, &Point3::new(0.0, 0.0, 1.0), 0.3, &params).unwrap();
+    let site = HopSite {
+        gravity_m_s2: terrain.effective_gravity(&state.pos_m),
+        up: Vector3::z_axis(),
+        position_m: state.pos_m.coords,
+        escape_speed_m_s: 0.5,
+    };
+    let want = Vector3::new(2.0, -2.0, 0.0);
+    let req = ThrusterHopRequest::new(want, state.mass_kg(&params), state.propellant_kg);
+    let plan = plan_thruster_hop(&site, &ThrusterParams::default(), &req, &state.terrain_from_body).unwrap();
+    let flown = fly(&params, &terrain, state, Plan::Thruster(plan), 900.0);
+    let kinds: Vec<_> = flown.events.iter().map(|(_, e)| *e).collect();
+    eprintln!("events {:?}", flown.events);
+    assert_eq!(kinds[..3], [Event::BurnStarted, Event::BurnEnded, Event::Touchdown]);
+    assert_eq!(kinds.last(), Some(&Event::Settled));
+    let down = flown.touchdown_m.unwrap() - flown.start_m;
+    let miss = (Vector3::new(down.x, down.y, 0.0) - want).norm();
+    let rest = flown.end_m - flown.start_m;
+    eprintln!(
+        "hop: touched down {:.3?} (wanted {:.3?}), miss {:.3} m, came to rest at {:.3?} after {} touchdowns; \
+         max speed {:.4} m/s (plan {:.4}), propellant {:.2} mg (plan {:.2} mg)",
+        down.as_slice(),
+        want.as_slice(),
+        miss,
+        rest.as_slice(),
+        kinds.iter().filter(|e| **e == Event::Touchdown).count(),
+        flown.max_speed_m_s,
+        plan.delta_v_m_s,
+        flown.propellant_used_kg * 1e6,
+        plan.propellant_kg * 1e6
+    );
+    // The turn on the spikes moves the centre of mass about 0.14 m along the hop before the burn
+    // (the plan is made from the resting position): 10 % of the hop.
+    assert!(miss < 0.1 * want.norm(), "missed by {miss} m");
+    // one 50 ms tick of thrust is 2.2 mg; the speed stays near the planned delta-v
+    assert!((flown.propellant_used_kg - plan.propellant_kg).abs() <= 0.5 * 2.3e-6, "{}", flown.propellant_used_kg);
+    assert!(flown.max_speed_m_s < 1.1 * plan.delta_v_m_s);
+}
