@@ -1,12 +1,13 @@
 //! Manoeuvres flown end to end: the planner's plan, the sequencer at 20 Hz and the rigid-body
 //! dynamics (`hopswarm-dynamics`, full spike contact) on the paper's `flat` plate at g = 1e-3 m/s^2.
-//! The lander starts at rest on its four bottom spikes (`rest_on`), turns on its spikes to the burn
-//! attitude, burns, coasts with rate damping, lands and settles. The sensors are ideal: the
-//! dynamics' attitude, gyro, wheel speeds, spike contacts and velocity.
+//! The lander starts at rest on its four bottom spikes (`rest_on`). Thruster hop: it turns on its
+//! spikes to the burn attitude, burns, coasts with rate damping, lands and settles. Wheel hop: it
+//! spins a wheel up, brakes it, flies, lands and settles. The sensors are ideal: the dynamics'
+//! attitude, gyro, wheel speeds, contacts and velocity.
 
 use hopswarm_control::{
-    plan_thruster_hop, AttitudeController, Event, HopSite, PdGains, Phase, Plan, Sequencer, SequencerParams,
-    ThrusterHopRequest, ThrusterParams, TickInput, WheelParams,
+    plan_thruster_hop, plan_wheel_hop, AttitudeController, BodyParams, Event, HopSite, PdGains, Phase, Plan, Sequencer,
+    SequencerParams, ThrusterHopRequest, ThrusterParams, TickInput, WheelHopRequest, WheelParams,
 };
 use hopswarm_dynamics::{rest_on, spikes_touching, step, Actuation, LanderParams, LanderState, StepReport};
 use hopswarm_terrain::{FlatTerrain, Terrain};
@@ -124,4 +125,42 @@ fn a_planned_thruster_hop_lands_near_its_target() {
     // one 50 ms tick of thrust is 2.2 mg; the speed stays near the planned delta-v
     assert!((flown.propellant_used_kg - plan.propellant_kg).abs() <= 0.5 * 2.3e-6, "{}", flown.propellant_used_kg);
     assert!(flown.max_speed_m_s < 1.1 * plan.delta_v_m_s);
+}
+
+#[test]
+fn a_planned_wheel_hop_goes_the_planned_way_and_distance() {
+    // The planner told the model's geometry: pivot l = 0.1523 m (`pivot_distance_m`), not the
+    // paper's 0.1 m. Brake 30 mN m, mu = 1 (dynamics defaults). Eq (7) is a level-ground range from
+    // the lift-off height; the lander touches down a little before its centre of mass is back at
+    // that height (it turns in flight). Tolerance 5 % on the first touchdown (measured 1.0 %).
+    let params = LanderParams::default();
+    let terrain = FlatTerrain::new(1e-3);
+    let state = rest_on(&terrain, &Point3::new(0.0, 0.0, 1.0), 0.0, &params).unwrap();
+    let body = BodyParams {
+        mass_kg: state.mass_kg(&params),
+        inertia_kg_m2: params.body_inertia_kg_m2,
+        pivot_m: params.pivot_distance_m(),
+        alpha_rad: std::f64::consts::FRAC_PI_4,
+    };
+    let want = Vector3::new(0.0, -1.0, 0.0);
+    let req =
+        WheelHopRequest::new(want, terrain.effective_gravity(&state.pos_m), Vector3::z_axis(), state.terrain_from_body);
+    let plan = plan_wheel_hop(&body, &control_wheel(&params), &req).unwrap();
+    assert!(!plan.limited);
+    let flown = fly(&params, &terrain, state, Plan::WheelHop(plan), 2000.0);
+    let kinds: Vec<_> = flown.events.iter().map(|(_, e)| *e).collect();
+    eprintln!("events {:?}", flown.events);
+    assert_eq!(kinds[..3], [Event::SpunUp, Event::Braked, Event::Touchdown]);
+    assert_eq!(kinds.last(), Some(&Event::Settled));
+    let down = flown.touchdown_m.unwrap() - flown.start_m;
+    let along = down.dot(&want.normalize());
+    let across = (down - want.normalize() * along).xy().norm();
+    eprintln!(
+        "wheel hop: touched down {:.3?}: {along:.3} m along, {across:.3} m across (planned {:.3} m, wheel {:.1} rpm)",
+        down.as_slice(),
+        plan.predicted_distance_m,
+        plan.spin.wheel_speed_rad_s / hopswarm_control::RAD_S_PER_RPM
+    );
+    assert!((along / plan.predicted_distance_m - 1.0).abs() < 0.05, "{along} m");
+    assert!(across < 0.05 * along, "{across} m off the line");
 }
