@@ -9,7 +9,8 @@
 //! `F_t = -k_t s_t - c_t v_t`. While `|F_t| <= mu F_n` the point sticks (a resting lander holds its
 //! place: a constant tangential load gives a constant, tiny spring offset `|F_t| / k_t`, not creep).
 //! Beyond it the point slides: the force is capped at `mu F_n` along the trial force and the anchor
-//! moves so that the spring alone gives that force. Leaving the surface forgets the anchor.
+//! is pulled along so that the spring's stretch is at most `mu F_n / k_t` (it never grows while
+//! sliding, so sliding cannot store energy). Leaving the surface forgets the anchor.
 
 use hopswarm_terrain::Terrain;
 use nalgebra::{Point3, Vector3};
@@ -66,8 +67,13 @@ pub fn point_contact(
         (trial, false)
     } else {
         let f_t = if trial_sq > 0.0 { trial * (limit / trial_sq.sqrt()) } else { Vector3::zeros() };
-        // Re-anchor so that the spring alone gives the capped force: -k_t (surf - anchor) = f_t.
-        memory.anchor_m = Some(surf + f_t / params.tangential_stiffness_n_m);
+        // Slide: pull the anchor along so that the bristle's stretch is at most what the Coulomb
+        // limit allows. The stretch only ever shrinks here, so sliding never stores elastic energy.
+        let s_max = limit / params.tangential_stiffness_n_m;
+        let s_mag = s_t.norm();
+        if s_mag > s_max {
+            memory.anchor_m = Some(surf - s_t * (s_max / s_mag));
+        }
         (f_t, true)
     };
     PointContact { penetration_m: depth, force_n: n * fn_mag + f_t, normal_force_n: fn_mag, touching: true, sliding }

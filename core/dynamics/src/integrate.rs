@@ -1,7 +1,8 @@
 //! [`step`]: advance one lander by `dt_s` in `substeps` equal substeps.
 //!
 //! Model (terrain frame `T` rotating at `w = terrain.spin()`, constant):
-//! - translation of the centre of mass: `a = (F_contact + F_thrust) / m + g(p) - 2 w x v - w x (w x p)`;
+//! - translation of the centre of mass, in the terrain frame:
+//!   `a = (F_contact + F_thrust) / m + g(p) - 2 w x v - w x (w x p)`;
 //! - rotation as a gyrostat with isotropic inertia `J = I_s + I_r`: the state carried inside a
 //!   step is the total angular momentum `H` (body + wheels, about the centre of mass, in terrain
 //!   coordinates) and each rotor's axial momentum `h_k = I_r (w_k + W_k)` (inertial body rate
@@ -11,14 +12,18 @@
 //! - thrust `thrust_n` along body +z while propellant lasts; the burn in a substep is capped by
 //!   what is left (the substep's thrust is scaled by the fraction actually burned).
 //!
-//! Integrator: semi-implicit (symplectic) Euler. Each substep evaluates contact, thrust and
-//! gravity at the start-of-substep positions, updates the momenta, then moves the position with
-//! the new velocity and the attitude by the exact rotation `exp(w_rel dt)`. Symplectic Euler keeps
-//! the energy of the undamped parts bounded (no secular gain: a resting lander stays at rest and a
-//! bouncing one does not pump up), the contact dampers only remove energy, and the rotation step
-//! conserves `|H|` and, torque-free, the kinetic energy exactly (the attitude turns about the very
-//! `w_i` used for the energy). Braking is applied per substep as the momentum exchange that would
-//! stop the wheel relative to a free body, capped at `brake_torque * dt`, so it never overshoots.
+//! Integrator: semi-implicit (symplectic) Euler as a kick-drift splitting. Each substep evaluates
+//! contact, thrust and gravity at the start-of-substep pose (kick: velocity, total angular
+//! momentum, rotor momenta), then drifts with the new momenta: the centre of mass moves with its
+//! new inertial velocity and the attitude follows the exact torque-free solution of an isotropic
+//! gyrostat, `q(t + h) = exp(H h / I_s) q exp(-h_rotor h / I_s)` (first factor about the terrain
+//! axes, second about the body axes); finally everything is re-expressed in the terrain frame,
+//! which turned by `w h` (so centrifugal and Coriolis terms are exact and a free lander moves
+//! uniformly in inertial space). Symplectic Euler keeps the energy of the undamped parts bounded
+//! (no secular gain: a resting lander stays at rest and a bouncing one does not pump up), the
+//! contact dampers only remove energy, and the drift conserves `|H|` and, torque-free, the kinetic
+//! energy exactly. Braking is applied per substep as the momentum exchange that would stop the
+//! wheel relative to a free body, capped at `brake_torque * dt`, so it never overshoots.
 //!
 //! Cheap paths: a lander whose centre of mass is farther from the surface than its reach skips
 //! every contact probe; the hull points are probed only when the centre of mass is within the
@@ -277,18 +282,27 @@ impl Working {
             f_thrust = self.q.transform_vector(&Vector3::new(0.0, 0.0, params.thruster.thrust_n * (dm / full)));
         }
         let f_ng = f_contact + f_thrust;
-        // Translation in the rotating terrain frame.
-        let g = terrain.gravity(&self.pos).accel;
-        let w = self.spin;
-        let a = f_ng / m + g - w.cross(&self.vel) * 2.0 - w.cross(&w.cross(&self.pos.coords));
-        self.vel += a * h;
-        // Rotation: external torque changes the total momentum; w x H is the frame's rotation.
-        self.h_total += (tau_contact - w.cross(&self.h_total)) * h;
-        self.wheels(params, act, h, report);
-        let omega_rel = self.omega_inertial_body() - self.q.inverse_transform_vector(&w);
         let sf_body = self.q.inverse_transform_vector(&(f_ng / m));
-        self.pos += self.vel * h;
-        self.q = UnitQuaternion::new_normalize((self.q * UnitQuaternion::from_scaled_axis(omega_rel * h)).into_inner());
+        let w = self.spin;
+        // The terrain frame turns by w h during the substep: coordinates at t -> at t + h.
+        let frame = UnitQuaternion::from_scaled_axis(-w * h);
+        // Kick: translation in inertial velocity (expressed in the terrain axes of time t), then
+        // drift and re-express in the turned frame; centrifugal and Coriolis terms come out exact.
+        let g = terrain.gravity(&self.pos).accel;
+        let v_inertial = self.vel + w.cross(&self.pos.coords) + (f_ng / m + g) * h;
+        let p_next = self.pos + v_inertial * h;
+        self.pos = frame * p_next;
+        self.vel = frame * v_inertial - w.cross(&self.pos.coords);
+        // Kick: external torque changes the total momentum; motors and brakes move momentum
+        // between the rotors and the body.
+        self.h_total += tau_contact * h;
+        self.wheels(params, act, h, report);
+        // Drift: the exact torque-free motion of an isotropic gyrostat with constant rotor momenta,
+        // q(t) = exp(H t / I_s) q exp(-h_rotor t / I_s), then the frame's turn.
+        let about_h = UnitQuaternion::from_scaled_axis(self.h_total * (h / self.i_s));
+        let about_rotors = UnitQuaternion::from_scaled_axis(-self.h_rotor * (h / self.i_s));
+        self.q = UnitQuaternion::new_normalize((frame * about_h * self.q * about_rotors).into_inner());
+        self.h_total = frame * self.h_total;
         sf_body
     }
 

@@ -6,12 +6,11 @@
 //! The continuous model is passive (springs conservative; dampers and Coulomb sliding dissipate).
 //! The semi-implicit Euler discretisation adds a bounded, oscillating O(omega h) error to the
 //! energy stored in a compressed spring (omega = 330 rad/s for one spike tip), never a secular gain.
-//! So the test checks (tolerance 1e-12 J, rounding): the energy on every free-flight sample (no
-//! contact in the step: each between two bounces) is no larger than on the previous free-flight
-//! sample, i.e. no contact episode ever returns more energy than it took; every sample, in contact
-//! or not, is at most the initial energy; the lander ends at rest. It also reports the largest rise
-//! between consecutive samples taken in contact (the discretisation error; 3e-6 of the energy to
-//! dissipate at the tests' 1 ms substep).
+//! Checks: every sample, in contact or not, is at most the initial energy (1e-12 J); the lander
+//! ends at rest; a contact episode (from one free-flight sample to the next, across a bounce)
+//! returns no more energy than it took, and consecutive samples in contact do not rise, to within
+//! the discretisation error: 1e-5 and 1e-4 of the energy to dissipate at the tests' 1 ms substep
+//! (measured 3.5e-7 and 1.7e-5), 1e-12 (rounding: measured -2e-9 and 6e-17) at 0.25 ms.
 
 mod common;
 
@@ -19,7 +18,9 @@ use common::{flat, lowest_point_z, DT_S};
 use hopswarm_dynamics::{energy, step, Actuation, LanderParams, LanderState, SleepParams};
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
-fn bounce(substeps: u32) {
+/// Returns the worst energy gain over a contact episode and the largest rise between consecutive
+/// samples in contact, both relative to the energy to dissipate.
+fn bounce(substeps: u32) -> (f64, f64) {
     let params = LanderParams { sleep: SleepParams { enabled: false, ..Default::default() }, ..Default::default() };
     let terrain = flat(1e-3);
     let q = UnitQuaternion::from_euler_angles(0.3, 0.2, 0.1);
@@ -31,6 +32,7 @@ fn bounce(substeps: u32) {
     // Energy to dissipate: the initial kinetic energy plus the drop height's potential energy.
     let scale = energy(&s, &params, &terrain).kinetic_j + s.mass_kg(&params) * 1e-3 * 0.3;
     let (mut prev, mut last_free, mut e_max) = (e0, e0, e0);
+    let mut worst_episode = f64::NEG_INFINITY;
     let (mut worst_rise, mut contact_steps, mut bounces, mut in_contact) = (0.0f64, 0, 0, false);
     let mut t = 0.0;
     while t < 400.0 {
@@ -42,7 +44,7 @@ fn bounce(substeps: u32) {
             worst_rise = worst_rise.max(e - prev);
             in_contact = true;
         } else {
-            assert!(e <= last_free + 1e-12, "free-flight energy rose at t = {t}: {e} > {last_free}");
+            worst_episode = worst_episode.max(e - last_free);
             last_free = e;
             bounces += in_contact as u32;
             in_contact = false;
@@ -53,22 +55,29 @@ fn bounce(substeps: u32) {
     // At rest (the idle rotors keep the spin they had: ideal bearings).
     assert!(s.vel_m_s.norm() < 1e-9 && s.omega_body_rad_s.norm() < 1e-9, "not at rest: {s:?}");
     eprintln!(
-        "substep {:.2} ms: {contact_steps} steps in contact, {bounces} bounces; largest rise between contact \
-         samples {:.2e} of the energy to dissipate; max energy / initial - 1 = {:.1e}",
+        "substep {:.2} ms: {contact_steps} steps in contact, {bounces} bounces; worst episode gain {:.2e}; largest rise between \
+         contact samples {:.2e} of the energy to dissipate; max energy / initial - 1 = {:.1e}",
         DT_S / substeps as f64 * 1e3,
+        worst_episode / scale,
         worst_rise / scale,
         e_max / e0 - 1.0
     );
     assert!(contact_steps > 1000 && bounces >= 3);
     assert!(e_max <= e0 + 1e-12);
+    (worst_episode / scale, worst_rise / scale)
 }
 
 #[test]
 fn energy_does_not_grow_over_a_bounce_and_settle() {
-    bounce(10);
+    // The tests' 1 ms substep: discretisation error only (measured 3.5e-7 and 1.7e-5).
+    let (episode, rise) = bounce(10);
+    assert!(episode <= 1e-5, "a contact episode returned {episode} of the energy to dissipate");
+    assert!(rise <= 1e-4, "energy rose by {rise} of the energy to dissipate between contact samples");
 }
 
 #[test]
 fn energy_does_not_grow_with_a_finer_substep() {
-    bounce(40);
+    // 0.25 ms: the energy falls monotonically to rounding.
+    let (episode, rise) = bounce(40);
+    assert!(episode <= 1e-12 && rise <= 1e-12, "episode {episode}, rise {rise}");
 }
