@@ -136,3 +136,42 @@ pub trait Terrain: Send + Sync + std::fmt::Debug {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ball of radius 10 m at the origin with the provided `surface_along`.
+    #[derive(Debug)]
+    struct Ball;
+
+    impl Terrain for Ball {
+        fn probe(&self, p: &Point3<f64>, max_dist_m: f64) -> Option<SurfaceProbe> {
+            let r = p.coords.norm();
+            let normal = Unit::try_new(p.coords, 0.0).unwrap_or(Vector3::z_axis());
+            (r - 10.0 <= max_dist_m).then(|| SurfaceProbe {
+                distance_m: r - 10.0,
+                normal,
+                point: Point3::from(normal.as_ref() * 10.0),
+            })
+        }
+        fn gravity(&self, _p: &Point3<f64>) -> GravityAt {
+            GravityAt { potential: 0.0, accel: Vector3::zeros() }
+        }
+        fn spin(&self) -> Vector3<f64> {
+            Vector3::zeros()
+        }
+    }
+
+    #[test]
+    fn provided_ray_cast_sphere_traces_the_probe() {
+        let down = -Vector3::z_axis();
+        let hit = Ball.surface_along(&Point3::new(3.0, 0.0, 50.0), &down, 100.0).unwrap();
+        let want = 50.0 - (100.0f64 - 9.0).sqrt();
+        assert!((hit.distance_m - want).abs() < 1e-5, "{hit:?}");
+        assert!((hit.normal.x - 0.3).abs() < 1e-6);
+        assert!(Ball.surface_along(&Point3::new(3.0, 0.0, 50.0), &down, 30.0).is_none());
+        assert!(Ball.surface_along(&Point3::new(11.0, 0.0, 50.0), &down, 100.0).is_none());
+        assert!(Ball.bounds().is_none());
+    }
+}

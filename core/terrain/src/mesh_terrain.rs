@@ -6,21 +6,26 @@
 //! its centroid at the origin (within 1e-3 of its radius; Castalia's is 4 cm off in 860 m).
 //!
 //! Surface queries use parry3d-f64's `TriMesh` (a bounding-volume hierarchy) built with
-//! `TriMeshFlags::ORIENTED`, so the inside/outside test uses angle-weighted pseudo-normals
-//! (Baerentzen & Aanaes 2005), which is exact for a closed, consistently oriented mesh:
+//! `TriMeshFlags::ORIENTED`, whose angle-weighted pseudo-normals (Baerentzen & Aanaes 2005,
+//! "Signed distance computation using the angle weighted pseudonormal", IEEE TVCG 11(3)) give an
+//! inside/outside test that is exact for a closed, consistently oriented mesh:
+//! `p` is inside when `(p - q) . n <= 0` for its nearest point `q` and the pseudo-normal `n` of
+//! the feature (face, edge or vertex) `q` lies on.
 //! - [`Terrain::probe`]: the nearest point of the union of the mesh and the boulders (see
 //!   [`Boulders`] for the union's contract); normal: the face's normal when the nearest point is
 //!   inside a face, the normalised edge pseudo-normal (sum of the two face normals) on an edge,
-//!   the angle-weighted vertex pseudo-normal on a vertex. Reject: a point farther than
-//!   `max_dist_m` outside the mesh's bounding box (and every boulder) gets `None` without
-//!   touching the tree. Inside points always get an answer (the search without a distance limit
-//!   when none is found within `max_dist_m`).
-//!   A coarse grid of distance lower bounds (48 cells along the longest axis, built once from
-//!   short-range queries at the cell centres) rejects points in the bounding box that are certainly
-//!   farther out than `max_dist_m` (landers in flight) in a few nanoseconds.
-//!   Contact queries (`max_dist_m` up to the band's 2 m) near the surface first try a uniform
-//!   grid whose cells list the few triangles that can be nearest (see `band.rs`), exact by
-//!   construction, and fall back to the tree when it cannot decide.
+//!   the angle-weighted vertex pseudo-normal on a vertex. Inside points always get an answer.
+//!   Three stages, all exact (they only decide what they can prove):
+//!   1. reject a point farther than `max_dist_m` outside the mesh's bounding box, or in a cell
+//!      of a coarse grid (48 cells along the longest axis) whose lower bound on the outside
+//!      distance exceeds `max_dist_m` (landers in flight): a few nanoseconds;
+//!   2. for `max_dist_m` up to [`MeshTerrain::contact_band_m`] (2 m), a uniform grid of
+//!      about 9 m cells listing the two or three triangles that can be nearest to a point of the
+//!      cell within the band (see `band.rs`);
+//!   3. otherwise the tree, limited to `max_dist_m`, then unlimited if nothing was found
+//!      (deep inside, or far out in a concavity).
+//!
+//!   Both grids are built once in [`MeshTerrain::new`] (about 0.1-0.2 s and 4 MB for Castalia).
 //! - [`Terrain::surface_along`]: the first crossing of the mesh or a boulder.
 //! - [`Terrain::gravity`]: the given field (mesh frame, SI); spin terms are the caller's, from
 //!   [`Terrain::spin`] (see [`Terrain::effective_gravity`]).

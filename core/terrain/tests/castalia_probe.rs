@@ -200,8 +200,11 @@ fn queries_are_deterministic() {
     for _ in 0..200 {
         let (s, _) = surface_point(&mesh, &mut rng);
         let p = s + direction(&mut rng) * rng.range(-5.0, 5.0);
-        let (x, y) = (a.probe(&p, 10.0).unwrap(), b.probe(&p, 10.0).unwrap());
-        assert_eq!(x.distance_m.to_bits(), y.distance_m.to_bits());
-        assert_eq!(x, y);
+        // Through the tree (10 m) and through the band grid (0.5 m).
+        for max_dist in [10.0, 0.5] {
+            let (x, y) = (a.probe(&p, max_dist), b.probe(&p, max_dist));
+            assert_eq!(x.map(|s| s.distance_m.to_bits()), y.map(|s| s.distance_m.to_bits()));
+            assert_eq!(x, y);
+        }
     }
 }

@@ -71,3 +71,23 @@ fn spins_about_z() {
     // The grid's diagonals break the mirror symmetry slightly: within 1e-3 rad of z.
     assert!(axis.z > (1e-3f64).cos(), "{axis:?}");
 }
+
+#[test]
+fn probe_matches_brute_force() {
+    use common::{brute_distance, direction, surface_point, winding_number, SplitMix64};
+    use hopswarm_terrain::{MeshTerrain, Terrain};
+    let m = two_lobed_mesh();
+    let t = MeshTerrain::new(m.clone(), exact_gravity(&m), 0.0).unwrap();
+    let mut rng = SplitMix64(21);
+    for i in 0..200 {
+        let (s, _) = surface_point(&m, &mut rng);
+        let p = s + direction(&mut rng) * rng.range(-3.0, 3.0);
+        let want = brute_distance(&m, &p) * if winding_number(&m, &p) > 0.5 { -1.0 } else { 1.0 };
+        for max_dist in [1.0, f64::INFINITY] {
+            match t.probe(&p, max_dist) {
+                Some(s) => assert!((s.distance_m - want).abs() < 1e-9, "point {i}: {} vs {want}", s.distance_m),
+                None => assert!(want > max_dist, "point {i}"),
+            }
+        }
+    }
+}
