@@ -23,6 +23,43 @@
 //! after the known terrain spin is removed; the spin of an asteroid, 4.3e-4 rad/s for Castalia,
 //! is far below the controller's tolerance). Wheel speeds are relative to the body.
 //!
+//! # Example
+//! Plan the paper's 20 mg hop (3.8 m at g = 1e-3 m/s^2, the lofted angle) and fly it tick by tick:
+//!
+//! ```
+//! use hopswarm_control::*;
+//! use nalgebra::{UnitQuaternion, Vector3};
+//!
+//! let site = HopSite {
+//!     gravity_m_s2: Vector3::new(0.0, 0.0, -1e-3),
+//!     up: Vector3::z_axis(),
+//!     position_m: Vector3::zeros(),
+//!     escape_speed_m_s: 0.5,
+//! };
+//! let req = ThrusterHopRequest {
+//!     launch: LaunchAngle::Propellant { propellant_kg: 20e-6, lofted: true },
+//!     ..ThrusterHopRequest::new(Vector3::new(3.8, 0.0, 0.0), 1.0, 50e-6)
+//! };
+//! let now = UnitQuaternion::identity();
+//! let plan = plan_thruster_hop(&site, &ThrusterParams::default(), &req, &now).unwrap();
+//! let tilt_deg = 90.0 - plan.elevation_rad.to_degrees();
+//! assert!((tilt_deg - 23.5).abs() < 0.05 && (plan.burn_s - 1.631).abs() < 5e-4);
+//!
+//! let dt_s = 0.05;
+//! let pd = AttitudeController::new(PdGains::default(), WheelParams::default(), dt_s);
+//! let mut seq = Sequencer::new(SequencerParams::new(dt_s), pd);
+//! seq.start(Plan::Thruster(plan)).unwrap();
+//! let tick = TickInput {
+//!     terrain_from_body: now,
+//!     body_rate_rad_s: Vector3::zeros(),
+//!     wheel_speed_rad_s: Vector3::zeros(),
+//!     contacts: 4,
+//!     velocity_m_s: None,
+//! };
+//! let out = seq.step(&tick); // Orient: the PD turns body +z towards the thrust direction
+//! assert!(matches!(out.phase, Phase::Orient { .. }) && !out.actuation.thruster_on);
+//! ```
+//!
 //! # Sign conventions
 //! A *motor torque* `tau_i` is the torque wheel `i`'s motor applies to the wheel about body axis
 //! `i`; the body feels `-tau_i`. Brakes are flags: the brake torque is the hardware's
