@@ -171,6 +171,30 @@ impl Boulders {
     /// A seeded random set on `terrain` (see the module docs). Fails on an invalid spec, where
     /// the local vertical is undefined (no gravity and no surface near `around`), or when a drop
     /// ray misses the surface.
+    ///
+    /// ```
+    /// use hopswarm_terrain::{Boulders, FlatTerrain, Scatter, Terrain};
+    /// use nalgebra::Point3;
+    ///
+    /// let plate = FlatTerrain::new(1e-3);
+    /// let spec = Scatter {
+    ///     around: Point3::origin(),
+    ///     radius_m: 20.0,
+    ///     count: 10,
+    ///     radius_min_m: 0.2,
+    ///     radius_max_m: 1.0,
+    ///     sink_fraction: 0.3,
+    ///     seed: 7,
+    /// };
+    /// let boulders = Boulders::scatter(&plate, &spec)?;
+    /// assert_eq!(boulders, Boulders::scatter(&plate, &spec)?); // seeded
+    /// let b = boulders.as_slice()[0];
+    /// assert!((b.centre.z - 0.7 * b.radius_m).abs() < 1e-12); // 30 % of the radius sunk
+    /// let rocky = plate.with_boulders(boulders);
+    /// let top = b.centre + nalgebra::Vector3::z() * b.radius_m;
+    /// assert!(rocky.probe(&top, 0.1).unwrap().distance_m.abs() < 1e-12);
+    /// # Ok::<(), hopswarm_terrain::TerrainError>(())
+    /// ```
     pub fn scatter<T: Terrain + ?Sized>(terrain: &T, spec: &Scatter) -> Result<Boulders, TerrainError> {
         check_scatter(spec)?;
         let up = local_up(terrain, &spec.around)?;

@@ -36,6 +36,18 @@ impl SiteFrame {
     /// The chart of `terrain` at the site in `direction` (terrain frame, any non-zero length)
     /// from the terrain's centre. Fails when the direction is zero or not finite, or no surface
     /// lies along it.
+    ///
+    /// ```
+    /// use hopswarm_terrain::{FlatTerrain, SiteFrame};
+    /// use nalgebra::{Point3, Vector3};
+    ///
+    /// let plate = FlatTerrain::new(1e-3);
+    /// let site = SiteFrame::new(&plate, &Vector3::z())?;
+    /// assert_eq!(site.to_map(&Point3::new(2.0, -1.0, 0.5)), ([2.0, -1.0], 0.5));
+    /// let (ground, normal) = site.surface_below(&plate, [2.0, -1.0]).unwrap();
+    /// assert_eq!((ground, *normal), (Point3::new(2.0, -1.0, 0.0), Vector3::z()));
+    /// # Ok::<(), hopswarm_terrain::TerrainError>(())
+    /// ```
     pub fn new<T: Terrain + ?Sized>(terrain: &T, direction: &Vector3<f64>) -> Result<SiteFrame, TerrainError> {
         let bad = || TerrainError::BadDirection(direction.x, direction.y, direction.z);
         if !direction.iter().all(|x| x.is_finite()) {
