@@ -48,6 +48,8 @@ fn run(name: &str, mesh: Mesh) {
     let near: Vec<Point3<f64>> = surface.iter().map(|p| p + dir(&mut rng) * rng.range(-0.5, 0.5)).collect();
     let above: Vec<Point3<f64>> =
         surface.iter().map(|p| p + (p - bare.centroid()).normalize() * rng.range(100.0, 300.0)).collect();
+    let shell: Vec<Point3<f64>> =
+        surface.iter().map(|p| p + (p - bare.centroid()).normalize() * rng.range(2.0, 10.0)).collect();
     let far: Vec<Point3<f64>> = (0..20_000).map(|_| Point3::from(dir(&mut rng) * 5000.0)).collect();
     let patch: Vec<Point3<f64>> = (0..20_000)
         .map(|_| site.from_map([rng.range(-60.0, 60.0), rng.range(-60.0, 60.0)], rng.range(0.0, 1.0)))
@@ -64,6 +66,8 @@ fn run(name: &str, mesh: Mesh) {
     println!("  same points, no distance limit:                  {r:>12.0} /s");
     let r = bench(&above, |p| bare.probe(p, 1.0).map_or(0.0, |s| s.distance_m));
     println!("  100-300 m above the surface, max_dist 1 m:       {r:>12.0} /s");
+    let r = bench(&shell, |p| bare.probe(p, 1.0).map_or(0.0, |s| s.distance_m));
+    println!("  2-10 m above the surface, max_dist 1 m:          {r:>12.0} /s");
     let r = bench(&far, |p| bare.probe(p, 1.0).map_or(0.0, |s| s.distance_m));
     println!("  5 km out (bounding-box reject):                  {r:>12.0} /s");
     let r = bench(&patch, |p| rocky.probe(p, 1.0).map_or(0.0, |s| s.distance_m));

@@ -32,6 +32,9 @@ pub(crate) enum BandAnswer {
     Nearest(Nearest),
     /// The point is outside and farther than `band_m` (so farther than the query's limit).
     OutsideBeyond,
+    /// The point is farther than `band_m` from the surface, on an unknown side, and at most
+    /// `upper_bound_m` from it (the nearest listed triangle).
+    Between { upper_bound_m: f64 },
     /// Ask the tree.
     Unknown,
 }
@@ -184,7 +187,7 @@ impl Band {
                 if d <= self.band_m {
                     BandAnswer::Nearest(near)
                 } else {
-                    BandAnswer::Unknown
+                    BandAnswer::Between { upper_bound_m: d }
                 }
             }
             None => {

@@ -14,14 +14,16 @@
 //! - [`Terrain::probe`]: the nearest point of the union of the mesh and the boulders (see
 //!   [`Boulders`] for the union's contract); normal: the face's normal when the nearest point is
 //!   inside a face, the normalised edge pseudo-normal (sum of the two face normals) on an edge,
-//!   the angle-weighted vertex pseudo-normal on a vertex. Inside points always get an answer.
+//!   the angle-weighted vertex pseudo-normal on a vertex. `None` exactly when the point is
+//!   outside the union and farther than `max_dist_m` from it; inside points always get an answer.
 //!   Three stages, all exact (they only decide what they can prove):
 //!   1. reject a point farther than `max_dist_m` outside the mesh's bounding box, or in a cell
 //!      of a coarse grid (48 cells along the longest axis) whose lower bound on the outside
 //!      distance exceeds `max_dist_m` (landers in flight): a few nanoseconds;
 //!   2. for `max_dist_m` up to [`MeshTerrain::contact_band_m`] (2 m), a uniform grid of
 //!      about 9 m cells listing the two or three triangles that can be nearest to a point of the
-//!      cell within the band (see `band.rs`);
+//!      cell within the band (see `band.rs`); a point in a listing cell but beyond the band gets
+//!      a tree search limited to its distance to the nearest listed triangle;
 //!   3. otherwise the tree, limited to `max_dist_m`, then unlimited if nothing was found
 //!      (deep inside, or far out in a concavity).
 //!
@@ -203,22 +205,26 @@ impl MeshTerrain {
         if outside_box > max_dist_m || self.far.beyond(p, max_dist_m) {
             return None;
         }
+        let mut limit_m = max_dist_m;
         match self.band.query(p, max_dist_m) {
             BandAnswer::Nearest(n) => {
                 let s = self.finish(p, n.tri, n.point, n.location);
                 return (s.distance_m <= 0.0 || s.distance_m <= max_dist_m).then_some(s);
             }
             BandAnswer::OutsideBeyond => return None,
+            // The nearest surface is at most this far: a short tree search finds it.
+            BandAnswer::Between { upper_bound_m } => limit_m = upper_bound_m * (1.0 + 1e-9) + 1e-9,
             BandAnswer::Unknown => {}
         }
-        let found = if max_dist_m.is_finite() {
-            self.tree.project_local_point_and_get_location_with_max_dist(p, false, max_dist_m.max(0.0))
+        let found = if limit_m.is_finite() {
+            self.tree.project_local_point_and_get_location_with_max_dist(p, false, limit_m.max(0.0))
         } else {
             None
         };
-        // Nothing within max_dist: far outside, or deep inside; the unlimited search decides.
+        // Nothing within the limit: far outside, or deep inside; the unlimited search decides.
         let (proj, (tri, location)) = found.unwrap_or_else(|| self.tree.project_local_point_and_get_location(p, false));
-        Some(self.finish(p, tri, proj.point, location))
+        let s = self.finish(p, tri, proj.point, location);
+        (s.distance_m <= 0.0 || s.distance_m <= max_dist_m).then_some(s)
     }
 
     /// The outward normal at a point at `location` on triangle `tri`: the face normal inside the

@@ -131,7 +131,7 @@ fn probes_exactly_on_vertices_and_edges_are_finite() {
 
 #[test]
 fn rejects_only_points_beyond_max_dist() {
-    // Points from 0 to 400 m above (and a little below) the surface, against several limits:
+    // Points from -2 to 400 m above (and a little below) the surface, against several limits:
     // `None` only when the true distance exceeds the limit (the coarse far-field grid and the
     // bounding box must stay conservative).
     let mesh = castalia_mesh();
@@ -148,7 +148,15 @@ fn rejects_only_points_beyond_max_dist() {
                     assert!(want > max_dist, "point {i} at {want} m rejected with max_dist {max_dist}");
                     rejected += 1;
                 }
-                Some(s) => assert!(close(s.distance_m.abs(), want), "point {i}"),
+                Some(s) => {
+                    assert!(close(s.distance_m.abs(), want), "point {i}");
+                    // MeshTerrain's stronger contract: None exactly when outside beyond the limit.
+                    assert!(
+                        s.distance_m <= max_dist,
+                        "point {i}: answered at {} with max_dist {max_dist}",
+                        s.distance_m
+                    );
+                }
             }
         }
     }
