@@ -10,10 +10,11 @@ use crate::TerrainError;
 
 /// Where the Castalia model comes from (for "file not found" messages), from
 /// `shared/data/castalia/README.md` and the PDS3 label `4769castalia.lbl` beside it.
+/// Written as a noun phrase, so it reads after "the Castalia model is ".
 pub const CASTALIA_SOURCE: &str =
-    "the Castalia shape model is the Hudson & Ostro (1994) radar model (Science 263, 940-943), \
-     NASA PDS Small Bodies Node data set EAR-A-5-DDR-RADARSHAPE-MODELS-V2.0, product RSHAPES-4769CASTALIA-200405 \
-     (file 4769CASTALIA.TAB, 2048 vertices, 4092 faces, km); hopswarm expects it as Wavefront OBJ at \
+    "the Hudson & Ostro (1994) radar shape model of 4769 Castalia (Science 263, 940-943) \
+     from the NASA PDS Small Bodies Node, data set EAR-A-5-DDR-RADARSHAPE-MODELS-V2.0, product \
+     RSHAPES-4769CASTALIA-200405 (4769CASTALIA.TAB: 2048 vertices, 4092 faces, km), expected as Wavefront OBJ at \
      ../shared/data/castalia/castalia.obj relative to the repository root (see shared/data/castalia/README.md)";
 
 /// Castalia's rotation period, s: 4.07 h (READING-NOTES section 4: "about 4.07-4.09 h").
