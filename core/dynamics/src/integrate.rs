@@ -106,7 +106,7 @@ pub fn step(
     }
     let substeps = substeps.max(1);
     let h = dt_s / substeps as f64;
-    let mut w = Working::load(state, params, terrain);
+    let mut w = Working::load(state, params, terrain, h);
     let mut report = StepReport::default();
     let mut sf_sum = Vector3::zeros();
     for _ in 0..substeps {
@@ -138,10 +138,17 @@ struct Working {
     i_r: f64,
     /// Substeps left in which no contact is possible (broad phase), within this step.
     free_substeps: u32,
+    /// Contact points in the body frame (spikes, then hull points).
+    points_body: [Vector3<f64>; CONTACT_POINT_COUNT],
+    /// Farthest contact point and farthest hull point from the centre of mass, m.
+    reach: f64,
+    hull_reach: f64,
+    /// The terrain frame's turn over one substep (`None` when the terrain does not spin).
+    frame: Option<UnitQuaternion<f64>>,
 }
 
 impl Working {
-    fn load(state: &LanderState, params: &LanderParams, terrain: &dyn Terrain) -> Working {
+    fn load(state: &LanderState, params: &LanderParams, terrain: &dyn Terrain, h: f64) -> Working {
         let spin = terrain.spin();
         let i_s = params.body_inertia_kg_m2;
         let i_r = params.wheel_inertia_kg_m2();
@@ -160,6 +167,10 @@ impl Working {
             i_s,
             i_r,
             free_substeps: 0,
+            points_body: std::array::from_fn(|i| params.contact_point_body_m(i)),
+            reach: params.reach_m(),
+            hull_reach: 0.5 * params.cube_side_m * 3f64.sqrt(),
+            frame: (spin != Vector3::zeros()).then(|| UnitQuaternion::from_scaled_axis(-spin * h)),
         }
     }
 
@@ -200,8 +211,7 @@ impl Working {
             report.spikes = [SpikeReport::default(); SPIKE_COUNT];
             return (force, torque);
         }
-        let reach = params.reach_m();
-        let hull_reach = 0.5 * params.cube_side_m * 3f64.sqrt();
+        let (reach, hull_reach) = (self.reach, self.hull_reach);
         let max_dist = reach + BROAD_MARGIN_M;
         let d_com = terrain.probe(&self.pos, max_dist).map_or(f64::INFINITY, |s| s.distance_m);
         let n_points = if d_com > reach + BROAD_MARGIN_M {
@@ -229,10 +239,10 @@ impl Working {
         } else {
             CONTACT_POINT_COUNT
         };
-        let omega_rel_t =
-            self.q.transform_vector(&(self.omega_inertial_body() - self.q.inverse_transform_vector(&self.spin)));
+        let rot = self.q.to_rotation_matrix();
+        let omega_rel_t = rot * self.omega_inertial_body() - self.spin;
         for i in 0..n_points {
-            let r_t = self.q.transform_vector(&params.contact_point_body_m(i));
+            let r_t = rot * self.points_body[i];
             let p = self.pos + r_t;
             let v = self.vel + omega_rel_t.cross(&r_t);
             let c = point_contact(terrain, &params.contact, &mut state.contacts[i], &p, &v, BROAD_MARGIN_M);
@@ -284,15 +294,22 @@ impl Working {
         let f_ng = f_contact + f_thrust;
         let sf_body = self.q.inverse_transform_vector(&(f_ng / m));
         let w = self.spin;
-        // The terrain frame turns by w h during the substep: coordinates at t -> at t + h.
-        let frame = UnitQuaternion::from_scaled_axis(-w * h);
         // Kick: translation in inertial velocity (expressed in the terrain axes of time t), then
         // drift and re-express in the turned frame; centrifugal and Coriolis terms come out exact.
         let g = terrain.gravity(&self.pos).accel;
         let v_inertial = self.vel + w.cross(&self.pos.coords) + (f_ng / m + g) * h;
         let p_next = self.pos + v_inertial * h;
-        self.pos = frame * p_next;
-        self.vel = frame * v_inertial - w.cross(&self.pos.coords);
+        // The terrain frame turns by w h during the substep: coordinates at t -> at t + h.
+        match self.frame {
+            Some(frame) => {
+                self.pos = frame * p_next;
+                self.vel = frame * v_inertial - w.cross(&self.pos.coords);
+            }
+            None => {
+                self.pos = p_next;
+                self.vel = v_inertial;
+            }
+        }
         // Kick: external torque changes the total momentum; motors and brakes move momentum
         // between the rotors and the body.
         self.h_total += tau_contact * h;
@@ -301,8 +318,12 @@ impl Working {
         // q(t) = exp(H t / I_s) q exp(-h_rotor t / I_s), then the frame's turn.
         let about_h = UnitQuaternion::from_scaled_axis(self.h_total * (h / self.i_s));
         let about_rotors = UnitQuaternion::from_scaled_axis(-self.h_rotor * (h / self.i_s));
-        self.q = UnitQuaternion::new_normalize((frame * about_h * self.q * about_rotors).into_inner());
-        self.h_total = frame * self.h_total;
+        let mut q = about_h * self.q * about_rotors;
+        if let Some(frame) = self.frame {
+            q = frame * q;
+            self.h_total = frame * self.h_total;
+        }
+        self.q = UnitQuaternion::new_normalize(q.into_inner());
         sf_body
     }
 
