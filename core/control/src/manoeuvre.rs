@@ -7,6 +7,11 @@
 //! wheel hop:     Idle -> SpinUp -> Brake -> Coast -> Settling -> Idle
 //! tumbles:       Idle -> (SpinUp -> Brake -> Coast -> Settling) x n -> Idle
 //! ```
+//! - **Idle**: nothing, except that a lander touching the ground unloads its wheels: motor torques
+//!   against the wheel speeds whose reaction on the body stays below `unload_torque_n_m` in all
+//!   (default 5e-6 N m, half the torque that tips a lander over a spike at g = 1e-4 m/s^2, eq (3)),
+//!   so the momentum a hop left in the wheels (the turn on the spikes, the in-flight damping) goes
+//!   into the ground instead of building up hop after hop. 0 disables it.
 //! - **Orient**: the PD turns body `+z` to the planned thrust direction. While a spike touches the
 //!   ground the slew rate is limited to `ground_slew_rate_rad_s` (default 0.02 rad/s): the lander
 //!   then turns about its spikes, and a fast turn would throw it off the ground (a reaction-wheel
@@ -28,10 +33,11 @@
 //!   reported contact moves to Settling ([`Event::Touchdown`]).
 //! - **Settling**: wheels idle. `min_coast_s` without any contact is a bounce: back to Coast
 //!   (rate damping), whose next contact is another [`Event::Touchdown`]; shorter gaps (spikes
-//!   chattering in a slide) only restart the quiet count. A tick is *quiet* when at least one
-//!   spike touches, the body rate is
-//!   below `settle_rate_rad_s` and the velocity estimate (when the caller has one) is below
-//!   `settle_speed_m_s`; any other tick restarts the count. `settle_ticks` quiet ticks in a row end
+//!   chattering in a slide) only restart the quiet count. A tick is *quiet* when at least
+//!   `settle_min_contacts` spikes touch (default 3: on one or two spikes the lander is balanced,
+//!   not resting, and may still topple slowly), the body rate is below `settle_rate_rad_s` and the
+//!   velocity estimate (when the caller has one) is below `settle_speed_m_s`; any other tick
+//!   restarts the count. `settle_ticks` quiet ticks in a row (default 5 s worth) end
 //!   the manoeuvre ([`Event::Settled`]) or start the next tumble.
 //!
 //! # Contract
@@ -67,12 +73,16 @@ pub struct SequencerParams {
     pub settle_rate_rad_s: f64,
     /// Settling: speed below this is quiet, m/s (default 2 mm/s).
     pub settle_speed_m_s: f64,
-    /// Settling: quiet ticks in a row that end it (default 20).
+    /// Settling: quiet ticks in a row that end it (default: 5 s worth).
     pub settle_ticks: u32,
+    /// Settling: fewest spikes touching for a quiet tick (default 3).
+    pub settle_min_contacts: u8,
     /// Brake: a wheel slower than this is stopped, rad/s (default 0.5).
     pub brake_done_rad_s: f64,
     /// SpinUp: slack added to twice the planned spin-up time before it times out, s (default 10).
     pub spin_up_slack_s: f64,
+    /// Idle on the ground: largest total torque that unloads the wheels, N m (default 5e-6; 0: off).
+    pub unload_torque_n_m: f64,
 }
 
 impl SequencerParams {
@@ -88,9 +98,11 @@ impl SequencerParams {
             min_coast_s: 2.0,
             settle_rate_rad_s: 0.5f64.to_radians(),
             settle_speed_m_s: 2e-3,
-            settle_ticks: 20,
+            settle_ticks: (5.0 / dt_s).ceil() as u32,
+            settle_min_contacts: 3,
             brake_done_rad_s: 0.5,
             spin_up_slack_s: 10.0,
+            unload_torque_n_m: 5e-6,
         }
     }
 
@@ -351,7 +363,7 @@ impl Sequencer {
                 None
             }
             Phase::Settling { quiet_ticks, .. } => {
-                let quiet = input.contacts > 0
+                let quiet = input.contacts >= p.settle_min_contacts
                     && input.body_rate_rad_s.norm() < p.settle_rate_rad_s
                     && input.velocity_m_s.is_none_or(|v| v.norm() < p.settle_speed_m_s);
                 let quiet_ticks = if quiet { quiet_ticks + 1 } else { 0 };
@@ -381,7 +393,18 @@ impl Sequencer {
                 .motor_torque_n_m
         };
         match self.phase {
-            Phase::Idle | Phase::Settling { .. } => {}
+            Phase::Idle => {
+                if input.contacts > 0 && self.params.unload_torque_n_m > 0.0 {
+                    // stop the wheels in one tick, scaled down to the unload torque
+                    let mut tau = -input.wheel_speed_rad_s * (ctl.wheel.inertia_kg_m2 / self.params.dt_s);
+                    let norm = tau.norm();
+                    if norm > self.params.unload_torque_n_m {
+                        tau *= self.params.unload_torque_n_m / norm;
+                    }
+                    out.wheel_torque_n_m = tau;
+                }
+            }
+            Phase::Settling { .. } => {}
             Phase::Orient { .. } | Phase::Burn { .. } => {
                 if let Some(Plan::Thruster(plan)) = &self.plan {
                     out.wheel_torque_n_m = track(AttitudeMode::hold(plan.terrain_from_body));

@@ -41,23 +41,39 @@ struct Flown {
     /// Centre of mass at the first touchdown.
     touchdown_m: Option<Point3<f64>>,
     start_m: Point3<f64>,
+    /// Centre of mass when the manoeuvre settled.
     end_m: Point3<f64>,
+    /// Largest distance from `end_m` while Idle afterwards (wheels unloading).
+    max_idle_drift_m: f64,
+    wheel_speed_end_rad_s: Vector3<f64>,
     max_speed_m_s: f64,
     propellant_used_kg: f64,
 }
 
-fn fly(params: &LanderParams, terrain: &dyn Terrain, mut state: LanderState, plan: Plan, limit_s: f64) -> Flown {
+/// Flies `plan` until the sequencer is Idle (or `limit_s`), then keeps ticking the Idle sequencer
+/// for `idle_s` (it unloads the wheels on the ground at 5e-5 N m, half the eq (3) tipping torque at
+/// g = 1e-3 with the model's pivot).
+fn fly(
+    params: &LanderParams,
+    terrain: &dyn Terrain,
+    mut state: LanderState,
+    plan: Plan,
+    limit_s: f64,
+    idle_s: f64,
+) -> Flown {
     let ctl = AttitudeController::new(PdGains::default(), control_wheel(params), DT_S);
-    let mut seq = Sequencer::new(SequencerParams::new(DT_S), ctl);
+    let seq_params = SequencerParams { unload_torque_n_m: 5e-5, ..SequencerParams::new(DT_S) };
+    let mut seq = Sequencer::new(seq_params, ctl);
     seq.start(plan).unwrap();
     let start_m = state.pos_m;
     let propellant0 = state.propellant_kg;
     let mut report = step(&mut state, params, &Actuation::IDLE, terrain, DT_S, SUBSTEPS);
     let mut events = vec![];
     let mut touchdown_m = None;
+    let (mut settled_m, mut idle_t, mut max_idle_drift_m) = (None, 0.0, 0.0f64);
     let mut max_speed = 0.0f64;
     let mut t = 0.0;
-    while t < limit_s {
+    while t < limit_s + idle_s {
         let out = seq.step(&input(&state, &report));
         if let Some(e) = out.event {
             events.push((t, e));
@@ -66,7 +82,12 @@ fn fly(params: &LanderParams, terrain: &dyn Terrain, mut state: LanderState, pla
             }
         }
         if out.phase == Phase::Idle {
-            break;
+            let settled_m = *settled_m.get_or_insert(state.pos_m);
+            idle_t += DT_S;
+            max_idle_drift_m = max_idle_drift_m.max((state.pos_m - settled_m).norm());
+            if idle_t > idle_s {
+                break;
+            }
         }
         let a = out.actuation;
         let act = Actuation { wheel_torque_nm: a.wheel_torque_n_m.into(), brake: a.brake, thruster_on: a.thruster_on };
@@ -78,7 +99,9 @@ fn fly(params: &LanderParams, terrain: &dyn Terrain, mut state: LanderState, pla
         events,
         touchdown_m,
         start_m,
-        end_m: state.pos_m,
+        end_m: settled_m.unwrap_or(state.pos_m),
+        max_idle_drift_m,
+        wheel_speed_end_rad_s: Vector3::from(state.wheel_speed_rad_s),
         max_speed_m_s: max_speed,
         propellant_used_kg: propellant0 - state.propellant_kg,
     }
@@ -98,7 +121,7 @@ fn a_planned_thruster_hop_lands_near_its_target() {
     let want = Vector3::new(2.0, -2.0, 0.0);
     let req = ThrusterHopRequest::new(want, state.mass_kg(&params), state.propellant_kg);
     let plan = plan_thruster_hop(&site, &ThrusterParams::default(), &req, &state.terrain_from_body).unwrap();
-    let flown = fly(&params, &terrain, state, Plan::Thruster(plan), 900.0);
+    let flown = fly(&params, &terrain, state, Plan::Thruster(plan), 900.0, 400.0);
     let kinds: Vec<_> = flown.events.iter().map(|(_, e)| *e).collect();
     eprintln!("events {:?}", flown.events);
     assert_eq!(kinds[..3], [Event::BurnStarted, Event::BurnEnded, Event::Touchdown]);
@@ -125,6 +148,15 @@ fn a_planned_thruster_hop_lands_near_its_target() {
     // one 50 ms tick of thrust is 2.2 mg; the speed stays near the planned delta-v
     assert!((flown.propellant_used_kg - plan.propellant_kg).abs() <= 0.5 * 2.3e-6, "{}", flown.propellant_used_kg);
     assert!(flown.max_speed_m_s < 1.1 * plan.delta_v_m_s);
+    // the turn on the spikes and the in-flight damping left momentum in the wheels; Idle on the
+    // ground unloads it without moving the lander
+    eprintln!(
+        "unloading: wheels {:.3?} rad/s after 400 s idle, drift {:.2e} m",
+        flown.wheel_speed_end_rad_s.as_slice(),
+        flown.max_idle_drift_m
+    );
+    assert!(flown.wheel_speed_end_rad_s.amax() < 1e-6, "{}", flown.wheel_speed_end_rad_s);
+    assert!(flown.max_idle_drift_m < 1e-2, "{} m", flown.max_idle_drift_m);
 }
 
 #[test]
@@ -147,7 +179,7 @@ fn a_planned_wheel_hop_goes_the_planned_way_and_distance() {
         WheelHopRequest::new(want, terrain.effective_gravity(&state.pos_m), Vector3::z_axis(), state.terrain_from_body);
     let plan = plan_wheel_hop(&body, &control_wheel(&params), &req).unwrap();
     assert!(!plan.limited);
-    let flown = fly(&params, &terrain, state, Plan::WheelHop(plan), 2000.0);
+    let flown = fly(&params, &terrain, state, Plan::WheelHop(plan), 2000.0, 0.0);
     let kinds: Vec<_> = flown.events.iter().map(|(_, e)| *e).collect();
     eprintln!("events {:?}", flown.events);
     assert_eq!(kinds[..3], [Event::SpunUp, Event::Braked, Event::Touchdown]);

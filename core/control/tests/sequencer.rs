@@ -79,18 +79,25 @@ fn a_thruster_hop_orients_burns_its_ticks_coasts_and_settles() {
         assert!(out.actuation.wheel_torque_n_m.x > 0.0, "body torque opposes the rate");
         assert!(!out.actuation.thruster_on);
     }
-    // touchdown, a bounce (restarts the quiet count), then quiet ticks
+    // touchdown; on two spikes the lander is balanced, not resting: never quiet
     assert_eq!(s.step(&still(hop.terrain_from_body, 2)).event, Some(Event::Touchdown));
-    for _ in 0..10 {
-        assert_eq!(s.step(&still(hop.terrain_from_body, 2)).event, None);
+    for _ in 0..100 {
+        assert_eq!(
+            s.step(&still(hop.terrain_from_body, 2)).phase,
+            Phase::Settling { quiet_ticks: 0, airborne_ticks: 0 }
+        );
     }
-    let mut moving = still(hop.terrain_from_body, 1);
+    // three spikes and still: quiet; a slide restarts the count
+    assert_eq!(s.step(&still(hop.terrain_from_body, 3)).phase, Phase::Settling { quiet_ticks: 1, airborne_ticks: 0 });
+    let mut moving = still(hop.terrain_from_body, 4);
     moving.velocity_m_s = Some(Vector3::new(0.01, 0.0, 0.0));
     assert_eq!(s.step(&moving).phase, Phase::Settling { quiet_ticks: 0, airborne_ticks: 0 });
     let mut settled = None;
-    for k in 1..=20 {
+    let n = s.params().settle_ticks;
+    assert_eq!(n, 50, "5 s at 10 Hz");
+    for k in 1..=n {
         let out = s.step(&still(hop.terrain_from_body, 3));
-        if k < 20 {
+        if k < n {
             assert_eq!(out.phase, Phase::Settling { quiet_ticks: k, airborne_ticks: 0 });
         } else {
             settled = out.event;
@@ -242,11 +249,33 @@ fn a_bounce_goes_back_to_coast_and_chatter_does_not() {
     assert!(matches!(s.phase(), Phase::Settling { .. }));
     // a one-tick gap (chatter) stays in Settling
     assert_eq!(s.step(&still(q, 0)).phase, Phase::Settling { quiet_ticks: 0, airborne_ticks: 1 });
-    assert_eq!(s.step(&still(q, 1)).phase, Phase::Settling { quiet_ticks: 1, airborne_ticks: 0 });
+    assert_eq!(s.step(&still(q, 4)).phase, Phase::Settling { quiet_ticks: 1, airborne_ticks: 0 });
     // 2 s without contact: a bounce, rate damping again, and the next contact is a touchdown
     for _ in 0..20 {
         s.step(&still(q, 0));
     }
     assert!(matches!(s.phase(), Phase::Coast { .. }));
     assert_eq!(s.step(&still(q, 3)).event, Some(Event::Touchdown));
+}
+
+#[test]
+fn idle_on_the_ground_unloads_the_wheels_gently_and_not_in_flight() {
+    let mut s = sequencer();
+    let wheel = WheelParams::default();
+    let mut input = still(UnitQuaternion::identity(), 4);
+    input.wheel_speed_rad_s = Vector3::new(100.0, -50.0, 0.2);
+    let out = s.step(&input);
+    let tau = out.actuation.wheel_torque_n_m;
+    assert!((tau.norm() - 5e-6).abs() < 1e-18, "{tau}");
+    assert!((tau.normalize() + input.wheel_speed_rad_s.normalize()).norm() < 1e-12, "against the speeds");
+    // below the eq (3) tipping torque at g = 1e-4 with the model's pivot (0.1523 m)
+    assert!(tau.norm() < 1.0 * 1e-4 * 0.1523 * std::f64::consts::FRAC_PI_4.sin());
+    // a slow wheel is stopped exactly, not reversed
+    input.wheel_speed_rad_s = Vector3::new(1e-4, 0.0, 0.0);
+    let out = s.step(&input);
+    let after = input.wheel_speed_rad_s.x + out.actuation.wheel_torque_n_m.x / wheel.inertia_kg_m2 * DT;
+    assert!(after.abs() < 1e-15);
+    // in flight the wheels are left alone
+    input.contacts = 0;
+    assert_eq!(s.step(&input).actuation.wheel_torque_n_m, Vector3::zeros());
 }
