@@ -77,7 +77,8 @@ impl Band {
         let mean_edge = edge_sum / (3.0 * triangles.len() as f64);
         let cell_m = (mean_edge / CELLS_PER_EDGE).max(extent.max() / MAX_CELLS_ALONG);
         let band_m = MIN_BAND_M.max(0.15 * cell_m);
-        let reach = 0.5 * 3f64.sqrt() * cell_m + band_m;
+        // (A hair wider than the contract needs, against rounding in the distances.)
+        let reach = (0.5 * 3f64.sqrt() * cell_m + band_m) * (1.0 + 1e-9);
         let origin = lo - Vector3::repeat(cell_m);
         let dims = [0, 1, 2].map(|k| (extent[k] / cell_m).ceil() as usize + 2);
         let [nx, ny, nz] = dims;

@@ -323,7 +323,8 @@ impl FarField {
         let cell_m = extent.max() / Self::CELLS_ALONG_LONGEST;
         let origin = t.box_lo - Vector3::repeat(cell_m);
         let dims = [0, 1, 2].map(|k| (extent[k] / cell_m).ceil() as usize + 2);
-        let half_diag = 0.5 * 3f64.sqrt() * cell_m;
+        // (A hair more than the half-diagonal, against rounding in the distances.)
+        let half_diag = 0.5 * 3f64.sqrt() * cell_m * (1.0 + 1e-9);
         // Exact distances within `reach` of a centre; beyond it a cell is wholly on one side, the
         // side of the previous cell along z (the surface cannot pass between two neighbouring
         // centres without coming within one cell of one of them). Each z line starts outside.
