@@ -9,9 +9,9 @@
 //! Protocol: the lander rests upright (placed by `rest_on`, asleep); the y wheel's motor applies a
 //! constant torque so that the body receives `tau` about +y (tipping towards +x) until the body's
 //! tilt passes 45 deg (the centre of mass over the pivot: the end of the "pulse") or the time
-//! limit; then the motor is idle and the lander settles. Tolerance: 10 % either side of tau_min:
-//! at 1.1 tau_min the lander ends on its next face (tilt 90 deg +-3 deg), at 0.9 tau_min it
-//! stays upright (tilt < 1 deg) after holding the torque for the whole time limit.
+//! limit; then the motor is idle and the lander settles. Tolerance: 10 % either side of tau_min
+//! (and a sharper 2 % check): above, the lander ends on its next face (tilt 90 deg +-3 deg); below,
+//! it stays upright (tilt < 1 deg) after holding the torque for the whole time limit.
 
 mod common;
 
@@ -50,28 +50,36 @@ fn tumble_final_tilt_deg(g: f64, tau_nm: f64, hold_limit_s: f64) -> f64 {
     tilt_rad(&s).to_degrees()
 }
 
-fn check(g: f64, hold_limit_s: f64) {
+fn check(g: f64, hold_limit_s: f64, margin: f64) {
     let params = LanderParams::default();
     let m = params.dry_mass_kg + params.propellant_capacity_kg;
     let l = params.pivot_distance_m();
     let tau_min = m * g * l * std::f64::consts::FRAC_PI_4.sin();
-    let above = tumble_final_tilt_deg(g, 1.1 * tau_min, hold_limit_s);
-    let below = tumble_final_tilt_deg(g, 0.9 * tau_min, hold_limit_s);
+    let above = tumble_final_tilt_deg(g, (1.0 + margin) * tau_min, hold_limit_s);
+    let below = tumble_final_tilt_deg(g, (1.0 - margin) * tau_min, hold_limit_s);
     eprintln!(
-        "g {g}: tau_min(l = {l:.4}) = {tau_min:.4e} N m; final tilt at 1.1x {above:.2} deg, at 0.9x {below:.3} deg"
+        "g {g}: tau_min(l = {l:.4}) = {tau_min:.4e} N m; final tilt at (1 + {margin}) tau_min {above:.2} deg, \
+         at (1 - {margin}) tau_min {below:.3} deg"
     );
-    assert!((above - 90.0).abs() < 3.0, "1.1 tau_min: final tilt {above} deg");
-    assert!(below < 1.0, "0.9 tau_min: final tilt {below} deg");
+    assert!((above - 90.0).abs() < 3.0, "(1 + {margin}) tau_min: final tilt {above} deg");
+    assert!(below < 1.0, "(1 - {margin}) tau_min: final tilt {below} deg");
 }
 
 #[test]
 fn tumbles_just_above_eq3_threshold_at_1e_3() {
-    check(1e-3, 200.0);
+    check(1e-3, 200.0, 0.1);
 }
 
 #[test]
 fn tumbles_just_above_eq3_threshold_at_1e_4() {
-    check(1e-4, 600.0);
+    check(1e-4, 600.0, 0.1);
+}
+
+/// The threshold is sharp: 2 % either side at g = 1e-3 and 1e-4.
+#[test]
+fn the_threshold_is_sharp_to_2_percent() {
+    check(1e-3, 300.0, 0.02);
+    check(1e-4, 900.0, 0.02);
 }
 
 /// The model's threshold against the paper's table value: eq (3) with l = 0.1 gives 7.07e-5 N m at
