@@ -199,7 +199,8 @@ impl MeshTerrain {
         self.centroid
     }
 
-    /// [`Terrain::probe`] against the mesh alone (no boulders).
+    /// [`Terrain::probe`] against the mesh alone (no boulders), with the same contract: `None`
+    /// exactly when `p` is outside and farther than `max_dist_m`.
     pub fn probe_mesh(&self, p: &Point3<f64>, max_dist_m: f64) -> Option<SurfaceProbe> {
         let outside_box = (self.box_lo - p).sup(&(p - self.box_hi)).sup(&Vector3::zeros()).norm();
         if outside_box > max_dist_m || self.far.beyond(p, max_dist_m) {
@@ -254,16 +255,13 @@ impl MeshTerrain {
     pub fn cast_mesh(&self, origin: &Point3<f64>, dir: &Unit<Vector3<f64>>, max_dist_m: f64) -> Option<RayHit> {
         let ray = Ray::new(*origin, dir.into_inner());
         let hit = self.tree.cast_local_ray_and_get_normal(&ray, max_dist_m, false)?;
-        let n = self.face_normals.len() as u32;
-        let face = match hit.feature {
-            FeatureId::Face(i) => (i % n) as usize,
-            _ => unreachable!("a triangle-mesh ray hit names a face"),
+        let point = origin + dir.as_ref() * hit.time_of_impact;
+        // parry names the face hit (offset by the face count for a back face).
+        let normal = match hit.feature {
+            FeatureId::Face(i) => self.face_normals[(i % self.face_normals.len() as u32) as usize],
+            _ => self.probe_mesh(&point, f64::INFINITY).map_or(Unit::new_normalize(-dir.into_inner()), |s| s.normal),
         };
-        Some(RayHit {
-            distance_m: hit.time_of_impact,
-            point: origin + dir.as_ref() * hit.time_of_impact,
-            normal: self.face_normals[face],
-        })
+        Some(RayHit { distance_m: hit.time_of_impact, point, normal })
     }
 }
 
@@ -303,8 +301,9 @@ impl Terrain for MeshTerrain {
     }
 }
 
-/// Signed distances at the centres of a coarse grid over the mesh's bounding box (plus one cell
-/// each side), for a conservative reject: `|sd(p) - sd(c)| <= |p - c| <= half-diagonal`.
+/// Lower bounds on the outside distance over the cells of a coarse grid covering the mesh's
+/// bounding box (plus one cell each side), for a conservative reject of points in flight: over a
+/// cell, the distance is at least the centre's minus the half-diagonal.
 #[derive(Clone, Debug, Default)]
 struct FarField {
     origin: Point3<f64>,
