@@ -5,7 +5,7 @@
 //! ```text
 //! thruster hop:  Idle -> Orient -> Burn -> Coast -> Settling -> Idle
 //! wheel hop:     Idle -> SpinUp -> Brake -> Coast -> Settling -> Idle
-//! tumbles:       Idle -> (SpinUp -> Brake -> Coast -> Settling) x n -> Idle
+//! tumbles:       Idle -> (Tip -> Coast -> Settling) x n -> Idle
 //! ```
 //! - **Idle**: nothing, except that a lander touching the ground unloads its wheels: motor torques
 //!   against the wheel speeds whose reaction on the body stays below `unload_torque_n_m` in all
@@ -28,6 +28,14 @@
 //!   speed, or times out after twice the planned time plus `spin_up_slack_s`.
 //! - **Brake**: that wheel's brake on, no motor torque, until its speed is below `brake_done_rad_s`
 //!   (or a timeout of twice the ideal braking time plus one second).
+//! - **Tip** (tumbles): the plan's wheel at the plan's steady motor torque (eq (3) times a
+//!   factor) until the body's rotational energy about the pivot, `(I_s + m l^2) w^2 / 2`, is
+//!   `tip_energy_margin` (default 1.2) times the potential energy still to climb to the balance
+//!   point, `m g l (1 - cos(tip_angle - turned))`, or the attitude has turned `tip_angle_rad` from
+//!   where the tumble started; then Coast with the wheels idle while the lander coasts over the top
+//!   and gravity finishes the roll. Holding the torque to the balance point instead gives the
+//!   lander enough energy to roll over two or three faces. Times out after three times the planned
+//!   tip time plus 10 s.
 //! - **Coast**: no thrust, brakes off; rate damping (the detumble mode) when `coast_detumble`,
 //!   else wheels idle. After `min_coast_s` (so the launch itself is not taken for a landing) a
 //!   reported contact moves to Settling ([`Event::Touchdown`]).
@@ -81,6 +89,8 @@ pub struct SequencerParams {
     pub brake_done_rad_s: f64,
     /// SpinUp: slack added to twice the planned spin-up time before it times out, s (default 10).
     pub spin_up_slack_s: f64,
+    /// Tip: energy margin of the cut-off (default 1.2).
+    pub tip_energy_margin: f64,
     /// Idle on the ground: largest total torque that unloads the wheels, N m (default 5e-6; 0: off).
     pub unload_torque_n_m: f64,
 }
@@ -103,6 +113,7 @@ impl SequencerParams {
             brake_done_rad_s: 0.5,
             spin_up_slack_s: 10.0,
             unload_torque_n_m: 5e-6,
+            tip_energy_margin: 1.2,
         }
     }
 
@@ -133,6 +144,9 @@ pub enum Phase {
     SpinUp {
         ticks: u64,
     },
+    Tip {
+        ticks: u64,
+    },
     Brake {
         ticks: u64,
     },
@@ -157,9 +171,11 @@ pub enum Event {
     SpunUp,
     /// The braked wheel stopped.
     Braked,
+    /// A tumble's torque turned the lander over its pivot; gravity finishes the roll.
+    Tipped,
     /// A contact after the coast's minimum time.
     Touchdown,
-    /// One tumble of several settled; the next spin-up starts this tick.
+    /// One tumble of several settled; the next starts this tick.
     TumbleDone { left: u32 },
     /// The manoeuvre is over; the sequencer is Idle.
     Settled,
@@ -222,12 +238,14 @@ pub struct Sequencer {
     phase: Phase,
     plan: Option<Plan>,
     tumbles_left: u32,
+    /// Attitude at the start of the current tumble.
+    tip_start: Option<UnitQuaternion<f64>>,
 }
 
 impl Sequencer {
     pub fn new(params: SequencerParams, controller: AttitudeController) -> Sequencer {
         assert!(params.dt_s.is_finite() && params.dt_s > 0.0, "tick must be finite and > 0, got {}", params.dt_s);
-        Sequencer { params, controller, phase: Phase::Idle, plan: None, tumbles_left: 0 }
+        Sequencer { params, controller, phase: Phase::Idle, plan: None, tumbles_left: 0, tip_start: None }
     }
 
     pub fn phase(&self) -> Phase {
@@ -257,7 +275,8 @@ impl Sequencer {
             Plan::WheelHop(_) => Phase::SpinUp { ticks: 0 },
             Plan::Tumble(t) => {
                 self.tumbles_left = t.tumbles;
-                Phase::SpinUp { ticks: 0 }
+                self.tip_start = None;
+                Phase::Tip { ticks: 0 }
             }
         };
         self.plan = Some(plan);
@@ -269,12 +288,12 @@ impl Sequencer {
         self.phase = Phase::Idle;
         self.plan = None;
         self.tumbles_left = 0;
+        self.tip_start = None;
     }
 
     fn spin(&self) -> Option<&WheelSpin> {
         match &self.plan {
             Some(Plan::WheelHop(h)) => Some(&h.spin),
-            Some(Plan::Tumble(t)) => Some(&t.spin),
             _ => None,
         }
     }
@@ -330,6 +349,24 @@ impl Sequencer {
                     None
                 }
             }
+            Phase::Tip { ticks } => {
+                let Some(Plan::Tumble(plan)) = self.plan else {
+                    return self.finish(Event::TimedOut { phase: self.phase });
+                };
+                let start = *self.tip_start.get_or_insert(input.terrain_from_body);
+                let turned = (start.inverse() * input.terrain_from_body).angle();
+                let kinetic = 0.5 * plan.pivot_inertia_kg_m2 * input.body_rate_rad_s.norm_squared();
+                let to_climb = plan.weight_moment_n_m * (1.0 - (plan.tip_angle_rad - turned).max(0.0).cos());
+                if turned >= plan.tip_angle_rad || kinetic >= p.tip_energy_margin * to_climb {
+                    self.phase = Phase::Coast { ticks: 0 };
+                    Some(Event::Tipped)
+                } else if ticks >= p.ticks(3.0 * plan.tip_time_s + 10.0) {
+                    self.finish(Event::TimedOut { phase: self.phase })
+                } else {
+                    self.phase = Phase::Tip { ticks: ticks + 1 };
+                    None
+                }
+            }
             Phase::Brake { ticks } => {
                 let spin = *self.spin()?;
                 let ideal_s =
@@ -372,7 +409,8 @@ impl Sequencer {
                     None
                 } else if self.tumbles_left > 1 {
                     self.tumbles_left -= 1;
-                    self.phase = Phase::SpinUp { ticks: 0 };
+                    self.tip_start = None;
+                    self.phase = Phase::Tip { ticks: 0 };
                     Some(Event::TumbleDone { left: self.tumbles_left })
                 } else {
                     self.finish(Event::Settled)
@@ -423,8 +461,14 @@ impl Sequencer {
                     out.brake[spin.wheel] = true;
                 }
             }
+            Phase::Tip { .. } => {
+                if let Some(Plan::Tumble(t)) = &self.plan {
+                    out.wheel_torque_n_m[t.wheel] = t.tip_torque_n_m;
+                }
+            }
             Phase::Coast { .. } => {
-                if self.params.coast_detumble {
+                // rate damping would fight a tumble's roll onto its next face
+                if self.params.coast_detumble && !matches!(self.plan, Some(Plan::Tumble(_))) {
                     out.wheel_torque_n_m = track(AttitudeMode::Detumble);
                 }
             }

@@ -171,15 +171,37 @@ pub struct WheelHopPlan {
     pub limited: bool,
 }
 
-/// A planned series of tumbles.
+/// A planned series of tumbles, flown by direct wheel torque (see [`plan_tumble`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TumblePlan {
-    pub spin: WheelSpin,
+    /// Wheel index (body axis 0 = x, 1 = y, 2 = z).
+    pub wheel: usize,
+    /// Motor torque on that wheel while tipping, N m (signed; the body feels the negative, which
+    /// tips it towards `move_dir`).
+    pub tip_torque_n_m: f64,
+    /// Rotation from the resting attitude at which the centre of mass has passed over the pivot,
+    /// `alpha + beta`, rad: the torque stops there and gravity finishes the tumble.
+    pub tip_angle_rad: f64,
+    /// `I_s + m l^2` and `m g l` of the pivot model, for the sequencer's energy cut-off.
+    pub pivot_inertia_kg_m2: f64,
+    pub weight_moment_n_m: f64,
+    /// Time the tip should take at that torque (gravity's full restoring torque all the way, so an
+    /// upper estimate), s.
+    pub tip_time_s: f64,
+    /// Direction the lander rolls in (tangent plane), its angle to the request, the slope along it
+    /// (positive uphill) and the gravity in the plane of the move.
+    pub move_dir: Unit<Vector3<f64>>,
+    pub direction_error_rad: f64,
+    pub beta_rad: f64,
+    pub g_m_s2: f64,
     /// Eq (3) threshold torque, N m.
     pub min_torque_n_m: f64,
-    /// Eq (4) wheel speed, rad/s (unsigned); the plan spins `margin` times faster.
-    pub threshold_wheel_speed_rad_s: f64,
-    /// Number of tumbles (spin-up and brake each).
+    /// Eq (4) wheel speed of the spin-and-brake tumble, rad/s (unsigned), and the factor on it above
+    /// which the braked lander lifts off its pivot instead of tumbling (centripetal `w^2 l` above
+    /// `g cos(alpha + beta)` at the start of the stride). For reference: the sequencer tips by torque.
+    pub brake_mode_wheel_speed_rad_s: f64,
+    pub brake_mode_lift_off_factor: f64,
+    /// Number of tumbles.
     pub tumbles: u32,
     /// Ground covered by one tumble, `2 l sin(alpha)`, m.
     pub step_m: f64,
@@ -322,35 +344,68 @@ pub fn plan_wheel_hop(
     })
 }
 
-/// Plans tumbles over `displacement_m`: `round(d / step)` tumbles (at least one), each spinning
-/// the wheel to `margin` (> 1, for example 1.2) times eq (4)'s speed and braking.
+/// Plans tumbles over `displacement_m`: `round(d / step)` tumbles (at least one), each a steady
+/// motor torque of `torque_factor` (> 1, for example 2) times eq (3)'s threshold on the wheel whose
+/// axis is closest to `up x d`, held until the lander's rotational energy about the pivot carries
+/// it over the top (the sequencer's cut-off), at the latest when it has turned `alpha + beta`.
+///
+/// The paper's spin-and-brake tumble (eq (4)) is reported for reference but not flown: with the
+/// 30 mN m brake the momentum arrives as a near impulse, the pivot spikes unload and in the full
+/// contact model (`hopswarm-dynamics`) the lander skids and hops a few centimetres without turning,
+/// even below the lift-off factor. A steady torque just above eq (3) turns it over its spikes.
 pub fn plan_tumble(
     body: &BodyParams,
     wheel: &WheelParams,
     req: &WheelHopRequest,
-    margin: f64,
+    torque_factor: f64,
 ) -> Result<TumblePlan, ControlError> {
     check_params(body, wheel)?;
-    if !(margin.is_finite() && margin > 1.0) {
-        return Err(ControlError::BadInput { name: "margin", value: margin, reason: "must be finite and > 1" });
+    if !(torque_factor.is_finite() && torque_factor > 1.0) {
+        return Err(ControlError::BadInput {
+            name: "torque_factor",
+            value: torque_factor,
+            reason: "must be finite and > 1",
+        });
     }
     let geo = geometry(req)?;
     let min_torque = tumble_min_torque_n_m(body, geo.g_m_s2, geo.beta_rad);
-    if wheel.brake_torque_n_m <= min_torque {
-        return Err(ControlError::BrakeTooWeak { brake_n_m: wheel.brake_torque_n_m, needed_n_m: min_torque });
+    let torque = torque_factor * min_torque;
+    if torque > wheel.max_torque_n_m {
+        return Err(ControlError::BadInput {
+            name: "tumble torque_n_m",
+            value: torque,
+            reason: "exceeds the wheel motor's torque limit",
+        });
     }
-    let threshold = tumble_wheel_speed_rad_s(body, wheel, geo.g_m_s2, geo.beta_rad);
-    let speed = margin * threshold;
-    if speed > wheel.max_speed_rad_s {
-        return Err(ControlError::WheelSpeedLimit { needed_rad_s: speed, limit_rad_s: wheel.max_speed_rad_s });
+    let tip_angle_rad = body.alpha_rad + geo.beta_rad;
+    let tip_time_s = (2.0 * tip_angle_rad * body.pivot_inertia_kg_m2() / (torque - min_torque)).sqrt();
+    if wheel.inertia_kg_m2 * wheel.max_speed_rad_s < torque * tip_time_s {
+        return Err(ControlError::WheelSpeedLimit {
+            needed_rad_s: torque * tip_time_s / wheel.inertia_kg_m2,
+            limit_rad_s: wheel.max_speed_rad_s,
+        });
     }
+    let c = tip_angle_rad.cos();
+    let lift_off_factor = (c * (body.pivot_inertia_kg_m2() + wheel.inertia_kg_m2)
+        / (2.0 * body.mass_kg * body.pivot_m.powi(2) * (1.0 - c)))
+        .sqrt();
     let step_m = 2.0 * body.pivot_m * body.alpha_rad.sin();
-    let tumbles = ((geo.distance_m / step_m).round() as u32).max(1);
     Ok(TumblePlan {
-        spin: spin(&geo, body, wheel, speed, req.spin_up_fraction)?,
+        wheel: geo.wheel,
+        // the body must feel +sign along the wheel axis (up x d): the motor pushes the wheel the other way
+        tip_torque_n_m: -geo.sign * torque,
+        tip_angle_rad,
+        pivot_inertia_kg_m2: body.pivot_inertia_kg_m2(),
+        weight_moment_n_m: body.mass_kg * geo.g_m_s2 * body.pivot_m,
+        tip_time_s,
+        move_dir: geo.move_dir,
+        direction_error_rad: geo.direction_error_rad,
+        beta_rad: geo.beta_rad,
+        g_m_s2: geo.g_m_s2,
         min_torque_n_m: min_torque,
-        threshold_wheel_speed_rad_s: threshold,
-        tumbles,
+        brake_mode_wheel_speed_rad_s: tumble_wheel_speed_rad_s(body, wheel, geo.g_m_s2, geo.beta_rad),
+        brake_mode_lift_off_factor: lift_off_factor,
+        tumbles: ((geo.distance_m / step_m).round() as u32).max(1),
         step_m,
     })
 }
@@ -410,10 +465,11 @@ mod tests {
         let t = 10f64.to_radians();
         let g = Vector3::new(-t.sin(), 0.0, -t.cos()) * 1e-3;
         let mk = |d: Vector3<f64>| WheelHopRequest::new(d, g, Vector3::z_axis(), UnitQuaternion::identity());
-        let up = plan_tumble(&body, &wheel, &mk(Vector3::new(0.1, 0.0, 0.0)), 1.2).unwrap();
-        let down = plan_tumble(&body, &wheel, &mk(Vector3::new(-0.1, 0.0, 0.0)), 1.2).unwrap();
-        assert!((up.spin.beta_rad - t).abs() < 1e-12 && (down.spin.beta_rad + t).abs() < 1e-12);
+        let up = plan_tumble(&body, &wheel, &mk(Vector3::new(0.1, 0.0, 0.0)), 2.0).unwrap();
+        let down = plan_tumble(&body, &wheel, &mk(Vector3::new(-0.1, 0.0, 0.0)), 2.0).unwrap();
+        assert!((up.beta_rad - t).abs() < 1e-12 && (down.beta_rad + t).abs() < 1e-12);
         assert!(up.min_torque_n_m > down.min_torque_n_m);
-        assert!(up.threshold_wheel_speed_rad_s > down.threshold_wheel_speed_rad_s);
+        assert!(up.brake_mode_wheel_speed_rad_s > down.brake_mode_wheel_speed_rad_s);
+        assert!((up.tip_angle_rad - (45f64.to_radians() + t)).abs() < 1e-12);
     }
 }

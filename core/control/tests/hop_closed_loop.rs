@@ -6,8 +6,8 @@
 //! attitude, gyro, wheel speeds, contacts and velocity.
 
 use hopswarm_control::{
-    plan_thruster_hop, plan_wheel_hop, AttitudeController, BodyParams, Event, HopSite, PdGains, Phase, Plan, Sequencer,
-    SequencerParams, ThrusterHopRequest, ThrusterParams, TickInput, WheelHopRequest, WheelParams,
+    plan_thruster_hop, plan_tumble, plan_wheel_hop, AttitudeController, BodyParams, Event, HopSite, PdGains, Phase,
+    Plan, Sequencer, SequencerParams, ThrusterHopRequest, ThrusterParams, TickInput, WheelHopRequest, WheelParams,
 };
 use hopswarm_dynamics::{rest_on, spikes_touching, step, Actuation, LanderParams, LanderState, StepReport};
 use hopswarm_terrain::{FlatTerrain, Terrain};
@@ -43,6 +43,8 @@ struct Flown {
     start_m: Point3<f64>,
     /// Centre of mass when the manoeuvre settled.
     end_m: Point3<f64>,
+    /// Attitude when the manoeuvre settled.
+    attitude_end: nalgebra::UnitQuaternion<f64>,
     /// Largest distance from `end_m` while Idle afterwards (wheels unloading).
     max_idle_drift_m: f64,
     wheel_speed_end_rad_s: Vector3<f64>,
@@ -71,6 +73,7 @@ fn fly(
     let mut events = vec![];
     let mut touchdown_m = None;
     let (mut settled_m, mut idle_t, mut max_idle_drift_m) = (None, 0.0, 0.0f64);
+    let mut attitude_end = None;
     let mut max_speed = 0.0f64;
     let mut t = 0.0;
     while t < limit_s + idle_s {
@@ -83,6 +86,7 @@ fn fly(
         }
         if out.phase == Phase::Idle {
             let settled_m = *settled_m.get_or_insert(state.pos_m);
+            attitude_end.get_or_insert(state.terrain_from_body);
             idle_t += DT_S;
             max_idle_drift_m = max_idle_drift_m.max((state.pos_m - settled_m).norm());
             if idle_t > idle_s {
@@ -100,6 +104,7 @@ fn fly(
         touchdown_m,
         start_m,
         end_m: settled_m.unwrap_or(state.pos_m),
+        attitude_end: attitude_end.unwrap_or(state.terrain_from_body),
         max_idle_drift_m,
         wheel_speed_end_rad_s: Vector3::from(state.wheel_speed_rad_s),
         max_speed_m_s: max_speed,
@@ -195,4 +200,41 @@ fn a_planned_wheel_hop_goes_the_planned_way_and_distance() {
     );
     assert!((along / plan.predicted_distance_m - 1.0).abs() < 0.05, "{along} m");
     assert!(across < 0.05 * along, "{across} m off the line");
+}
+
+#[test]
+fn planned_tumbles_roll_the_lander_over_face_by_face() {
+    // Two tumbles towards +x by a steady wheel torque of twice eq (3) (model pivot l = 0.1523 m):
+    // each rolls the cube a quarter turn about a bottom edge, so it rests on a new face, one step
+    // (2 l sin 45 deg = 0.215 m) further along +x, with no sideways motion.
+    let params = LanderParams::default();
+    let terrain = FlatTerrain::new(1e-3);
+    let state = rest_on(&terrain, &Point3::new(0.0, 0.0, 1.0), 0.0, &params).unwrap();
+    let body = BodyParams {
+        mass_kg: state.mass_kg(&params),
+        inertia_kg_m2: params.body_inertia_kg_m2,
+        pivot_m: params.pivot_distance_m(),
+        alpha_rad: std::f64::consts::FRAC_PI_4,
+    };
+    let req = WheelHopRequest::new(
+        Vector3::new(0.4, 0.0, 0.0),
+        terrain.effective_gravity(&state.pos_m),
+        Vector3::z_axis(),
+        state.terrain_from_body,
+    );
+    let plan = plan_tumble(&body, &control_wheel(&params), &req, 2.0).unwrap();
+    let flown = fly(&params, &terrain, state, Plan::Tumble(plan), 3000.0, 0.0);
+    eprintln!("tumbles {} of {:.3} m: events {:?}", plan.tumbles, plan.step_m, flown.events);
+    let moved = flown.end_m - flown.start_m;
+    eprintln!("tumble: moved {:.3?}", moved.as_slice());
+    assert_eq!(flown.events.last().map(|e| e.1), Some(Event::Settled));
+    let tipped = flown.events.iter().filter(|e| e.1 == Event::Tipped).count();
+    assert_eq!(tipped, 2);
+    // one face per tumble (measured 0.440 m for 2 x 0.215 m): 10 %
+    let planned = plan.tumbles as f64 * plan.step_m;
+    assert!((moved.x / planned - 1.0).abs() < 0.1, "{moved} vs {planned} m");
+    assert!(moved.y.abs() < 1e-3, "{moved}");
+    // two quarter turns about +y: body +z now points down
+    let z_body = flown.attitude_end * Vector3::z();
+    assert!((z_body + Vector3::z()).norm() < 0.05, "{z_body}");
 }

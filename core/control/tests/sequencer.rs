@@ -189,24 +189,37 @@ fn tumbles_repeat_until_the_count_is_done() {
         Vector3::z_axis(),
         UnitQuaternion::identity(),
     );
-    let tumble = plan_tumble(&body, &wheel, &req, 1.2).unwrap();
+    let tumble = plan_tumble(&body, &wheel, &req, 2.0).unwrap();
     assert_eq!(tumble.tumbles, 2);
     let mut s = sequencer();
     s.start(Plan::Tumble(tumble)).unwrap();
-    let mut input = still(UnitQuaternion::identity(), 4);
+    // A stand-in for the ground: while the wheel is driven the body rolls 1 deg per tick about +y
+    // (the axis the body torque points along), then lands upright again.
+    let mut rest = UnitQuaternion::identity();
+    let mut tilt_deg = 0.0;
     let mut events = vec![];
     for _ in 0..100_000 {
-        let out = s.step(&input);
+        let q = rest * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), f64::to_radians(tilt_deg));
+        let out = s.step(&still(q, if tilt_deg > 0.0 { 2 } else { 4 }));
         if let Some(e) = out.event {
             events.push(e);
         }
-        spin_wheel(&mut input.wheel_speed_rad_s, &out.actuation, &wheel);
+        let tau = out.actuation.wheel_torque_n_m;
+        if matches!(out.phase, Phase::Tip { .. }) {
+            // only the planned wheel, at the planned torque, pushing the body towards +x
+            assert_eq!(tau, Vector3::new(0.0, tumble.tip_torque_n_m, 0.0));
+            assert!(-tau.y > 0.0);
+            tilt_deg += 1.0;
+        } else if tilt_deg > 0.0 {
+            rest = q * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), f64::to_radians(90.0 - tilt_deg));
+            tilt_deg = 0.0;
+        }
         if s.phase() == Phase::Idle {
             break;
         }
     }
     use Event::*;
-    assert_eq!(events, vec![SpunUp, Braked, Touchdown, TumbleDone { left: 1 }, SpunUp, Braked, Touchdown, Settled]);
+    assert_eq!(events, vec![Tipped, Touchdown, TumbleDone { left: 1 }, Tipped, Touchdown, Settled]);
 }
 
 #[test]

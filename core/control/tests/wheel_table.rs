@@ -148,13 +148,19 @@ fn the_planner_hops_the_request_with_the_scenario_brake_and_caps_with_a_weak_one
 #[test]
 fn the_tumble_plan_uses_eq3_and_eq4() {
     let (body, wheel) = paper();
-    let t = plan_tumble(&body, &wheel, &level(0.5, 1e-4), 1.2).unwrap();
+    let t = plan_tumble(&body, &wheel, &level(0.5, 1e-4), 2.0).unwrap();
     printed(t.min_torque_n_m, "7.07e-6");
-    printed(t.threshold_wheel_speed_rad_s / RAD_S_PER_RPM, "27.1");
-    assert!((t.spin.wheel_speed_rad_s - 1.2 * t.threshold_wheel_speed_rad_s).abs() < 1e-12);
+    printed(t.brake_mode_wheel_speed_rad_s / RAD_S_PER_RPM, "27.1");
+    // tipping by torque: twice eq (3), on wheel 1 (up x +x = +y), the body feeling +y
+    assert_eq!(t.wheel, 1);
+    assert!((t.tip_torque_n_m + 2.0 * t.min_torque_n_m).abs() < 1e-18);
+    assert!((t.tip_angle_rad - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+    // eq (2) with the full restoring torque: theta = (tau - tau_min) t^2 / (2 (I_s + m l^2))
+    let theta = (2.0 - 1.0) * t.min_torque_n_m * t.tip_time_s.powi(2) / (2.0 * body.pivot_inertia_kg_m2());
+    assert!((theta - t.tip_angle_rad).abs() < 1e-12);
+    // braked at more than ~1.14 times eq (4)'s speed the lander would leave the ground
+    assert!(t.brake_mode_lift_off_factor > 1.1 && t.brake_mode_lift_off_factor < 1.2);
     // step 2 l sin(alpha) = 0.1414 m: 0.5 m is 4 tumbles
     assert!((t.step_m - 0.1f64 * 2f64.sqrt()).abs() < 1e-15);
     assert_eq!(t.tumbles, 4);
-    // spin-up below the tipping torque: the lander stays put while the wheel spins up
-    assert!(t.spin.spin_up_torque_n_m.abs() < t.min_torque_n_m);
 }
