@@ -10,9 +10,10 @@
 //!   rate-damping (detumble) mode.
 //! - [`hop`]: thruster hops in the local uniform field (direction, burn, attitude to hold),
 //!   capped below the local escape speed and by the propellant left.
-//! - [`wheel_hop`]: reaction-wheel hops (eqs (5)-(7)) and tumbles (eqs (3)-(4)).
+//! - [`wheel_hop`]: reaction-wheel hops (spin up and brake, eqs (5)-(7)) and tumbles (a steady
+//!   wheel torque above eq (3); eq (4)'s spin-and-brake speed is reported).
 //! - [`manoeuvre`]: the per-tick state machine that flies a plan (orient, burn, coast, settle;
-//!   spin up, brake, coast, settle).
+//!   spin up, brake, coast, settle; tip, coast, settle).
 //!
 //! # Frames and units
 //! SI units throughout (m, s, kg, rad, N, N m). The *terrain frame* is the frame the dynamics

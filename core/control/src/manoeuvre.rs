@@ -36,9 +36,10 @@
 //!   and gravity finishes the roll. Holding the torque to the balance point instead gives the
 //!   lander enough energy to roll over two or three faces. Times out after three times the planned
 //!   tip time plus 10 s.
-//! - **Coast**: no thrust, brakes off; rate damping (the detumble mode) when `coast_detumble`,
-//!   else wheels idle. After `min_coast_s` (so the launch itself is not taken for a landing) a
-//!   reported contact moves to Settling ([`Event::Touchdown`]).
+//! - **Coast**: no thrust, brakes off; rate damping (the detumble mode) when `coast_detumble`
+//!   (not after a tumble's tip, where it would fight the roll), else wheels idle. After
+//!   `min_coast_s` (so the launch itself is not taken for a landing) a reported contact moves to
+//!   Settling ([`Event::Touchdown`]).
 //! - **Settling**: wheels idle. `min_coast_s` without any contact is a bounce: back to Coast
 //!   (rate damping), whose next contact is another [`Event::Touchdown`]; shorter gaps (spikes
 //!   chattering in a slide) only restart the quiet count. A tick is *quiet* when at least

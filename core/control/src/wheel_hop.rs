@@ -23,8 +23,8 @@
 //! # Contract
 //! [`plan_wheel_hop`] and [`plan_tumble`] take the local effective gravity, the local up, the
 //! current attitude and a displacement in the tangent plane, and pick the body wheel whose axis
-//! is closest to `up x d` (spinning that wheel's momentum along `up x d` tips the lander towards
-//! `d`). The lander hops perpendicular to that wheel's axis: the plan reports the direction it will
+//! is closest to `up x d` (braking that wheel's momentum along `up x d`, or a body torque along
+//! `up x d`, tips the lander towards `d`). The lander hops perpendicular to that wheel's axis: the plan reports the direction it will
 //! actually move in and its angle to the request. The brake torque is the hardware's.
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
@@ -134,7 +134,7 @@ impl WheelHopRequest {
     }
 }
 
-/// Which wheel to use and how: common to hops and tumbles.
+/// Which wheel a hop uses and how.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WheelSpin {
     /// Wheel index (body axis 0 = x, 1 = y, 2 = z).
