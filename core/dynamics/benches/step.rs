@@ -19,6 +19,11 @@ const SUBSTEPS: u32 = 10;
 /// Substeps per second of wall time (best of 5), and how many landers one core could run at
 /// 200x real time with 1 ms substeps.
 fn measure(name: &str, params: &LanderParams, start: LanderState, steps: u32, baseline: Option<f64>) -> f64 {
+    // `cargo bench --bench step -- WORD`: only the baseline and the cases whose name contains WORD.
+    let filter: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
+    if baseline.is_some() && !filter.is_empty() && !filter.iter().any(|f| name.contains(f.as_str())) {
+        return 0.0;
+    }
     let terrain = FlatTerrain::new(1e-3);
     let mut best = f64::INFINITY;
     for _ in 0..5 {
@@ -55,12 +60,18 @@ fn main() {
     assert!(asleep.sleep.asleep);
     measure("resting asleep", &params, asleep, 200_000, Some(base));
 
-    let mut sliding = resting;
+    // mu = 0.3: slides at 0.1 m/s for 30 s without tipping over (mu = 1 would tip it at this speed).
+    let mut slippery = awake;
+    slippery.contact.friction_mu = 0.3;
+    let mut sliding = rest_on(&terrain, &Point3::new(0.0, 0.0, 1.0), 0.0, &slippery).unwrap();
     sliding.vel_m_s = Vector3::new(0.1, 0.0, 0.0);
-    measure("sliding (4 spikes)", &awake, sliding, 2_000, Some(base));
+    let mut check = sliding;
+    let r = (0..2_000).map(|_| step(&mut check, &slippery, &Actuation::IDLE, &terrain, DT_S, SUBSTEPS)).last().unwrap();
+    assert!(r.contacts_sliding == 4 && r.contacts_touching == 4, "not sliding on 4 spikes: {r:?}");
+    measure("sliding (4 spikes)", &slippery, sliding, 2_000, Some(base));
 
     let q = UnitQuaternion::from_euler_angles(0.3, 0.2, 0.1);
-    let mut low = LanderState::new(&params, Point3::new(0.0, 0.0, 0.19), q);
+    let mut low = LanderState::new(&params, Point3::new(0.0, 0.0, 0.195), q);
     low.vel_m_s = Vector3::new(0.05, 0.0, 0.0);
     low.omega_body_rad_s = Vector3::new(0.0, 0.0, 0.2);
     measure("flight, spikes probed", &params, low, 20, Some(base));
@@ -69,4 +80,5 @@ fn main() {
     high.vel_m_s = Vector3::new(0.05, 0.0, 0.05);
     high.omega_body_rad_s = Vector3::new(0.1, 0.3, 0.2);
     measure("flight, high (broad phase)", &params, high, 20_000, Some(base));
+    measure("resting awake, again", &awake, resting, 20_000, Some(base));
 }

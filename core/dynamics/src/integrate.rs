@@ -120,6 +120,15 @@ pub fn step(
     report
 }
 
+/// Rates below this magnitude (m/s, rad/s) are stored as zero: a resting lander's velocity decays
+/// exponentially in the dampers and would otherwise reach subnormal numbers, which are 10-100x
+/// slower to compute with. Physically irrelevant (1e-150 m/s).
+const FLUSH_BELOW: f64 = 1e-150;
+
+fn flush_tiny(v: Vector3<f64>) -> Vector3<f64> {
+    v.map(|x| if x.abs() < FLUSH_BELOW { 0.0 } else { x })
+}
+
 /// Margin added to the contact reach in the broad phase, m.
 const BROAD_MARGIN_M: f64 = 0.01;
 
@@ -181,11 +190,11 @@ impl Working {
 
     fn store(&self, state: &mut LanderState) {
         state.pos_m = self.pos;
-        state.vel_m_s = self.vel;
+        state.vel_m_s = flush_tiny(self.vel);
         state.terrain_from_body = self.q;
         state.propellant_kg = self.prop;
         let omega_i = self.omega_inertial_body();
-        state.omega_body_rad_s = omega_i - self.q.inverse_transform_vector(&self.spin);
+        state.omega_body_rad_s = flush_tiny(omega_i - self.q.inverse_transform_vector(&self.spin));
         for k in 0..3 {
             state.wheel_speed_rad_s[k] = self.h_rotor[k] / self.i_r - omega_i[k];
         }
