@@ -98,3 +98,99 @@ fn bad_input_is_one_line_and_exit_2() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("broken.obj") && err.contains("face 0 (line 2053): flipped"), "{err}");
 }
+
+/// Points above Castalia's faces: each `step`-th face's centroid moved `h` m along its outward
+/// normal, with `h` spread over 0-100 m (0 for every 4th point: on the surface).
+fn castalia_band_points(step: usize) -> Vec<[f64; 3]> {
+    let obj = std::fs::read_to_string(shared("castalia/castalia.obj")).unwrap();
+    let mut v: Vec<[f64; 3]> = Vec::new();
+    let mut points = Vec::new();
+    let mut face = 0;
+    for line in obj.lines() {
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let c: Vec<f64> = it.map(|x| x.parse::<f64>().unwrap() * 1000.0).collect();
+                v.push([c[0], c[1], c[2]]);
+            }
+            Some("f") => {
+                face += 1;
+                if face % step != 0 {
+                    continue;
+                }
+                let idx: Vec<usize> = it.map(|x| x.split('/').next().unwrap().parse::<usize>().unwrap() - 1).collect();
+                let [a, b, c] = [v[idx[0]], v[idx[1]], v[idx[2]]];
+                let u: Vec<f64> = (0..3).map(|k| b[k] - a[k]).collect();
+                let w: Vec<f64> = (0..3).map(|k| c[k] - a[k]).collect();
+                let n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+                let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+                let i = points.len();
+                let h = if i % 4 == 0 { 0.0 } else { (i * 37 % 100) as f64 + 0.25 };
+                points.push(std::array::from_fn(|k| (a[k] + b[k] + c[k]) / 3.0 + h * n[k] / len));
+            }
+            _ => {}
+        }
+    }
+    points
+}
+
+fn parse_rows(out: &std::process::Output) -> Vec<Vec<f64>> {
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout.clone()).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("x_m,y_m,z_m,potential,ax,ay,az"));
+    lines.map(|l| l.split(',').map(|f| f.parse().unwrap()).collect()).collect()
+}
+
+/// `--fast` against the exact output on 400 points 0-100 m above Castalia (one in four on the
+/// surface): acceleration within 1e-4 relative (issue 3's bound for the fast field, measured on
+/// 14,000 points in core/asteroid/tests/fast_field.rs), potential within 1e-5 relative (measured
+/// there: 2.4e-6); the second run loads the cache file the first one wrote.
+#[test]
+fn fast_field_matches_exact_within_1e_4_and_is_cached() {
+    let points = castalia_band_points(10);
+    assert!(points.len() >= 400, "{}", points.len());
+    let input: String = std::iter::once("x_m,y_m,z_m".to_string())
+        .chain(points.iter().map(|p| format!("{:?},{:?},{:?}", p[0], p[1], p[2])))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let shape = shared("castalia/castalia.obj");
+    let args = ["--shape", shape.to_str().unwrap(), "--units", "km", "--density", "2100"];
+    let exact = parse_rows(&gravity(&args, &input));
+    let cache = tempfile::tempdir().unwrap();
+    let fast_run = || {
+        let mut child = Command::new(bin("hopswarm"))
+            .arg("gravity")
+            .args(args)
+            .arg("--fast")
+            .env("HOPSWARM_CACHE_DIR", cache.path())
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+        child.wait_with_output().unwrap()
+    };
+    let first = fast_run();
+    let built = String::from_utf8_lossy(&first.stderr).into_owned();
+    assert!(built.contains("fast field: built"), "{built}");
+    let fast = parse_rows(&first);
+    assert_eq!(fast.len(), exact.len());
+    let mut worst = (0.0f64, 0.0f64);
+    for (f, e) in fast.iter().zip(&exact) {
+        assert_eq!(f[..3], e[..3], "points are echoed unchanged");
+        let norm = (e[4] * e[4] + e[5] * e[5] + e[6] * e[6]).sqrt();
+        let diff = ((f[4] - e[4]).powi(2) + (f[5] - e[5]).powi(2) + (f[6] - e[6]).powi(2)).sqrt();
+        worst.0 = worst.0.max(diff / norm);
+        worst.1 = worst.1.max(((f[3] - e[3]) / e[3]).abs());
+        assert!(diff / norm <= 1e-4, "acceleration at {:?}: fast {:?} exact {:?}", &e[..3], &f[4..], &e[4..]);
+        assert!(((f[3] - e[3]) / e[3]).abs() <= 1e-5, "potential at {:?}: {} vs {}", &e[..3], f[3], e[3]);
+    }
+    eprintln!("--fast vs exact on {} points: acceleration {:.2e}, potential {:.2e}", fast.len(), worst.0, worst.1);
+    assert_eq!(std::fs::read_dir(cache.path()).unwrap().count(), 1, "one cache file");
+    let second = fast_run();
+    let loaded = String::from_utf8_lossy(&second.stderr).into_owned();
+    assert!(loaded.contains("fast field: loaded"), "{loaded}");
+    assert_eq!(second.stdout, first.stdout, "the cached field gives the same bits");
+}

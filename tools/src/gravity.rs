@@ -1,19 +1,43 @@
 //! `hopswarm gravity`: the exact polyhedron field of a shape at given points, as CSV.
 //!
+//! With `--fast`, the fast field (`hopswarm_asteroid::FastField`, default parameters) from the
+//! disk cache (`hopswarm_fieldcache`), built and cached on first use; one line on stderr says
+//! whether it was loaded or built. Its acceleration is within 1e-4 relative of the exact one
+//! 0-100 m above the surface (exact farther out, a point mass beyond 1000 km).
+//!
 //! Input: CSV with header `x_m,y_m,z_m` (file or stdin), body-fixed frame, metres.
 //! Output: `x_m,y_m,z_m,potential,ax,ay,az`, potential > 0 (m^2/s^2), acceleration = +grad
 //! potential (m/s^2, pointing into the body), full f64 precision.
 
 use anyhow::Context as _;
+use hopswarm_asteroid::GravityField;
+use hopswarm_fieldcache::CacheOutcome;
 use std::io::{BufRead, Write};
 use std::path::Path;
 
-pub fn run(shape: &Path, metres_per_unit: f64, density: f64, points: Option<&Path>) -> anyhow::Result<()> {
+pub fn run(shape: &Path, metres_per_unit: f64, density: f64, points: Option<&Path>, fast: bool) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(shape).with_context(|| format!("{}: cannot read shape", shape.display()))?;
     let mesh = hopswarm_asteroid::parse_obj(&text, metres_per_unit)
         .map_err(|e| anyhow::anyhow!("{}: {e}", shape.display()))?;
     let body = hopswarm_asteroid::Polyhedron::with_codata_g(&mesh, density)
         .map_err(|e| anyhow::anyhow!("{}: {e}", shape.display()))?;
+    let field: Box<dyn GravityField> = if fast {
+        let start = std::time::Instant::now();
+        let params = hopswarm_asteroid::FastFieldParams::default();
+        let (field, outcome) = hopswarm_fieldcache::load_or_build_with_outcome(&body, &mesh, &params, None)?;
+        let took = start.elapsed().as_secs_f64();
+        match outcome {
+            CacheOutcome::Loaded(p) => eprintln!("fast field: loaded {} ({took:.2} s)", p.display()),
+            CacheOutcome::Built(p) => eprintln!("fast field: built in {took:.1} s, cached as {}", p.display()),
+            CacheOutcome::Rebuilt(p) => {
+                eprintln!("fast field: cache file was unusable, rebuilt in {took:.1} s as {}", p.display())
+            }
+            CacheOutcome::NotCached => eprintln!("fast field: built in {took:.1} s, not cached (no usable cache dir)"),
+        }
+        Box::new(field)
+    } else {
+        Box::new(body)
+    };
     let input: Box<dyn BufRead> = match points {
         Some(p) => Box::new(std::io::BufReader::new(
             std::fs::File::open(p).with_context(|| format!("{}: cannot open points", p.display()))?,
@@ -47,7 +71,7 @@ pub fn run(shape: &Path, metres_per_unit: f64, density: f64, points: Option<&Pat
             .with_context(|| {
                 format!("{name}: line {}: expected three finite numbers x_m,y_m,z_m, found `{line}`", i + 1)
             })?;
-        let (u, a) = body.accel_potential([v[0], v[1], v[2]]);
+        let (u, a) = field.accel_potential([v[0], v[1], v[2]]);
         writeln!(out, "{:?},{:?},{:?},{:?},{:?},{:?},{:?}", v[0], v[1], v[2], u, a[0], a[1], a[2])?;
     }
     if !header_seen {

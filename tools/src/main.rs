@@ -9,8 +9,8 @@
 //! - `hopswarm plot RUN.mcap --kind positions|coverage --out FILE.png` draws it;
 //! - `hopswarm report RUN_DIR` writes an HTML page of a run (the launcher does it after each run).
 //!
-//! - `hopswarm gravity --shape FILE.obj --units km|m --density D [--points FILE.csv]` evaluates
-//!   the exact polyhedron field at points.
+//! - `hopswarm gravity --shape FILE.obj --units km|m --density D [--fast] [--points FILE.csv]`
+//!   evaluates the exact polyhedron field (or the cached fast field) at points.
 //!
 //! Exit codes: 0 success, 1 runtime failure, 2 bad input (a one-line message on stderr).
 
@@ -53,6 +53,11 @@ enum Command {
         /// Points CSV with header `x_m,y_m,z_m` (default: stdin).
         #[arg(long)]
         points: Option<PathBuf>,
+        /// Use the fast field (max 1e-4 relative acceleration error 0-100 m above the surface,
+        /// exact elsewhere), loaded from the cache ($HOPSWARM_CACHE_DIR, else
+        /// $XDG_CACHE_HOME/hopswarm, else ~/.cache/hopswarm) or built and cached there.
+        #[arg(long)]
+        fast: bool,
     },
     /// What a recording holds: duration, steps, topics with types and counts, scenario and seed.
     Info {
@@ -186,7 +191,7 @@ fn load(path: &Path, o: &OverrideArgs) -> Scenario {
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Gravity { shape, units, density, points } => {
+        Command::Gravity { shape, units, density, points, fast } => {
             if !(density.is_finite() && density > 0.0 && density <= 1e5) {
                 bad_input(format!("--density {density} is out of range (allowed: 0 < x <= 100000 kg/m^3)"));
             }
@@ -194,7 +199,8 @@ fn main() -> anyhow::Result<()> {
                 Units::Km => 1000.0,
                 Units::M => 1.0,
             };
-            gravity::run(&shape, scale, density, points.as_deref()).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            gravity::run(&shape, scale, density, points.as_deref(), fast)
+                .unwrap_or_else(|e| bad_input(format!("{e:#}")));
         }
         Command::Info { file, json } => {
             let info = info::read(&file).unwrap_or_else(|e| bad_input(format!("{e:#}")));
