@@ -2,7 +2,8 @@
 //! comes to rest, then its centre of mass moves less than 1e-6 m and its attitude less than 1e-6 rad
 //! over 1000 s simulated, with sleeping disabled (the contact model itself holds it) and enabled
 //! (asleep, it is not integrated at all). Also on a 20 deg slope (below the friction angle
-//! atan(mu) = 45 deg), where the spikes carry a constant tangential load.
+//! atan(mu) = 45 deg), where the spikes carry a constant tangential load, and on a spinning
+//! spherical asteroid at 45 deg latitude (centrifugal load, Coriolis terms, in the rotating frame).
 
 mod common;
 
@@ -34,6 +35,35 @@ impl Terrain for Slope {
     }
     fn spin(&self) -> Vector3<f64> {
         Vector3::zeros()
+    }
+}
+
+/// A spinning spherical asteroid (radius 250 m, surface gravity 2e-4 m/s^2, Castalia's 4.07 h spin
+/// about z): at 45 deg latitude the centrifugal term tilts the effective gravity by ~6 deg from the
+/// normal, a constant tangential load in the rotating frame.
+#[derive(Debug)]
+struct SpinningBall {
+    r: f64,
+    gm: f64,
+    w: Vector3<f64>,
+}
+
+impl Terrain for SpinningBall {
+    fn probe(&self, p: &Point3<f64>, max_dist_m: f64) -> Option<SurfaceProbe> {
+        let d = p.coords.norm() - self.r;
+        let n = Unit::new_normalize(p.coords);
+        (d <= max_dist_m).then(|| SurfaceProbe {
+            distance_m: d,
+            normal: n,
+            point: Point3::from(n.into_inner() * self.r),
+        })
+    }
+    fn gravity(&self, p: &Point3<f64>) -> GravityAt {
+        let r = p.coords.norm();
+        GravityAt { potential: self.gm / r, accel: -p.coords * (self.gm / (r * r * r)) }
+    }
+    fn spin(&self) -> Vector3<f64> {
+        self.w
     }
 }
 
@@ -125,5 +155,28 @@ fn lander_on_a_20_deg_slope_does_not_creep() {
         "slope: moved {:.3e} m while settling; drift over 1000 s: {dp:.3e} m, {dq:.3e} rad",
         (s.pos_m - p_placed).norm()
     );
+    assert!(dp < 1e-6 && dq < 1e-6, "drift {dp} m {dq} rad");
+}
+
+#[test]
+fn lander_on_a_spinning_asteroid_does_not_creep() {
+    let params = LanderParams {
+        sleep: hopswarm_dynamics::SleepParams { enabled: false, ..Default::default() },
+        ..Default::default()
+    };
+    let w = std::f64::consts::TAU / (4.07 * 3600.0);
+    let terrain = SpinningBall { r: 250.0, gm: 2e-4 * 250.0 * 250.0, w: Vector3::new(0.0, 0.0, w) };
+    let lat = 45f64.to_radians();
+    let above = Point3::new(300.0 * lat.cos(), 0.0, 300.0 * lat.sin());
+    let mut s = rest_on(&terrain, &above, 0.0, &params).unwrap();
+    assert!(is_at_rest(&s, &params));
+    let g_eff = terrain.effective_gravity(&s.pos_m);
+    let n = s.pos_m.coords.normalize();
+    let tilt = (-g_eff.dot(&n) / g_eff.norm()).acos().to_degrees();
+    let (dp, dq, _) = drift(&mut s, &params, &terrain, 1000.0);
+    eprintln!(
+        "spinning asteroid, effective gravity {tilt:.2} deg off the normal: drift over 1000 s {dp:.3e} m, {dq:.3e} rad"
+    );
+    assert!(tilt > 3.0);
     assert!(dp < 1e-6 && dq < 1e-6, "drift {dp} m {dq} rad");
 }

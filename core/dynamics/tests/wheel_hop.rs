@@ -7,7 +7,7 @@
 //! to the pivot edge through two bottom spike tips, `LanderParams::pivot_distance_m()` = 0.1523 m
 //! (not the paper's 0.1 m), so eta = 3.706e-3 (the notes' 7.86e-3 is for l = 0.1).
 //!
-//! Protocol: lander placed upright at rest on the plate (g = 1e-3); the y wheel spins up at half the
+//! Protocol: lander placed upright at rest on the plate (g = 1e-3, and one case at 1e-4); the y wheel spins up at half the
 //! tumbling torque (so the lander stays put) to the wheel speed eq (5) gives for the target hop, then
 //! brakes at `brake_torque_nm` and stays braked. Hop distance: from the centre of mass at lift-off
 //! (the first 10 ms step with no contact) to where its trajectory comes back down to the lift-off
@@ -22,8 +22,6 @@ use common::{flat, DT_S, SUBSTEPS};
 use hopswarm_dynamics::{rest_on, step, Actuation, LanderParams};
 use nalgebra::Point3;
 
-const G: f64 = 1e-3;
-
 fn eta_l(params: &LanderParams) -> (f64, f64) {
     let m = params.dry_mass_kg + params.propellant_capacity_kg;
     let l = params.pivot_distance_m();
@@ -32,30 +30,30 @@ fn eta_l(params: &LanderParams) -> (f64, f64) {
 }
 
 /// Eq (5): wheel speed for a hop of `d` m (alpha = 45 deg, beta = 0).
-fn eq5_wheel_speed(params: &LanderParams, d: f64) -> f64 {
+fn eq5_wheel_speed(params: &LanderParams, d: f64, g: f64) -> f64 {
     let (eta, l) = eta_l(params);
-    (d * G / (eta * eta * l * l)).sqrt()
+    (d * g / (eta * eta * l * l)).sqrt()
 }
 
 /// Eq (7): hop distance for wheel speed `w` and brake torque `tau`.
-fn eq7_distance(params: &LanderParams, w: f64, tau: f64) -> f64 {
+fn eq7_distance(params: &LanderParams, w: f64, tau: f64, g: f64) -> f64 {
     let (eta, l) = eta_l(params);
     let i_r = params.wheel_inertia_kg_m2();
-    (std::f64::consts::FRAC_PI_2 - eta * i_r * w * w / tau).sin() * (eta * l * w).powi(2) / G
+    (std::f64::consts::FRAC_PI_2 - eta * i_r * w * w / tau).sin() * (eta * l * w).powi(2) / g
 }
 
 /// Simulated level-ground hop distance (see the module docs), and the launch elevation (deg).
-fn simulate(params: &LanderParams, w_target: f64) -> (f64, f64) {
-    let terrain = flat(G);
+fn simulate(params: &LanderParams, w_target: f64, g: f64) -> (f64, f64) {
+    let terrain = flat(g);
     let mut s = rest_on(&terrain, &Point3::new(0.0, 0.0, 1.0), 0.0, params).unwrap();
     let m = s.mass_kg(params);
-    let spin_torque = 0.5 * m * G * params.pivot_distance_m() * std::f64::consts::FRAC_PI_4.sin();
+    let spin_torque = 0.5 * m * g * params.pivot_distance_m() * std::f64::consts::FRAC_PI_4.sin();
     let mut braking = false;
     let mut launch: Option<(Point3<f64>, f64)> = None;
     let mut elevation = f64::NAN;
     let mut prev = s;
     let mut t = 0.0;
-    while t < 2000.0 {
+    while t < 5000.0 {
         let mut a = Actuation::IDLE;
         braking |= s.wheel_speed_rad_s[1] >= w_target;
         if braking {
@@ -79,7 +77,7 @@ fn simulate(params: &LanderParams, w_target: f64) -> (f64, f64) {
                 if r.touched_during_step {
                     // Continue the last airborne state ballistically to z_l.
                     let (z, vz) = (prev.pos_m.z - z_l, prev.vel_m_s.z);
-                    let tf = (vz + (vz * vz + 2.0 * G * z).sqrt()) / G;
+                    let tf = (vz + (vz * vz + 2.0 * g * z).sqrt()) / g;
                     let p = prev.pos_m + prev.vel_m_s * tf;
                     return ((p - p0).xy().norm(), elevation);
                 }
@@ -91,15 +89,15 @@ fn simulate(params: &LanderParams, w_target: f64) -> (f64, f64) {
     panic!("no hop");
 }
 
-fn case(mu: f64, d_target: f64, brake_nm: f64) -> (f64, f64, f64) {
+fn case(mu: f64, d_target: f64, brake_nm: f64, g: f64) -> (f64, f64, f64) {
     let mut params = LanderParams::default();
     params.contact.friction_mu = mu;
     params.wheel.brake_torque_nm = brake_nm;
-    let w = eq5_wheel_speed(&params, d_target);
-    let expected = eq7_distance(&params, w, brake_nm);
-    let (d, elev) = simulate(&params, w);
+    let w = eq5_wheel_speed(&params, d_target, g);
+    let expected = eq7_distance(&params, w, brake_nm, g);
+    let (d, elev) = simulate(&params, w, g);
     eprintln!(
-        "mu {mu}, brake {:.0} mN m, wheel {:.1} rad/s ({:.0} rpm): simulated {d:.4} m, eq (7) {expected:.4} m \
+        "g {g}, mu {mu}, brake {:.0} mN m, wheel {:.1} rad/s ({:.0} rpm): simulated {d:.4} m, eq (7) {expected:.4} m \
          ({:+.2} %), launch elevation {elev:.1} deg",
         brake_nm * 1e3,
         w,
@@ -111,24 +109,30 @@ fn case(mu: f64, d_target: f64, brake_nm: f64) -> (f64, f64, f64) {
 
 #[test]
 fn one_metre_hop_at_30_mnm_matches_eq7() {
-    let (d, e, _) = case(1.0, 1.0, 0.03);
+    let (d, e, _) = case(1.0, 1.0, 0.03, 1e-3);
     assert!((d / e - 1.0).abs() <= 0.05, "{d} vs {e}");
 }
 
 #[test]
 fn five_metre_hop_at_30_mnm_matches_eq7() {
-    let (d, e, _) = case(1.0, 5.0, 0.03);
+    let (d, e, _) = case(1.0, 5.0, 0.03, 1e-3);
     assert!((d / e - 1.0).abs() <= 0.05, "{d} vs {e}");
 }
 
 #[test]
 fn three_metre_hop_at_50_mnm_with_mu_2_matches_eq7() {
-    let (d, e, _) = case(2.0, 3.0, 0.05);
+    let (d, e, _) = case(2.0, 3.0, 0.05, 1e-3);
     assert!((d / e - 1.0).abs() <= 0.05, "{d} vs {e}");
 }
 
 #[test]
 fn slipping_spikes_fall_short_of_eq7() {
-    let (d, e, _) = case(0.5, 5.0, 0.03);
+    let (d, e, _) = case(0.5, 5.0, 0.03, 1e-3);
     assert!(d < 0.9 * e, "{d} vs {e}");
+}
+
+#[test]
+fn ten_metre_hop_at_1e_4_and_30_mnm_matches_eq7() {
+    let (d, e, _) = case(1.0, 10.0, 0.03, 1e-4);
+    assert!((d / e - 1.0).abs() <= 0.05, "{d} vs {e}");
 }
