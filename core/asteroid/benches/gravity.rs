@@ -1,6 +1,8 @@
 //! Micro-benchmark of the exact Castalia gravity (not a test): evaluations per second of
 //! `Polyhedron::eval` (potential, acceleration and tensor) and `Polyhedron::accel_potential`
-//! over 10,000 seeded points 0-100 m above the surface, one thread, best of 5 runs.
+//! over 10,000 seeded points 0-100 m above the surface, one thread, best of 5 runs; then the
+//! same for `FastField::accel_potential` (default parameters; its build time, size and error on
+//! these points are printed too) and its ratio to `accel_potential` measured in the same run.
 //!
 //! Run: `cargo bench -p hopswarm-asteroid --bench gravity`. When the repository's venv exists, the
 //! baseline is measured in the same run: ESA's polyhedral-gravity through
@@ -10,7 +12,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use hopswarm_asteroid::{parse_obj, Mesh, Polyhedron, GRAVITATIONAL_CONSTANT};
+use hopswarm_asteroid::{parse_obj, FastField, FastFieldParams, Mesh, Polyhedron, GRAVITATIONAL_CONSTANT};
 
 const POINTS: usize = 10_000;
 const RUNS: usize = 5;
@@ -35,6 +37,58 @@ fn main() {
     });
     println!("eval (potential + acceleration + tensor): {eval:>9.0} evaluations/s ({:.1} us each)", 1e6 / eval);
     println!("accel_potential (no tensor):              {accel:>9.0} evaluations/s ({:.1} us each)", 1e6 / accel);
+    let start = Instant::now();
+    let fast = FastField::build(&body, &mesh, &FastFieldParams::default()).unwrap();
+    let build_s = start.elapsed().as_secs_f64();
+    let bytes = fast.to_bytes().len();
+    let stats = fast.stats();
+    let (mut max_err, mut sum_err) = (0.0f64, 0.0);
+    for &p in &points {
+        let (_, a) = fast.accel_potential(p);
+        let (_, e) = body.accel_potential(p);
+        let d = [a[0] - e[0], a[1] - e[1], a[2] - e[2]];
+        let err = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+        max_err = max_err.max(err);
+        sum_err += err;
+    }
+    println!(
+        "fast field: built in {build_s:.1} s ({} threads), {} cells, {} nodes, {:.1} near faces per cell (max {}), {:.1} MB",
+        rayon_threads(),
+        stats.cells,
+        stats.nodes,
+        stats.near_faces_mean,
+        stats.near_faces_max,
+        bytes as f64 / 1e6
+    );
+    println!(
+        "fast field error on these points: max {max_err:.2e}, mean {:.2e} (|a_fast - a| / |a|)",
+        sum_err / POINTS as f64
+    );
+    let fast_rate = best_rate(&points, |p| {
+        let (u, a) = fast.accel_potential(p);
+        u + a[0]
+    });
+    // the same points again in a walk order: each point evaluated 10 times, moving 1 mm each time
+    // (a lander's consecutive steps stay in one cell)
+    let walk: Vec<[f64; 3]> =
+        points.iter().flat_map(|&p| (0..10).map(move |k| [p[0] + 1e-3 * k as f64, p[1], p[2]])).collect();
+    let walk_rate = best_rate(&walk, |p| {
+        let (u, a) = fast.accel_potential(p);
+        u + a[0]
+    });
+    println!(
+        "FastField::accel_potential, random order:   {fast_rate:>9.0} evaluations/s ({:.2} us each)",
+        1e6 / fast_rate
+    );
+    println!(
+        "FastField::accel_potential, walk order:     {walk_rate:>9.0} evaluations/s ({:.2} us each)",
+        1e6 / walk_rate
+    );
+    println!(
+        "ratio fast / exact accel_potential: {:.0}x (random order), {:.0}x (walk order)",
+        fast_rate / accel,
+        walk_rate / accel
+    );
     match esa_rate() {
         Some((line, esa)) => {
             println!("{line}");
@@ -62,6 +116,10 @@ fn esa_rate() -> Option<(String, f64)> {
     let line = String::from_utf8_lossy(&out.stdout).trim().to_owned();
     let rate = line.split(" evaluations/s").next()?.rsplit(' ').next()?.parse().ok()?;
     Some((line, rate))
+}
+
+fn rayon_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 fn best_rate(points: &[[f64; 3]], f: impl Fn([f64; 3]) -> f64) -> f64 {
