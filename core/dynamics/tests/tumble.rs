@@ -20,8 +20,8 @@ use hopswarm_dynamics::{is_at_rest, rest_on, Actuation, LanderParams};
 use nalgebra::Point3;
 
 /// Final tilt (deg) after the torque pulse of `tau_nm` on the body about +y at gravity `g`.
-fn tumble_final_tilt_deg(g: f64, tau_nm: f64, hold_limit_s: f64) -> f64 {
-    let params = LanderParams::default();
+fn tumble_final_tilt_deg(params: &LanderParams, g: f64, tau_nm: f64, hold_limit_s: f64) -> f64 {
+    let params = *params;
     let terrain = flat(g);
     let mut s = rest_on(&terrain, &Point3::new(0.0, 0.0, 1.0), 0.0, &params).unwrap();
     assert!(is_at_rest(&s, &params));
@@ -51,12 +51,15 @@ fn tumble_final_tilt_deg(g: f64, tau_nm: f64, hold_limit_s: f64) -> f64 {
 }
 
 fn check(g: f64, hold_limit_s: f64, margin: f64) {
-    let params = LanderParams::default();
+    check_with(&LanderParams::default(), g, hold_limit_s, margin);
+}
+
+fn check_with(params: &LanderParams, g: f64, hold_limit_s: f64, margin: f64) {
     let m = params.dry_mass_kg + params.propellant_capacity_kg;
     let l = params.pivot_distance_m();
     let tau_min = m * g * l * std::f64::consts::FRAC_PI_4.sin();
-    let above = tumble_final_tilt_deg(g, (1.0 + margin) * tau_min, hold_limit_s);
-    let below = tumble_final_tilt_deg(g, (1.0 - margin) * tau_min, hold_limit_s);
+    let above = tumble_final_tilt_deg(params, g, (1.0 + margin) * tau_min, hold_limit_s);
+    let below = tumble_final_tilt_deg(params, g, (1.0 - margin) * tau_min, hold_limit_s);
     eprintln!(
         "g {g}: tau_min(l = {l:.4}) = {tau_min:.4e} N m; final tilt at (1 + {margin}) tau_min {above:.2} deg, \
          at (1 - {margin}) tau_min {below:.3} deg"
@@ -91,4 +94,14 @@ fn eq3_with_the_paper_l_reproduces_the_table() {
     assert!((tau(0.1, 1e-4) / 7.07e-6 - 1.0).abs() < 1e-3);
     let l = LanderParams::default().pivot_distance_m();
     assert!((tau(l, 1e-3) / 1.077e-4 - 1.0).abs() < 1e-3);
+}
+
+/// With spikes of 0.03586 m the pivot is the paper's l = 0.1 m and eq (3) is the table's
+/// 7.07e-5 / 7.07e-6 N m: the full contact model tumbles 10 % above it and not 10 % below.
+#[test]
+fn paper_geometry_tumbles_at_the_table_threshold() {
+    let params = LanderParams { spike_length_m: (0.1 / 2f64.sqrt() - 0.05) * 3f64.sqrt(), ..LanderParams::default() };
+    assert!((params.pivot_distance_m() - 0.1).abs() < 1e-12);
+    check_with(&params, 1e-3, 200.0, 0.1);
+    check_with(&params, 1e-4, 600.0, 0.1);
 }

@@ -90,7 +90,10 @@ fn simulate(params: &LanderParams, w_target: f64, g: f64) -> (f64, f64) {
 }
 
 fn case(mu: f64, d_target: f64, brake_nm: f64, g: f64) -> (f64, f64, f64) {
-    let mut params = LanderParams::default();
+    case_with(LanderParams::default(), mu, d_target, brake_nm, g)
+}
+
+fn case_with(mut params: LanderParams, mu: f64, d_target: f64, brake_nm: f64, g: f64) -> (f64, f64, f64) {
     params.contact.friction_mu = mu;
     params.wheel.brake_torque_nm = brake_nm;
     let w = eq5_wheel_speed(&params, d_target, g);
@@ -134,5 +137,23 @@ fn slipping_spikes_fall_short_of_eq7() {
 #[test]
 fn ten_metre_hop_at_1e_4_and_30_mnm_matches_eq7() {
     let (d, e, _) = case(1.0, 10.0, 0.03, 1e-4);
+    assert!((d / e - 1.0).abs() <= 0.05, "{d} vs {e}");
+}
+
+/// Spikes of 0.03586 m put the pivot at the paper's l = 0.1 m: then eta = 7.86e-3 and eq (5) gives
+/// the paper's 384 / 859 / 1215 rpm for 1 / 5 / 10 m (READING-NOTES table); the 10 m hop at
+/// 1215 rpm and 30 mN m matches eq (7) (9.24 m) within 5 %.
+#[test]
+fn paper_geometry_reproduces_the_table_wheel_speeds_and_a_10_m_hop() {
+    let params = LanderParams { spike_length_m: (0.1 / 2f64.sqrt() - 0.05) * 3f64.sqrt(), ..LanderParams::default() };
+    assert!((params.pivot_distance_m() - 0.1).abs() < 1e-12);
+    let (eta, _) = eta_l(&params);
+    assert!((eta / 7.86e-3 - 1.0).abs() < 1e-3, "eta {eta}");
+    let rpm = |w: f64| w * 60.0 / std::f64::consts::TAU;
+    for (d, table) in [(1.0, 384.0), (5.0, 859.0), (10.0, 1215.0)] {
+        let w = rpm(eq5_wheel_speed(&params, d, 1e-3));
+        assert!((w / table - 1.0).abs() < 2e-3, "{d} m: {w} rpm vs {table}");
+    }
+    let (d, e, _) = case_with(params, 1.0, 10.0, 0.03, 1e-3);
     assert!((d / e - 1.0).abs() <= 0.05, "{d} vs {e}");
 }
