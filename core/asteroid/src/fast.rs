@@ -26,9 +26,13 @@
 //!   up to the interpolation error (neighbouring cells have different near sets).
 //! - Deterministic: [`FastField::build`] gives the same bits whatever the thread count (rayon
 //!   fans out over nodes and cells, results are collected in index order); evaluation is pure.
-//! - Error on Castalia (density 2100 kg/m^3, defaults), measured against the exact field on
-//!   12,000 seeded points 0-100 m above the surface plus 2,000 on it (`tests/fast_field.rs`):
-//!   see the crate README for the figures; the test holds the acceleration to 1e-4 relative.
+//! - Error on Castalia (density 2100 kg/m^3, defaults), against the exact field on 12,000 seeded
+//!   points 0-100 m above the surface plus 2,000 on it (`tests/fast_field.rs`, held to 1e-4):
+//!   acceleration `|a_fast - a| / |a|` max 7.8e-5, mean 5.2e-6; potential max 2.3e-6, mean
+//!   2.2e-7. On the mesh's vertices, edge midpoints and face centroids: max 7.5e-5.
+//! - Cost (defaults, Castalia, 2 cores under load): build 28 s (115,120 exact evaluations with the
+//!   tensor), 96,312 cells, 52 MB serialised; evaluation 1.5 us in random order, 113x faster than
+//!   [`Polyhedron::accel_potential`] in the same run (237x when consecutive calls stay in a cell).
 
 use rayon::prelude::*;
 

@@ -1,5 +1,6 @@
-//! Asteroid shape and exact gravity for hopswarm: a pure core crate (no I/O, no clock, no
-//! threads, no hash maps; same input, same output bits).
+//! Asteroid shape and gravity for hopswarm: a pure core crate (no I/O, no clock, no hash maps;
+//! same input, same output bits; only [`FastField::build`] fans out with rayon, collecting in index
+//! order, so its result does not depend on the thread count).
 //!
 //! - [`parse_obj`] / [`Mesh::new`]: a closed, consistently outward-oriented triangle mesh in
 //!   metres, validated on load (the first offending face or edge is named in the error), with its
