@@ -88,8 +88,13 @@ pub struct StepReport {
 }
 
 /// Advances `state` by `dt_s` (> 0) in `substeps` (>= 1) equal substeps under `act` (held for the
-/// whole step) on `terrain`. `params` must have passed [`LanderParams::validate`]; a substep near
-/// [`LanderParams::suggested_substep_s`] or smaller keeps the contact accurate.
+/// whole step) on `terrain`. `params` must have passed [`LanderParams::validate`].
+///
+/// `substeps` is a minimum: when a contact point could touch the surface during the step and
+/// `dt_s / substeps` exceeds [`LanderParams::suggested_substep_s`] (1.9 ms with the defaults), the
+/// step uses `ceil(dt_s / suggested_substep_s)` substeps instead, so the contact springs stay
+/// stable whatever the caller's tick; [`StepReport::substeps_run`] says how many ran. Free flight
+/// keeps the caller's substeps (the drift is exact there).
 pub fn step(
     state: &mut LanderState,
     params: &LanderParams,
@@ -104,7 +109,7 @@ pub fn step(
         }
         state.wake();
     }
-    let substeps = substeps.max(1);
+    let substeps = contact_substeps(state, params, terrain, dt_s, substeps.max(1));
     let h = dt_s / substeps as f64;
     let mut w = Working::load(state, params, terrain, h);
     let mut report = StepReport::default();
@@ -118,6 +123,36 @@ pub fn step(
     report.gyro_body_rad_s = w.omega_inertial_body();
     crate::rest::update_rest(state, params, act, terrain, dt_s, &mut report);
     report
+}
+
+/// The substep count for this step: `requested`, raised to `ceil(dt / suggested_substep_s)` when a
+/// contact point could touch the surface during the step (the contact springs need it for
+/// stability and accuracy); free flight keeps the caller's substeps.
+fn contact_substeps(
+    state: &LanderState,
+    params: &LanderParams,
+    terrain: &dyn Terrain,
+    dt_s: f64,
+    requested: u32,
+) -> u32 {
+    let h_max = params.suggested_substep_s();
+    if dt_s / requested as f64 <= h_max {
+        return requested;
+    }
+    let reach = params.reach_m() + BROAD_MARGIN_M;
+    let v = state.vel_m_s.norm() + state.omega_body_rad_s.norm() * params.reach_m();
+    let w = terrain.spin().norm();
+    let a = terrain.gravity(&state.pos_m).accel.norm()
+        + params.thruster.thrust_n / params.dry_mass_kg
+        + w * w * state.pos_m.coords.norm()
+        + 2.0 * w * v;
+    let travel = v * dt_s + a * dt_s * dt_s;
+    let free = terrain.probe(&state.pos_m, reach + travel).is_none_or(|s| s.distance_m > reach + travel);
+    if free {
+        requested
+    } else {
+        ((dt_s / h_max).ceil() as u32).max(requested)
+    }
 }
 
 /// Rates below this magnitude (m/s, rad/s) are stored as zero: a resting lander's velocity decays

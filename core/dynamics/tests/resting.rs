@@ -180,3 +180,27 @@ fn lander_on_a_spinning_asteroid_does_not_creep() {
     assert!(tilt > 3.0);
     assert!(dp < 1e-6 && dq < 1e-6, "drift {dp} m {dq} rad");
 }
+
+/// At the world's tick (0.1 s steps of 20 substeps: 5 ms, above the 1.9 ms the contact needs) the
+/// step subdivides itself while in contact, and a resting lander still holds (drift < 1e-6 m over
+/// 1000 s); in flight it keeps the 20 substeps.
+#[test]
+fn coarse_ticks_subdivide_in_contact_and_hold() {
+    let params = LanderParams {
+        sleep: hopswarm_dynamics::SleepParams { enabled: false, ..Default::default() },
+        ..Default::default()
+    };
+    let terrain = flat(1e-3);
+    let mut s = rest_on(&terrain, &Point3::new(0.0, 0.0, 1.0), 0.0, &params).unwrap();
+    let p0 = s.pos_m;
+    let need = (0.1 / params.suggested_substep_s()).ceil() as u32;
+    for _ in 0..10_000 {
+        let r = step(&mut s, &params, &Actuation::IDLE, &terrain, 0.1, 20);
+        assert_eq!(r.substeps_run, need);
+    }
+    let dp = (s.pos_m - p0).norm();
+    eprintln!("0.1 s ticks: {need} substeps per tick in contact; drift over 1000 s {dp:.3e} m");
+    assert!(dp < 1e-6);
+    let mut high = LanderState::new(&params, Point3::new(0.0, 0.0, 5.0), UnitQuaternion::identity());
+    assert_eq!(step(&mut high, &params, &Actuation::IDLE, &terrain, 0.1, 20).substeps_run, 20);
+}

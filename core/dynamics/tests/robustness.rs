@@ -29,7 +29,7 @@ proptest! {
         vx in -0.05f64..0.05, vz in -0.05f64..0.0,
         wx in -0.5f64..0.5, wy in -0.5f64..0.5, wz in -0.5f64..0.5,
         wheel in -200.0f64..200.0,
-        substeps in prop::sample::select(vec![10u32, 20]),
+        substeps in prop::sample::select(vec![1u32, 2, 10, 20]),
     ) {
         let params = LanderParams::default();
         let terrain = flat(1e-3);
