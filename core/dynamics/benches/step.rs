@@ -1,4 +1,5 @@
-//! Cost of `step` per substep (no criterion: `std::time::Instant`, best of 5 runs), for the cases
+//! Cost of `step` per substep and per simulated second (no criterion: `std::time::Instant`, best of
+//! 5 runs), at 10 ms steps of 1 ms substeps and at the scenarios' 0.1 s ticks of 20, for the cases
 //! a swarm runs: a lander asleep, resting awake (sleeping disabled: 4 spikes in contact), sliding
 //! on its spikes, in flight near the ground (spikes probed) and high up (broad phase skips probes).
 //! Flat terrain (the probe is nearly free, so this is the dynamics' own cost; mesh probes add
@@ -16,9 +17,22 @@ use nalgebra::{Point3, UnitQuaternion, Vector3};
 const DT_S: f64 = 0.01;
 const SUBSTEPS: u32 = 10;
 
-/// Substeps per second of wall time (best of 5), and how many landers one core could run at
-/// 200x real time with 1 ms substeps.
+/// Cost per substep and per simulated second (best of 5), and how many landers one core could run
+/// at 200x real time; 10 ms steps of 1 ms substeps.
 fn measure(name: &str, params: &LanderParams, start: LanderState, steps: u32, baseline: Option<f64>) -> f64 {
+    measure_at(name, params, start, steps, baseline, DT_S, SUBSTEPS)
+}
+
+/// As [`measure`] with the step `dt_s` of `substeps`; returns simulated seconds per wall second.
+fn measure_at(
+    name: &str,
+    params: &LanderParams,
+    start: LanderState,
+    steps: u32,
+    baseline: Option<f64>,
+    dt_s: f64,
+    substeps: u32,
+) -> f64 {
     // `cargo bench --bench step -- WORD`: only the baseline and the cases whose name contains WORD.
     let filter: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
     if baseline.is_some() && !filter.is_empty() && !filter.iter().any(|f| name.contains(f.as_str())) {
@@ -26,26 +40,26 @@ fn measure(name: &str, params: &LanderParams, start: LanderState, steps: u32, ba
     }
     let terrain = FlatTerrain::new(1e-3);
     let mut best = f64::INFINITY;
+    let mut run = 0u64;
     for _ in 0..5 {
         let mut s = start;
+        run = 0;
         let t0 = Instant::now();
         for _ in 0..steps {
-            black_box(step(&mut s, params, &Actuation::IDLE, &terrain, DT_S, SUBSTEPS));
+            run += black_box(step(&mut s, params, &Actuation::IDLE, &terrain, dt_s, substeps)).substeps_run as u64;
         }
         best = best.min(t0.elapsed().as_secs_f64());
         black_box(s);
     }
-    let substeps = steps as f64 * SUBSTEPS as f64;
-    let rate = substeps / best;
-    let landers_200x = rate / (200.0 * 1000.0);
-    let ratio = baseline.map_or(String::from("baseline"), |b| format!("{:.2}x baseline", rate / b));
+    let sim_per_wall = steps as f64 * dt_s / best;
+    let ns_per_substep = if run > 0 { best * 1e9 / run as f64 } else { 0.0 };
+    let ratio = baseline.map_or(String::from("baseline"), |b| format!("{:.2}x baseline", sim_per_wall / b));
     println!(
-        "{name:<28} {:>8.1} ns/substep {:>12.3e} substeps/s  {:>8.1} landers at 200x per core  ({ratio})",
-        1e9 / rate,
-        rate,
-        landers_200x
+        "{name:<36} {ns_per_substep:>7.1} ns/substep {:>9.1} us per simulated s {:>9.1} landers at 200x per core  ({ratio})",
+        1e6 / sim_per_wall,
+        sim_per_wall / 200.0,
     );
-    rate
+    sim_per_wall
 }
 
 fn main() {
@@ -81,4 +95,9 @@ fn main() {
     high.omega_body_rad_s = Vector3::new(0.1, 0.3, 0.2);
     measure("flight, high (broad phase)", &params, high, 20_000, Some(base));
     measure("resting awake, again", &awake, resting, 20_000, Some(base));
+
+    // The scenarios' tick: 0.1 s steps of 20 substeps (5 ms); contact subdivides to 1.9 ms.
+    measure_at("tick 0.1 s/20: resting awake", &awake, resting, 2_000, Some(base), 0.1, 20);
+    measure_at("tick 0.1 s/20: asleep", &params, asleep, 20_000, Some(base), 0.1, 20);
+    measure_at("tick 0.1 s/20: flight, high", &params, high, 2_000, Some(base), 0.1, 20);
 }
