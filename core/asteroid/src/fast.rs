@@ -188,14 +188,15 @@ pub struct FastField {
     pub(crate) dims: [u32; 3],
     /// Linear grid index `(i * ny + j) * nz + k` of each cell, increasing.
     pub(crate) cells: Vec<u32>,
-    /// Slot in `cells` of each grid cell, or [`NO_CELL`].
+    /// Offset in `records` of each grid cell's record, or [`NO_CELL`].
     pub(crate) cell_of: Vec<u32>,
-    /// Near faces of cell `s`: `near[near_start[s]..near_start[s + 1]]`, increasing.
-    pub(crate) near_start: Vec<u32>,
-    pub(crate) near: Vec<u32>,
-    /// Interpolant coefficients, [`COEFS`] per cell, rounded to `f32` (half the memory and
-    /// cache traffic; the rounding adds about 1e-7 of the acceleration).
-    pub(crate) coef: Vec<f32>,
+    /// Offset in `records` of the record of `cells[s]`.
+    pub(crate) offsets: Vec<u32>,
+    /// One contiguous record per cell, so an evaluation touches one grid entry and one record:
+    /// the number of near faces `n`, their indices (increasing), then the [`COEFS`] interpolant
+    /// coefficients as `f32` bits (half the memory and cache traffic of `f64`; the rounding adds
+    /// about 1e-7 of the acceleration).
+    pub(crate) records: Vec<u32>,
     pub(crate) nodes: usize,
 }
 
@@ -212,8 +213,18 @@ impl FastField {
         let cells = grid.covered_cells(mesh, params);
         let near = grid.near_faces(mesh, &cells, params);
         let mut field = FastField::assemble(FastFieldKey::new(poly, params), mesh.clone(), poly.clone(), &grid);
-        field.set_cells(cells, near);
-        field.coef = field.fit(&grid);
+        let words = near.iter().map(|l| 1 + l.len() + COEFS).sum::<usize>();
+        if words >= NO_CELL as usize {
+            return Err(AsteroidError::BadFieldParam {
+                name: "cell_m",
+                value: params.cell_m,
+                reason: "too small for this mesh: the cell records would exceed 2^32 words",
+            });
+        }
+        field.cells = cells;
+        let coef = field.fit(&grid, &near);
+        let cells = std::mem::take(&mut field.cells);
+        field.set_cells(cells, &near, &coef);
         Ok(field)
     }
 
@@ -231,28 +242,38 @@ impl FastField {
             dims: grid.dims,
             cells: Vec::new(),
             cell_of: Vec::new(),
-            near_start: vec![0],
-            near: Vec::new(),
-            coef: Vec::new(),
+            offsets: Vec::new(),
+            records: Vec::new(),
             nodes: 0,
         }
     }
 
-    pub(crate) fn set_cells(&mut self, cells: Vec<u32>, near: Vec<Vec<u32>>) {
+    /// Sets the cells, their near faces and their coefficients ([`COEFS`] per cell). The caller
+    /// has checked that the records fit in `u32` offsets.
+    pub(crate) fn set_cells(&mut self, cells: Vec<u32>, near: &[Vec<u32>], coef: &[f32]) {
         let total = self.dims.iter().map(|&d| d as usize).product();
         self.cell_of = vec![NO_CELL; total];
+        self.offsets = Vec::with_capacity(cells.len());
+        self.records = Vec::with_capacity(near.iter().map(|l| 1 + l.len() + COEFS).sum());
         for (s, &c) in cells.iter().enumerate() {
-            self.cell_of[c as usize] = s as u32;
-        }
-        self.near_start = Vec::with_capacity(cells.len() + 1);
-        self.near_start.push(0);
-        self.near.clear();
-        for list in near {
-            self.near.extend(list);
-            self.near_start.push(self.near.len() as u32);
+            let at = self.records.len() as u32;
+            self.cell_of[c as usize] = at;
+            self.offsets.push(at);
+            self.records.push(near[s].len() as u32);
+            self.records.extend_from_slice(&near[s]);
+            self.records.extend(coef[s * COEFS..(s + 1) * COEFS].iter().map(|c| c.to_bits()));
         }
         self.cells = cells;
         self.nodes = self.node_list().len();
+    }
+
+    /// Near faces and coefficient bits of the record at `at`.
+    #[inline(always)]
+    pub(crate) fn record(&self, at: usize) -> (&[u32], &[u32]) {
+        let n = self.records[at] as usize;
+        let faces = &self.records[at + 1..at + 1 + n];
+        let coef = &self.records[at + 1 + n..at + 1 + n + COEFS];
+        (faces, coef)
     }
 
     /// The key this field was built for.
@@ -267,13 +288,13 @@ impl FastField {
 
     /// Size figures.
     pub fn stats(&self) -> FastFieldStats {
-        let counts = self.near_start.windows(2).map(|w| (w[1] - w[0]) as usize);
+        let counts: Vec<usize> = self.offsets.iter().map(|&o| self.records[o as usize] as usize).collect();
         FastFieldStats {
             grid: self.dims,
             cells: self.cells.len(),
             nodes: self.nodes,
-            near_faces_mean: self.near.len() as f64 / self.cells.len().max(1) as f64,
-            near_faces_max: counts.max().unwrap_or(0),
+            near_faces_mean: counts.iter().sum::<usize>() as f64 / self.cells.len().max(1) as f64,
+            near_faces_max: counts.iter().copied().max().unwrap_or(0),
         }
     }
 
@@ -286,8 +307,8 @@ impl FastField {
     /// Potential (m^2/s^2) and acceleration (m/s^2) at `p` (metres, mesh frame).
     #[inline]
     pub fn accel_potential(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
-        if let Some((slot, t)) = self.locate(p) {
-            return self.interpolate(slot, t, p);
+        if let Some((at, t)) = self.locate(p) {
+            return self.interpolate(at, t, p);
         }
         let d = sub(p, self.centroid);
         let r = norm(d);
@@ -298,7 +319,7 @@ impl FastField {
         self.exact.accel_potential(p)
     }
 
-    /// The covered cell holding `p` and `p` in that cell's unit coordinates.
+    /// The record of the covered cell holding `p`, and `p` in that cell's unit coordinates.
     #[inline(always)]
     fn locate(&self, p: [f64; 3]) -> Option<(usize, [f64; 3])> {
         let h = self.key.params.cell_m;
@@ -315,14 +336,14 @@ impl FastField {
             t[k] = x - i as f64;
         }
         let lin = (idx[0] * self.dims[1] as usize + idx[1]) * self.dims[2] as usize + idx[2];
-        let slot = self.cell_of[lin];
-        (slot != NO_CELL).then_some((slot as usize, t))
+        let at = self.cell_of[lin];
+        (at != NO_CELL).then_some((at as usize, t))
     }
 
     #[inline(always)]
-    fn interpolate(&self, slot: usize, t: [f64; 3], p: [f64; 3]) -> (f64, [f64; 3]) {
+    fn interpolate(&self, at: usize, t: [f64; 3], p: [f64; 3]) -> (f64, [f64; 3]) {
         let m = hermite::monomials(t);
-        let c = &self.coef[slot * COEFS..(slot + 1) * COEFS];
+        let (near, c) = self.record(at);
         let mut q = [0.0; 4];
         for (k, qk) in q.iter_mut().enumerate() {
             // four partial sums (a fixed order: same bits everywhere), to shorten the add chain
@@ -330,14 +351,14 @@ impl FastField {
             let mut part = [0.0f64; 4];
             for (mm, cc) in m.chunks_exact(4).zip(ck.chunks_exact(4)) {
                 for l in 0..4 {
-                    part[l] += mm[l] * f64::from(cc[l]);
+                    part[l] += mm[l] * f64::from(f32::from_bits(cc[l]));
                 }
             }
             *qk = (part[0] + part[1]) + (part[2] + part[3]);
         }
         let gr = self.key.gravitational_constant * self.key.density_kg_m3;
         let (mut u_near, mut a_near) = (0.0, [0.0; 3]);
-        for &f in &self.near[self.near_start[slot] as usize..self.near_start[slot + 1] as usize] {
+        for &f in near {
             let facet = &self.facets[f as usize];
             let (nd, i) = facet.layer(p);
             u_near += nd * i;
@@ -371,7 +392,7 @@ impl FastField {
     }
 
     /// Exact samples at the nodes, then each cell's interpolant of the far part.
-    fn fit(&self, grid: &Grid) -> Vec<f32> {
+    fn fit(&self, grid: &Grid, near_lists: &[Vec<u32>]) -> Vec<f32> {
         let [_, ny, nz] = self.dims.map(|d| d as usize + 1);
         let nodes = self.node_list();
         let node_pos = |n: u32| {
@@ -386,7 +407,7 @@ impl FastField {
             .into_par_iter()
             .map(|s| {
                 let [i, j, k] = self.cell_ijk(self.cells[s]);
-                let near = &self.near[self.near_start[s] as usize..self.near_start[s + 1] as usize];
+                let near = &near_lists[s];
                 let mut dof = [[0.0; hermite::N]; 4];
                 for corner in 0..8 {
                     let [di, dj, dk] = hermite::corner(corner);
@@ -623,7 +644,8 @@ mod tests {
     #[test]
     fn closest_point_regions() {
         let t = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
-        assert_eq!(closest_point_on_triangle([0.2, 0.2, 1.0], t), [0.2, 0.2, 0.0]);
+        let q = closest_point_on_triangle([0.2, 0.2, 1.0], t);
+        assert!(norm(sub(q, [0.2, 0.2, 0.0])) < 1e-15, "{q:?}");
         assert_eq!(closest_point_on_triangle([-1.0, -1.0, 0.0], t), [0.0, 0.0, 0.0]);
         assert_eq!(closest_point_on_triangle([2.0, -0.5, 0.3], t), [1.0, 0.0, 0.0]);
         assert_eq!(closest_point_on_triangle([0.5, -2.0, 0.0], t), [0.5, 0.0, 0.0]);

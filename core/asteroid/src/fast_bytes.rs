@@ -58,7 +58,7 @@ impl Checksum {
 impl FastField {
     /// The field as bytes (see the module docs for the layout). Same field, same bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut w = Vec::with_capacity(64 + self.coef.len() * 4 + self.near.len() * 4 + self.cells.len() * 8);
+        let mut w = Vec::with_capacity(1024 + self.records.len() * 4 + self.cells.len() * 8);
         w.extend_from_slice(MAGIC);
         put_u32(&mut w, FORMAT_VERSION);
         put_u32(&mut w, 0);
@@ -81,10 +81,16 @@ impl FastField {
         put_u64(&mut w, self.nodes as u64);
         put_u64(&mut w, self.cells.len() as u64);
         self.cells.iter().for_each(|&c| put_u32(&mut w, c));
-        self.near_start.iter().for_each(|&c| put_u32(&mut w, c));
-        put_u64(&mut w, self.near.len() as u64);
-        self.near.iter().for_each(|&c| put_u32(&mut w, c));
-        self.coef.iter().for_each(|&c| put_u32(&mut w, c.to_bits()));
+        let records: Vec<(&[u32], &[u32])> = self.offsets.iter().map(|&o| self.record(o as usize)).collect();
+        let mut start = 0u32;
+        put_u32(&mut w, start);
+        for (near, _) in &records {
+            start += near.len() as u32;
+            put_u32(&mut w, start);
+        }
+        put_u64(&mut w, u64::from(start));
+        records.iter().for_each(|(near, _)| near.iter().for_each(|&f| put_u32(&mut w, f)));
+        records.iter().for_each(|(_, coef)| coef.iter().for_each(|&c| put_u32(&mut w, c)));
         let sum = Checksum::of(&w);
         put_u64(&mut w, sum);
         w
@@ -162,13 +168,15 @@ impl FastField {
         if !starts_ok || near.iter().any(|&f| f as usize >= nf) {
             return Err(format("near-face lists are inconsistent".into()));
         }
+        if n_cells * (1 + COEFS) + near.len() >= crate::fast::NO_CELL as usize {
+            return Err(format(format!("{n_cells} cells and {} near faces do not fit in u32 offsets", near.len())));
+        }
         let mut field = FastField::assemble(key, mesh, exact, &grid);
-        let lists = near_start.windows(2).map(|w| near[w[0] as usize..w[1] as usize].to_vec()).collect();
-        field.set_cells(cells, lists);
+        let lists: Vec<Vec<u32>> = near_start.windows(2).map(|w| near[w[0] as usize..w[1] as usize].to_vec()).collect();
+        field.set_cells(cells, &lists, &coef);
         if field.nodes != nodes {
             return Err(format(format!("{nodes} nodes stored, the cells need {}", field.nodes)));
         }
-        field.coef = coef;
         Ok(field)
     }
 }
