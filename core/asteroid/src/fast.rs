@@ -175,7 +175,7 @@ pub(crate) const NO_CELL: u32 = u32::MAX;
 /// assert_eq!(again.accel_potential([0.0, 0.0, 450.0]), (u, a));
 /// # Ok::<(), hopswarm_asteroid::AsteroidError>(())
 /// ```
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct FastField {
     pub(crate) key: FastFieldKey,
     pub(crate) mesh: Mesh,
@@ -450,6 +450,13 @@ impl FastField {
             })
             .collect();
         per_cell.into_iter().flatten().collect()
+    }
+}
+
+/// The key and the size figures, not the megabytes of cells.
+impl std::fmt::Debug for FastField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FastField").field("key", &self.key).field("stats", &self.stats()).finish_non_exhaustive()
     }
 }
 

@@ -132,6 +132,9 @@ fn fallbacks_inside_high_and_far() {
     let (u, a) = fix.fast.accel_potential(p);
     let (u0, a0) = fix.exact.accel_potential(p);
     assert!(((u - u0) / u0).abs() < 1e-6 && rel_accel(a, a0) < 1e-6, "{u} {u0} {a:?} {a0:?}");
+    // Debug stays short (the key and the sizes, not the cells).
+    let debug = format!("{:?}", fix.fast);
+    assert!(debug.len() < 1000 && debug.contains("cells"), "{debug}");
     // Through the trait object too.
     let field: &dyn GravityField = &fix.fast;
     assert_eq!(field.accel_potential([0.0, 0.0, 1000.0]), fix.exact.accel_potential([0.0, 0.0, 1000.0]));
