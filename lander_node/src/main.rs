@@ -1,14 +1,15 @@
 //! `lander_node`: one lander as its own ROS 2 node (`/lander_NNN/lander`).
 //!
 //! It subscribes to nothing but its own `/lander_NNN/tick`, runs the lander core
-//! ([`hopswarm_planner::Lander`]) on each tick, and answers on `/lander_NNN/action`. All it
+//! ([`hopswarm_onboard::Onboard`]: the planner, and in the rigid-body model the attitude control and
+//! hop sequencer) on each tick, and answers on `/lander_NNN/action`. All it
 //! knows of the other landers is the beacons the world delivered in the tick. Time comes from
 //! the tick, never from the wall clock. Exit codes: 0 at the end of the run, 1 on a runtime
 //! failure (the world vanished), 2 on bad input.
 
 use clap::Parser;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
-use hopswarm_planner::{Lander, PlannerParams};
+use hopswarm_onboard::Onboard;
 use hopswarm_proto::LanderId;
 use hopswarm_ros::{convert, names, qos, Next};
 use std::path::PathBuf;
@@ -69,7 +70,7 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
     // No spinner: it would add ros2-client's own /clock reader, and a lander needs no graph
     // events. The node subscribes to its tick and nothing else.
 
-    let mut lander = Lander::new(id, PlannerParams::from_scenario(&scenario));
+    let mut lander = Onboard::new(id, &scenario);
     let first_wait = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
     let idle = Duration::from_secs(scenario.lockstep.idle_timeout_s);
     let mut stream = Box::pin(ticks.async_stream());

@@ -188,6 +188,14 @@ fn load(path: &Path, o: &OverrideArgs) -> Scenario {
     s
 }
 
+/// The in-process twin of scenario `s` read from `path`, on the same terrain (and fast-field
+/// cache) as the world node.
+fn twin(s: &Scenario, path: &Path) -> hopswarm_sim::Sim {
+    hopswarm_sim::Sim::with_world(
+        hopswarm_terrain_io::load_world(s, path).unwrap_or_else(|e| bad_input(format!("{e:#}"))),
+    )
+}
+
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
@@ -326,11 +334,12 @@ fn main() -> anyhow::Result<()> {
                 let name = file.display().to_string();
                 let (mut full, mut fast) = (f64::INFINITY, f64::INFINITY);
                 for _ in 0..repeat {
-                    let mut sim = hopswarm_sim::Sim::new(&s, &name).unwrap_or_else(|e| bad_input(e));
+                    let _ = &name;
+                    let mut sim = twin(&s, &file);
                     let t0 = Instant::now();
                     sim.run(|_, _| {});
                     full = full.min(t0.elapsed().as_secs_f64());
-                    let mut sim = hopswarm_sim::Sim::new(&s, &name).unwrap_or_else(|e| bad_input(e));
+                    let mut sim = twin(&s, &file);
                     let t0 = Instant::now();
                     sim.run_fast();
                     fast = fast.min(t0.elapsed().as_secs_f64());
@@ -347,7 +356,7 @@ fn main() -> anyhow::Result<()> {
                 );
                 return Ok(());
             }
-            let mut sim = hopswarm_sim::Sim::new(&s, &file.display().to_string()).unwrap_or_else(|e| bad_input(e));
+            let mut sim = twin(&s, &file);
             let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(s.steps));
             let mut csv = String::from("step,coverage,mean_degree,min_degree,components,settled,hops\n");
             let t0 = Instant::now();

@@ -49,7 +49,7 @@ pub fn run(path: &Path) -> anyhow::Result<Report> {
         }
         Ok(())
     })?;
-    let mut sim = Sim::new(&scenario, "recorded scenario")?;
+    let mut sim = Sim::with_world(hopswarm_terrain_io::load_world(&scenario, path)?);
     let mut silenced = BTreeSet::new();
     let steps = tf.len().min(metrics.len()) as u64;
     for k in 0..steps {

@@ -5,7 +5,6 @@
 
 use anyhow::Context as _;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
-use hopswarm_planner::{Lander, PlannerParams};
 use hopswarm_proto::lander_namespace;
 use hopswarm_ros::convert;
 use std::collections::BTreeMap;
@@ -50,7 +49,7 @@ pub fn run(path: &Path, lander: u16, with: Option<&Path>) -> anyhow::Result<Land
         }
         Ok(())
     })?;
-    let mut brain = Lander::new(lander, PlannerParams::from_scenario(&scenario));
+    let mut brain = hopswarm_onboard::Onboard::new(lander, &scenario);
     let mut report = LanderReport { ticks: 0, first_difference: None, steps_differing: 0, max_force_change_n: 0.0 };
     for t in &ticks {
         let tick = convert::tick_from_wire(t).map_err(|e| anyhow::anyhow!("recorded tick {}: {e}", t.step))?;

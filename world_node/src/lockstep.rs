@@ -16,7 +16,7 @@ use hopswarm_proto::{LanderId, MothershipAction as DomainMsAction};
 use hopswarm_record::{Channel, Recorder};
 use hopswarm_ros::{convert, names, qos, QosDesc};
 use hopswarm_scenario::Scenario;
-use hopswarm_world::{Reject, World};
+use hopswarm_world::Reject;
 use ros2_client::{Gid, Node, Publisher};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -70,11 +70,10 @@ fn metadata(scenario: &Scenario) -> BTreeMap<String, String> {
 }
 
 pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
-    let file = args.scenario.display().to_string();
-    let mut world = match World::new(&scenario, &file) {
+    let mut world = match hopswarm_terrain_io::load_world(&scenario, &args.scenario) {
         Ok(w) => w,
         Err(e) => {
-            eprintln!("world_node: {e}");
+            eprintln!("world_node: {e:#}");
             std::process::exit(2);
         }
     };

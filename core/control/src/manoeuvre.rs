@@ -239,6 +239,10 @@ pub struct Sequencer {
     phase: Phase,
     plan: Option<Plan>,
     tumbles_left: u32,
+    /// The attitude to fly in Coast so the lander lands on its spikes (e.g. the upright attitude
+    /// it had before the hop); rate damping only when `None`. Set with
+    /// [`Sequencer::set_landing_attitude`].
+    landing_attitude: Option<UnitQuaternion<f64>>,
     /// Attitude at the start of the current tumble.
     tip_start: Option<UnitQuaternion<f64>>,
 }
@@ -246,11 +250,25 @@ pub struct Sequencer {
 impl Sequencer {
     pub fn new(params: SequencerParams, controller: AttitudeController) -> Sequencer {
         assert!(params.dt_s.is_finite() && params.dt_s > 0.0, "tick must be finite and > 0, got {}", params.dt_s);
-        Sequencer { params, controller, phase: Phase::Idle, plan: None, tumbles_left: 0, tip_start: None }
+        Sequencer {
+            params,
+            controller,
+            phase: Phase::Idle,
+            plan: None,
+            tumbles_left: 0,
+            landing_attitude: None,
+            tip_start: None,
+        }
     }
 
     pub fn phase(&self) -> Phase {
         self.phase
+    }
+
+    /// Fly `q` (terrain-from-body) during Coast instead of rate damping, so a thruster hop lands
+    /// upright on its spikes rather than tilted on two of them (`None`: rate damping).
+    pub fn set_landing_attitude(&mut self, q: Option<UnitQuaternion<f64>>) {
+        self.landing_attitude = q;
     }
 
     pub fn plan(&self) -> Option<&Plan> {
@@ -469,7 +487,12 @@ impl Sequencer {
             }
             Phase::Coast { .. } => {
                 // rate damping would fight a tumble's roll onto its next face
-                if self.params.coast_detumble && !matches!(self.plan, Some(Plan::Tumble(_))) {
+                // (in the air only: wheel torque against a spike in the ground kicks the lander off)
+                if let (Some(q), Some(Plan::Thruster(_))) = (self.landing_attitude, &self.plan) {
+                    if input.contacts == 0 {
+                        out.wheel_torque_n_m = track(AttitudeMode::hold(q));
+                    }
+                } else if self.params.coast_detumble && !matches!(self.plan, Some(Plan::Tumble(_))) {
                     out.wheel_torque_n_m = track(AttitudeMode::Detumble);
                 }
             }

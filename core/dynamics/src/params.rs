@@ -282,15 +282,23 @@ impl LanderParams {
         self.wheel.inertia_kg_m2()
     }
 
-    /// A substep that keeps the contact springs well resolved, s: a tenth of the period of the
-    /// stiffest contact mode (one spike tip carrying the tip's effective mass). About 1.9 ms with
-    /// the defaults; the validation tests use 1 ms.
+    /// A substep that keeps the contact springs well resolved and the dampers stable, s: a tenth
+    /// of the period of the stiffest contact mode (one spike tip carrying the tip's effective
+    /// mass), and at most `0.5 m_eff / c` (an explicit damper `c` on a mass `m_eff` overshoots,
+    /// and then pumps energy into a bounce, as `c h / m_eff` approaches 2). About 1.9 ms with the
+    /// defaults (1.3 ms with the scenario's 20 N s/m); the validation tests use 1 ms.
     pub fn suggested_substep_s(&self) -> f64 {
         let m = self.dry_mass_kg;
         let r = self.reach_m();
         let m_eff = 1.0 / (1.0 / m + r * r / self.body_inertia_kg_m2);
         let k = self.contact.normal_stiffness_n_m.max(self.contact.tangential_stiffness_n_m);
-        0.1 * std::f64::consts::TAU * (m_eff / k).sqrt()
+        let c = self.contact.normal_damping_n_s_m.max(self.contact.tangential_damping_n_s_m);
+        let spring = 0.1 * std::f64::consts::TAU * (m_eff / k).sqrt();
+        if c > 0.0 {
+            spring.min(0.5 * m_eff / c)
+        } else {
+            spring
+        }
     }
 }
 

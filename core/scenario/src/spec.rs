@@ -182,6 +182,10 @@ pub struct LanderSpec {
     pub isp_s: f64,
     /// Coulomb friction coefficient at the spike tips.
     pub friction_mu: f64,
+    /// Normal spring of a spike tip in the regolith, N/m.
+    pub contact_stiffness_n_m: f64,
+    /// Normal damper of a spike tip, N s/m (sets how much a touchdown bounces).
+    pub contact_damping_n_s_m: f64,
 }
 
 impl Default for LanderSpec {
@@ -199,6 +203,8 @@ impl Default for LanderSpec {
             thrust_n: 0.0445,
             isp_s: 370.0,
             friction_mu: 1.0,
+            contact_stiffness_n_m: 5000.0,
+            contact_damping_n_s_m: 20.0,
         }
     }
 }
@@ -214,21 +220,34 @@ pub struct ControlSpec {
     pub hop_elevation_deg: f64,
     /// Launch speed cap as a fraction of the local escape speed.
     pub escape_fraction: f64,
-    /// Longest hop the lander plans in one manoeuvre, m.
-    pub max_hop_m: f64,
-    /// Metres of hop per newton of the planner's virtual force.
+    /// Metres of hop per newton of the planner's virtual force (the longest hop is
+    /// `planner.max_force_n` times this).
     pub hop_m_per_n: f64,
+    /// Scripted thruster hops, flown instead of the planner's decision (e.g. the paper's hop).
+    pub script: Vec<ScriptedHop>,
+}
+
+/// A thruster hop a lander flies as soon as it is idle on the ground at or after `step`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScriptedHop {
+    pub lander: u16,
+    pub step: u64,
+    /// Displacement on the map plane, m.
+    pub displacement_m: [f64; 2],
+    /// Launch elevation above the local horizontal, degrees.
+    pub elevation_deg: f64,
 }
 
 impl Default for ControlSpec {
     fn default() -> Self {
         ControlSpec {
-            kp_nm_per_rad: 0.01,
+            kp_nm_per_rad: 0.02,
             kd_nm_s_per_rad: 0.01,
             hop_elevation_deg: 45.0,
             escape_fraction: 0.3,
-            max_hop_m: 3.0,
-            hop_m_per_n: 4.0,
+            hop_m_per_n: 2.0,
+            script: Vec::new(),
         }
     }
 }

@@ -191,13 +191,20 @@ fn validate_rigid_body(c: &Checker, s: &Scenario) -> Result<(), ScenarioError> {
     c.f("lander.thrust_n", l.thrust_n, 0.0, 1e4, true)?;
     c.f("lander.isp_s", l.isp_s, 0.0, 1e5, false)?;
     c.f("lander.friction_mu", l.friction_mu, 0.0, 100.0, true)?;
+    c.f("lander.contact_stiffness_n_m", l.contact_stiffness_n_m, 0.0, 1e7, false)?;
+    c.f("lander.contact_damping_n_s_m", l.contact_damping_n_s_m, 0.0, 1e5, true)?;
 
     let k = &s.control;
     c.f("control.kp_nm_per_rad", k.kp_nm_per_rad, 0.0, 1e3, true)?;
     c.f("control.kd_nm_s_per_rad", k.kd_nm_s_per_rad, 0.0, 1e3, true)?;
     c.f("control.hop_elevation_deg", k.hop_elevation_deg, 0.0, 90.0, false)?;
     c.f("control.escape_fraction", k.escape_fraction, 0.0, 1.0, false)?;
-    c.f("control.max_hop_m", k.max_hop_m, 0.0, 1e4, false)?;
     c.f("control.hop_m_per_n", k.hop_m_per_n, 0.0, 1e6, false)?;
+    for (i, h) in k.script.iter().enumerate() {
+        c.i(&format!("control.script[{i}].lander"), h.lander.into(), 0, u64::from(s.landers) - 1)?;
+        c.i(&format!("control.script[{i}].step"), h.step, 0, s.steps - 1)?;
+        c.finite2(&format!("control.script[{i}].displacement_m"), h.displacement_m)?;
+        c.f(&format!("control.script[{i}].elevation_deg"), h.elevation_deg, 0.0, 90.0, false)?;
+    }
     Ok(())
 }

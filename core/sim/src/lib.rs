@@ -1,13 +1,13 @@
 //! The in-process twin: the same lockstep as the distributed run, in one thread.
 //!
-//! [`Sim`] owns a [`World`], one [`Lander`] per id and the [`Mothership`], and performs exactly
+//! [`Sim`] owns a [`World`], one [`Onboard`] per id and the [`Mothership`], and performs exactly
 //! the protocol the nodes perform over ROS 2: ticks for the expected landers, answers applied in
 //! lander-id order, mission relayed through the world. Because the cores are the same code and
 //! every value crosses the wire as an exact `f64`, a distributed run whose answers all arrive in
 //! time gives the same bits as this twin.
 
 use hopswarm_mission::Mothership;
-use hopswarm_planner::{Lander, PlannerParams};
+use hopswarm_onboard::Onboard;
 use hopswarm_proto::{LanderAction, LanderId};
 use hopswarm_scenario::{Scenario, ScenarioError};
 use hopswarm_world::{scenario_goal, StepOutcome, SwarmMetrics, World};
@@ -16,7 +16,7 @@ use hopswarm_world::{scenario_goal, StepOutcome, SwarmMetrics, World};
 #[derive(Clone, Debug)]
 pub struct Sim {
     world: World,
-    landers: Vec<Lander>,
+    landers: Vec<Onboard>,
     mothership: Mothership,
     /// `silenced[i]`: lander i no longer answers (a failed lander, for fault studies).
     silenced: Vec<bool>,
@@ -24,12 +24,25 @@ pub struct Sim {
 
 impl Sim {
     /// Build the twin of `scenario`; `file` names it in errors.
+    ///
+    /// A rigid-body scenario on a mesh terrain then uses the exact gravity field; to share the
+    /// fast field (and its disk cache) with the world node, build the world with its terrain
+    /// and use [`Sim::with_world`].
     pub fn new(scenario: &Scenario, file: &str) -> Result<Sim, ScenarioError> {
-        let world = World::new(scenario, file)?;
-        let params = PlannerParams::from_scenario(scenario);
-        let landers = (0..scenario.landers).map(|id| Lander::new(id, params)).collect();
-        let mothership = Mothership::new(scenario_goal(scenario), scenario.mission.issue_step);
-        Ok(Sim { world, landers, mothership, silenced: vec![false; usize::from(scenario.landers)] })
+        Ok(Sim::with_world(World::new(scenario, file)?))
+    }
+
+    /// The twin around a freshly built `world` (its scenario configures landers and mothership).
+    pub fn with_world(world: World) -> Sim {
+        let scenario = world.scenario().clone();
+        let landers = (0..scenario.landers).map(|id| Onboard::new(id, &scenario)).collect();
+        let mothership = Mothership::new(scenario_goal(&scenario), scenario.mission.issue_step);
+        Sim { world, landers, mothership, silenced: vec![false; usize::from(scenario.landers)] }
+    }
+
+    /// Lander `id`'s onboard software.
+    pub fn onboard(&self, id: LanderId) -> &Onboard {
+        &self.landers[usize::from(id)]
     }
 
     pub fn world(&self) -> &World {

@@ -15,8 +15,10 @@
 
 mod dynamics;
 mod radio;
+pub mod rigid;
 
 pub use dynamics::{integrate_planar, resolve_contacts, Body};
+pub use rigid::{build_terrain, RigidSetup, RigidWorld};
 
 use hopswarm_metrics::{components, convex_hull_area, degrees, CoverageGrid, CoverageScratch, Disc, Rect};
 use hopswarm_proto::{
@@ -113,6 +115,8 @@ pub struct World {
     totals: Totals,
     last_settled: u16,
     last_unresponsive: u16,
+    /// The rigid-body model's bodies (`bodies` then holds their projection on the map plane).
+    rigid: Option<RigidWorld>,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -124,15 +128,24 @@ struct Totals {
 
 impl World {
     /// Build the world of `scenario` (layout from its seed); `file` names it in errors.
+    ///
+    /// The rigid-body model needs its terrain: use [`World::with_terrain`], or this for a
+    /// `flat` terrain (which needs no file and no gravity field).
     pub fn new(scenario: &Scenario, file: &str) -> Result<World, ScenarioError> {
-        if scenario.dynamics.model != Model::Planar {
-            return Err(ScenarioError::OutOfRange {
-                file: file.to_string(),
-                key: "dynamics.model".to_string(),
-                value: "\"rigid_body\"".to_string(),
-                allowed: "\"planar\" (this build's world integrates only the planar model)".to_string(),
-            });
+        if scenario.dynamics.model == Model::RigidBody {
+            let layout = Layout::generate(scenario, file)?;
+            let setup = build_terrain(scenario, file, &layout.obstacles, None, None)?;
+            return World::with_terrain(scenario, file, setup);
         }
+        World::build(scenario, file, None)
+    }
+
+    /// The world of a rigid-body `scenario` on the terrain `setup` (see [`build_terrain`]).
+    pub fn with_terrain(scenario: &Scenario, file: &str, setup: RigidSetup) -> Result<World, ScenarioError> {
+        World::build(scenario, file, Some(setup))
+    }
+
+    fn build(scenario: &Scenario, file: &str, setup: Option<RigidSetup>) -> Result<World, ScenarioError> {
         let layout = Layout::generate(scenario, file)?;
         let n = usize::from(scenario.landers);
         let area = Area { min_m: scenario.area.min_m, max_m: scenario.area.max_m };
@@ -143,13 +156,21 @@ impl World {
             &discs,
             scenario.metrics.coverage_rows as usize,
         );
+        let rigid = match setup {
+            Some(setup) => Some(RigidWorld::new(scenario, file, setup, &layout.positions_m)?),
+            None => None,
+        };
+        let bodies = match &rigid {
+            Some(r) => (0..n).map(|i| r.planar_view(i)).collect(),
+            None => layout.positions_m.iter().map(|&p| Body::at_rest(p)).collect(),
+        };
         Ok(World {
             scenario: scenario.clone(),
             obstacles: layout.obstacles,
             area,
             dt_ns: scenario.dt_ns(),
             step: 0,
-            bodies: layout.positions_m.iter().map(|&p| Body::at_rest(p)).collect(),
+            bodies,
             standing: vec![Standing::Active; n],
             missed: vec![0; n],
             inbox: vec![Vec::new(); n],
@@ -160,6 +181,7 @@ impl World {
             totals: Totals::default(),
             last_settled: n as u16,
             last_unresponsive: 0,
+            rigid,
         })
     }
 
@@ -184,6 +206,11 @@ impl World {
     pub fn lander_count(&self) -> usize {
         self.bodies.len()
     }
+    /// The rigid-body model's bodies, when the scenario uses it.
+    pub fn rigid(&self) -> Option<&RigidWorld> {
+        self.rigid.as_ref()
+    }
+
     pub fn bodies(&self) -> &[Body] {
         &self.bodies
     }
@@ -234,7 +261,7 @@ impl World {
                 &self.area,
             ),
             mission: self.mission,
-            body: None,
+            body: self.rigid.as_ref().map(|r| r.body_state(i)),
         }
     }
 
@@ -269,6 +296,16 @@ impl World {
         if (f[0] * f[0] + f[1] * f[1]).sqrt() > self.scenario.planner.max_force_n * (1.0 + 1e-9) {
             return Err(Reject::OutOfRange);
         }
+        let a = &action.actuation;
+        let max_torque = self.scenario.lander.wheel_max_torque_nm * (1.0 + 1e-9);
+        let dt_s = self.dt_ns as f64 * 1e-9;
+        if a.wheel_torque_nm.iter().any(|t| t.abs() > max_torque)
+            || a.brakes > 0b111
+            || a.thrust_s < 0.0
+            || a.thrust_s > dt_s * (1.0 + 1e-9)
+        {
+            return Err(Reject::OutOfRange);
+        }
         Ok(())
     }
 
@@ -293,6 +330,7 @@ impl World {
         let mut unresponsive = Vec::new();
         let mut newly_lost = Vec::new();
         let mut forces = vec![[0.0f64; 2]; n];
+        let mut acts = vec![hopswarm_proto::Actuation::default(); n];
         let mut sent: Vec<(usize, Beacon)> = Vec::new();
         let mut reports: Vec<LanderReport> = Vec::new();
         for i in 0..n {
@@ -305,6 +343,7 @@ impl World {
                 Some(a) => {
                     self.missed[i] = 0;
                     forces[i] = a.force_n;
+                    acts[i] = a.actuation;
                     sent.push((i, a.beacon));
                     reports.push(a.report);
                 }
@@ -326,13 +365,21 @@ impl World {
         self.inbox = radio::route_beacons(&start, &sent, &receivers, self.scenario.radio.comm_range_m, n);
         self.ms_inbox = reports;
 
-        // Dynamics: eq (12) with the commanded forces, then contacts.
         let d = &self.scenario.dynamics;
         let dt_s = self.dt_ns as f64 * 1e-9;
-        for (b, f) in self.bodies.iter_mut().zip(&forces) {
-            integrate_planar(b, *f, d.mass_kg, d.damping_n_s_per_m, dt_s);
+        if let Some(rigid) = &mut self.rigid {
+            // Rigid bodies under their actuation; the rest of the world sees their projection.
+            rigid.advance(&acts, dt_s);
+            for (i, b) in self.bodies.iter_mut().enumerate() {
+                *b = rigid.planar_view(i);
+            }
+        } else {
+            // Dynamics: eq (12) with the commanded forces, then contacts.
+            for (b, f) in self.bodies.iter_mut().zip(&forces) {
+                integrate_planar(b, *f, d.mass_kg, d.damping_n_s_per_m, dt_s);
+            }
+            resolve_contacts(&mut self.bodies, &self.obstacles, &self.area, d.lander_radius_m);
         }
-        resolve_contacts(&mut self.bodies, &self.obstacles, &self.area, d.lander_radius_m);
 
         // Bookkeeping and metrics.
         let settle = self.scenario.metrics.settle_displacement_m;
@@ -344,12 +391,25 @@ impl World {
             let dx = [b.position_m[0] - start[i][0], b.position_m[1] - start[i][1]];
             let dist = (dx[0] * dx[0] + dx[1] * dx[1]).sqrt();
             self.totals.displacement_m += dist;
-            self.totals.energy_j += (forces[i][0] * dx[0] + forces[i][1] * dx[1]).abs();
-            if dist > settle {
-                self.totals.hops += 1;
-            } else {
-                settled += 1;
+            match &self.rigid {
+                Some(rigid) => {
+                    if rigid.at_rest(i) {
+                        settled += 1;
+                    }
+                }
+                None => {
+                    self.totals.energy_j += (forces[i][0] * dx[0] + forces[i][1] * dx[1]).abs();
+                    if dist > settle {
+                        self.totals.hops += 1;
+                    } else {
+                        settled += 1;
+                    }
+                }
             }
+        }
+        if let Some(rigid) = &self.rigid {
+            self.totals.energy_j += rigid.step_energy_j();
+            self.totals.hops = rigid.logs.iter().map(|l| u64::from(l.hops)).sum();
         }
         if let Some(m) = ms.and_then(|m| if m.step == self.step { m.issue } else { None }) {
             self.mission = m;

@@ -1,0 +1,77 @@
+//! The rigid-body model end to end in the in-process twin: the paper's scripted thruster hop on
+//! the flat plate (`scenarios/hop.toml`: 3.8 m with the thrust axis 23.5 deg from vertical at
+//! g = 1e-3 m/s^2). The world integrates the lander; the onboard software turns it on its spikes,
+//! burns and lets it coast and settle, all through the lockstep protocol.
+
+use hopswarm_scenario::Scenario;
+use hopswarm_sim::Sim;
+
+fn scenario(name: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
+    Scenario::from_toml(&std::fs::read_to_string(&path).unwrap(), &path).unwrap()
+}
+
+#[test]
+fn the_papers_hop_through_the_lockstep() {
+    let s = scenario("hop.toml");
+    let mut sim = Sim::new(&s, "hop.toml").unwrap();
+    let start = sim.world().rigid().unwrap().states[0].pos_m;
+    let (mut launch, mut touchdown, mut apex) = (None, None, f64::MIN);
+    let mut last = None;
+    while !sim.is_done() {
+        let out = sim.step();
+        assert!(out.unresponsive.is_empty());
+        let r = sim.world().rigid().unwrap();
+        let (st, log) = (&r.states[0], &r.logs[0]);
+        assert!(st.pos_m.coords.iter().all(|x| x.is_finite()));
+        if launch.is_none() && log.airborne && log.actuation.thrust_s > 0.0 {
+            launch = Some(st.pos_m);
+        }
+        if launch.is_some() {
+            apex = apex.max(st.pos_m.z);
+            if touchdown.is_none() && log.report.touched_during_step {
+                touchdown = Some(st.pos_m);
+            }
+        }
+        last = Some(out.metrics);
+    }
+    let r = sim.world().rigid().unwrap();
+    let (launch, touchdown) = (launch.expect("the lander launched"), touchdown.expect("and landed"));
+    assert_eq!(last.unwrap().hops, 1);
+    // READING-NOTES section 1: a 3.8 m hop at 23.5 deg from vertical burns 20 mg; the onboard
+    // hop planner's burn (1.630 s) is fired exactly by the valve timer (+-1 %).
+    let used = r.logs[0].propellant_used_kg;
+    assert!((used - 20e-6).abs() < 0.01 * 20e-6, "propellant used {used} kg");
+    // First touchdown (centre of mass, from where the lander stood) 3.8 m away within 10 %, apex
+    // 2.16 m above the start (+-5 %). The ideal launch reproduces 3.804 m (core/dynamics tests);
+    // here the lander launches from two spikes after turning on them, and the burn pushes it off
+    // them while they still touch, which tilts the launch about 2 deg further from vertical
+    // (measured 4.12 m, +8.5 %). The planner does not correct for it (noted in the docs).
+    let hop = (touchdown.x - start.x).hypot(touchdown.y - start.y);
+    assert!((hop - 3.8).abs() < 0.10 * 3.8, "hop {hop} m");
+    let rise = apex - start.z;
+    assert!((rise - 2.16).abs() < 0.05 * 2.16, "apex {rise} m above the start");
+    assert!(launch.z > start.z);
+    // It comes to rest after a few bounces, and stays on the plate.
+    let end = r.states[0].pos_m;
+    let touching = r.logs[0].report.spikes.iter().filter(|s| s.touching).count();
+    let speed = r.states[0].vel_m_s.norm();
+    assert!(touching >= 3 && speed < 1e-3, "standing still at the end: {touching} spikes down, {speed} m/s");
+    assert!((end.x - start.x).hypot(end.y - start.y) < 6.0 && end.z < 0.2, "end {end:?}");
+}
+
+#[test]
+fn the_twin_is_deterministic_bit_for_bit() {
+    let s = scenario("hop.toml");
+    let run = || {
+        let mut sim = Sim::new(&s, "hop.toml").unwrap();
+        let mut trace = Vec::new();
+        while !sim.is_done() {
+            sim.step();
+            let st = &sim.world().rigid().unwrap().states[0];
+            trace.push((st.pos_m.coords.map(f64::to_bits), st.terrain_from_body.coords.map(f64::to_bits)));
+        }
+        trace
+    };
+    assert!(run() == run());
+}

@@ -1,0 +1,324 @@
+//! The rigid-body model inside the world: 6-DOF landers ([`hopswarm_dynamics`]) on a
+//! [`Terrain`], seen by the rest of the world (radio, metrics, mission) through their
+//! projection on the site's map plane.
+//!
+//! - [`build_terrain`] turns a scenario's `[terrain]` table into a terrain and its site frame
+//!   (the `map` chart); the caller supplies what needs I/O: the Castalia mesh read from its
+//!   file and, optionally, a gravity field (the fast field from the disk cache). The seeded
+//!   obstacle discs of the layout become boulders: spheres of the disc's radius sitting on the
+//!   surface below the disc's centre, sunk by [`BOULDER_SINK_FRACTION`] of their radius.
+//! - [`RigidWorld`] holds every lander's body state and integrates a step: each lander under
+//!   its own actuation (zero-order hold; the thruster fires for the commanded part of the
+//!   step), with the scenario's substeps. Landers do not collide with each other (10 cm bodies
+//!   metres apart; not modelled).
+//!
+//! Frames: dynamics in the terrain frame (body-fixed, rotating); everything a lander is told is
+//! in the `map` frame (east, north, up at the site), relative to the rotating terrain.
+
+use std::sync::Arc;
+
+use hopswarm_asteroid::{GravityField, Mesh, Polyhedron};
+use hopswarm_dynamics::{self as dynamics, LanderParams, LanderState, StepReport};
+use hopswarm_proto::{Actuation, BodyState, V2};
+use hopswarm_scenario::layout::ObstacleDisc;
+use hopswarm_scenario::{Scenario, ScenarioError, TerrainKind};
+use hopswarm_terrain::{two_lobed_mesh, Boulder, Boulders, FlatTerrain, MeshTerrain, SiteFrame, Terrain, TerrainError};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+
+use crate::dynamics::Body;
+
+/// A boulder is sunk into the regolith by this fraction of its radius.
+pub const BOULDER_SINK_FRACTION: f64 = 0.3;
+
+/// Standard gravity for the rocket equation, m/s^2.
+const G0_M_S2: f64 = 9.80665;
+
+/// The terrain of a rigid-body run and its `map` chart.
+#[derive(Clone, Debug)]
+pub struct RigidSetup {
+    pub terrain: Arc<dyn Terrain>,
+    pub site: SiteFrame,
+    /// One line for logs: terrain kind, size, gravity model, spin.
+    pub description: String,
+}
+
+/// Build the terrain of `s` (`file` names the scenario in errors). `mesh`: the shape model for
+/// `castalia` (ignored otherwise; `two_lobed` is built in). `field`: the gravity model to use
+/// for a mesh terrain (the exact polyhedron when `None`).
+pub fn build_terrain(
+    s: &Scenario,
+    file: &str,
+    obstacles: &[ObstacleDisc],
+    mesh: Option<Mesh>,
+    field: Option<Arc<dyn GravityField>>,
+) -> Result<RigidSetup, ScenarioError> {
+    let t = &s.terrain;
+    let err = |key: &str, value: String, allowed: String| ScenarioError::OutOfRange {
+        file: file.to_string(),
+        key: key.to_string(),
+        value,
+        allowed,
+    };
+    let terr = |e: TerrainError| ScenarioError::Layout { file: file.to_string(), message: e.to_string() };
+    let direction = Vector3::from(t.site_direction);
+    match t.kind {
+        TerrainKind::Flat => {
+            let bare = FlatTerrain::new(t.gravity_m_s2);
+            let site = SiteFrame::new(&bare, &direction).map_err(terr)?;
+            let boulders = place_boulders(&bare, &site, obstacles).map_err(terr)?;
+            let description = format!("flat plate, g = {} m/s^2, {} boulders", t.gravity_m_s2, boulders.len());
+            Ok(RigidSetup { terrain: Arc::new(bare.with_boulders(boulders)), site, description })
+        }
+        TerrainKind::TwoLobed | TerrainKind::Castalia => {
+            let (mesh, name) = match t.kind {
+                TerrainKind::TwoLobed => (two_lobed_mesh(), "built-in two-lobed body"),
+                _ => (
+                    mesh.ok_or_else(|| {
+                        err("terrain.shape_file", format!("{:?}", t.shape_file), "a readable OBJ file".to_string())
+                    })?,
+                    "Castalia",
+                ),
+            };
+            let (field, model): (Arc<dyn GravityField>, &str) = match field {
+                Some(f) => (f, "fast field"),
+                None => (
+                    Arc::new(Polyhedron::with_codata_g(&mesh, t.density_kg_m3).map_err(|e| ScenarioError::Layout {
+                        file: file.to_string(),
+                        message: format!("terrain: {e}"),
+                    })?),
+                    "exact polyhedron",
+                ),
+            };
+            let faces = mesh.faces().len();
+            let period_s = t.spin_period_h * 3600.0;
+            let bare = MeshTerrain::new(mesh, field, period_s).map_err(terr)?;
+            let site = SiteFrame::new(&bare, &direction).map_err(terr)?;
+            let boulders = place_boulders(&bare, &site, obstacles).map_err(terr)?;
+            let description = format!(
+                "{name}, {faces} faces, {} kg/m^3, {model}, spin {} h, {} boulders",
+                t.density_kg_m3,
+                t.spin_period_h,
+                boulders.len()
+            );
+            Ok(RigidSetup { terrain: Arc::new(bare.with_boulders(boulders)), site, description })
+        }
+    }
+}
+
+fn place_boulders<T: Terrain>(
+    terrain: &T,
+    site: &SiteFrame,
+    obstacles: &[ObstacleDisc],
+) -> Result<Boulders, TerrainError> {
+    let mut list = Vec::with_capacity(obstacles.len());
+    for o in obstacles {
+        let (ground, _) = site
+            .surface_below(terrain, o.center_m)
+            .ok_or_else(|| TerrainError::BadScatter(format!("no surface below map point {:?}", o.center_m)))?;
+        let centre = ground + site.up().as_ref() * (o.radius_m * (1.0 - BOULDER_SINK_FRACTION));
+        list.push(Boulder { centre, radius_m: o.radius_m });
+    }
+    Boulders::new(list)
+}
+
+/// The lander body of a scenario's `[lander]` table.
+pub fn lander_params(s: &Scenario) -> LanderParams {
+    let l = &s.lander;
+    let mut p = LanderParams {
+        dry_mass_kg: l.mass_kg - l.propellant_kg,
+        propellant_capacity_kg: l.propellant_kg,
+        cube_side_m: l.side_m,
+        body_inertia_kg_m2: l.mass_kg * l.side_m * l.side_m / 6.0,
+        spike_length_m: l.spike_length_m,
+        ..LanderParams::default()
+    };
+    p.wheel.mass_kg = l.wheel_mass_kg;
+    p.wheel.radius_m = l.wheel_radius_m;
+    p.wheel.max_torque_nm = l.wheel_max_torque_nm;
+    p.wheel.max_speed_rad_s = l.wheel_max_speed_rpm * std::f64::consts::PI / 30.0;
+    p.wheel.brake_torque_nm = l.wheel_brake_torque_nm;
+    p.thruster.thrust_n = l.thrust_n;
+    p.thruster.isp_s = l.isp_s;
+    p.contact.friction_mu = l.friction_mu;
+    p.contact.normal_stiffness_n_m = l.contact_stiffness_n_m;
+    p.contact.normal_damping_n_s_m = l.contact_damping_n_s_m;
+    p
+}
+
+/// Per-lander bookkeeping beyond the body state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LanderLog {
+    /// The last step's dynamics report.
+    pub report: StepReport,
+    /// The last step's accepted actuation (zero when none).
+    pub actuation: Actuation,
+    pub propellant_used_kg: f64,
+    pub wheel_energy_j: f64,
+    /// Manoeuvres launched: burns begun, and wheel brakes engaged on the ground.
+    pub hops: u32,
+    /// No contact at the end of the last step.
+    pub airborne: bool,
+}
+
+/// Every lander's rigid body and the terrain they stand on.
+#[derive(Clone, Debug)]
+pub struct RigidWorld {
+    pub setup: RigidSetup,
+    pub params: LanderParams,
+    pub states: Vec<LanderState>,
+    pub logs: Vec<LanderLog>,
+    substeps: u32,
+}
+
+impl RigidWorld {
+    /// Landers resting upright on the surface below their deployment points (map frame),
+    /// turned to a heading derived from the id (so they are not all aligned).
+    pub fn new(s: &Scenario, file: &str, setup: RigidSetup, positions_m: &[V2]) -> Result<RigidWorld, ScenarioError> {
+        let params = lander_params(s);
+        params
+            .validate()
+            .map_err(|e| ScenarioError::Layout { file: file.to_string(), message: format!("lander: {e}") })?;
+        let mut states = Vec::with_capacity(positions_m.len());
+        for (i, &xy) in positions_m.iter().enumerate() {
+            let (ground, _) =
+                setup.site.surface_below(setup.terrain.as_ref(), xy).ok_or_else(|| ScenarioError::Layout {
+                    file: file.to_string(),
+                    message: format!("lander {i}: no surface below map point ({}, {}) m", xy[0], xy[1]),
+                })?;
+            let above = ground + setup.site.up().as_ref() * 0.5;
+            let heading = (i as f64 * 2.399_963_229_728_653) % std::f64::consts::TAU; // golden angle
+            let state = dynamics::rest_on(setup.terrain.as_ref(), &above, heading, &params).ok_or_else(|| {
+                ScenarioError::Layout {
+                    file: file.to_string(),
+                    message: format!("lander {i}: cannot be placed on the surface at ({}, {}) m", xy[0], xy[1]),
+                }
+            })?;
+            states.push(state);
+        }
+        let logs = vec![LanderLog::default(); states.len()];
+        Ok(RigidWorld { setup, params, states, logs, substeps: s.dynamics.substeps })
+    }
+
+    /// Rotation taking map vectors to terrain vectors.
+    fn terrain_from_map(&self) -> UnitQuaternion<f64> {
+        UnitQuaternion::from_rotation_matrix(&self.setup.site.terrain_from_map())
+    }
+
+    /// What lander `i`'s sensors and onboard model tell it (map frame).
+    pub fn body_state(&self, i: usize) -> BodyState {
+        let st = &self.states[i];
+        let log = &self.logs[i];
+        let map_from_terrain = self.terrain_from_map().inverse();
+        let (xy, h) = self.setup.site.to_map(&st.pos_m);
+        let v = map_from_terrain * st.vel_m_s;
+        let q = map_from_terrain * st.terrain_from_body;
+        let g = map_from_terrain * self.setup.terrain.effective_gravity(&st.pos_m);
+        let mut contacts = 0u8;
+        for (k, sp) in log.report.spikes.iter().enumerate() {
+            if sp.touching {
+                contacts |= 1 << k;
+            }
+        }
+        let gyro = if log.report.substeps_run == 0 && !log.report.asleep {
+            // before the first step: the rate relative to the terrain plus its spin
+            st.omega_body_rad_s + st.terrain_from_body.inverse() * self.setup.terrain.spin()
+        } else {
+            log.report.gyro_body_rad_s
+        };
+        BodyState {
+            position_m: [xy[0], xy[1], h],
+            velocity_m_s: [v.x, v.y, v.z],
+            attitude_xyzw: [q.i, q.j, q.k, q.w],
+            angular_velocity_rad_s: gyro.into(),
+            specific_force_m_s2: log.report.specific_force_body_m_s2.into(),
+            wheel_speed_rad_s: st.wheel_speed_rad_s,
+            propellant_kg: st.propellant_kg,
+            mass_kg: st.mass_kg(&self.params),
+            contacts,
+            gravity_m_s2: [g.x, g.y, g.z],
+            escape_speed_m_s: self.escape_speed_m_s(&st.pos_m),
+        }
+    }
+
+    /// Local escape speed relative to the rotating surface, m/s: `sqrt(2 U)` less the speed the
+    /// spin already gives (the most it can help); 1000 m/s on a flat plate (no escape).
+    pub fn escape_speed_m_s(&self, p: &Point3<f64>) -> f64 {
+        let t = self.setup.terrain.as_ref();
+        if t.bounds().is_none() {
+            return 1000.0;
+        }
+        let u = t.gravity(p).potential.max(0.0);
+        let spin_speed = t.spin().cross(&p.coords).norm();
+        ((2.0 * u).sqrt() - spin_speed).max(0.0)
+    }
+
+    /// Lander `i` projected on the map plane (for radio, metrics and the planar fields).
+    pub fn planar_view(&self, i: usize) -> Body {
+        let st = &self.states[i];
+        let map_from_terrain = self.terrain_from_map().inverse();
+        let (xy, _) = self.setup.site.to_map(&st.pos_m);
+        let v = map_from_terrain * st.vel_m_s;
+        let x_axis = map_from_terrain * (st.terrain_from_body * Vector3::x());
+        Body { position_m: xy, velocity_m_s: [v.x, v.y], heading_rad: x_axis.y.atan2(x_axis.x) }
+    }
+
+    /// Integrate one step of `dt_s` for every lander under `acts` (by id; idle for none).
+    pub fn advance(&mut self, acts: &[Actuation], dt_s: f64) {
+        let terrain = self.setup.terrain.clone();
+        for (i, act) in acts.iter().enumerate() {
+            let grounded_before = !self.logs[i].airborne;
+            let mut a = dynamics::Actuation::IDLE;
+            a.wheel_torque_nm = act.wheel_torque_nm;
+            for k in 0..3 {
+                a.brake[k] = act.brakes & (1 << k) != 0;
+            }
+            let burn_s = act.thrust_s.clamp(0.0, dt_s);
+            let st = &mut self.states[i];
+            let prop_before = st.propellant_kg;
+            let mut report = if burn_s > 0.0 {
+                let n_on = ((self.substeps as f64 * burn_s / dt_s).ceil() as u32).max(1);
+                a.thruster_on = true;
+                let r_on = dynamics::step(st, &self.params, &a, terrain.as_ref(), burn_s, n_on);
+                let rest_s = dt_s - burn_s;
+                if rest_s > 1e-12 {
+                    a.thruster_on = false;
+                    let n_off = (self.substeps - n_on.min(self.substeps)).max(1);
+                    let mut r = dynamics::step(st, &self.params, &a, terrain.as_ref(), rest_s, n_off);
+                    r.wheel_energy_j += r_on.wheel_energy_j;
+                    r.touched_during_step |= r_on.touched_during_step;
+                    r.max_penetration_m = r.max_penetration_m.max(r_on.max_penetration_m);
+                    r.substeps_run += r_on.substeps_run;
+                    r
+                } else {
+                    r_on
+                }
+            } else {
+                dynamics::step(st, &self.params, &a, terrain.as_ref(), dt_s, self.substeps)
+            };
+            report.propellant_used_kg = prop_before - st.propellant_kg;
+            let log = &mut self.logs[i];
+            log.propellant_used_kg += report.propellant_used_kg;
+            log.wheel_energy_j += report.wheel_energy_j;
+            log.airborne = report.contacts_touching == 0;
+            // a manoeuvre starts: a burn begins, or a wheel brake engages on the ground
+            let prev = log.actuation;
+            if (burn_s > 0.0 && prev.thrust_s == 0.0) || (grounded_before && act.brakes != 0 && prev.brakes == 0) {
+                log.hops += 1;
+            }
+            log.report = report;
+            log.actuation = *act;
+        }
+    }
+
+    /// Energy the swarm spent in the last step, J: the wheels' electrical energy plus the jet's
+    /// kinetic energy (`m_p v_e^2 / 2` for the propellant burnt, `v_e = Isp g0`).
+    pub fn step_energy_j(&self) -> f64 {
+        let ve = self.params.thruster.isp_s * G0_M_S2;
+        self.logs.iter().map(|l| l.report.wheel_energy_j + 0.5 * l.report.propellant_used_kg * ve * ve).sum()
+    }
+
+    /// Whether lander `i` came to rest in the last step.
+    pub fn at_rest(&self, i: usize) -> bool {
+        self.logs[i].report.at_rest || self.logs[i].report.asleep
+    }
+}
