@@ -64,6 +64,25 @@ impl Facet {
         (nd, i)
     }
 
+    /// Length of edge `k` (corner `k` to corner `k + 1`), m.
+    pub(crate) fn length(&self, k: usize) -> f64 {
+        self.lengths[k]
+    }
+
+    /// [`Facet::layer`] from the corners' `w_k = corner_k - p`, `r_k = |w_k|` and the edges'
+    /// `L_k`, computed once for the faces that share them.
+    #[inline(always)]
+    pub(crate) fn layer_shared(&self, w: [[f64; 3]; 3], r: [f64; 3], l: [f64; 3]) -> (f64, f64) {
+        let n = self.normal;
+        let nd = dot(n, w[0]);
+        let omega = solid_angle(w, r, nd * self.twice_area);
+        let mut i = -nd * omega;
+        for k in 0..3 {
+            i += dot(self.edge_normals[k], w[k]) * l[k];
+        }
+        (nd, i)
+    }
+
     /// `(n . w, I_f, grad I_f)` at `p`.
     pub(crate) fn layer_with_gradient(&self, p: [f64; 3]) -> (f64, f64, [f64; 3]) {
         self.terms::<true>(p)

@@ -193,9 +193,14 @@ pub struct FastField {
     /// Offset in `records` of the record of `cells[s]`.
     pub(crate) offsets: Vec<u32>,
     /// One contiguous record per cell, so an evaluation touches one grid entry and one record:
-    /// the number of near faces `n`, their indices (increasing), then the [`COEFS`] interpolant
-    /// coefficients as `f32` bits (half the memory and cache traffic of `f64`; the rounding adds
-    /// about 1e-7 of the acceleration).
+    /// `[n, nv, ne]`, the `n` near faces (increasing), their `nv` distinct vertices, `ne` distinct
+    /// edges (`a | b << 8 | face << 16 | k << 24`: local vertex ends, and the local face and side
+    /// whose length it is) and per face two words (local corners, local edges, 8 bits each), then
+    /// the [`COEFS`] interpolant coefficients as `f32` bits (half the memory and cache traffic of
+    /// `f64`; the rounding adds about 1e-7 of the acceleration). The vertex and edge lists (derived
+    /// from the near faces and the mesh, not serialised) let the faces share their corners'
+    /// distances and their edges' logarithms; `nv = 0` (a patch too large for the stack buffers)
+    /// evaluates face by face.
     pub(crate) records: Vec<u32>,
     pub(crate) nodes: usize,
 }
@@ -213,7 +218,7 @@ impl FastField {
         let cells = grid.covered_cells(mesh, params);
         let near = grid.near_faces(mesh, &cells, params);
         let mut field = FastField::assemble(FastFieldKey::new(poly, params), mesh.clone(), poly.clone(), &grid);
-        let words = near.iter().map(|l| 1 + l.len() + COEFS).sum::<usize>();
+        let words = near.iter().map(|l| 3 + 9 * l.len() + COEFS).sum::<usize>();
         if words >= NO_CELL as usize {
             return Err(AsteroidError::BadFieldParam {
                 name: "cell_m",
@@ -254,13 +259,15 @@ impl FastField {
         let total = self.dims.iter().map(|&d| d as usize).product();
         self.cell_of = vec![NO_CELL; total];
         self.offsets = Vec::with_capacity(cells.len());
-        self.records = Vec::with_capacity(near.iter().map(|l| 1 + l.len() + COEFS).sum());
+        self.records = Vec::with_capacity(near.iter().map(|l| 3 + 9 * l.len() + COEFS).sum());
         for (s, &c) in cells.iter().enumerate() {
             let at = self.records.len() as u32;
             self.cell_of[c as usize] = at;
             self.offsets.push(at);
-            self.records.push(near[s].len() as u32);
+            let (verts, edges, words) = patch(self.mesh.faces(), &near[s]).unwrap_or_default();
+            self.records.extend([near[s].len() as u32, verts.len() as u32, edges.len() as u32]);
             self.records.extend_from_slice(&near[s]);
+            self.records.extend(verts.into_iter().chain(edges).chain(words));
             self.records.extend(coef[s * COEFS..(s + 1) * COEFS].iter().map(|c| c.to_bits()));
         }
         self.cells = cells;
@@ -270,10 +277,23 @@ impl FastField {
     /// Near faces and coefficient bits of the record at `at`.
     #[inline(always)]
     pub(crate) fn record(&self, at: usize) -> (&[u32], &[u32]) {
-        let n = self.records[at] as usize;
-        let faces = &self.records[at + 1..at + 1 + n];
-        let coef = &self.records[at + 1 + n..at + 1 + n + COEFS];
+        let (faces, _, coef) = self.record_with_patch(at);
         (faces, coef)
+    }
+
+    /// Near faces, the patch `(vertices, edges, face words)` and coefficient bits at `at`.
+    #[inline(always)]
+    #[allow(clippy::type_complexity)]
+    fn record_with_patch(&self, at: usize) -> (&[u32], (&[u32], &[u32], &[u32]), &[u32]) {
+        let r = &self.records;
+        let (n, nv, ne) = (r[at] as usize, r[at + 1] as usize, r[at + 2] as usize);
+        let nw = if nv == 0 { 0 } else { 2 * n };
+        let faces = at + 3;
+        let verts = faces + n;
+        let edges = verts + nv;
+        let words = edges + ne;
+        let coef = words + nw;
+        (&r[faces..verts], (&r[verts..edges], &r[edges..words], &r[words..coef]), &r[coef..coef + COEFS])
     }
 
     /// The key this field was built for.
@@ -343,7 +363,7 @@ impl FastField {
     #[inline(always)]
     fn interpolate(&self, at: usize, t: [f64; 3], p: [f64; 3]) -> (f64, [f64; 3]) {
         let m = hermite::monomials(t);
-        let (near, c) = self.record(at);
+        let (near, patch, c) = self.record_with_patch(at);
         let mut q = [0.0; 4];
         for (k, qk) in q.iter_mut().enumerate() {
             // four partial sums (a fixed order: same bits everywhere), to shorten the add chain
@@ -357,17 +377,61 @@ impl FastField {
             *qk = (part[0] + part[1]) + (part[2] + part[3]);
         }
         let gr = self.key.gravitational_constant * self.key.density_kg_m3;
-        let (mut u_near, mut a_near) = (0.0, [0.0; 3]);
+        let (u_near, a_near) =
+            if patch.0.is_empty() { self.near_faces(near, p) } else { self.near_patch(near, patch, p) };
+        (q[0] + 0.5 * gr * u_near, [q[1] + gr * a_near[0], q[2] + gr * a_near[1], q[3] + gr * a_near[2]])
+    }
+
+    /// The near faces' `sum (n . w) I_f` and `-sum n I_f`, face by face.
+    fn near_faces(&self, near: &[u32], p: [f64; 3]) -> (f64, [f64; 3]) {
+        let (mut u, mut a) = (0.0, [0.0; 3]);
         for &f in near {
             let facet = &self.facets[f as usize];
             let (nd, i) = facet.layer(p);
-            u_near += nd * i;
+            u += nd * i;
             let n = facet.normal();
             for c in 0..3 {
-                a_near[c] -= n[c] * i;
+                a[c] -= n[c] * i;
             }
         }
-        (q[0] + 0.5 * gr * u_near, [q[1] + gr * a_near[0], q[2] + gr * a_near[1], q[3] + gr * a_near[2]])
+        (u, a)
+    }
+
+    /// [`FastField::near_faces`] with each distinct vertex's distance and each distinct edge's
+    /// logarithm computed once.
+    #[inline(always)]
+    fn near_patch(
+        &self,
+        near: &[u32],
+        (verts, edges, words): (&[u32], &[u32], &[u32]),
+        p: [f64; 3],
+    ) -> (f64, [f64; 3]) {
+        let v = self.mesh.vertices();
+        let mut r = [0.0; PATCH_VERTICES];
+        for (rk, &g) in r.iter_mut().zip(verts) {
+            *rk = norm(sub(v[g as usize], p));
+        }
+        let w = |local: u32| sub(v[verts[local as usize] as usize], p);
+        let mut l = [0.0; PATCH_EDGES];
+        for (lk, &e) in l.iter_mut().zip(edges) {
+            let (a, b, face, k) = (e & 0xff, (e >> 8) & 0xff, (e >> 16) & 0xff, (e >> 24) as usize);
+            let length = self.facets[near[face as usize] as usize].length(k);
+            *lk = crate::gravity::edge_log(w(a), r[a as usize], w(b), r[b as usize], length);
+        }
+        let (mut u, mut acc) = (0.0, [0.0; 3]);
+        for (fi, &f) in near.iter().enumerate() {
+            let (cw, ew) = (words[2 * fi], words[2 * fi + 1]);
+            let corner = [cw & 0xff, (cw >> 8) & 0xff, (cw >> 16) & 0xff];
+            let edge = [ew & 0xff, (ew >> 8) & 0xff, (ew >> 16) & 0xff];
+            let facet = &self.facets[f as usize];
+            let (nd, i) = facet.layer_shared(corner.map(w), corner.map(|c| r[c as usize]), edge.map(|e| l[e as usize]));
+            u += nd * i;
+            let n = facet.normal();
+            for c in 0..3 {
+                acc[c] -= n[c] * i;
+            }
+        }
+        (u, acc)
     }
 
     /// Grid nodes at the corners of covered cells, as linear indices into the `(n + 1)^3` node
@@ -464,6 +528,61 @@ impl crate::field::GravityField for FastField {
     fn accel_potential(&self, p: [f64; 3]) -> (f64, [f64; 3]) {
         FastField::accel_potential(self, p)
     }
+}
+
+/// Stack buffers of [`FastField::near_patch`]: patches with more distinct vertices or edges
+/// are evaluated face by face.
+const PATCH_VERTICES: usize = 64;
+const PATCH_EDGES: usize = 128;
+
+/// The distinct vertices and edges of the faces `near` and each face's local corners and edges
+/// (see [`FastField::records`]), or `None` if they exceed the stack buffers.
+#[allow(clippy::type_complexity)]
+fn patch(faces: &[[u32; 3]], near: &[u32]) -> Option<(Vec<u32>, Vec<u32>, Vec<u32>)> {
+    if near.is_empty() {
+        return None;
+    }
+    let mut verts: Vec<u32> = near.iter().flat_map(|&f| faces[f as usize]).collect();
+    verts.sort_unstable();
+    verts.dedup();
+    if verts.len() > PATCH_VERTICES {
+        return None;
+    }
+    let local = |g: u32| verts.binary_search(&g).expect("vertex of a near face") as u32;
+    // (low, high) global ends -> first (face, side) that has the edge, in face order
+    let mut keyed: Vec<((u32, u32), u32, u32)> = Vec::with_capacity(3 * near.len());
+    for (fi, &f) in near.iter().enumerate() {
+        let t = faces[f as usize];
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            keyed.push(((a.min(b), a.max(b)), fi as u32, k as u32));
+        }
+    }
+    keyed.sort_unstable();
+    keyed.dedup_by_key(|e| e.0);
+    if keyed.len() > PATCH_EDGES || near.len() > 255 {
+        return None;
+    }
+    let edges: Vec<u32> = keyed
+        .iter()
+        .map(|&(_, fi, k)| {
+            let t = faces[near[fi as usize] as usize];
+            let (a, b) = (local(t[k as usize]), local(t[(k as usize + 1) % 3]));
+            a | b << 8 | fi << 16 | k << 24
+        })
+        .collect();
+    let mut words = Vec::with_capacity(2 * near.len());
+    for &f in near {
+        let t = faces[f as usize];
+        let c = t.map(local);
+        let e = [0, 1, 2].map(|k| {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            keyed.binary_search_by_key(&(a.min(b), a.max(b)), |x| x.0).expect("edge of a near face") as u32
+        });
+        words.push(c[0] | c[1] << 8 | c[2] << 16);
+        words.push(e[0] | e[1] << 8 | e[2] << 16);
+    }
+    Some((verts, edges, words))
 }
 
 fn dot_n(a: &[f64; hermite::N], b: &[f64; hermite::N]) -> f64 {
@@ -658,6 +777,47 @@ mod tests {
         assert_eq!(closest_point_on_triangle([0.5, -2.0, 0.0], t), [0.5, 0.0, 0.0]);
         let q = closest_point_on_triangle([1.0, 1.0, 0.0], t);
         assert!((q[0] - 0.5).abs() < 1e-15 && (q[1] - 0.5).abs() < 1e-15);
+    }
+
+    /// The shared-vertex path and the face-by-face path agree to rounding.
+    #[test]
+    fn patch_matches_face_by_face() {
+        let v: Vec<[f64; 3]> = (0..8)
+            .map(|i| [(i & 1) as f64 * 2.0 - 1.0, (i >> 1 & 1) as f64 * 2.0 - 1.0, (i >> 2 & 1) as f64 * 2.0 - 1.0])
+            .collect();
+        let f = vec![
+            [0, 2, 3],
+            [0, 3, 1],
+            [4, 5, 7],
+            [4, 7, 6],
+            [0, 1, 5],
+            [0, 5, 4],
+            [2, 6, 7],
+            [2, 7, 3],
+            [0, 4, 6],
+            [0, 6, 2],
+            [1, 3, 7],
+            [1, 7, 5],
+        ];
+        let mesh = Mesh::new(v, f).unwrap();
+        let poly = Polyhedron::new(&mesh, 2000.0, crate::GRAVITATIONAL_CONSTANT).unwrap();
+        let params = FastFieldParams { cell_m: 0.2, near_m: 0.3, band_m: 0.4, depth_m: 0.1, far_m: 1e4 };
+        let field = FastField::build(&poly, &mesh, &params).unwrap();
+        let mut checked = 0;
+        for i in 0..400 {
+            let p = [-1.3 + 0.0067 * i as f64, 0.9 - 0.003 * i as f64, 1.0 + 0.2 * ((i % 7) as f64 - 3.0) / 3.0];
+            let Some((at, _)) = field.locate(p) else { continue };
+            let (near, patch, _) = field.record_with_patch(at);
+            if patch.0.is_empty() {
+                continue;
+            }
+            let (u1, a1) = field.near_faces(near, p);
+            let (u2, a2) = field.near_patch(near, patch, p);
+            assert!((u1 - u2).abs() <= 1e-12 * u1.abs().max(1e-3), "{p:?}: {u1} {u2}");
+            assert!(norm(sub(a1, a2)) <= 1e-12 * norm(a1).max(1e-3), "{p:?}: {a1:?} {a2:?}");
+            checked += 1;
+        }
+        assert!(checked > 100, "{checked}");
     }
 
     #[test]

@@ -168,7 +168,7 @@ impl FastField {
         if !starts_ok || near.iter().any(|&f| f as usize >= nf) {
             return Err(format("near-face lists are inconsistent".into()));
         }
-        if n_cells * (1 + COEFS) + near.len() >= crate::fast::NO_CELL as usize {
+        if n_cells * (3 + COEFS) + 9 * near.len() >= crate::fast::NO_CELL as usize {
             return Err(format(format!("{n_cells} cells and {} near faces do not fit in u32 offsets", near.len())));
         }
         let mut field = FastField::assemble(key, mesh, exact, &grid);
