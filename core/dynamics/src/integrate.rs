@@ -189,9 +189,28 @@ struct Working {
     hull_reach: f64,
     /// The terrain frame's turn over one substep (`None` when the terrain does not spin).
     frame: Option<UnitQuaternion<f64>>,
+    /// Gravity last evaluated at `g_at` (see [`GRAVITY_REUSE_M`]).
+    g_at: nalgebra::Point3<f64>,
+    g: Vector3<f64>,
 }
 
+/// Gravity is re-evaluated when the centre of mass has moved this far from where it was last
+/// evaluated, m. The field changes by about `2 |g| d / r` over `d` at distance `r` from the body's
+/// centre: on Castalia (r > 400 m) 1 cm is a relative change below 5e-5, under the fast field's
+/// own error budget, and a resting or turning lander evaluates gravity once per step instead of
+/// once per substep (it was 40 % of the swarm's time). On `flat` gravity is uniform: no change.
+pub const GRAVITY_REUSE_M: f64 = 0.01;
+
 impl Working {
+    /// Gravity at the current position, reusing the last evaluation within [`GRAVITY_REUSE_M`].
+    fn gravity(&mut self, terrain: &dyn Terrain) -> Vector3<f64> {
+        if (self.pos - self.g_at).norm_squared() > GRAVITY_REUSE_M * GRAVITY_REUSE_M {
+            self.g_at = self.pos;
+            self.g = terrain.gravity(&self.pos).accel;
+        }
+        self.g
+    }
+
     fn load(state: &LanderState, params: &LanderParams, terrain: &dyn Terrain, h: f64) -> Working {
         let spin = terrain.spin();
         let i_s = params.body_inertia_kg_m2;
@@ -211,6 +230,8 @@ impl Working {
             i_s,
             i_r,
             free_substeps: 0,
+            g_at: state.pos_m,
+            g: terrain.gravity(&state.pos_m).accel,
             points_body: std::array::from_fn(|i| params.contact_point_body_m(i)),
             reach: params.reach_m(),
             hull_reach: 0.5 * params.cube_side_m * 3f64.sqrt(),
@@ -267,7 +288,7 @@ impl Working {
             report.spikes = [SpikeReport::default(); SPIKE_COUNT];
             let gap = if d_com.is_finite() { d_com - reach } else { max_dist - reach };
             let w = self.spin.norm();
-            let a = terrain.gravity(&self.pos).accel.norm()
+            let a = self.gravity(terrain).norm()
                 + extra_accel
                 + w * w * (self.pos.coords.norm() + max_dist)
                 + 2.0 * w * (self.vel.norm() + 1.0);
@@ -340,7 +361,7 @@ impl Working {
         let w = self.spin;
         // Kick: translation in inertial velocity (expressed in the terrain axes of time t), then
         // drift and re-express in the turned frame; centrifugal and Coriolis terms come out exact.
-        let g = terrain.gravity(&self.pos).accel;
+        let g = self.gravity(terrain);
         let v_inertial = self.vel + w.cross(&self.pos.coords) + (f_ng / m + g) * h;
         let p_next = self.pos + v_inertial * h;
         // The terrain frame turns by w h during the substep: coordinates at t -> at t + h.

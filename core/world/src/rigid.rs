@@ -263,27 +263,49 @@ impl RigidWorld {
     }
 
     /// Integrate one step of `dt_s` for every lander under `acts` (by id; idle for none).
+    /// Landers are independent within a step, so they are integrated in parallel (rayon); each
+    /// lander's arithmetic is the same whatever the thread count, so the result is too.
     pub fn advance(&mut self, acts: &[Actuation], dt_s: f64) {
-        let terrain = self.setup.terrain.clone();
-        for (i, act) in acts.iter().enumerate() {
-            let grounded_before = !self.logs[i].airborne;
+        use rayon::prelude::*;
+        let terrain = self.setup.terrain.as_ref();
+        let (params, substeps) = (&self.params, self.substeps);
+        self.states
+            .par_iter_mut()
+            .zip(self.logs.par_iter_mut())
+            .zip(acts.par_iter())
+            .for_each(|((st, log), act)| advance_one(st, log, act, params, terrain, dt_s, substeps));
+    }
+}
+
+/// One lander's step (see [`RigidWorld::advance`]).
+fn advance_one(
+    st: &mut LanderState,
+    log: &mut LanderLog,
+    act: &Actuation,
+    params: &LanderParams,
+    terrain: &dyn Terrain,
+    dt_s: f64,
+    substeps: u32,
+) {
+    {
+        {
+            let grounded_before = !log.airborne;
             let mut a = dynamics::Actuation::IDLE;
             a.wheel_torque_nm = act.wheel_torque_nm;
             for k in 0..3 {
                 a.brake[k] = act.brakes & (1 << k) != 0;
             }
             let burn_s = act.thrust_s.clamp(0.0, dt_s);
-            let st = &mut self.states[i];
             let prop_before = st.propellant_kg;
             let mut report = if burn_s > 0.0 {
-                let n_on = ((self.substeps as f64 * burn_s / dt_s).ceil() as u32).max(1);
+                let n_on = ((substeps as f64 * burn_s / dt_s).ceil() as u32).max(1);
                 a.thruster_on = true;
-                let r_on = dynamics::step(st, &self.params, &a, terrain.as_ref(), burn_s, n_on);
+                let r_on = dynamics::step(st, params, &a, terrain, burn_s, n_on);
                 let rest_s = dt_s - burn_s;
                 if rest_s > 1e-12 {
                     a.thruster_on = false;
-                    let n_off = (self.substeps - n_on.min(self.substeps)).max(1);
-                    let mut r = dynamics::step(st, &self.params, &a, terrain.as_ref(), rest_s, n_off);
+                    let n_off = (substeps - n_on.min(substeps)).max(1);
+                    let mut r = dynamics::step(st, params, &a, terrain, rest_s, n_off);
                     r.wheel_energy_j += r_on.wheel_energy_j;
                     r.touched_during_step |= r_on.touched_during_step;
                     r.max_penetration_m = r.max_penetration_m.max(r_on.max_penetration_m);
@@ -293,10 +315,9 @@ impl RigidWorld {
                     r_on
                 }
             } else {
-                dynamics::step(st, &self.params, &a, terrain.as_ref(), dt_s, self.substeps)
+                dynamics::step(st, params, &a, terrain, dt_s, substeps)
             };
             report.propellant_used_kg = prop_before - st.propellant_kg;
-            let log = &mut self.logs[i];
             log.propellant_used_kg += report.propellant_used_kg;
             log.wheel_energy_j += report.wheel_energy_j;
             log.airborne = report.contacts_touching == 0;
@@ -309,7 +330,9 @@ impl RigidWorld {
             log.actuation = *act;
         }
     }
+}
 
+impl RigidWorld {
     /// Energy the swarm spent in the last step, J: the wheels' electrical energy plus the jet's
     /// kinetic energy (`m_p v_e^2 / 2` for the propellant burnt, `v_e = Isp g0`).
     pub fn step_energy_j(&self) -> f64 {
