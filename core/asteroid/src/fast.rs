@@ -30,9 +30,10 @@
 //!   points 0-100 m above the surface plus 2,000 on it (`tests/fast_field.rs`, held to 1e-4):
 //!   acceleration `|a_fast - a| / |a|` max 7.8e-5, mean 5.2e-6; potential max 2.3e-6, mean
 //!   2.2e-7. On the mesh's vertices, edge midpoints and face centroids: max 7.5e-5.
-//! - Cost (defaults, Castalia, 2 cores under load): build 28 s (115,120 exact evaluations with the
-//!   tensor), 96,312 cells, 52 MB serialised; evaluation 1.5 us in random order, 113x faster than
-//!   [`Polyhedron::accel_potential`] in the same run (237x when consecutive calls stay in a cell).
+//! - Cost (defaults, Castalia, 2 cores shared with other builds): build 13-24 s (115,120 exact
+//!   evaluations with the tensor), 96,312 cells, 52 MB serialised; evaluation 1.1-1.45 us in
+//!   random order, 97-122x faster than [`Polyhedron::accel_potential`] in the same run (memory
+//!   latency bound), 0.55 us and about 250x when consecutive calls stay in a cell.
 
 use rayon::prelude::*;
 
