@@ -45,7 +45,14 @@ pub fn launch(scenario: &Path, domain: u16, run_dir: &Path, args: &[&str]) -> Ou
         .arg(run_dir)
         .arg("--no-build");
     cmd.env("HOPSWARM_LOG", "error");
+    cmd.env("HOPSWARM_CACHE_DIR", cache_dir());
     cmd.output().expect("launch_scripts/swarm.sh runs")
+}
+
+/// The fast-gravity-field cache the tests share (built once per checkout, in the target dir, so
+/// tests never write to the user's home).
+pub fn cache_dir() -> PathBuf {
+    bin_dir().join("hopswarm-test-cache")
 }
 
 /// All messages of `topic` in a recording, as (log time, raw CDR payload), in file order.

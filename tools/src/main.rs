@@ -185,6 +185,10 @@ fn load(path: &Path, o: &OverrideArgs) -> Scenario {
     let s = Scenario::from_toml(&text, &file).unwrap_or_else(|e| bad_input(e));
     let s = s.with_overrides(&o.get(), &file).unwrap_or_else(|e| bad_input(e));
     hopswarm_scenario::layout::Layout::generate(&s, &file).unwrap_or_else(|e| bad_input(e));
+    if s.dynamics.model == hopswarm_scenario::Model::RigidBody {
+        // the shape file must exist and be a valid closed mesh
+        hopswarm_terrain_io::load_mesh(&s, path).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+    }
     s
 }
 
@@ -313,7 +317,13 @@ fn main() -> anyhow::Result<()> {
             );
         }
         Command::Scenario(ScenarioCmd::Resolve { file, overrides, out }) => {
-            let s = load(&file, &overrides);
+            let mut s = load(&file, &overrides);
+            if !s.terrain.shape_file.is_empty() {
+                // the resolved copy lives elsewhere (a run folder): make the shape file absolute
+                let p = hopswarm_terrain_io::shape_path(&s, &file);
+                let abs = std::fs::canonicalize(&p).or_else(|_| std::path::absolute(&p)).unwrap_or(p);
+                s.terrain.shape_file = abs.display().to_string();
+            }
             let text = format!(
                 "# Resolved from {} by `hopswarm scenario resolve`: every key spelled out.\n{}",
                 file.display(),

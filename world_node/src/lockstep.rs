@@ -6,9 +6,12 @@ use crate::Args;
 use anyhow::Context as _;
 use futures::StreamExt;
 use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
-use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick, MothershipAction, MothershipTick, SwarmMetrics};
+use hopswarm_msgs::lander_msgs::{
+    LanderAction, LanderStatus, LanderTick, MothershipAction, MothershipTick, SwarmMetrics,
+};
 use hopswarm_msgs::nav_msgs::Odometry;
 use hopswarm_msgs::rosgraph_msgs::Clock;
+use hopswarm_msgs::sensor_msgs::Imu;
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_msgs::visualization_msgs::MarkerArray;
 use hopswarm_msgs::RosMessage;
@@ -90,12 +93,18 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
 
     let mut ticks = Vec::with_capacity(n);
     let mut odoms = Vec::with_capacity(n);
+    let mut imus = Vec::new();
+    let mut statuses = Vec::new();
     let mut action_subs = Vec::with_capacity(n);
     let mut action_channels = Vec::with_capacity(n);
     for i in 0..n {
         let id = i as LanderId;
         ticks.push(out::<LanderTick>(&mut node, &mut rec, &names::tick(id), qos::LOCKSTEP)?);
         odoms.push(out::<Odometry>(&mut node, &mut rec, &names::odom(id), qos::TELEMETRY)?);
+        if world.rigid().is_some() {
+            imus.push(out::<Imu>(&mut node, &mut rec, &names::imu(id), qos::TELEMETRY)?);
+            statuses.push(out::<LanderStatus>(&mut node, &mut rec, &names::status(id), qos::TELEMETRY)?);
+        }
         action_subs.push(hopswarm_ros::subscription::<LanderAction>(&mut node, &names::action(id), qos::LOCKSTEP)?);
         action_channels.push(rec.channel::<LanderAction>(&names::action(id), qos::LOCKSTEP)?);
     }
@@ -319,7 +328,18 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         tf.send(&mut rec, after_ns, views::tf(&world, after_ns))?;
         if k % t.odom_every == 0 {
             for (i, b) in world.bodies().iter().enumerate() {
-                odoms[i].send(&mut rec, after_ns, views::odom(i as LanderId, b, after_ns))?;
+                let id = i as LanderId;
+                match world.rigid() {
+                    Some(r) => {
+                        let s = r.body_state(i);
+                        odoms[i].send(&mut rec, after_ns, views::odom_3d(id, &s, after_ns))?;
+                        imus[i].send(&mut rec, after_ns, views::imu(id, &s, after_ns))?;
+                        if let Some(st) = views::status(&world, i, after_ns) {
+                            statuses[i].send(&mut rec, after_ns, st)?;
+                        }
+                    }
+                    None => odoms[i].send(&mut rec, after_ns, views::odom(id, b, after_ns))?,
+                }
             }
         }
         metrics.send(&mut rec, after_ns, convert::metrics_to_wire(&outcome.metrics, after_ns))?;
@@ -398,7 +418,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         let _ = f.await; // the subscriptions drop with their tasks, before the participant
     }
     spin.abort();
-    drop((ticks, odoms, ms_tick, clock, tf, metrics, markers, diagnostics));
+    drop((ticks, odoms, imus, statuses, ms_tick, clock, tf, metrics, markers, diagnostics));
     drop(node);
     drop(ctx);
     Ok(if signalled { End::Signalled } else { End::Complete })

@@ -6,11 +6,13 @@ use hopswarm_msgs::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue
 use hopswarm_msgs::geometry_msgs::{
     Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist, TwistWithCovariance, Vector3,
 };
+use hopswarm_msgs::lander_msgs::LanderStatus;
 use hopswarm_msgs::nav_msgs::Odometry;
+use hopswarm_msgs::sensor_msgs::Imu;
 use hopswarm_msgs::std_msgs::{ColorRGBA, Header};
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_msgs::visualization_msgs::{Marker, MarkerArray};
-use hopswarm_proto::{LanderId, MissionGoal};
+use hopswarm_proto::{BodyState, LanderId, MissionGoal};
 use hopswarm_ros::names;
 use hopswarm_world::{Body, Standing, World};
 
@@ -22,22 +24,97 @@ fn point(p: [f64; 2]) -> Point {
     Point { x: p[0], y: p[1], z: 0.0 }
 }
 
-/// One `TFMessage` with every lander's `base_link` under `map`.
+fn quat(b: &BodyState) -> Quaternion {
+    let [x, y, z, w] = b.attitude_xyzw;
+    Quaternion { x, y, z, w }
+}
+
+fn v3(v: [f64; 3]) -> Vector3 {
+    Vector3 { x: v[0], y: v[1], z: v[2] }
+}
+
+/// One `TFMessage` with every lander's `base_link` under `map` (full 6-DOF pose in the
+/// rigid-body model, position and heading in the plane otherwise).
 pub fn tf(world: &World, stamp_ns: u64) -> TFMessage {
     let transforms = world
         .bodies()
         .iter()
         .enumerate()
-        .map(|(i, b)| TransformStamped {
-            header: header(stamp_ns),
-            child_frame_id: names::base_link(i as LanderId),
-            transform: Transform {
-                translation: Vector3 { x: b.position_m[0], y: b.position_m[1], z: 0.0 },
-                rotation: Quaternion::from_yaw(b.heading_rad),
-            },
+        .map(|(i, b)| {
+            let transform = match world.rigid() {
+                Some(r) => {
+                    let s = r.body_state(i);
+                    Transform { translation: v3(s.position_m), rotation: quat(&s) }
+                }
+                None => Transform {
+                    translation: Vector3 { x: b.position_m[0], y: b.position_m[1], z: 0.0 },
+                    rotation: Quaternion::from_yaw(b.heading_rad),
+                },
+            };
+            TransformStamped { header: header(stamp_ns), child_frame_id: names::base_link(i as LanderId), transform }
         })
         .collect();
     TFMessage { transforms }
+}
+
+/// Rigid-body model: lander `id`'s odometry in `map` (pose, velocity relative to the terrain in
+/// `map` axes, body rates).
+pub fn odom_3d(id: LanderId, s: &BodyState, stamp_ns: u64) -> Odometry {
+    Odometry {
+        header: header(stamp_ns),
+        child_frame_id: names::base_link(id),
+        pose: PoseWithCovariance {
+            pose: Pose {
+                position: Point { x: s.position_m[0], y: s.position_m[1], z: s.position_m[2] },
+                orientation: quat(s),
+            },
+            ..Default::default()
+        },
+        twist: TwistWithCovariance {
+            twist: Twist { linear: v3(s.velocity_m_s), angular: v3(s.angular_velocity_rad_s) },
+            ..Default::default()
+        },
+    }
+}
+
+/// Rigid-body model: lander `id`'s IMU in its body frame: attitude in `map`, gyro (inertial
+/// rates) and accelerometer (non-gravitational specific force). Covariances unknown (0).
+pub fn imu(id: LanderId, s: &BodyState, stamp_ns: u64) -> Imu {
+    Imu {
+        header: Header { stamp: Time::from_nanos(stamp_ns), frame_id: names::base_link(id) },
+        orientation: quat(s),
+        angular_velocity: v3(s.angular_velocity_rad_s),
+        linear_acceleration: v3(s.specific_force_m_s2),
+        ..Default::default()
+    }
+}
+
+/// Rigid-body model: lander `i`'s actuators and contact state after the last step.
+pub fn status(world: &World, i: usize, stamp_ns: u64) -> Option<LanderStatus> {
+    let r = world.rigid()?;
+    let (st, log) = (&r.states[i], &r.logs[i]);
+    let mut contacts = 0u8;
+    for (k, sp) in log.report.spikes.iter().enumerate() {
+        if sp.touching {
+            contacts |= 1 << k;
+        }
+    }
+    Some(LanderStatus {
+        header: header(stamp_ns),
+        lander_id: i as u16,
+        wheel_speed_rad_s: st.wheel_speed_rad_s,
+        wheel_torque_nm: log.actuation.wheel_torque_nm,
+        brakes: log.actuation.brakes,
+        thrust_s: log.actuation.thrust_s,
+        propellant_kg: st.propellant_kg,
+        mass_kg: st.mass_kg(&r.params),
+        contacts,
+        sliding: log.report.contacts_sliding > 0,
+        at_rest: r.at_rest(i),
+        propellant_used_kg: log.propellant_used_kg,
+        wheel_energy_j: log.wheel_energy_j,
+        hops: log.hops,
+    })
 }
 
 /// Lander `id`'s odometry in `map`.

@@ -14,6 +14,14 @@ pub fn action(id: LanderId) -> String {
 pub fn odom(id: LanderId) -> String {
     format!("/{}/odom", lander_namespace(id))
 }
+/// Rigid-body model: the lander's IMU (gyro and accelerometer, body frame).
+pub fn imu(id: LanderId) -> String {
+    format!("/{}/imu", lander_namespace(id))
+}
+/// Rigid-body model: wheel speeds, propellant, contact state.
+pub fn status(id: LanderId) -> String {
+    format!("/{}/status", lander_namespace(id))
+}
 /// The TF frame of lander `id`'s body.
 pub fn base_link(id: LanderId) -> String {
     format!("{}/base_link", lander_namespace(id))
