@@ -50,3 +50,46 @@ fn a_lander_id_the_scenario_lacks_exits_2() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--id 40 is not a lander") && err.contains("ids 0..=39"), "{err}");
 }
+
+#[test]
+fn bad_rigid_body_input_exits_2_with_one_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let rb = "name = \"x\"\n[dynamics]\nmodel = \"rigid_body\"\n";
+    // a mesh with a hole: the first offending face and edge are named
+    let obj = write(tmp.path(), "broken.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\n");
+    let cases: [(&str, String, &str); 6] = [
+        (
+            "broken mesh",
+            format!("{rb}[terrain]\nkind = \"castalia\"\nshape_file = \"{}\"\nshape_units = \"m\"\n", obj.display()),
+            "broken.obj: shape: face",
+        ),
+        (
+            "missing mesh",
+            format!("{rb}[terrain]\nkind = \"castalia\"\nshape_file = \"nowhere.obj\"\n"),
+            "key `terrain.shape_file`: cannot read",
+        ),
+        ("unknown terrain", format!("{rb}[terrain]\nkind = \"moon\"\n"), "key `terrain.kind`: unknown variant `moon`"),
+        ("negative mass", format!("{rb}[lander]\nmass_kg = -1.0\n"), "key `lander.mass_kg` = -1 is out of range"),
+        (
+            "negative torque",
+            format!("{rb}[lander]\nwheel_max_torque_nm = -0.01\n"),
+            "key `lander.wheel_max_torque_nm` = -0.01 is out of range",
+        ),
+        (
+            "negative spike",
+            format!("{rb}[lander]\nspike_length_m = -0.1\n"),
+            "key `lander.spike_length_m` = -0.1 is out of range",
+        ),
+    ];
+    for (what, text, expected) in cases {
+        let f = write(tmp.path(), "bad.toml", &text);
+        let out = Command::new(bin("hopswarm")).args(["scenario", "check"]).arg(&f).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{what}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{what}: one line: {err}");
+        assert!(err.contains(expected), "{what}: {err}");
+        if what == "missing mesh" {
+            assert!(err.contains("Hudson & Ostro"), "says where the model comes from: {err}");
+        }
+    }
+}

@@ -20,12 +20,13 @@
 //! gyro, wheel speeds, contacts) comes in the tick's body state.
 
 use hopswarm_control::{
-    plan_thruster_hop, AttitudeController, Event, HopSite, LaunchAngle, PdGains, Phase, Plan, Sequencer,
-    SequencerParams, ThrusterHopRequest, ThrusterParams, TickInput, WheelParams,
+    plan_thruster_hop, plan_tumble, plan_wheel_hop, AttitudeController, BodyParams, Event, HopSite, LaunchAngle,
+    PdGains, Phase, Plan, Sequencer, SequencerParams, ThrusterHopRequest, ThrusterParams, TickInput, WheelHopRequest,
+    WheelParams,
 };
 use hopswarm_planner::{plan, Lander, PlannerParams};
 use hopswarm_proto::{Actuation, Beacon, BodyState, LanderAction, LanderId, LanderReport, LanderTick, MissionGoal, V2};
-use hopswarm_scenario::{Model, Scenario, ScriptedHop};
+use hopswarm_scenario::{Mobility, Model, Scenario, ScriptedHop};
 use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 
 /// One lander's onboard software for the scenario's dynamics model.
@@ -80,6 +81,10 @@ pub struct RigidLander {
     planner: PlannerParams,
     sequencer: Sequencer,
     thruster: ThrusterParams,
+    wheel: WheelParams,
+    body: BodyParams,
+    mobility: Mobility,
+    tumble_below_m: f64,
     launch: LaunchAngle,
     escape_fraction: f64,
     dt_s: f64,
@@ -118,6 +123,17 @@ impl RigidLander {
             planner: hop_planner_params(s),
             sequencer,
             thruster: ThrusterParams { thrust_n: l.thrust_n, isp_s: l.isp_s },
+            wheel,
+            body: BodyParams {
+                mass_kg: l.mass_kg,
+                inertia_kg_m2: l.mass_kg * l.side_m * l.side_m / 6.0,
+                // the tumbling pivot: the edge between two bottom spike tips, which sit on the
+                // corner diagonals at (a/2 + s/sqrt 3) per axis from the centre
+                pivot_m: (0.5 * l.side_m + l.spike_length_m / 3f64.sqrt()) * std::f64::consts::SQRT_2,
+                alpha_rad: std::f64::consts::FRAC_PI_4,
+            },
+            mobility: s.control.mobility,
+            tumble_below_m: s.control.tumble_below_m,
             launch: LaunchAngle::ElevationRad(s.control.hop_elevation_deg.to_radians()),
             escape_fraction: s.control.escape_fraction,
             dt_s,
@@ -155,8 +171,13 @@ impl RigidLander {
             let scripted = self.script.get(self.scripted_done).filter(|h| h.step <= tick.step).cloned();
             if let (Some(h), Phase::Idle, true) = (scripted, self.sequencer.phase(), body.contacts != 0) {
                 self.scripted_done += 1;
-                let launch = LaunchAngle::ElevationRad(h.elevation_deg.to_radians());
-                self.start_hop(body, &q, h.displacement_m, launch);
+                match self.mobility {
+                    Mobility::Thruster => {
+                        let launch = LaunchAngle::ElevationRad(h.elevation_deg.to_radians());
+                        self.start_hop(body, &q, h.displacement_m, launch);
+                    }
+                    Mobility::Wheels => self.start_wheel_move(body, &q, h.displacement_m),
+                }
             } else if self.sequencer.phase() == Phase::Idle && !matches!(tick.mission.goal, MissionGoal::None) {
                 let p = plan(
                     &self.planner,
@@ -201,7 +222,33 @@ impl RigidLander {
         if len < self.planner.min_force_n * self.planner.dt_s || len == 0.0 || body.contacts == 0 {
             return;
         }
-        self.start_hop(body, q, hop, self.launch);
+        match self.mobility {
+            Mobility::Thruster => self.start_hop(body, q, hop, self.launch),
+            Mobility::Wheels => self.start_wheel_move(body, q, hop),
+        }
+    }
+
+    /// Plan a reaction-wheel hop (or, for a short request, a tumble) of `hop` and start it.
+    fn start_wheel_move(&mut self, body: &BodyState, q: &UnitQuaternion<f64>, hop: V2) {
+        let g = Vector3::from(body.gravity_m_s2);
+        let Some(up) = Unit::try_new(-g, 1e-12) else {
+            return;
+        };
+        let req = WheelHopRequest::new(Vector3::new(hop[0], hop[1], 0.0), g, up, *q);
+        let plan = if hop[0].hypot(hop[1]) < self.tumble_below_m {
+            plan_tumble(&self.body, &self.wheel, &req, 2.0).map(Plan::Tumble)
+        } else {
+            plan_wheel_hop(&self.body, &self.wheel, &req).map(Plan::WheelHop)
+        };
+        match plan {
+            Ok(plan) => {
+                self.sequencer.set_landing_attitude(None);
+                if self.sequencer.start(plan).is_ok() {
+                    self.hops_started += 1;
+                }
+            }
+            Err(_) => self.hops_refused += 1,
+        }
     }
 
     /// Plan a thruster hop of `hop` (map plane) and hand it to the sequencer.

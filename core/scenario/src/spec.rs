@@ -209,6 +209,18 @@ impl Default for LanderSpec {
     }
 }
 
+/// How a rigid-body lander moves when its planner asks it to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mobility {
+    /// Thruster hops (orient on the spikes, burn, coast, settle).
+    Thruster,
+    /// Reaction-wheel hops (spin a wheel up, brake it: eqs 5-7) for requests of at least
+    /// `control.tumble_below_m`, tumbles onto the next face (eq 3) for shorter ones. No
+    /// propellant; the hop goes along the body axis nearest the request.
+    Wheels,
+}
+
 /// Onboard control of a rigid-body lander.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -223,11 +235,16 @@ pub struct ControlSpec {
     /// Metres of hop per newton of the planner's virtual force (the longest hop is
     /// `planner.max_force_n` times this).
     pub hop_m_per_n: f64,
+    /// Thruster hops or reaction-wheel hops and tumbles.
+    pub mobility: Mobility,
+    /// `wheels`: requests shorter than this tumble instead of hopping, m.
+    pub tumble_below_m: f64,
     /// Scripted thruster hops, flown instead of the planner's decision (e.g. the paper's hop).
     pub script: Vec<ScriptedHop>,
 }
 
-/// A thruster hop a lander flies as soon as it is idle on the ground at or after `step`.
+/// A hop a lander flies as soon as it is idle on the ground at or after `step`, with its
+/// `control.mobility` (a wheel hop or tumble ignores the elevation).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScriptedHop {
@@ -247,6 +264,8 @@ impl Default for ControlSpec {
             hop_elevation_deg: 45.0,
             escape_fraction: 0.3,
             hop_m_per_n: 2.0,
+            mobility: Mobility::Thruster,
+            tumble_below_m: 0.5,
             script: Vec::new(),
         }
     }

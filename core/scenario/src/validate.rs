@@ -200,6 +200,7 @@ fn validate_rigid_body(c: &Checker, s: &Scenario) -> Result<(), ScenarioError> {
     c.f("control.hop_elevation_deg", k.hop_elevation_deg, 0.0, 90.0, false)?;
     c.f("control.escape_fraction", k.escape_fraction, 0.0, 1.0, false)?;
     c.f("control.hop_m_per_n", k.hop_m_per_n, 0.0, 1e6, false)?;
+    c.f("control.tumble_below_m", k.tumble_below_m, 0.0, 1e3, true)?;
     for (i, h) in k.script.iter().enumerate() {
         c.i(&format!("control.script[{i}].lander"), h.lander.into(), 0, u64::from(s.landers) - 1)?;
         c.i(&format!("control.script[{i}].step"), h.step, 0, s.steps - 1)?;

@@ -75,3 +75,37 @@ fn the_twin_is_deterministic_bit_for_bit() {
     };
     assert!(run() == run());
 }
+
+#[test]
+fn a_scripted_reaction_wheel_hop_lands_near_its_target_without_propellant() {
+    // The same plate and lander, flown with the wheels: spin one up, brake it (eqs 5-7, with the
+    // model's pivot l = 0.152 m). 1 m along map x; the hop goes along the body axis nearest the
+    // request (the lander stands with a random heading), so only its length is compared.
+    let mut s = scenario("hop.toml");
+    s.control.mobility = hopswarm_scenario::Mobility::Wheels;
+    s.control.script[0].displacement_m = [1.0, 0.0];
+    let mut sim = Sim::new(&s, "hop.toml").unwrap();
+    let start = sim.world().rigid().unwrap().states[0].pos_m;
+    let mut touchdown = None;
+    // touchdown: the first contact after at least 1 s in the air (a spike lifting for a tick
+    // while the lander pivots is not a hop)
+    let mut air_ticks = 0;
+    while !sim.is_done() {
+        sim.step();
+        let r = sim.world().rigid().unwrap();
+        let log = &r.logs[0];
+        if touchdown.is_none() && air_ticks >= 10 && log.report.touched_during_step {
+            touchdown = Some(r.states[0].pos_m);
+        }
+        air_ticks = if log.airborne && !log.report.touched_during_step { air_ticks + 1 } else { 0 };
+    }
+    let r = sim.world().rigid().unwrap();
+    assert_eq!(r.logs[0].hops, 1);
+    assert_eq!(r.logs[0].propellant_used_kg, 0.0);
+    assert!(r.logs[0].wheel_energy_j > 0.0);
+    let t = touchdown.expect("the wheel hop left the ground and came down");
+    let hop = (t.x - start.x).hypot(t.y - start.y);
+    // eq (7) with the model's pivot plans the wheel speed for 1 m; the first touchdown lands
+    // within 5 % (the tolerance for brakes >= 30 mN m with mu >= 1; measured 1.004 m)
+    assert!((hop - 1.0).abs() < 0.05, "wheel hop {hop} m");
+}
