@@ -32,8 +32,16 @@ fn forty_rigid_body_landers_on_castalia_match_the_twin_and_stay_bound() {
     let tf = messages(&rec, "/tf");
     assert_eq!(tf.len() as u64, s.steps, "one /tf per step");
     let (mut max_height, mut max_energy, mut launched) = (f64::MIN, f64::MIN, 0u32);
+    let d = s.planner.degree;
     for (k, (_, payload)) in tf.iter().enumerate() {
-        sim.step();
+        let m = sim.step().metrics;
+        // the planner's link guard keeps every lander's links through the hops
+        assert!(
+            m.min_degree >= d && m.components == 1,
+            "step {k}: min degree {} (D = {d}), {} components",
+            m.min_degree,
+            m.components
+        );
         let r = sim.world().rigid().expect("rigid-body world");
         let msg: TFMessage = hopswarm_msgs::decode(payload).unwrap();
         for (i, t) in msg.transforms.iter().enumerate() {

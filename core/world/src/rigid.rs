@@ -185,7 +185,9 @@ impl RigidWorld {
                     file: file.to_string(),
                     message: format!("lander {i}: no surface below map point ({}, {}) m", xy[0], xy[1]),
                 })?;
-            let above = ground + setup.site.up().as_ref() * 0.5;
+            // just above the ground point, so the nearest surface is that ground and not the side
+            // of a boulder nearby (a lander would then be stood on the boulder's flank)
+            let above = ground + setup.site.up().as_ref() * 1e-3;
             let heading = (i as f64 * 2.399_963_229_728_653) % std::f64::consts::TAU; // golden angle
             let state = dynamics::rest_on(setup.terrain.as_ref(), &above, heading, &params).ok_or_else(|| {
                 ScenarioError::Layout {
