@@ -7,24 +7,7 @@ use hopswarm_asteroid::{FastField, FastFieldParams, Mesh, Polyhedron, GRAVITATIO
 use hopswarm_fieldcache::{cache_path, dir_from, load_or_build, load_or_build_with_outcome, CacheOutcome};
 
 fn cube() -> (Mesh, Polyhedron) {
-    let v: Vec<[f64; 3]> = (0..8)
-        .map(|i| [(i & 1) as f64 * 2.0 - 1.0, (i >> 1 & 1) as f64 * 2.0 - 1.0, (i >> 2 & 1) as f64 * 2.0 - 1.0])
-        .collect();
-    let f = vec![
-        [0, 2, 3],
-        [0, 3, 1],
-        [4, 5, 7],
-        [4, 7, 6],
-        [0, 1, 5],
-        [0, 5, 4],
-        [2, 6, 7],
-        [2, 7, 3],
-        [0, 4, 6],
-        [0, 6, 2],
-        [1, 3, 7],
-        [1, 7, 5],
-    ];
-    let mesh = Mesh::new(v, f).unwrap();
+    let mesh = Mesh::cube(1.0).unwrap();
     let poly = Polyhedron::new(&mesh, 2100.0, GRAVITATIONAL_CONSTANT).unwrap();
     (mesh, poly)
 }

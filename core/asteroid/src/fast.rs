@@ -783,24 +783,7 @@ mod tests {
     /// The shared-vertex path and the face-by-face path agree to rounding.
     #[test]
     fn patch_matches_face_by_face() {
-        let v: Vec<[f64; 3]> = (0..8)
-            .map(|i| [(i & 1) as f64 * 2.0 - 1.0, (i >> 1 & 1) as f64 * 2.0 - 1.0, (i >> 2 & 1) as f64 * 2.0 - 1.0])
-            .collect();
-        let f = vec![
-            [0, 2, 3],
-            [0, 3, 1],
-            [4, 5, 7],
-            [4, 7, 6],
-            [0, 1, 5],
-            [0, 5, 4],
-            [2, 6, 7],
-            [2, 7, 3],
-            [0, 4, 6],
-            [0, 6, 2],
-            [1, 3, 7],
-            [1, 7, 5],
-        ];
-        let mesh = Mesh::new(v, f).unwrap();
+        let mesh = Mesh::cube(1.0).unwrap();
         let poly = Polyhedron::new(&mesh, 2000.0, crate::GRAVITATIONAL_CONSTANT).unwrap();
         let params = FastFieldParams { cell_m: 0.2, near_m: 0.3, band_m: 0.4, depth_m: 0.1, far_m: 1e4 };
         let field = FastField::build(&poly, &mesh, &params).unwrap();

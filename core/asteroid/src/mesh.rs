@@ -59,6 +59,30 @@ impl Mesh {
         Ok(Mesh { vertices, faces })
     }
 
+    /// The cube `[-h, h]^3` (metres) as 8 vertices and 12 outward triangles: the reference body
+    /// of `cube_reference.csv` (h = 1) and a cheap closed mesh for tests.
+    pub fn cube(half_edge_m: f64) -> Result<Self, AsteroidError> {
+        let v: Vec<[f64; 3]> = (0..8u32)
+            .map(|i| [(i & 1) as f64 * 2.0 - 1.0, (i >> 1 & 1) as f64 * 2.0 - 1.0, (i >> 2 & 1) as f64 * 2.0 - 1.0])
+            .map(|c| c.map(|x| x * half_edge_m))
+            .collect();
+        let f = vec![
+            [0, 2, 3],
+            [0, 3, 1],
+            [4, 5, 7],
+            [4, 7, 6],
+            [0, 1, 5],
+            [0, 5, 4],
+            [2, 6, 7],
+            [2, 7, 3],
+            [0, 4, 6],
+            [0, 6, 2],
+            [1, 3, 7],
+            [1, 7, 5],
+        ];
+        Mesh::new(v, f)
+    }
+
     /// Vertex positions in metres.
     pub fn vertices(&self) -> &[[f64; 3]] {
         &self.vertices

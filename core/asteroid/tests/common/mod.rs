@@ -33,24 +33,7 @@ pub fn castalia() -> Polyhedron {
 
 /// The cube [-1, 1]^3 m as 8 vertices and 12 outward triangles.
 pub fn cube_mesh() -> Mesh {
-    let v: Vec<[f64; 3]> = (0..8)
-        .map(|i| [(i & 1) as f64 * 2.0 - 1.0, (i >> 1 & 1) as f64 * 2.0 - 1.0, (i >> 2 & 1) as f64 * 2.0 - 1.0])
-        .collect();
-    let f = vec![
-        [0, 2, 3],
-        [0, 3, 1],
-        [4, 5, 7],
-        [4, 7, 6],
-        [0, 1, 5],
-        [0, 5, 4],
-        [2, 6, 7],
-        [2, 7, 3],
-        [0, 4, 6],
-        [0, 6, 2],
-        [1, 3, 7],
-        [1, 7, 5],
-    ];
-    Mesh::new(v, f).unwrap()
+    Mesh::cube(1.0).unwrap()
 }
 
 /// Relative error of one acceleration component: `|got - want| / max(|want|, 1e-6 |a_want|,
