@@ -12,7 +12,7 @@
 //! is pulled along so that the spring's stretch is at most `mu F_n / k_t` (it never grows while
 //! sliding, so sliding cannot store energy). Leaving the surface forgets the anchor.
 
-use hopswarm_terrain::Terrain;
+use hopswarm_terrain::{SurfaceProbe, Terrain};
 use nalgebra::{Point3, Vector3};
 
 use crate::params::ContactParams;
@@ -43,7 +43,18 @@ pub fn point_contact(
     v_m_s: &Vector3<f64>,
     probe_margin_m: f64,
 ) -> PointContact {
-    let probe = match terrain.probe(p_m, probe_margin_m) {
+    point_contact_probed(terrain.probe(p_m, probe_margin_m), params, memory, v_m_s)
+}
+
+/// [`point_contact`] given the point's probe (`terrain.probe(p_m, margin)`, or an equal answer
+/// from a local plane) and its velocity.
+pub(crate) fn point_contact_probed(
+    probe: Option<SurfaceProbe>,
+    params: &ContactParams,
+    memory: &mut ContactMemory,
+    v_m_s: &Vector3<f64>,
+) -> PointContact {
+    let probe = match probe {
         Some(s) if s.distance_m < 0.0 => s,
         _ => {
             memory.anchor_m = None;

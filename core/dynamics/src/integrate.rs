@@ -26,16 +26,20 @@
 //! wheel relative to a free body, capped at `brake_torque * dt`, so it never overshoots.
 //!
 //! Cheap paths: a lander whose centre of mass is farther from the surface than its reach skips
-//! every contact probe; the hull points are probed only when the centre of mass is within the
+//! every contact probe; a lander near the surface asks the terrain once per step for a local
+//! plane ([`Terrain::local_plane`]) over a ball covering its contact points for a travel of
+//! [`PLANE_TRAVEL_M`] plus the step's free-flight bound, and probes that plane (a dot product,
+//! the probe's own answer by the trait's contract) while its centre of mass stays within that
+//! travel of where the step began, the terrain otherwise; the hull points are probed only when the centre of mass is within the
 //! cube's half-diagonal (plus margin) of the surface; a lander at rest with idle actuation sleeps
 //! (see `rest.rs`) and costs one comparison per step.
 //!
 //! Determinism: plain sequential `f64` arithmetic in a fixed order; same inputs, same bits.
 
-use hopswarm_terrain::Terrain;
-use nalgebra::{UnitQuaternion, Vector3};
+use hopswarm_terrain::{LocalPlane, SurfaceProbe, Terrain};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 
-use crate::contact::point_contact;
+use crate::contact::point_contact_probed;
 use crate::params::{LanderParams, CONTACT_POINT_COUNT, SPIKE_COUNT};
 use crate::state::{Actuation, LanderState};
 
@@ -109,9 +113,14 @@ pub fn step(
         }
         state.wake();
     }
-    let substeps = contact_substeps(state, params, terrain, dt_s, substeps.max(1));
+    let (substeps, near) = contact_substeps(state, params, terrain, dt_s, substeps.max(1));
     let h = dt_s / substeps as f64;
     let mut w = Working::load(state, params, terrain, h);
+    if let Some(travel) = near {
+        let allow = travel + PLANE_TRAVEL_M;
+        let radius = (w.reach + BROAD_MARGIN_M + allow) * (1.0 + 1e-9);
+        w.plane = terrain.local_plane(&state.pos_m, radius).map(|plane| (plane, state.pos_m, allow));
+    }
     let mut report = StepReport::default();
     let mut sf_sum = Vector3::zeros();
     for _ in 0..substeps {
@@ -127,17 +136,19 @@ pub fn step(
 
 /// The substep count for this step: `requested`, raised to `ceil(dt / suggested_substep_s)` when a
 /// contact point could touch the surface during the step (the contact springs need it for
-/// stability and accuracy); free flight keeps the caller's substeps.
+/// stability and accuracy); free flight keeps the caller's substeps. Also the step's free-flight
+/// travel bound when a contact point could touch (`None`: far from the surface, or a substep
+/// already short enough, for which the broad phase was not run).
 fn contact_substeps(
     state: &LanderState,
     params: &LanderParams,
     terrain: &dyn Terrain,
     dt_s: f64,
     requested: u32,
-) -> u32 {
+) -> (u32, Option<f64>) {
     let h_max = params.suggested_substep_s();
     if dt_s / requested as f64 <= h_max {
-        return requested;
+        return (requested, None);
     }
     let reach = params.reach_m() + BROAD_MARGIN_M;
     let v = state.vel_m_s.norm() + state.omega_body_rad_s.norm() * params.reach_m();
@@ -149,11 +160,16 @@ fn contact_substeps(
     let travel = v * dt_s + a * dt_s * dt_s;
     let free = terrain.probe(&state.pos_m, reach + travel).is_none_or(|s| s.distance_m > reach + travel);
     if free {
-        requested
+        (requested, None)
     } else {
-        ((dt_s / h_max).ceil() as u32).max(requested)
+        (((dt_s / h_max).ceil() as u32).max(requested), Some(travel))
     }
 }
+
+/// Travel of the centre of mass within one step (beyond the free-flight bound) that the step's
+/// local plane still covers, m: contact forces can push a lander farther than the bound (a
+/// bounce); past this the step probes the terrain.
+pub const PLANE_TRAVEL_M: f64 = 0.02;
 
 /// Rates below this magnitude (m/s, rad/s) are stored as zero: a resting lander's velocity decays
 /// exponentially in the dampers and would otherwise reach subnormal numbers, which are 10-100x
@@ -192,6 +208,9 @@ struct Working {
     /// Gravity last evaluated at `g_at` (see [`GRAVITY_REUSE_M`]).
     g_at: nalgebra::Point3<f64>,
     g: Vector3<f64>,
+    /// The step's local plane, the centre of its ball and the travel of the centre of mass from
+    /// there that it covers.
+    plane: Option<(LocalPlane, Point3<f64>, f64)>,
 }
 
 /// Gravity is re-evaluated when the centre of mass has moved this far from where it was last
@@ -202,6 +221,15 @@ struct Working {
 pub const GRAVITY_REUSE_M: f64 = 0.01;
 
 impl Working {
+    /// The probe at `p`, a point within `reach` of the current centre of mass: from the step's
+    /// plane while the centre of mass is within its ball's travel (`on_plane`), else the terrain.
+    fn probe(terrain: &dyn Terrain, on_plane: Option<&LocalPlane>, p: &Point3<f64>, max: f64) -> Option<SurfaceProbe> {
+        match on_plane {
+            Some(plane) => plane.probe(p, max),
+            None => terrain.probe(p, max),
+        }
+    }
+
     /// Gravity at the current position, reusing the last evaluation within [`GRAVITY_REUSE_M`].
     fn gravity(&mut self, terrain: &dyn Terrain) -> Vector3<f64> {
         if (self.pos - self.g_at).norm_squared() > GRAVITY_REUSE_M * GRAVITY_REUSE_M {
@@ -236,6 +264,7 @@ impl Working {
             reach: params.reach_m(),
             hull_reach: 0.5 * params.cube_side_m * 3f64.sqrt(),
             frame: (spin != Vector3::zeros()).then(|| UnitQuaternion::from_scaled_axis(-spin * h)),
+            plane: None,
         }
     }
 
@@ -278,7 +307,12 @@ impl Working {
         }
         let (reach, hull_reach) = (self.reach, self.hull_reach);
         let max_dist = reach + BROAD_MARGIN_M;
-        let d_com = terrain.probe(&self.pos, max_dist).map_or(f64::INFINITY, |s| s.distance_m);
+        let on_plane = match &self.plane {
+            Some((plane, centre, allow)) if (self.pos - centre).norm_squared() <= allow * allow => Some(*plane),
+            _ => None,
+        };
+        let on_plane = on_plane.as_ref();
+        let d_com = Self::probe(terrain, on_plane, &self.pos, max_dist).map_or(f64::INFINITY, |s| s.distance_m);
         let n_points = if d_com > reach + BROAD_MARGIN_M {
             // No point can touch: forget all anchors and skip probing while the centre of mass
             // cannot have travelled the free distance (|v| t + a t^2 / 2 <= gap, conservatively).
@@ -310,7 +344,8 @@ impl Working {
             let r_t = rot * self.points_body[i];
             let p = self.pos + r_t;
             let v = self.vel + omega_rel_t.cross(&r_t);
-            let c = point_contact(terrain, &params.contact, &mut state.contacts[i], &p, &v, BROAD_MARGIN_M);
+            let probe = Self::probe(terrain, on_plane, &p, BROAD_MARGIN_M);
+            let c = point_contact_probed(probe, &params.contact, &mut state.contacts[i], &v);
             if c.touching {
                 force += c.force_n;
                 torque += r_t.cross(&c.force_n);

@@ -38,7 +38,7 @@ pub mod params;
 pub mod rest;
 pub mod state;
 
-pub use integrate::{step, SpikeReport, StepReport};
+pub use integrate::{step, SpikeReport, StepReport, PLANE_TRAVEL_M};
 pub use params::{
     ContactParams, LanderParams, ParamError, SleepParams, ThrusterParams, WheelParams, CONTACT_POINT_COUNT, G0_M_S2,
     HULL_POINT_COUNT, SPIKE_COUNT,

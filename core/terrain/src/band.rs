@@ -202,6 +202,30 @@ impl Band {
         }
     }
 
+    /// The triangles listed by the cell containing `p` (every triangle within `band_m` of `p` is
+    /// among them), or `None` when `p` is off the grid or in a cell that lists nothing (then
+    /// nothing is within `band_m` of `p`).
+    pub(crate) fn listed_near(&self, p: &Point3<f64>) -> Option<&[u32]> {
+        if self.triangles.is_empty() {
+            return None;
+        }
+        let u = (p - self.origin) / self.cell_m;
+        let idx = [u.x, u.y, u.z];
+        if !idx.iter().zip(&self.dims).all(|(x, &n)| *x >= 0.0 && *x < n as f64) {
+            return None;
+        }
+        let [i, j, k] = idx.map(|x| x as usize);
+        let col = i * self.dims[1] + j;
+        let cells = self.col_start[col] as usize..self.col_start[col + 1] as usize;
+        let n = cells.start + self.cell_k[cells].iter().position(|&ck| ck as usize == k)?;
+        Some(&self.tris[self.tri_start[n] as usize..self.tri_start[n + 1] as usize])
+    }
+
+    /// Triangle `t`.
+    pub(crate) fn triangle(&self, t: u32) -> &Triangle {
+        &self.triangles[t as usize]
+    }
+
     /// The nearest of listing cell `n`'s triangles to `p` (the first on ties) and its distance.
     fn nearest_listed(&self, n: usize, p: &Point3<f64>) -> (Nearest, f64) {
         let list = &self.tris[self.tri_start[n] as usize..self.tri_start[n + 1] as usize];

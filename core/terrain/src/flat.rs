@@ -5,7 +5,7 @@
 
 use nalgebra::{Point3, Unit, Vector3};
 
-use crate::{Boulders, GravityAt, RayHit, SurfaceProbe, Terrain};
+use crate::{Boulders, GravityAt, LocalPlane, RayHit, SurfaceProbe, Terrain};
 
 /// A plate at `z = 0` with the solid below and uniform gravity `(0, 0, -g)`, no spin.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,6 +49,20 @@ impl Terrain for FlatTerrain {
         self.boulders.nearest(p, below).or(plate)
     }
 
+    /// The plate `z = 0` when no boulder is within reach of the ball: for `p` in the ball the
+    /// plate's distance is at most `centre.z + radius_m`, a boulder's at least its distance from
+    /// `centre` less `radius_m`. The plane (origin, `+z`) gives the probe's very bits.
+    fn local_plane(&self, centre: &Point3<f64>, radius_m: f64) -> Option<LocalPlane> {
+        if !(centre.coords.iter().all(|x| x.is_finite()) && radius_m.is_finite() && radius_m >= 0.0) {
+            return None;
+        }
+        let clear = centre.z + 2.0 * radius_m + PLANE_MARGIN_M;
+        self.boulders
+            .nearest(centre, clear)
+            .is_none()
+            .then(|| LocalPlane { point: Point3::origin(), normal: Vector3::z_axis() })
+    }
+
     fn gravity(&self, p: &Point3<f64>) -> GravityAt {
         GravityAt { potential: -self.g_m_s2 * p.z, accel: Vector3::new(0.0, 0.0, -self.g_m_s2) }
     }
@@ -72,10 +86,27 @@ impl Terrain for FlatTerrain {
     }
 }
 
+/// Clearance kept between a local plane's ball and anything else, m (far above rounding).
+pub(crate) const PLANE_MARGIN_M: f64 = 1e-6;
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::Boulder;
+
+    #[test]
+    fn local_plane_is_the_plate_away_from_boulders() {
+        let b = Boulders::new(vec![Boulder { centre: Point3::new(0.0, 0.0, 0.3), radius_m: 0.5 }]).unwrap();
+        let t = FlatTerrain::new(1e-3).with_boulders(b);
+        let plane = t.local_plane(&Point3::new(3.0, 0.0, 0.1), 0.3).unwrap();
+        for p in [Point3::new(3.2, 0.1, -0.1), Point3::new(2.8, -0.1, 0.3)] {
+            assert_eq!(plane.probe(&p, 0.05), t.probe(&p, 0.05));
+            assert_eq!(plane.probe(&p, 1.0), t.probe(&p, 1.0));
+        }
+        // A ball reaching the boulder: no plane.
+        assert!(t.local_plane(&Point3::new(1.0, 0.0, 0.1), 0.3).is_none());
+        assert!(t.local_plane(&Point3::new(0.0, 0.0, 2.0), 0.3).is_none());
+    }
 
     #[test]
     fn probe_is_the_height_above_the_plate() {

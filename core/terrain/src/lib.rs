@@ -67,6 +67,35 @@ pub struct GravityAt {
     pub accel: Vector3<f64>,
 }
 
+/// A patch of the surface that is one plane for every point of a ball (see
+/// [`Terrain::local_plane`]): a point on it and its outward unit normal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalPlane {
+    /// A point of the plane, m.
+    pub point: Point3<f64>,
+    /// Outward unit normal (the solid is on the negative side).
+    pub normal: Unit<Vector3<f64>>,
+}
+
+impl LocalPlane {
+    /// Signed distance from `p` to the plane, m (positive on the normal's side).
+    pub fn distance_m(&self, p: &Point3<f64>) -> f64 {
+        (p - self.point).dot(&self.normal)
+    }
+
+    /// What [`Terrain::probe`] answers at `p` for a point of the ball the plane was given for:
+    /// the plane's signed distance, normal and projected point; `None` when `p` is outside and
+    /// farther than `max_dist_m`.
+    pub fn probe(&self, p: &Point3<f64>, max_dist_m: f64) -> Option<SurfaceProbe> {
+        let d = self.distance_m(p);
+        (d <= 0.0 || d <= max_dist_m).then(|| SurfaceProbe {
+            distance_m: d,
+            normal: self.normal,
+            point: p - self.normal.as_ref() * d,
+        })
+    }
+}
+
 /// Where a ray meets the surface.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RayHit {
@@ -131,6 +160,20 @@ pub trait Terrain: Send + Sync + std::fmt::Debug {
         None
     }
 
+    /// The surface near the ball of radius `radius_m` around `centre` as one plane, when that is
+    /// guaranteed: `Some(plane)` only if for every point `p` with `|p - centre| <= radius_m` and
+    /// every `max_dist_m`, [`Terrain::probe`]`(p, max_dist_m)` answers the plane's signed
+    /// distance, normal and projected point ([`LocalPlane::probe`], up to rounding: 1e-12 m) —
+    /// the nearest surface feature of every such point is the interior of one face, and no
+    /// other face or boulder is within reach. `None` says nothing (ask [`Terrain::probe`]).
+    ///
+    /// The provided implementation returns `None` (always correct); callers use a plane for many
+    /// probes of nearby points (a lander's contact points over one step).
+    fn local_plane(&self, centre: &Point3<f64>, radius_m: f64) -> Option<LocalPlane> {
+        let _ = (centre, radius_m);
+        None
+    }
+
     /// A sphere enclosing the whole surface, or `None` for an unbounded terrain (`flat`).
     fn bounds(&self) -> Option<Bounds> {
         None
@@ -173,5 +216,6 @@ mod tests {
         assert!(Ball.surface_along(&Point3::new(3.0, 0.0, 50.0), &down, 30.0).is_none());
         assert!(Ball.surface_along(&Point3::new(11.0, 0.0, 50.0), &down, 100.0).is_none());
         assert!(Ball.bounds().is_none());
+        assert!(Ball.local_plane(&Point3::new(0.0, 0.0, 10.1), 0.1).is_none());
     }
 }

@@ -39,12 +39,13 @@ use std::sync::Arc;
 
 use hopswarm_asteroid::{GravityField, Mesh};
 use nalgebra::{Point3, Unit, Vector3};
-use parry3d_f64::query::{PointQueryWithLocation, Ray, RayCast};
+use parry3d_f64::query::{PointQuery, PointQueryWithLocation, Ray, RayCast};
 use parry3d_f64::shape::{FeatureId, TriMesh, TriMeshFlags, TrianglePointLocation};
 
 use crate::band::{Band, BandAnswer};
+use crate::flat::PLANE_MARGIN_M;
 use crate::spin::{max_moment_axis, spin_from_period};
-use crate::{Boulders, Bounds, GravityAt, RayHit, SurfaceProbe, Terrain, TerrainError};
+use crate::{Boulders, Bounds, GravityAt, LocalPlane, RayHit, SurfaceProbe, Terrain, TerrainError};
 
 /// A mesh terrain (see the module docs).
 #[derive(Clone)]
@@ -251,6 +252,54 @@ impl MeshTerrain {
         SurfaceProbe { distance_m: if inside { -d } else { d }, normal: self.normal_at(tri, location), point: q }
     }
 
+    /// [`Terrain::local_plane`] for the mesh alone (no boulders) and the plane's signed distance
+    /// from `centre`. The proof, for `p` within `r = radius_m` of `c = centre`, with `f` the
+    /// listed face nearest to `c` at plane distance `d0` and `D = |d0| + 2 r + margin`:
+    /// - `D <= band_m`, so the band cell of `c` lists every triangle within `D` of `c`;
+    /// - `c`'s projection onto `f`'s plane is at least `r + margin` inside each edge of `f`
+    ///   (in-plane distances to the edge lines), so `p`'s projection is inside `f`, whose distance
+    ///   from `p` is its plane distance, at most `|d0| + r`;
+    /// - every other listed triangle is farther than `D` from `c`, so farther than `|d0| + r`
+    ///   from `p`; unlisted ones are farther than `band_m >= D`.
+    ///
+    /// So `f`'s interior is the unique nearest feature of every `p` (by at least the margin, far
+    /// above the rounding of the probe's distances): the probe finds `f` (band or tree), at
+    /// `OnFace`, with `f`'s normal, and the plane's distance and projection.
+    pub fn local_plane_mesh(&self, centre: &Point3<f64>, radius_m: f64) -> Option<(LocalPlane, f64)> {
+        if !(centre.coords.iter().all(|x| x.is_finite()) && radius_m.is_finite() && radius_m >= 0.0) {
+            return None;
+        }
+        let listed = self.band.listed_near(centre)?;
+        let (mut best, mut best_d) = (u32::MAX, f64::INFINITY);
+        for &t in listed {
+            let d = self.band.triangle(t).distance_to_local_point(centre, false);
+            if d < best_d {
+                (best, best_d) = (t, d);
+            }
+        }
+        let tri = self.band.triangle(best);
+        let normal = self.face_normals[best as usize];
+        let plane = LocalPlane { point: tri.a, normal };
+        let d0 = plane.distance_m(centre);
+        let reach = d0.abs() + 2.0 * radius_m + PLANE_MARGIN_M;
+        if reach > self.band.band_m() {
+            return None;
+        }
+        let edge_clear = radius_m + PLANE_MARGIN_M;
+        for (a, b) in [(tri.a, tri.b), (tri.b, tri.c), (tri.c, tri.a)] {
+            let inward = Unit::try_new(normal.cross(&(b - a)), 0.0)?;
+            if (centre - a).dot(&inward) < edge_clear {
+                return None;
+            }
+        }
+        for &t in listed {
+            if t != best && self.band.triangle(t).distance_to_local_point(centre, false) <= reach {
+                return None;
+            }
+        }
+        Some((plane, d0))
+    }
+
     /// [`Terrain::surface_along`] against the mesh alone (no boulders).
     pub fn cast_mesh(&self, origin: &Point3<f64>, dir: &Unit<Vector3<f64>>, max_dist_m: f64) -> Option<RayHit> {
         let ray = Ray::new(*origin, dir.into_inner());
@@ -270,6 +319,14 @@ impl Terrain for MeshTerrain {
         let mesh = self.probe_mesh(p, max_dist_m);
         let below = mesh.map_or(max_dist_m, |s| s.distance_m);
         self.boulders.nearest(p, below).or(mesh)
+    }
+
+    /// The mesh's plane ([`MeshTerrain::local_plane_mesh`]) when no boulder is within reach: for
+    /// `p` in the ball the mesh is at most `d0 + r` away (signed), a boulder at least its
+    /// distance from the centre less `r`.
+    fn local_plane(&self, centre: &Point3<f64>, radius_m: f64) -> Option<LocalPlane> {
+        let (plane, d0) = self.local_plane_mesh(centre, radius_m)?;
+        self.boulders.nearest(centre, d0 + 2.0 * radius_m + PLANE_MARGIN_M).is_none().then_some(plane)
     }
 
     fn gravity(&self, p: &Point3<f64>) -> GravityAt {
