@@ -137,8 +137,7 @@ pub fn step(
 /// The substep count for this step: `requested`, raised to `ceil(dt / suggested_substep_s)` when a
 /// contact point could touch the surface during the step (the contact springs need it for
 /// stability and accuracy); free flight keeps the caller's substeps. Also the step's free-flight
-/// travel bound when a contact point could touch (`None`: far from the surface, or a substep
-/// already short enough, for which the broad phase was not run).
+/// travel bound when a contact point could touch (`None`: far from the surface).
 fn contact_substeps(
     state: &LanderState,
     params: &LanderParams,
@@ -147,9 +146,6 @@ fn contact_substeps(
     requested: u32,
 ) -> (u32, Option<f64>) {
     let h_max = params.suggested_substep_s();
-    if dt_s / requested as f64 <= h_max {
-        return (requested, None);
-    }
     let reach = params.reach_m() + BROAD_MARGIN_M;
     let v = state.vel_m_s.norm() + state.omega_body_rad_s.norm() * params.reach_m();
     let w = terrain.spin().norm();
@@ -161,6 +157,8 @@ fn contact_substeps(
     let free = terrain.probe(&state.pos_m, reach + travel).is_none_or(|s| s.distance_m > reach + travel);
     if free {
         (requested, None)
+    } else if dt_s / requested as f64 <= h_max {
+        (requested, Some(travel))
     } else {
         (((dt_s / h_max).ceil() as u32).max(requested), Some(travel))
     }
