@@ -113,9 +113,10 @@ pub fn step(
         }
         state.wake();
     }
-    let (substeps, near) = contact_substeps(state, params, terrain, dt_s, substeps.max(1));
+    let g = terrain.gravity(&state.pos_m).accel;
+    let (substeps, near) = contact_substeps(state, params, terrain, &g, dt_s, substeps.max(1));
     let h = dt_s / substeps as f64;
-    let mut w = Working::load(state, params, terrain, h);
+    let mut w = Working::load(state, params, terrain, g, h);
     if let Some(travel) = near {
         let allow = travel + PLANE_TRAVEL_M;
         let radius = (w.reach + BROAD_MARGIN_M + allow) * (1.0 + 1e-9);
@@ -137,11 +138,13 @@ pub fn step(
 /// The substep count for this step: `requested`, raised to `ceil(dt / suggested_substep_s)` when a
 /// contact point could touch the surface during the step (the contact springs need it for
 /// stability and accuracy); free flight keeps the caller's substeps. Also the step's free-flight
-/// travel bound when a contact point could touch (`None`: far from the surface).
+/// travel bound when a contact point could touch (`None`: far from the surface). `g` is the
+/// gravity at the centre of mass.
 fn contact_substeps(
     state: &LanderState,
     params: &LanderParams,
     terrain: &dyn Terrain,
+    g: &Vector3<f64>,
     dt_s: f64,
     requested: u32,
 ) -> (u32, Option<f64>) {
@@ -149,10 +152,7 @@ fn contact_substeps(
     let reach = params.reach_m() + BROAD_MARGIN_M;
     let v = state.vel_m_s.norm() + state.omega_body_rad_s.norm() * params.reach_m();
     let w = terrain.spin().norm();
-    let a = terrain.gravity(&state.pos_m).accel.norm()
-        + params.thruster.thrust_n / params.dry_mass_kg
-        + w * w * state.pos_m.coords.norm()
-        + 2.0 * w * v;
+    let a = g.norm() + params.thruster.thrust_n / params.dry_mass_kg + w * w * state.pos_m.coords.norm() + 2.0 * w * v;
     let travel = v * dt_s + a * dt_s * dt_s;
     let free = terrain.probe(&state.pos_m, reach + travel).is_none_or(|s| s.distance_m > reach + travel);
     if free {
@@ -237,7 +237,8 @@ impl Working {
         self.g
     }
 
-    fn load(state: &LanderState, params: &LanderParams, terrain: &dyn Terrain, h: f64) -> Working {
+    /// The working variables at the start of a step; `g` is the gravity at the centre of mass.
+    fn load(state: &LanderState, params: &LanderParams, terrain: &dyn Terrain, g: Vector3<f64>, h: f64) -> Working {
         let spin = terrain.spin();
         let i_s = params.body_inertia_kg_m2;
         let i_r = params.wheel_inertia_kg_m2();
@@ -257,7 +258,7 @@ impl Working {
             i_r,
             free_substeps: 0,
             g_at: state.pos_m,
-            g: terrain.gravity(&state.pos_m).accel,
+            g,
             points_body: std::array::from_fn(|i| params.contact_point_body_m(i)),
             reach: params.reach_m(),
             hull_reach: 0.5 * params.cube_side_m * 3f64.sqrt(),
