@@ -48,6 +48,7 @@ pub fn point_contact(
 
 /// [`point_contact`] given the point's probe (`terrain.probe(p_m, margin)`, or an equal answer
 /// from a local plane) and its velocity.
+#[inline]
 pub(crate) fn point_contact_probed(
     probe: Option<SurfaceProbe>,
     params: &ContactParams,

@@ -79,6 +79,7 @@ pub struct LocalPlane {
 
 impl LocalPlane {
     /// Signed distance from `p` to the plane, m (positive on the normal's side).
+    #[inline]
     pub fn distance_m(&self, p: &Point3<f64>) -> f64 {
         (p - self.point).dot(&self.normal)
     }
@@ -86,6 +87,7 @@ impl LocalPlane {
     /// What [`Terrain::probe`] answers at `p` for a point of the ball the plane was given for:
     /// the plane's signed distance, normal and projected point; `None` when `p` is outside and
     /// farther than `max_dist_m`.
+    #[inline]
     pub fn probe(&self, p: &Point3<f64>, max_dist_m: f64) -> Option<SurfaceProbe> {
         let d = self.distance_m(p);
         (d <= 0.0 || d <= max_dist_m).then(|| SurfaceProbe {
