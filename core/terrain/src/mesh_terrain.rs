@@ -269,12 +269,15 @@ impl MeshTerrain {
         if !(centre.coords.iter().all(|x| x.is_finite()) && radius_m.is_finite() && radius_m >= 0.0) {
             return None;
         }
+        // The nearest listed triangle and the distance of the next nearest (one pass).
         let listed = self.band.listed_near(centre)?;
-        let (mut best, mut best_d) = (u32::MAX, f64::INFINITY);
+        let (mut best, mut best_d, mut second_d) = (u32::MAX, f64::INFINITY, f64::INFINITY);
         for &t in listed {
             let d = self.band.triangle(t).distance_to_local_point(centre, false);
             if d < best_d {
-                (best, best_d) = (t, d);
+                (best, best_d, second_d) = (t, d, best_d);
+            } else if d < second_d {
+                second_d = d;
             }
         }
         let tri = self.band.triangle(best);
@@ -292,10 +295,9 @@ impl MeshTerrain {
                 return None;
             }
         }
-        for &t in listed {
-            if t != best && self.band.triangle(t).distance_to_local_point(centre, false) <= reach {
-                return None;
-            }
+        // Every other listed triangle farther than `reach`.
+        if second_d <= reach {
+            return None;
         }
         Some((plane, d0))
     }
