@@ -140,6 +140,32 @@ fn ten_metre_hop_at_1e_4_and_30_mnm_matches_eq7() {
     assert!((d / e - 1.0).abs() <= 0.05, "{d} vs {e}");
 }
 
+/// Eq (7) assumes a rigid pin at the front spikes. A short, strong brake pulse loads the
+/// compliant spikes like a partly elastic impact, which throws the lander further than the pin
+/// would (default contact, k = 5000 N/m and c = 10 N s/m: +6 % at 100 mN m, +20 % at 300 mN m).
+/// On stiff regolith (k = 20000 N/m and c = 60 N s/m, normal and tangential, the substep then
+/// shrinks to 0.45 ms automatically) the pin is nearly rigid and every brake from 30 to 300 mN m
+/// matches eq (7) within the 5 % (measured -0.4 %, +1.3 %, +4.8 %); with mu = 0.5 the
+/// spikes still slip and the hop falls short.
+fn stiff_regolith() -> LanderParams {
+    let mut p = LanderParams::default();
+    p.contact.normal_stiffness_n_m = 20000.0;
+    p.contact.normal_damping_n_s_m = 60.0;
+    p.contact.tangential_stiffness_n_m = 20000.0;
+    p.contact.tangential_damping_n_s_m = 60.0;
+    p
+}
+
+#[test]
+fn on_stiff_regolith_brakes_from_30_to_300_mnm_match_eq7() {
+    for brake in [0.03, 0.1, 0.3] {
+        let (d, e, _) = case_with(stiff_regolith(), 1.0, 1.0, brake, 1e-3);
+        assert!((d / e - 1.0).abs() <= 0.05, "brake {brake} N m: {d} vs {e}");
+    }
+    let (d, e, _) = case_with(stiff_regolith(), 0.5, 5.0, 0.1, 1e-3);
+    assert!(d < 0.9 * e, "mu = 0.5, 100 mN m: {d} vs {e}");
+}
+
 /// Spikes of 0.03586 m put the pivot at the paper's l = 0.1 m: then eta = 7.86e-3 and eq (5) gives
 /// the paper's 384 / 859 / 1215 rpm for 1 / 5 / 10 m (READING-NOTES table); the 10 m hop at
 /// 1215 rpm and 30 mN m matches eq (7) (9.24 m) within 5 %.
