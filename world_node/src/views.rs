@@ -43,8 +43,8 @@ pub fn tf(world: &World, stamp_ns: u64) -> TFMessage {
         .map(|(i, b)| {
             let transform = match world.rigid() {
                 Some(r) => {
-                    let s = r.body_state(i);
-                    Transform { translation: v3(s.position_m), rotation: quat(&s) }
+                    let (p, q) = r.pose_map(i);
+                    Transform { translation: v3(p), rotation: Quaternion { x: q.i, y: q.j, z: q.k, w: q.w } }
                 }
                 None => Transform {
                     translation: Vector3 { x: b.position_m[0], y: b.position_m[1], z: 0.0 },
@@ -93,12 +93,6 @@ pub fn imu(id: LanderId, s: &BodyState, stamp_ns: u64) -> Imu {
 pub fn status(world: &World, i: usize, stamp_ns: u64) -> Option<LanderStatus> {
     let r = world.rigid()?;
     let (st, log) = (&r.states[i], &r.logs[i]);
-    let mut contacts = 0u8;
-    for (k, sp) in log.report.spikes.iter().enumerate() {
-        if sp.touching {
-            contacts |= 1 << k;
-        }
-    }
     Some(LanderStatus {
         header: header(stamp_ns),
         lander_id: i as u16,
@@ -108,7 +102,7 @@ pub fn status(world: &World, i: usize, stamp_ns: u64) -> Option<LanderStatus> {
         thrust_s: log.actuation.thrust_s,
         propellant_kg: st.propellant_kg,
         mass_kg: st.mass_kg(&r.params),
-        contacts,
+        contacts: log.contact_mask(),
         sliding: log.report.contacts_sliding > 0,
         at_rest: r.at_rest(i),
         propellant_used_kg: log.propellant_used_kg,

@@ -160,6 +160,13 @@ pub struct LanderLog {
     pub airborne: bool,
 }
 
+impl LanderLog {
+    /// Bit i set: spike i touched the ground at the end of the last step.
+    pub fn contact_mask(&self) -> u8 {
+        self.report.spikes.iter().enumerate().filter(|(_, sp)| sp.touching).fold(0u8, |m, (k, _)| m | (1 << k))
+    }
+}
+
 /// Every lander's rigid body and the terrain they stand on.
 #[derive(Clone, Debug)]
 pub struct RigidWorld {
@@ -168,6 +175,8 @@ pub struct RigidWorld {
     pub states: Vec<LanderState>,
     pub logs: Vec<LanderLog>,
     substeps: u32,
+    /// Rotation taking terrain vectors to map vectors (the site chart's axes).
+    map_from_terrain: UnitQuaternion<f64>,
 }
 
 impl RigidWorld {
@@ -198,29 +207,30 @@ impl RigidWorld {
             states.push(state);
         }
         let logs = vec![LanderLog::default(); states.len()];
-        Ok(RigidWorld { setup, params, states, logs, substeps: s.dynamics.substeps })
+        let map_from_terrain = UnitQuaternion::from_rotation_matrix(&setup.site.terrain_from_map()).inverse();
+        Ok(RigidWorld { setup, params, states, logs, substeps: s.dynamics.substeps, map_from_terrain })
     }
 
-    /// Rotation taking map vectors to terrain vectors.
-    fn terrain_from_map(&self) -> UnitQuaternion<f64> {
-        UnitQuaternion::from_rotation_matrix(&self.setup.site.terrain_from_map())
+    /// Lander `i`'s pose in `map`: position (x, y on the chart, height along up) and attitude
+    /// `map_from_body`.
+    pub fn pose_map(&self, i: usize) -> ([f64; 3], UnitQuaternion<f64>) {
+        let st = &self.states[i];
+        let (xy, h) = self.setup.site.to_map(&st.pos_m);
+        ([xy[0], xy[1], h], self.map_from_terrain * st.terrain_from_body)
     }
 
     /// What lander `i`'s sensors and onboard model tell it (map frame).
     pub fn body_state(&self, i: usize) -> BodyState {
         let st = &self.states[i];
         let log = &self.logs[i];
-        let map_from_terrain = self.terrain_from_map().inverse();
-        let (xy, h) = self.setup.site.to_map(&st.pos_m);
+        let map_from_terrain = self.map_from_terrain;
+        let (position_m, q) = self.pose_map(i);
         let v = map_from_terrain * st.vel_m_s;
-        let q = map_from_terrain * st.terrain_from_body;
-        let g = map_from_terrain * self.setup.terrain.effective_gravity(&st.pos_m);
-        let mut contacts = 0u8;
-        for (k, sp) in log.report.spikes.iter().enumerate() {
-            if sp.touching {
-                contacts |= 1 << k;
-            }
-        }
+        // one gravity evaluation for the onboard model's local field and escape speed
+        let terrain = self.setup.terrain.as_ref();
+        let gravity = terrain.gravity(&st.pos_m);
+        let w = terrain.spin();
+        let g = map_from_terrain * (gravity.accel - w.cross(&w.cross(&st.pos_m.coords)));
         let gyro = if log.report.substeps_run == 0 && !log.report.asleep {
             // before the first step: the rate relative to the terrain plus its spin
             st.omega_body_rad_s + st.terrain_from_body.inverse() * self.setup.terrain.spin()
@@ -228,7 +238,7 @@ impl RigidWorld {
             log.report.gyro_body_rad_s
         };
         BodyState {
-            position_m: [xy[0], xy[1], h],
+            position_m,
             velocity_m_s: [v.x, v.y, v.z],
             attitude_xyzw: [q.i, q.j, q.k, q.w],
             angular_velocity_rad_s: gyro.into(),
@@ -236,28 +246,16 @@ impl RigidWorld {
             wheel_speed_rad_s: st.wheel_speed_rad_s,
             propellant_kg: st.propellant_kg,
             mass_kg: st.mass_kg(&self.params),
-            contacts,
+            contacts: log.contact_mask(),
             gravity_m_s2: [g.x, g.y, g.z],
-            escape_speed_m_s: self.escape_speed_m_s(&st.pos_m),
+            escape_speed_m_s: escape_speed_m_s(terrain, &st.pos_m, gravity.potential),
         }
-    }
-
-    /// Local escape speed relative to the rotating surface, m/s: `sqrt(2 U)` less the speed the
-    /// spin already gives (the most it can help); 1000 m/s on a flat plate (no escape).
-    pub fn escape_speed_m_s(&self, p: &Point3<f64>) -> f64 {
-        let t = self.setup.terrain.as_ref();
-        if t.bounds().is_none() {
-            return 1000.0;
-        }
-        let u = t.gravity(p).potential.max(0.0);
-        let spin_speed = t.spin().cross(&p.coords).norm();
-        ((2.0 * u).sqrt() - spin_speed).max(0.0)
     }
 
     /// Lander `i` projected on the map plane (for radio, metrics and the planar fields).
     pub fn planar_view(&self, i: usize) -> Body {
         let st = &self.states[i];
-        let map_from_terrain = self.terrain_from_map().inverse();
+        let map_from_terrain = self.map_from_terrain;
         let (xy, _) = self.setup.site.to_map(&st.pos_m);
         let v = map_from_terrain * st.vel_m_s;
         let x_axis = map_from_terrain * (st.terrain_from_body * Vector3::x());
@@ -277,6 +275,17 @@ impl RigidWorld {
             .zip(acts.par_iter())
             .for_each(|((st, log), act)| advance_one(st, log, act, params, terrain, dt_s, substeps));
     }
+}
+
+/// Local escape speed relative to the rotating surface at `p` where the potential is `u`, m/s:
+/// `sqrt(2 U)` less the speed the spin already gives (the most it can help); 1000 m/s on an
+/// unbounded (flat) terrain, which nothing escapes.
+fn escape_speed_m_s(t: &dyn Terrain, p: &Point3<f64>, u: f64) -> f64 {
+    if t.bounds().is_none() {
+        return 1000.0;
+    }
+    let spin_speed = t.spin().cross(&p.coords).norm();
+    ((2.0 * u.max(0.0)).sqrt() - spin_speed).max(0.0)
 }
 
 /// One lander's step (see [`RigidWorld::advance`]).
