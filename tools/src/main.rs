@@ -16,6 +16,7 @@
 
 mod gravity;
 mod info;
+mod nsga2;
 mod plot;
 mod report;
 mod resim;
@@ -99,6 +100,24 @@ enum Command {
         /// report the differences.
         #[arg(long, requires = "lander")]
         with: Option<PathBuf>,
+    },
+    /// NSGA-II alone on a test problem with a known front (pymoo's default real-coded
+    /// configuration: SBX eta 15 p 0.9, polynomial mutation eta 20 p 1/n, duplicates eliminated).
+    Nsga2 {
+        #[arg(long, value_enum)]
+        problem: nsga2::TestProblem,
+        #[arg(long, default_value_t = 100)]
+        population: usize,
+        #[arg(long, default_value_t = 200)]
+        generations: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads for the evaluations (default: all cores); results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Write the final first front here as CSV (`f1,f2[,f3]`).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Run a scenario with the in-process twin (same cores as the distributed run).
     Sim {
@@ -198,6 +217,19 @@ fn twin(s: &Scenario, path: &Path) -> hopswarm_sim::Sim {
     hopswarm_sim::Sim::with_world(
         hopswarm_terrain_io::load_world(s, path).unwrap_or_else(|e| bad_input(format!("{e:#}"))),
     )
+}
+
+/// Run `f` on a rayon pool of `threads` workers (default: the global pool, one per core).
+fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> T {
+    match threads {
+        None => f(),
+        Some(0) => bad_input("--threads 0: at least one thread is needed"),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap_or_else(|e| bad_input(format!("--threads {n}: {e}")))
+            .install(f),
+    }
 }
 
 fn main() -> anyhow::Result<()> {
@@ -335,6 +367,21 @@ fn main() -> anyhow::Result<()> {
                 }
                 None => print!("{text}"),
             }
+        }
+        Command::Nsga2 { problem, population, generations, seed, threads, out: csv } => {
+            let outcome = with_threads(threads, || nsga2::run(problem, population, generations, seed))
+                .unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            if let Some(path) = &csv {
+                nsga2::write_front(path, &outcome.front)?;
+            }
+            out(&format!(
+                "{}: population {population}, {generations} generations, {} evaluations in {:.3} s; \
+                 hypervolume {:.6} (reference point 1.1)\n",
+                format!("{problem:?}").to_lowercase(),
+                outcome.evaluations,
+                outcome.seconds,
+                nsga2::hv(&outcome.front)
+            ));
         }
         Command::Sim { file, overrides, metrics_csv, repeat } => {
             let s = load(&file, &overrides);
