@@ -71,6 +71,7 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
     // events. The node subscribes to its tick and nothing else.
 
     let mut lander = Onboard::new(id, &scenario);
+    let killed = hopswarm_scenario::faults::killed_landers(&scenario);
     let first_wait = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
     let idle = Duration::from_secs(scenario.lockstep.idle_timeout_s);
     let mut stream = Box::pin(ticks.async_stream());
@@ -116,6 +117,14 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
         }
         if args.crash_at_step.is_some_and(|s| tick.step >= s) {
             std::process::exit(3);
+        }
+        if hopswarm_scenario::faults::is_killed(&scenario, &killed, id, tick.step) {
+            tracing::warn!(
+                "lander {id}: failing at step {} as the scenario's [faults] say (kill_fraction {}); exiting",
+                tick.step,
+                scenario.faults.kill_fraction
+            );
+            break Ok(());
         }
         let mut action = lander.step(&tick);
         if args.nan_from_step.is_some_and(|s| tick.step >= s) {

@@ -14,6 +14,7 @@
 //!
 //! Exit codes: 0 success, 1 runtime failure, 2 bad input (a one-line message on stderr).
 
+mod evolve;
 mod gravity;
 mod info;
 mod nsga2;
@@ -119,6 +120,49 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// The paper's design search (Sec. 7): NSGA-II over N, D, C_cov, C_com on the in-process
+    /// twin; writes per-generation CSVs, the Pareto fronts, the best design as a scenario and
+    /// a human-versus-evolved table into --out.
+    Evolve {
+        #[command(flatten)]
+        search: SearchArgs,
+        #[arg(long, default_value_t = 50)]
+        population: usize,
+        #[arg(long, default_value_t = 40)]
+        generations: usize,
+        /// Probability that a pair of parents is crossed.
+        #[arg(long, default_value_t = 0.8)]
+        crossover: f64,
+        /// Probability that a child gets one random bit flipped.
+        #[arg(long, default_value_t = 0.2)]
+        mutation: f64,
+        #[arg(long, value_enum, default_value = "single-point")]
+        crossover_kind: CrossoverKind,
+        /// Independent runs; run r evaluates on scenario seed SEED + r.
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Held-out seeds (SEED+1000 onwards) on which the best design is compared with the
+        /// human one.
+        #[arg(long, default_value_t = 10)]
+        compare_seeds: u64,
+        /// Output folder (default: runs/evolve-YYYYmmdd-HHMMSS).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Score designs (the landers, degree and force constants of scenario files) against the
+    /// human design on the same seeds, as a markdown table.
+    Score {
+        /// Scenario files whose designs are scored (their other keys are ignored).
+        #[arg(required = true)]
+        designs: Vec<PathBuf>,
+        #[command(flatten)]
+        search: SearchArgs,
+        /// Seeds, e.g. 1001-1010 or 1,2,3.
+        #[arg(long, default_value = "1001-1010")]
+        seeds: String,
+    },
     /// Run a scenario with the in-process twin (same cores as the distributed run).
     Sim {
         file: PathBuf,
@@ -131,6 +175,62 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         repeat: u32,
     },
+}
+
+/// What the design search evaluates on (shared by `evolve` and `score`).
+#[derive(Args, Clone, Debug)]
+struct SearchArgs {
+    /// Base scenario; the human design is its landers, degree and force constants (default:
+    /// the built-in paper coverage scenario, scenarios/coverage.toml: 40 landers, D 3).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Dynamics model of the evaluations.
+    #[arg(long, value_enum, default_value = "planar")]
+    model: ModelArg,
+    /// Fraction of the landers killed in every evaluation.
+    #[arg(long, default_value_t = 0.1)]
+    kill_fraction: f64,
+    /// Step at which they are killed (before the swarm settles).
+    #[arg(long, default_value_t = 20)]
+    kill_step: u64,
+    /// D_req of the degree objective D_n = mean degree / D_req.
+    #[arg(long, default_value_t = 3.0)]
+    degree_required: f64,
+    /// The energy E_n compares with the 40-lander reference's: the whole swarm's, or per lander.
+    #[arg(long, value_enum, default_value = "swarm")]
+    energy: EnergyArg,
+    /// Worker threads (default: all cores); results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum EnergyArg {
+    Swarm,
+    PerLander,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum ModelArg {
+    #[value(name = "planar")]
+    Planar,
+    #[value(name = "rigid_body")]
+    RigidBody,
+}
+
+impl ModelArg {
+    fn name(self) -> &'static str {
+        match self {
+            ModelArg::Planar => "planar",
+            ModelArg::RigidBody => "rigid_body",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum CrossoverKind {
+    SinglePoint,
+    Uniform,
 }
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -217,6 +317,84 @@ fn twin(s: &Scenario, path: &Path) -> hopswarm_sim::Sim {
     hopswarm_sim::Sim::with_world(
         hopswarm_terrain_io::load_world(s, path).unwrap_or_else(|e| bad_input(format!("{e:#}"))),
     )
+}
+
+/// The base scenario of a design search and its terrain (loaded once for all evaluations).
+fn search_base(a: &SearchArgs) -> (Scenario, hopswarm_terrain_io::TerrainSource) {
+    let (mut s, path) = match &a.scenario {
+        Some(p) => (load(p, &OverrideArgs::default()), p.clone()),
+        None => (
+            Scenario::from_toml(evolve::BUILTIN_SCENARIO, "scenarios/coverage.toml (built in)")
+                .unwrap_or_else(|e| bad_input(e)),
+            PathBuf::from("scenarios/coverage.toml"),
+        ),
+    };
+    s.dynamics.model = match a.model {
+        ModelArg::Planar => hopswarm_scenario::Model::Planar,
+        ModelArg::RigidBody => hopswarm_scenario::Model::RigidBody,
+    };
+    if !(0.0..=1.0).contains(&a.kill_fraction) {
+        bad_input(format!("--kill-fraction {} is out of range (allowed: 0 <= x <= 1)", a.kill_fraction));
+    }
+    if a.kill_step >= s.steps {
+        bad_input(format!(
+            "--kill-step {} is out of range (allowed: 0..{}, before the last step)",
+            a.kill_step, s.steps
+        ));
+    }
+    if !(a.degree_required.is_finite() && a.degree_required > 0.0 && a.degree_required <= 127.0) {
+        bad_input(format!("--degree-required {} is out of range (allowed: 0 < x <= 127)", a.degree_required));
+    }
+    let terrain = hopswarm_terrain_io::TerrainSource::load(&s, &path).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+    (s, terrain)
+}
+
+fn search_config(a: &SearchArgs) -> hopswarm_design::EvolveConfig {
+    hopswarm_design::EvolveConfig {
+        kill_fraction: a.kill_fraction,
+        kill_step: a.kill_step,
+        degree_required: a.degree_required,
+        energy: match a.energy {
+            EnergyArg::Swarm => hopswarm_design::EnergyMeasure::Swarm,
+            EnergyArg::PerLander => hopswarm_design::EnergyMeasure::PerLander,
+        },
+        ..hopswarm_design::EvolveConfig::paper()
+    }
+}
+
+/// `A-B` (inclusive) or `a,b,c`.
+fn parse_seeds(text: &str) -> Result<Vec<u64>, String> {
+    let seeds: Vec<u64> = if let Some((a, b)) = text.split_once('-') {
+        let (a, b) =
+            (a.trim().parse::<u64>().map_err(|e| e.to_string())?, b.trim().parse::<u64>().map_err(|e| e.to_string())?);
+        if b < a || b - a >= 100_000 {
+            return Err("expected A-B with A <= B and at most 100000 seeds".into());
+        }
+        (a..=b).collect()
+    } else {
+        text.split(',').map(|t| t.trim().parse::<u64>().map_err(|e| e.to_string())).collect::<Result<_, _>>()?
+    };
+    if seeds.is_empty() {
+        return Err("no seeds".into());
+    }
+    Ok(seeds)
+}
+
+/// The current UTC time as YYYYmmdd-HHMMSS.
+fn utc_stamp() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+    let (days, rem) = ((secs / 86_400) as i64, secs % 86_400);
+    // civil from days (Howard Hinnant's algorithm)
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}{m:02}{d:02}-{:02}{:02}{:02}", rem / 3600, rem % 3600 / 60, rem % 60)
 }
 
 /// Run `f` on a rayon pool of `threads` workers (default: the global pool, one per core).
@@ -382,6 +560,123 @@ fn main() -> anyhow::Result<()> {
                 outcome.seconds,
                 nsga2::hv(&outcome.front)
             ));
+        }
+        Command::Evolve {
+            search,
+            population,
+            generations,
+            crossover,
+            mutation,
+            crossover_kind,
+            runs,
+            seed,
+            compare_seeds,
+            out: dir,
+        } => {
+            for (flag, v) in [("--crossover", crossover), ("--mutation", mutation)] {
+                if !(0.0..=1.0).contains(&v) {
+                    bad_input(format!("{flag} {v} is out of range (allowed: 0 <= x <= 1, a probability)"));
+                }
+            }
+            if population < 2 {
+                bad_input(format!("--population {population} is out of range (allowed: >= 2)"));
+            }
+            if runs == 0 {
+                bad_input("--runs 0 is out of range (allowed: >= 1)");
+            }
+            let (base, terrain) = search_base(&search);
+            let mut cfg = search_config(&search);
+            cfg.population = population;
+            cfg.generations = generations;
+            cfg.crossover_prob = crossover;
+            cfg.mutation_prob = mutation;
+            cfg.crossover = match crossover_kind {
+                CrossoverKind::SinglePoint => hopswarm_evolve::BinaryCrossover::SinglePoint,
+                CrossoverKind::Uniform => hopswarm_evolve::BinaryCrossover::Uniform,
+            };
+            cfg.runs = runs;
+            cfg.seed = seed;
+            let dir = dir.unwrap_or_else(|| PathBuf::from(format!("runs/evolve-{}", utc_stamp())));
+            std::fs::create_dir_all(&dir)
+                .unwrap_or_else(|e| bad_input(format!("{}: cannot create the output folder: {e}", dir.display())));
+            let human = hopswarm_design::Design::of(&base);
+            let total = (runs * population * (generations + 1)) as u64;
+            let bar = indicatif::ProgressBar::new(total);
+            if std::io::stderr().is_terminal() {
+                bar.set_style(
+                    indicatif::ProgressStyle::with_template(
+                        "evolve {bar:40} {pos}/{len} evaluations, {per_sec}, eta {eta}",
+                    )
+                    .expect("template"),
+                );
+            } else {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+            }
+            eprintln!(
+                "hopswarm evolve: {runs} runs x population {population} x {generations} generations \
+                 ({total} evaluations, {} model, {} threads) into {}",
+                search.model.name(),
+                search.threads.unwrap_or_else(rayon::current_num_threads),
+                dir.display()
+            );
+            let t0 = Instant::now();
+            let outcome = with_threads(search.threads, || evolve::run(&base, &human, &cfg, &terrain, Some(&bar)))
+                .unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            let wall = t0.elapsed().as_secs_f64();
+            bar.finish_and_clear();
+            evolve::write_outputs(&dir, &base, &cfg, &outcome)?;
+            let best = outcome.best().clone();
+            let seeds: Vec<u64> = (0..compare_seeds).map(|k| seed + 1000 + k).collect();
+            let named = vec![("human".to_string(), human), ("evolved".to_string(), best.design)];
+            let table = with_threads(search.threads, || evolve::compare(&base, &human, &named, &seeds, &cfg, &terrain))
+                .unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            let evaluations: u64 = outcome.runs.iter().map(|r| r.history.last().map_or(0, |g| g.evaluations)).sum();
+            let md = format!(
+                "Human versus evolved design on held-out seeds {}..={} ({} % killed at step {}, D_req {}):\n\n{table}",
+                seed + 1000,
+                seed + 999 + compare_seeds,
+                cfg.kill_fraction * 100.0,
+                cfg.kill_step,
+                cfg.degree_required
+            );
+            std::fs::write(dir.join("comparison.md"), &md)?;
+            let summary = serde_json::json!({
+                "runs": runs, "population": population, "generations": generations,
+                "crossover": crossover, "mutation": mutation, "seed": seed,
+                "model": search.model.name(), "threads": search.threads.unwrap_or_else(rayon::current_num_threads),
+                "evaluations": evaluations, "wall_s": wall, "evaluations_per_s": evaluations as f64 / wall,
+                "best": {"genome": best.genome.to_string(), "landers": best.design.landers,
+                         "required_degree": best.design.degree, "c_cov": best.design.c_cov, "c_com": best.design.c_com,
+                         "area": best.fitness.area, "degree": best.fitness.degree, "time": best.fitness.time,
+                         "energy": best.fitness.energy, "overall": best.overall},
+            });
+            std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&summary)? + "\n")?;
+            out(&format!(
+                "evolve: {evaluations} evaluations in {wall:.1} s ({:.0} evaluations/s)\n\
+                 best design: {} (genome {}), eq (18) {:.4} mean over seeds {}..={}\n\n{md}\n\
+                 files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json}}\n",
+                evaluations as f64 / wall,
+                best.design,
+                best.genome,
+                best.overall,
+                seed,
+                seed + runs as u64 - 1,
+                dir.display()
+            ));
+        }
+        Command::Score { designs, search, seeds } => {
+            let seeds = parse_seeds(&seeds).unwrap_or_else(|e| bad_input(format!("--seeds {seeds}: {e}")));
+            let (base, terrain) = search_base(&search);
+            let cfg = search_config(&search);
+            let human = hopswarm_design::Design::of(&base);
+            let mut named = vec![("human".to_string(), human)];
+            for f in &designs {
+                let s = load(f, &OverrideArgs::default());
+                named.push((f.display().to_string(), hopswarm_design::Design::of(&s)));
+            }
+            let table = with_threads(search.threads, || evolve::compare(&base, &human, &named, &seeds, &cfg, &terrain))
+                .unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            out(&table);
         }
         Command::Sim { file, overrides, metrics_csv, repeat } => {
             let s = load(&file, &overrides);

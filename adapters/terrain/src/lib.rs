@@ -50,24 +50,54 @@ pub fn load_mesh(s: &Scenario, scenario_path: &Path) -> anyhow::Result<Option<Me
     }
 }
 
+/// What a rigid-body terrain is built from, loaded once: the mesh and its gravity field. Many
+/// scenarios that share the terrain (an optimiser's evaluations) build their worlds from it.
+#[derive(Clone)]
+pub struct TerrainSource {
+    mesh: Option<Mesh>,
+    field: Option<Arc<dyn GravityField>>,
+}
+
+impl TerrainSource {
+    /// Load the mesh of `s` (read from `scenario_path`) and, with `terrain.fast_gravity`, its
+    /// fast field from the cache (built and cached on first use).
+    pub fn load(s: &Scenario, scenario_path: &Path) -> anyhow::Result<TerrainSource> {
+        let file = scenario_path.display().to_string();
+        let mesh = load_mesh(s, scenario_path)?;
+        let field: Option<Arc<dyn GravityField>> = match (&mesh, s.terrain.fast_gravity) {
+            (Some(mesh), true) => {
+                let poly = Polyhedron::with_codata_g(mesh, s.terrain.density_kg_m3)
+                    .with_context(|| format!("{file}: terrain gravity"))?;
+                let (field, outcome) =
+                    hopswarm_fieldcache::load_or_build_with_outcome(&poly, mesh, &FastFieldParams::default(), None)
+                        .with_context(|| format!("{file}: fast gravity field"))?;
+                tracing::debug!(?outcome, "fast gravity field");
+                Some(Arc::new(field))
+            }
+            _ => None,
+        };
+        Ok(TerrainSource { mesh, field })
+    }
+
+    /// The terrain and site frame of `s` (its own seeded boulders) on this source.
+    pub fn setup(&self, s: &Scenario, file: &str) -> Result<RigidSetup, hopswarm_scenario::ScenarioError> {
+        let layout = Layout::generate(s, file)?;
+        hopswarm_world::build_terrain(s, file, &layout.obstacles, self.mesh.clone(), self.field.clone())
+    }
+
+    /// The world of `s` on this source, whatever its model.
+    pub fn world(&self, s: &Scenario, file: &str) -> Result<hopswarm_world::World, hopswarm_scenario::ScenarioError> {
+        match s.dynamics.model {
+            Model::Planar => hopswarm_world::World::new(s, file),
+            Model::RigidBody => hopswarm_world::World::with_terrain(s, file, self.setup(s, file)?),
+        }
+    }
+}
+
 /// The terrain and site frame of rigid-body scenario `s`, read from `scenario_path`.
 pub fn load_setup(s: &Scenario, scenario_path: &Path) -> anyhow::Result<RigidSetup> {
     let file = scenario_path.display().to_string();
-    let mesh = load_mesh(s, scenario_path)?;
-    let field: Option<Arc<dyn GravityField>> = match (&mesh, s.terrain.fast_gravity) {
-        (Some(mesh), true) => {
-            let poly = Polyhedron::with_codata_g(mesh, s.terrain.density_kg_m3)
-                .with_context(|| format!("{file}: terrain gravity"))?;
-            let (field, outcome) =
-                hopswarm_fieldcache::load_or_build_with_outcome(&poly, mesh, &FastFieldParams::default(), None)
-                    .with_context(|| format!("{file}: fast gravity field"))?;
-            tracing::debug!(?outcome, "fast gravity field");
-            Some(Arc::new(field))
-        }
-        _ => None,
-    };
-    let layout = Layout::generate(s, &file)?;
-    let setup = hopswarm_world::build_terrain(s, &file, &layout.obstacles, mesh, field)?;
+    let setup = TerrainSource::load(s, scenario_path)?.setup(s, &file)?;
     tracing::info!(terrain = %setup.description, "terrain loaded");
     Ok(setup)
 }

@@ -12,6 +12,7 @@
 //! the centre of the target area unless the file says otherwise; time in seconds (sim time is
 //! kept as integer nanoseconds downstream).
 
+pub mod faults;
 pub mod layout;
 pub mod seeds;
 mod spec;
@@ -73,6 +74,12 @@ impl Scenario {
         if let Some(s) = overrides.seed {
             self.seed = s;
         }
+        validate::validate(&self, file)?;
+        Ok(self)
+    }
+
+    /// Re-validate after changing fields in code; `file` names the scenario in errors.
+    pub fn validated(self, file: &str) -> Result<Scenario, ScenarioError> {
         validate::validate(&self, file)?;
         Ok(self)
     }

@@ -56,6 +56,9 @@ pub struct Scenario {
     pub telemetry: Telemetry,
     #[serde(default)]
     pub metrics: Metrics,
+    /// Injected failures (the paper kills 10 % of the landers in every evaluation).
+    #[serde(default)]
+    pub faults: Faults,
 }
 
 /// Which dynamics model the world integrates.
@@ -467,6 +470,18 @@ impl Default for Metrics {
     fn default() -> Self {
         Metrics { coverage_rows: 1000, settle_displacement_m: 0.01 }
     }
+}
+
+/// Injected failures, the same in the in-process twin and the distributed run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Faults {
+    /// Fraction of the landers that fail at `kill_step` (rounded to the nearest count, halves
+    /// up), chosen at random from the seed's `Faults` stream: they stop answering (the lander
+    /// process exits), and the world counts them lost after `lockstep.lost_after_missed` steps.
+    pub kill_fraction: f64,
+    /// The step at which those landers fail.
+    pub kill_step: u64,
 }
 
 fn d_seed() -> u64 {

@@ -146,6 +146,10 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
 
     c.i("metrics.coverage_rows", s.metrics.coverage_rows.into(), 10, 1_000_000)?;
     c.f("metrics.settle_displacement_m", s.metrics.settle_displacement_m, 0.0, 1e3, true)?;
+    c.f("faults.kill_fraction", s.faults.kill_fraction, 0.0, 1.0, true)?;
+    if s.faults.kill_step >= s.steps {
+        return Err(c.err("faults.kill_step", s.faults.kill_step, &format!("0..{} (before the last step)", s.steps)));
+    }
     Ok(())
 }
 

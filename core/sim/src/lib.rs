@@ -20,6 +20,8 @@ pub struct Sim {
     mothership: Mothership,
     /// `silenced[i]`: lander i no longer answers (a failed lander, for fault studies).
     silenced: Vec<bool>,
+    /// The landers the scenario's `[faults]` kill at `faults.kill_step`, ascending.
+    killed: Vec<LanderId>,
 }
 
 impl Sim {
@@ -37,7 +39,8 @@ impl Sim {
         let scenario = world.scenario().clone();
         let landers = (0..scenario.landers).map(|id| Onboard::new(id, &scenario)).collect();
         let mothership = Mothership::new(scenario_goal(&scenario), scenario.mission.issue_step);
-        Sim { world, landers, mothership, silenced: vec![false; usize::from(scenario.landers)] }
+        let killed = hopswarm_scenario::faults::killed_landers(&scenario);
+        Sim { world, landers, mothership, silenced: vec![false; usize::from(scenario.landers)], killed }
     }
 
     /// Lander `id`'s onboard software.
@@ -47,6 +50,10 @@ impl Sim {
 
     pub fn world(&self) -> &World {
         &self.world
+    }
+    /// Ground-truth metrics of the current state.
+    pub fn metrics(&mut self) -> SwarmMetrics {
+        self.world.metrics()
     }
     pub fn mothership(&self) -> &Mothership {
         &self.mothership
@@ -87,7 +94,9 @@ impl Sim {
         let mut answers: Vec<Option<LanderAction>> = vec![None; n];
         for id in self.world.expected_landers() {
             let i = usize::from(id);
-            if self.silenced[i] {
+            if self.silenced[i]
+                || hopswarm_scenario::faults::is_killed(self.world.scenario(), &self.killed, id, self.world.step())
+            {
                 continue;
             }
             let tick = self.world.lander_tick(id);

@@ -203,6 +203,15 @@ impl World {
     pub fn is_done(&self) -> bool {
         self.step >= self.scenario.steps
     }
+    /// Landers still active (not lost).
+    pub fn active_count(&self) -> usize {
+        self.standing.iter().filter(|s| **s == Standing::Active).count()
+    }
+    /// Active landers that were settled in the last step (moved less than
+    /// `metrics.settle_displacement_m`; rigid body: at rest).
+    pub fn settled_count(&self) -> usize {
+        usize::from(self.last_settled)
+    }
     pub fn lander_count(&self) -> usize {
         self.bodies.len()
     }

@@ -1,0 +1,28 @@
+//! The paper's swarm design problem (Sec. 7) with the reading of READING-NOTES sections 1-2.
+//!
+//! - [`Design`]: the 19-bit genotype (N 7 bits, D 3 bits, C_cov 4 bits, C_com 5 bits;
+//!   C_obs = C_cov) and its value ranges ([`Design::decode`]);
+//! - [`measure`] runs a design on the in-process twin (the same cores as the distributed run)
+//!   and [`Fitness::of`] turns the measurement into the four objectives, each in [0, 1] and
+//!   maximised: coverage A_n (union of sensing discs), degree D_n = clip(mean degree / D_req),
+//!   settling time T_n = clip(2 - t / t40) and energy E_n = clip(2 - e / e40) against the
+//!   40-lander human design measured on the same seed ([`Reference`]; e is the swarm's energy
+//!   by default, [`EnergyMeasure`]); eq (18) weighs them
+//!   0.5 / 0.25 / 0.125 / 0.125 ([`Fitness::overall`]);
+//! - [`evolve`]: the paper's protocol: independent NSGA-II runs over the four objectives (eq 18
+//!   only reports and picks the best), each on its own seed, every evaluation killing a seeded
+//!   10 % of the landers before they settle.
+//!
+//! No I/O: the caller supplies the base scenario, a world factory (the planar model needs
+//! nothing; the rigid-body model needs its terrain) and a progress callback.
+
+mod genotype;
+mod objectives;
+mod search;
+
+pub use genotype::{Design, C_COM_STEP, C_COV_STEP, GENOME_BITS, MIN_LANDERS};
+pub use objectives::{measure, EnergyMeasure, Fitness, Measurement, Reference, SETTLE_BAND, TRAJECTORY_ROWS, WEIGHTS};
+pub use search::{
+    evolve, score, Candidate, DesignProblem, EvolveConfig, EvolveOutcome, GenerationStats, Progress, RunOutcome,
+    WorldFactory,
+};

@@ -1,0 +1,196 @@
+//! One evaluation: run a scenario on the twin, measure, normalise (paper eqs 14-18 as
+//! READING-NOTES section 2 reads them).
+
+use hopswarm_metrics::{CoverageGrid, CoverageScratch, Disc, Rect};
+use hopswarm_sim::Sim;
+use hopswarm_world::{Standing, World};
+
+/// eq (18): weights of A_n, D_n, T_n, E_n in the overall fitness.
+pub const WEIGHTS: [f64; 4] = [0.5, 0.25, 0.125, 0.125];
+
+/// What one run of a design measured.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measurement {
+    /// Landers deployed.
+    pub landers: u16,
+    /// Landers still active at the end (the killed ones are lost).
+    pub live: u16,
+    /// Coverage of the free target area by the union of the live landers' sensing discs, 0..1.
+    pub coverage: f64,
+    /// Mean number of live neighbours within R_c, over the live landers.
+    pub mean_degree: f64,
+    pub min_degree: u16,
+    pub components: u16,
+    /// Settling time t: steps until the coverage stays within [`SETTLE_BAND`] of its final
+    /// value (1 if it always was).
+    pub settle_steps: u64,
+    /// The swarm's cumulative energy, J (planar: the work of the commanded forces; rigid
+    /// body: wheel energy and jet kinetic energy).
+    pub energy_j: f64,
+    /// `energy_j` divided by the landers deployed, J.
+    pub energy_per_lander_j: f64,
+    /// Hops (planar: lander-steps with motion), all landers.
+    pub hops: u64,
+}
+
+/// Coverage band of the settling time: the swarm has settled once its coverage stays within
+/// this (a fraction of the free area) of its final value.
+pub const SETTLE_BAND: f64 = 0.01;
+/// Scanlines of the per-step coverage used for the settling time (the final coverage uses the
+/// scenario's `metrics.coverage_rows`); its error, about 1e-3, is well inside [`SETTLE_BAND`].
+pub const TRAJECTORY_ROWS: usize = 200;
+
+/// Run `world` (fresh, at step 0) to the end on the twin; the measurement.
+///
+/// The settling time is the paper's "time step required for maximum coverage" (Sec. 7) read
+/// as a settling time: the landers of the virtual-force planner never stop dithering by a
+/// few centimetres, so "doesn't move further" is judged on the coverage, which does settle.
+pub fn measure(world: World) -> Measurement {
+    let grid = {
+        let area = world.area();
+        let discs: Vec<Disc> =
+            world.obstacles().iter().map(|o| Disc { center: o.center_m, radius: o.radius_m }).collect();
+        CoverageGrid::new(Rect { min: area.min_m, max: area.max_m }, &discs, TRAJECTORY_ROWS)
+    };
+    let sensing = world.scenario().sensing.sensing_range_m;
+    let mut scratch = CoverageScratch::default();
+    let mut sim = Sim::with_world(world);
+    let mut trajectory = Vec::with_capacity(sim.world().scenario().steps as usize);
+    let mut live = Vec::new();
+    while !sim.is_done() {
+        sim.step_fast();
+        let w = sim.world();
+        live.clear();
+        live.extend(
+            w.bodies().iter().zip(w.standing()).filter(|(_, s)| **s == Standing::Active).map(|(b, _)| b.position_m),
+        );
+        trajectory.push(grid.coverage_with(&mut scratch, &live, sensing).fraction);
+    }
+    let last = trajectory.last().copied().unwrap_or(0.0);
+    let settled_from = trajectory.iter().rposition(|c| (c - last).abs() > SETTLE_BAND).map_or(0, |k| k + 1);
+    let landers = sim.world().lander_count() as u16;
+    let m = sim.metrics();
+    Measurement {
+        landers,
+        live: m.landers_live,
+        coverage: m.coverage,
+        mean_degree: m.mean_degree,
+        min_degree: m.min_degree,
+        components: m.components,
+        settle_steps: settled_from as u64 + 1,
+        energy_j: m.cumulative_energy_j,
+        energy_per_lander_j: m.cumulative_energy_j / f64::from(landers.max(1)),
+        hops: m.hops,
+    }
+}
+
+/// Which energy the objective E_n compares with the reference's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EnergyMeasure {
+    /// The whole swarm's energy against the 40-lander swarm's ("the time required and energy
+    /// dissipated by a 40-lander swarm", Sec. 7): more landers cost more.
+    Swarm,
+    /// Energy per lander ("the average energy consumed by each lander", Sec. 7).
+    PerLander,
+}
+
+impl EnergyMeasure {
+    pub fn of(self, m: &Measurement) -> f64 {
+        match self {
+            EnergyMeasure::Swarm => m.energy_j,
+            EnergyMeasure::PerLander => m.energy_per_lander_j,
+        }
+    }
+}
+
+/// The reference values t40 and e40: the 40-lander human design measured on the same seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reference {
+    pub t40_steps: f64,
+    pub e40_j: f64,
+    pub energy: EnergyMeasure,
+}
+
+impl Reference {
+    /// From the human design's measurement; a zero reference (a swarm that never moved) is
+    /// raised to one step and 1e-12 J so the ratios stay finite.
+    pub fn from(m: &Measurement, energy: EnergyMeasure) -> Reference {
+        Reference { t40_steps: (m.settle_steps as f64).max(1.0), e40_j: energy.of(m).max(1e-12), energy }
+    }
+}
+
+/// The four normalised objectives, each in [0, 1], 1 best.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fitness {
+    /// A_n: coverage of the free area by the union of sensing discs (eq 13-14 as redefined).
+    pub area: f64,
+    /// D_n = clip(mean degree / D_req, 0, 1) (eq 15, clipped).
+    pub degree: f64,
+    /// T_n = clip(2 - t / t40, 0, 1) (eq 16, clipped).
+    pub time: f64,
+    /// E_n = clip(2 - e / e40, 0, 1) (eq 17, clipped).
+    pub energy: f64,
+}
+
+impl Fitness {
+    /// Normalise `m` against `r`; `degree_required` is D_req, the mission's required mean
+    /// degree (not the design's own D, which would let a design set its own bar).
+    pub fn of(m: &Measurement, r: &Reference, degree_required: f64) -> Fitness {
+        let clip = |v: f64| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+        Fitness {
+            area: clip(m.coverage),
+            degree: clip(m.mean_degree / degree_required),
+            time: clip(2.0 - m.settle_steps as f64 / r.t40_steps),
+            energy: clip(2.0 - r.energy.of(m) / r.e40_j),
+        }
+    }
+
+    /// The objectives as an array in the order A_n, D_n, T_n, E_n.
+    pub fn as_array(&self) -> [f64; 4] {
+        [self.area, self.degree, self.time, self.energy]
+    }
+
+    /// eq (18): 0.5 A_n + 0.25 D_n + 0.125 T_n + 0.125 E_n.
+    pub fn overall(&self) -> f64 {
+        self.as_array().iter().zip(WEIGHTS).map(|(v, w)| v * w).sum()
+    }
+
+    /// The component-wise mean of several fitnesses.
+    pub fn mean(all: &[Fitness]) -> Fitness {
+        let n = all.len().max(1) as f64;
+        let sum = |f: fn(&Fitness) -> f64| all.iter().map(f).sum::<f64>() / n;
+        Fitness { area: sum(|f| f.area), degree: sum(|f| f.degree), time: sum(|f| f.time), energy: sum(|f| f.energy) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn m(coverage: f64, degree: f64, t: u64, e: f64) -> Measurement {
+        Measurement {
+            landers: 40,
+            live: 36,
+            coverage,
+            mean_degree: degree,
+            min_degree: 1,
+            components: 1,
+            settle_steps: t,
+            energy_j: 40.0 * e,
+            energy_per_lander_j: e,
+            hops: 0,
+        }
+    }
+
+    #[test]
+    fn normalisation_clips_as_the_reading_notes_say() {
+        let r = Reference { t40_steps: 100.0, e40_j: 2.0, energy: EnergyMeasure::PerLander };
+        let f = Fitness::of(&m(0.6, 4.5, 150, 1.0), &r, 3.0);
+        assert_eq!(f, Fitness { area: 0.6, degree: 1.0, time: 0.5, energy: 1.0 });
+        assert!((f.overall() - (0.3 + 0.25 + 0.0625 + 0.125)).abs() < 1e-15);
+        let slow = Fitness::of(&m(0.6, 1.5, 250, 5.0), &r, 3.0);
+        assert_eq!((slow.degree, slow.time, slow.energy), (0.5, 0.0, 0.0));
+        let swarm = Reference { energy: EnergyMeasure::Swarm, e40_j: 80.0, ..r };
+        assert_eq!(Fitness::of(&m(0.6, 4.5, 150, 3.0), &swarm, 3.0).energy, 0.5);
+    }
+}
