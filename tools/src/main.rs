@@ -131,10 +131,10 @@ enum Command {
         #[arg(long, default_value_t = 40)]
         generations: usize,
         /// Probability that a pair of parents is crossed.
-        #[arg(long, default_value_t = 0.8)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.8)]
         crossover: f64,
         /// Probability that a child gets one random bit flipped.
-        #[arg(long, default_value_t = 0.2)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0.2)]
         mutation: f64,
         #[arg(long, value_enum, default_value = "single-point")]
         crossover_kind: CrossoverKind,
@@ -184,17 +184,18 @@ struct SearchArgs {
     /// the built-in paper coverage scenario, scenarios/coverage.toml: 40 landers, D 3).
     #[arg(long)]
     scenario: Option<PathBuf>,
-    /// Dynamics model of the evaluations.
-    #[arg(long, value_enum, default_value = "planar")]
-    model: ModelArg,
+    /// Dynamics model of the evaluations: planar (eq 12) or rigid_body (the full physics, on
+    /// the base scenario's terrain).
+    #[arg(long, default_value = "planar")]
+    model: String,
     /// Fraction of the landers killed in every evaluation.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
     kill_fraction: f64,
     /// Step at which they are killed (before the swarm settles).
     #[arg(long, default_value_t = 20)]
     kill_step: u64,
     /// D_req of the degree objective D_n = mean degree / D_req.
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 3.0)]
     degree_required: f64,
     /// The energy E_n compares with the 40-lander reference's: the whole swarm's, or per lander.
     #[arg(long, value_enum, default_value = "swarm")]
@@ -208,23 +209,6 @@ struct SearchArgs {
 enum EnergyArg {
     Swarm,
     PerLander,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-enum ModelArg {
-    #[value(name = "planar")]
-    Planar,
-    #[value(name = "rigid_body")]
-    RigidBody,
-}
-
-impl ModelArg {
-    fn name(self) -> &'static str {
-        match self {
-            ModelArg::Planar => "planar",
-            ModelArg::RigidBody => "rigid_body",
-        }
-    }
 }
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -329,9 +313,10 @@ fn search_base(a: &SearchArgs) -> (Scenario, hopswarm_terrain_io::TerrainSource)
             PathBuf::from("scenarios/coverage.toml"),
         ),
     };
-    s.dynamics.model = match a.model {
-        ModelArg::Planar => hopswarm_scenario::Model::Planar,
-        ModelArg::RigidBody => hopswarm_scenario::Model::RigidBody,
+    s.dynamics.model = match a.model.as_str() {
+        "planar" => hopswarm_scenario::Model::Planar,
+        "rigid_body" => hopswarm_scenario::Model::RigidBody,
+        other => bad_input(format!("--model {other:?} is not a model (allowed: planar, rigid_body)")),
     };
     if !(0.0..=1.0).contains(&a.kill_fraction) {
         bad_input(format!("--kill-fraction {} is out of range (allowed: 0 <= x <= 1)", a.kill_fraction));
@@ -615,7 +600,7 @@ fn main() -> anyhow::Result<()> {
             eprintln!(
                 "hopswarm evolve: {runs} runs x population {population} x {generations} generations \
                  ({total} evaluations, {} model, {} threads) into {}",
-                search.model.name(),
+                search.model,
                 search.threads.unwrap_or_else(rayon::current_num_threads),
                 dir.display()
             );
@@ -643,7 +628,7 @@ fn main() -> anyhow::Result<()> {
             let summary = serde_json::json!({
                 "runs": runs, "population": population, "generations": generations,
                 "crossover": crossover, "mutation": mutation, "seed": seed,
-                "model": search.model.name(), "threads": search.threads.unwrap_or_else(rayon::current_num_threads),
+                "model": search.model, "threads": search.threads.unwrap_or_else(rayon::current_num_threads),
                 "evaluations": evaluations, "wall_s": wall, "evaluations_per_s": evaluations as f64 / wall,
                 "best": {"genome": best.genome.to_string(), "landers": best.design.landers,
                          "required_degree": best.design.degree, "c_cov": best.design.c_cov, "c_com": best.design.c_com,

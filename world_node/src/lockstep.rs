@@ -401,6 +401,10 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
             "steps_per_s": rate,
             "recorded_messages": messages,
             "lost": world.lost_landers(),
+            "lost_at": world.standing().iter().enumerate().filter_map(|(i, st)| match st {
+                hopswarm_world::Standing::Lost { at_step } => Some(serde_json::json!({"id": i, "step": at_step})),
+                hopswarm_world::Standing::Active => None,
+            }).collect::<Vec<_>>(),
             "unresponsive_answers": counters.unresponsive,
             "rejected_total": counters.rejected_total(),
             "rejected_non_finite": counters.rejected_non_finite,

@@ -1,0 +1,162 @@
+//! `hopswarm evolve` and `hopswarm score` end to end (issue 4's acceptance):
+//!
+//! - the paper's protocol with the defaults (5 runs x population 50 x 40 generations, crossover
+//!   0.8, mutation 0.2, 10 % killed per evaluation) writes its CSVs, the Pareto fronts and the
+//!   best design as a scenario, and the best design's eq (18) fitness beats the human design's
+//!   (40 landers, D 3) on the same held-out seeds;
+//! - same seed, same files, with 1 thread and with 2;
+//! - the best design's scenario runs as a real distributed swarm, with its 10 % kills, bit for
+//!   bit like the in-process twin (`hopswarm resim`);
+//! - bad input exits 2 with one line.
+
+use hopswarm_scenario::Scenario;
+use hopswarm_tests::{bin, domain_for, launch, summary};
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn hopswarm(args: &[&str]) -> Output {
+    Command::new(bin("hopswarm")).args(args).output().expect("hopswarm runs")
+}
+
+fn evolve(dir: &Path, extra: &[&str]) -> String {
+    let mut args = vec!["evolve", "--out", dir.to_str().unwrap()];
+    args.extend(extra);
+    let out = hopswarm(&args);
+    assert!(out.status.success(), "evolve failed: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// eq (18) of the `human` and `evolved` rows of a comparison table.
+fn overall(table: &str, design: &str) -> f64 {
+    let row = table.lines().find(|l| l.starts_with(&format!("| {design} |"))).expect("a row per design");
+    let cell = row.split('|').nth(10).unwrap().trim().trim_matches('*');
+    cell.parse().unwrap()
+}
+
+#[test]
+fn the_paper_protocol_runs_with_the_defaults_and_beats_the_human_design() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("evo");
+    let stdout = evolve(&dir, &[]);
+    for f in ["generations.csv", "generations_by_run.csv", "pareto.csv", "finalists.csv", "best.toml", "summary.json"] {
+        assert!(dir.join(f).exists(), "{f} missing");
+    }
+    // generation 0..=40, one row each, the run mean
+    let gens = std::fs::read_to_string(dir.join("generations.csv")).unwrap();
+    assert_eq!(gens.lines().count(), 1 + 41);
+    assert!(gens.starts_with("generation,evaluations,best_area,best_degree,best_time,best_energy,best_overall"));
+    let by_run = std::fs::read_to_string(dir.join("generations_by_run.csv")).unwrap();
+    assert_eq!(by_run.lines().count(), 1 + 5 * 41);
+    // the mean best eq (18) never falls (elitism keeps the fronts; eq 18's best can only move
+    // within the front, so check the overall trend: last >= first)
+    let col = |line: &str, k: usize| line.split(',').nth(k).unwrap().parse::<f64>().unwrap();
+    let first = col(gens.lines().nth(1).unwrap(), 6);
+    let last = col(gens.lines().last().unwrap(), 6);
+    assert!(last >= first, "best eq (18) fell from {first} to {last}");
+    // the final fronts: 19-bit genomes, objectives in [0, 1]
+    let pareto = std::fs::read_to_string(dir.join("pareto.csv")).unwrap();
+    for line in pareto.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f[2].len(), 19, "{line}");
+        for v in &f[7..12] {
+            let v: f64 = v.parse().unwrap();
+            assert!((0.0..=1.0).contains(&v), "{line}");
+        }
+    }
+    // the best design is a valid scenario with the protocol's kills
+    let best = std::fs::read_to_string(dir.join("best.toml")).unwrap();
+    let s = Scenario::from_toml(&best, "best.toml").unwrap();
+    assert_eq!((s.faults.kill_fraction, s.faults.kill_step), (0.1, 20));
+    assert_eq!(s.planner.c_obs, s.planner.c_cov);
+    // the human design loses on the same held-out seeds
+    let table = std::fs::read_to_string(dir.join("comparison.md")).unwrap();
+    let (human, evolved) = (overall(&table, "human"), overall(&table, "evolved"));
+    assert!(evolved > human, "evolved {evolved} <= human {human}:\n{table}");
+    let sum: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(sum["evaluations"], 5 * 50 * 41);
+    eprintln!(
+        "paper protocol: {} evaluations in {:.1} s ({:.0}/s); found N {} D {}; eq (18) evolved {evolved} vs human {human}",
+        sum["evaluations"],
+        sum["wall_s"].as_f64().unwrap(),
+        sum["evaluations_per_s"].as_f64().unwrap(),
+        s.landers,
+        s.planner.degree
+    );
+    assert!(stdout.contains("best design: N "));
+}
+
+#[test]
+fn same_seed_same_files_with_one_thread_and_with_two() {
+    let tmp = tempfile::tempdir().unwrap();
+    let small = ["--runs", "2", "--population", "12", "--generations", "5", "--seed", "7", "--compare-seeds", "2"];
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    evolve(&a, &[&small[..], &["--threads", "1"]].concat());
+    evolve(&b, &[&small[..], &["--threads", "2"]].concat());
+    for f in ["generations.csv", "generations_by_run.csv", "pareto.csv", "finalists.csv", "best.toml", "comparison.md"]
+    {
+        let (x, y) = (std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap());
+        assert!(x == y, "{f} differs between 1 and 2 threads");
+    }
+    // another seed searches differently
+    let c = tmp.path().join("c");
+    evolve(&c, &[&small[..6], &["--seed", "8", "--compare-seeds", "2"]].concat());
+    assert_ne!(
+        std::fs::read(a.join("generations_by_run.csv")).unwrap(),
+        std::fs::read(c.join("generations_by_run.csv")).unwrap()
+    );
+}
+
+#[test]
+fn an_evolved_design_runs_distributed_with_its_kills_bit_for_bit() {
+    // a best.toml as `evolve` writes it (10 % killed at step 20), on 20 landers and 60 steps to
+    // keep the process count within the CI machine
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("evo");
+    evolve(&dir, &["--runs", "1", "--population", "8", "--generations", "2", "--compare-seeds", "1"]);
+    let run = tmp.path().join("run");
+    let out = launch(&dir.join("best.toml"), domain_for("evolve_best"), &run, &["--landers", "20", "--steps", "60"]);
+    assert!(out.status.success(), "swarm.sh failed: {}", String::from_utf8_lossy(&out.stderr));
+    let resolved = Scenario::from_toml(&std::fs::read_to_string(run.join("scenario.toml")).unwrap(), "s").unwrap();
+    let killed = hopswarm_scenario::faults::killed_landers(&resolved);
+    assert_eq!(killed.len(), 2, "10 % of 20");
+    // the killed landers are lost after lockstep.lost_after_missed missed steps
+    let sum = summary(&run);
+    let lost: Vec<u64> = sum["lost_at"].as_array().unwrap().iter().map(|v| v["id"].as_u64().unwrap()).collect();
+    assert_eq!(lost, killed.iter().map(|&k| u64::from(k)).collect::<Vec<_>>(), "{sum}");
+    for l in sum["lost_at"].as_array().unwrap() {
+        assert_eq!(l["step"].as_u64().unwrap(), 20 + u64::from(resolved.lockstep.lost_after_missed) - 1, "{sum}");
+    }
+    let resim = hopswarm(&["resim", run.join("run.mcap").to_str().unwrap()]);
+    assert!(resim.status.success(), "{}", String::from_utf8_lossy(&resim.stderr));
+    assert!(String::from_utf8_lossy(&resim.stdout).contains("identical, bit for bit"));
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out_dir = tmp.path().join("x");
+    let o = out_dir.to_str().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["evolve", "--out", o, "--crossover", "1.5"], "--crossover 1.5 is out of range (allowed: 0 <= x <= 1"),
+        (&["evolve", "--out", o, "--mutation", "-0.2"], "--mutation -0.2 is out of range"),
+        (&["evolve", "--out", o, "--population", "0"], "--population 0 is out of range (allowed: >= 2)"),
+        (&["evolve", "--out", o, "--runs", "0"], "--runs 0 is out of range"),
+        (
+            &["evolve", "--out", o, "--model", "newtonian"],
+            "--model \"newtonian\" is not a model (allowed: planar, rigid_body)",
+        ),
+        (&["evolve", "--out", o, "--kill-fraction", "2"], "--kill-fraction 2 is out of range"),
+        (&["evolve", "--out", o, "--kill-step", "500"], "--kill-step 500 is out of range (allowed: 0..200"),
+        (&["score", "scenarios/coverage.toml", "--seeds", "9-3"], "--seeds 9-3: expected A-B with A <= B"),
+        (&["score", "nowhere.toml"], "nowhere.toml: cannot read scenario"),
+    ];
+    for (args, want) in cases {
+        let out = Command::new(bin("hopswarm")).args(*args).current_dir(hopswarm_tests::root()).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    assert!(!out_dir.exists(), "nothing written on bad input");
+}
