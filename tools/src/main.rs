@@ -68,9 +68,11 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Pictures of recordings (PNG): `positions` (Figs 15, 17) or `coverage` (Fig 16).
+    /// Pictures (PNG): `positions` (Figs 15, 17) or `coverage` (Fig 16) of recordings, or
+    /// `evolution` (Figs 18-19) of `hopswarm evolve`'s generations.csv.
     Plot {
-        /// One recording (`positions`) or several (`coverage`, one line each).
+        /// One recording (`positions`), several (`coverage`, one line each), or one
+        /// generations.csv (`evolution`).
         #[arg(required = true)]
         files: Vec<PathBuf>,
         #[arg(long, value_enum)]
@@ -227,6 +229,7 @@ enum Units {
 enum PlotKind {
     Positions,
     Coverage,
+    Evolution,
 }
 
 #[derive(Subcommand)]
@@ -432,6 +435,14 @@ fn main() -> anyhow::Result<()> {
                 .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)))
                 .filter(|&(w, h)| (200..=8000).contains(&w) && (200..=8000).contains(&h))
                 .unwrap_or_else(|| bad_input(format!("--size {size}: expected WIDTHxHEIGHT, each 200..=8000")));
+            if let PlotKind::Evolution = kind {
+                if files.len() != 1 {
+                    bad_input("--kind evolution takes exactly one generations.csv");
+                }
+                plot::evolution(&files[0], &png, (w, h)).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+                out(&format!("{}\n", png.display()));
+                return Ok(());
+            }
             let runs: Vec<plot::Run> =
                 files.iter().map(|f| plot::load(f).unwrap_or_else(|e| bad_input(format!("{e:#}")))).collect();
             match kind {
@@ -444,6 +455,7 @@ fn main() -> anyhow::Result<()> {
                     plot::positions(&runs[0], &steps, &png, (w, h)).unwrap_or_else(|e| bad_input(format!("{e:#}")));
                 }
                 PlotKind::Coverage => plot::coverage(&runs, &png, (w, h))?,
+                PlotKind::Evolution => unreachable!("handled above"),
             }
             out(&format!("{}\n", png.display()));
         }
@@ -610,6 +622,7 @@ fn main() -> anyhow::Result<()> {
             let wall = t0.elapsed().as_secs_f64();
             bar.finish_and_clear();
             evolve::write_outputs(&dir, &base, &cfg, &outcome)?;
+            plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
             let best = outcome.best().clone();
             let seeds: Vec<u64> = (0..compare_seeds).map(|k| seed + 1000 + k).collect();
             let named = vec![("human".to_string(), human), ("evolved".to_string(), best.design)];
@@ -639,7 +652,7 @@ fn main() -> anyhow::Result<()> {
             out(&format!(
                 "evolve: {evaluations} evaluations in {wall:.1} s ({:.0} evaluations/s)\n\
                  best design: {} (genome {}), eq (18) {:.4} mean over seeds {}..={}\n\n{md}\n\
-                 files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json}}\n",
+                 files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json,evolution.png}}\n",
                 evaluations as f64 / wall,
                 best.design,
                 best.genome,

@@ -161,3 +161,79 @@ pub fn coverage(runs: &[Run], out: &Path, size: (u32, u32)) -> anyhow::Result<()
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// Figs 18-19 style, from `hopswarm evolve`'s `generations.csv` (means over the runs): left,
+/// the component fitnesses A_n, D_n, T_n, E_n of each generation's best design (by eq 18);
+/// right, eq (18) of the best design and the population's mean.
+pub fn evolution(csv: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(csv).map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", csv.display()))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |name: &str| {
+        header.iter().position(|h| *h == name).ok_or_else(|| {
+            anyhow::anyhow!("{}: no column `{name}` (expected the generations.csv of hopswarm evolve)", csv.display())
+        })
+    };
+    let names = ["best_area", "best_degree", "best_time", "best_energy", "best_overall", "mean_overall"];
+    let idx: Vec<usize> = names.iter().map(|n| col(n)).collect::<Result<_, _>>()?;
+    let gen_col = col("generation")?;
+    let mut rows: Vec<(f64, Vec<f64>)> = Vec::new();
+    for (k, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |i: usize| {
+            f.get(i)
+                .and_then(|v| v.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| anyhow::anyhow!("{}: line {}: column {} is not a number", csv.display(), k + 2, i + 1))
+        };
+        rows.push((num(gen_col)?, idx.iter().map(|&i| num(i)).collect::<Result<_, _>>()?));
+    }
+    if rows.is_empty() {
+        anyhow::bail!("{}: no generations", csv.display());
+    }
+    let last = rows.last().map_or(1.0, |r| r.0).max(1.0);
+    let root = BitMapBackend::new(out, size).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (left, right) = root.split_horizontally(size.0 / 2);
+    let panels = [
+        (
+            left,
+            "Component fitness of the best design (Fig 18)",
+            vec![(0, "A_n coverage"), (1, "D_n degree"), (2, "T_n settling time"), (3, "E_n energy")],
+        ),
+        (right, "Overall fitness, eq (18) (Fig 19)", vec![(4, "best"), (5, "population mean")]),
+    ];
+    for (area, title, series) in panels {
+        let mut chart = ChartBuilder::on(&area)
+            .caption(title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(44)
+            .build_cartesian_2d(0.0..last, 0.0..1.05)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("generation")
+            .y_desc("fitness (mean over runs)")
+            .light_line_style(WHITE)
+            .draw()
+            .map_err(err)?;
+        for (i, (k, label)) in series.into_iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            chart
+                .draw_series(LineSeries::new(rows.iter().map(|(g, v)| (*g, v[k])), color.stroke_width(2)))
+                .map_err(err)?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
