@@ -1,7 +1,10 @@
 //! Planar dynamics: eq (12), `m r'' + mu r' = F`, integrated exactly over a step with the
 //! force held constant, then contacts with walls, obstacles and other landers resolved so that
-//! nothing interpenetrates.
+//! nothing interpenetrates (lander pairs in (i, j > i) order, each applied in place, then each
+//! body against the obstacles in index order and the walls; see [`resolve_contacts_with`] for
+//! how the pairs are found without examining all of them).
 
+use crate::grid::CellGrid;
 use hopswarm_proto::{Area, V2};
 use hopswarm_scenario::layout::ObstacleDisc;
 
@@ -41,36 +44,53 @@ pub fn integrate_planar(b: &mut Body, f_n: V2, mass_kg: f64, damping: f64, dt_s:
 
 /// Push bodies out of each other, out of obstacles and back inside the walls, removing the
 /// velocity component into whatever they touched. Pairs are processed in id order, so the
-/// result is deterministic.
+/// result is deterministic. Allocates its scratch; see [`resolve_contacts_with`] to reuse it.
 pub fn resolve_contacts(bodies: &mut [Body], obstacles: &[ObstacleDisc], area: &Area, radius_m: f64) {
-    let n = bodies.len();
+    resolve_contacts_with(&mut ContactScratch::default(), bodies, obstacles, area, radius_m);
+}
+
+/// Reusable buffers of [`resolve_contacts_with`] (their contents on entry do not matter).
+#[derive(Clone, Debug, Default)]
+pub struct ContactScratch {
+    grid: CellGrid,
+    before: Vec<Body>,
+    start_m: Vec<V2>,
+    pushed_m: Vec<f64>,
+    near: Vec<usize>,
+}
+
+/// Below this many bodies the lander pairs are all examined (same result, less set-up).
+const ALL_PAIRS_BELOW: usize = 32;
+
+/// [`resolve_contacts`], reusing `scratch`.
+///
+/// The lander-lander pass is the all-pairs loop in (i, j > i) order with every pair's contact
+/// applied in place as it is found. It only examines the pairs that a uniform grid of the
+/// positions at the start of the pass (cells of 3 lander diameters) puts in neighbouring cells:
+/// every other pair starts more than 3 diameters apart, and while no body has been pushed by
+/// more than half a diameter in total it is still more than 2 diameters apart when its turn
+/// comes, so the all-pairs loop would skip it too. Should a body be pushed further, the pass
+/// restarts from its start state with all pairs. Either way the result is that of the all-pairs
+/// loop, bit for bit.
+pub fn resolve_contacts_with(
+    scratch: &mut ContactScratch,
+    bodies: &mut [Body],
+    obstacles: &[ObstacleDisc],
+    area: &Area,
+    radius_m: f64,
+) {
     let min_gap = 2.0 * radius_m;
     if min_gap > 0.0 {
-        for i in 0..n {
-            for j in (i + 1)..n {
-                let d = [
-                    bodies[j].position_m[0] - bodies[i].position_m[0],
-                    bodies[j].position_m[1] - bodies[i].position_m[1],
-                ];
-                let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
-                if r >= min_gap {
-                    continue;
-                }
-                let u = if r > 1e-12 { [d[0] / r, d[1] / r] } else { [1.0, 0.0] };
-                let push = 0.5 * (min_gap - r);
-                for k in 0..2 {
-                    bodies[i].position_m[k] -= push * u[k];
-                    bodies[j].position_m[k] += push * u[k];
-                }
-                // equalise the normal velocity components (a perfectly inelastic contact)
-                let vi = bodies[i].velocity_m_s[0] * u[0] + bodies[i].velocity_m_s[1] * u[1];
-                let vj = bodies[j].velocity_m_s[0] * u[0] + bodies[j].velocity_m_s[1] * u[1];
-                if vi > vj {
-                    let mean = 0.5 * (vi + vj);
-                    for k in 0..2 {
-                        bodies[i].velocity_m_s[k] += (mean - vi) * u[k];
-                        bodies[j].velocity_m_s[k] += (mean - vj) * u[k];
-                    }
+        // sqrt is monotone, so a squared distance of at least `skip_d2` has a distance of at
+        // least `min_gap`: such pairs are skipped without taking the root
+        let mut skip_d2 = min_gap * min_gap;
+        while skip_d2.sqrt() < min_gap {
+            skip_d2 = skip_d2.next_up();
+        }
+        if !lander_pairs_near(scratch, bodies, min_gap, skip_d2) {
+            for i in 0..bodies.len() {
+                for j in (i + 1)..bodies.len() {
+                    lander_pair(bodies, i, j, min_gap, skip_d2);
                 }
             }
         }
@@ -102,5 +122,165 @@ pub fn resolve_contacts(bodies: &mut [Body], obstacles: &[ObstacleDisc], area: &
                 b.velocity_m_s[k] = b.velocity_m_s[k].min(0.0);
             }
         }
+    }
+}
+
+/// The lander-lander pass over the pairs in neighbouring grid cells (see
+/// [`resolve_contacts_with`]). Returns false, with `bodies` as on entry, when the all-pairs
+/// loop must run instead: few bodies, a non-finite position, coordinates so large that rounding
+/// could eat the margin, or a body pushed by more than half a diameter.
+fn lander_pairs_near(s: &mut ContactScratch, bodies: &mut [Body], min_gap: f64, skip_d2: f64) -> bool {
+    let n = bodies.len();
+    if n < ALL_PAIRS_BELOW {
+        return false;
+    }
+    s.start_m.clear();
+    s.start_m.extend(bodies.iter().map(|b| b.position_m));
+    // rounding in the updates is about 1e-16 of the coordinates: keep it far below the margin
+    if !s.start_m.iter().all(|p| p[0].abs().max(p[1].abs()) <= 1e9 * min_gap) {
+        return false;
+    }
+    if !s.grid.build(&s.start_m, 0..n, 3.0 * min_gap) {
+        return false;
+    }
+    s.before.clear();
+    s.before.extend_from_slice(bodies);
+    s.pushed_m.clear();
+    s.pushed_m.resize(n, 0.0);
+    let budget_m = 0.5 * min_gap;
+    for i in 0..n {
+        s.near.clear();
+        s.near.extend(s.grid.near(s.start_m[i]).filter(|&j| j > i));
+        s.near.sort_unstable();
+        for &j in &s.near {
+            let push = lander_pair(bodies, i, j, min_gap, skip_d2);
+            if push != 0.0 {
+                s.pushed_m[i] += push;
+                s.pushed_m[j] += push;
+                if s.pushed_m[i] > budget_m || s.pushed_m[j] > budget_m {
+                    bodies.copy_from_slice(&s.before);
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// The contact of bodies i < j, as the all-pairs loop applies it: push both apart to `min_gap`
+/// along the line of centres and equalise their normal velocities (a perfectly inelastic
+/// contact). Returns how far each was pushed (0 when they do not touch).
+#[inline]
+fn lander_pair(bodies: &mut [Body], i: usize, j: usize, min_gap: f64, skip_d2: f64) -> f64 {
+    let d = [bodies[j].position_m[0] - bodies[i].position_m[0], bodies[j].position_m[1] - bodies[i].position_m[1]];
+    let d2 = d[0] * d[0] + d[1] * d[1];
+    if d2 >= skip_d2 {
+        return 0.0;
+    }
+    let r = d2.sqrt();
+    if r >= min_gap {
+        return 0.0;
+    }
+    let u = if r > 1e-12 { [d[0] / r, d[1] / r] } else { [1.0, 0.0] };
+    let push = 0.5 * (min_gap - r);
+    for k in 0..2 {
+        bodies[i].position_m[k] -= push * u[k];
+        bodies[j].position_m[k] += push * u[k];
+    }
+    // equalise the normal velocity components (a perfectly inelastic contact)
+    let vi = bodies[i].velocity_m_s[0] * u[0] + bodies[i].velocity_m_s[1] * u[1];
+    let vj = bodies[j].velocity_m_s[0] * u[0] + bodies[j].velocity_m_s[1] * u[1];
+    if vi > vj {
+        let mean = 0.5 * (vi + vj);
+        for k in 0..2 {
+            bodies[i].velocity_m_s[k] += (mean - vi) * u[k];
+            bodies[j].velocity_m_s[k] += (mean - vj) * u[k];
+        }
+    }
+    push
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The lander-lander pass as first written: every pair, the root always taken.
+    fn reference_pairs(bodies: &mut [Body], radius_m: f64) {
+        let n = bodies.len();
+        let min_gap = 2.0 * radius_m;
+        for i in 0..n {
+            for j in (i + 1)..n {
+                let d = [
+                    bodies[j].position_m[0] - bodies[i].position_m[0],
+                    bodies[j].position_m[1] - bodies[i].position_m[1],
+                ];
+                let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                if r >= min_gap {
+                    continue;
+                }
+                let u = if r > 1e-12 { [d[0] / r, d[1] / r] } else { [1.0, 0.0] };
+                let push = 0.5 * (min_gap - r);
+                for k in 0..2 {
+                    bodies[i].position_m[k] -= push * u[k];
+                    bodies[j].position_m[k] += push * u[k];
+                }
+                let vi = bodies[i].velocity_m_s[0] * u[0] + bodies[i].velocity_m_s[1] * u[1];
+                let vj = bodies[j].velocity_m_s[0] * u[0] + bodies[j].velocity_m_s[1] * u[1];
+                if vi > vj {
+                    let mean = 0.5 * (vi + vj);
+                    for k in 0..2 {
+                        bodies[i].velocity_m_s[k] += (mean - vi) * u[k];
+                        bodies[j].velocity_m_s[k] += (mean - vj) * u[k];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Sparse swarms (grid pass), crowded ones (pushed past the budget: all pairs again) and
+    /// coincident or exactly touching landers all give the reference bits.
+    #[test]
+    fn grid_pass_equals_all_pairs() {
+        let mut state = 0xd1b5_4a32_d192_ed03u64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // a huge area: only the lander pairs act
+        let area = Area { min_m: [-1e6, -1e6], max_m: [1e6, 1e6] };
+        let mut scratch = ContactScratch::default();
+        let (mut grid_runs, mut touching) = (0, 0);
+        for round in 0..300 {
+            let n = 2 + round % 150;
+            let side = [30.0, 10.0, 3.0, 1.0][round % 4];
+            let radius = [0.1, 0.25][round % 2];
+            let mut bodies: Vec<Body> = (0..n)
+                .map(|_| Body {
+                    position_m: [side * rnd(), side * rnd()],
+                    velocity_m_s: [rnd() - 0.5, rnd() - 0.5],
+                    heading_rad: 0.0,
+                })
+                .collect();
+            if n > 4 {
+                bodies[3].position_m = bodies[1].position_m;
+                bodies[4].position_m = [bodies[2].position_m[0] + 2.0 * radius, bodies[2].position_m[1]];
+            }
+            let mut expect = bodies.clone();
+            reference_pairs(&mut expect, radius);
+            let mut probe = bodies.clone();
+            let mut skip_d2 = 4.0 * radius * radius;
+            while skip_d2.sqrt() < 2.0 * radius {
+                skip_d2 = skip_d2.next_up();
+            }
+            if lander_pairs_near(&mut scratch, &mut probe, 2.0 * radius, skip_d2) {
+                grid_runs += 1;
+                touching += usize::from(probe != bodies);
+            }
+            resolve_contacts_with(&mut scratch, &mut bodies, &[], &area, radius);
+            assert_eq!(bodies, expect, "round {round}: n {n} side {side}");
+        }
+        assert!(grid_runs > 50 && touching > 20, "grid pass used {grid_runs} times, {touching} with contacts");
     }
 }

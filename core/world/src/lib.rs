@@ -14,16 +14,17 @@
 //! Everything here is deterministic: no hash maps, no clocks, answers indexed by lander id.
 
 mod dynamics;
+mod grid;
 mod radio;
 pub mod rigid;
 
-pub use dynamics::{integrate_planar, resolve_contacts, Body};
+pub use dynamics::{integrate_planar, resolve_contacts, resolve_contacts_with, Body, ContactScratch};
 pub use rigid::{build_terrain, RigidSetup, RigidWorld};
 
 use hopswarm_metrics::{components, convex_hull_area, degrees, CoverageGrid, CoverageScratch, Disc, Rect};
 use hopswarm_proto::{
-    action_is_finite, Area, Beacon, LanderAction, LanderId, LanderReport, LanderTick, Mission, MissionGoal,
-    MothershipAction, MothershipTick,
+    action_is_finite, Actuation, Area, Beacon, LanderAction, LanderId, LanderReport, LanderTick, Mission, MissionGoal,
+    MothershipAction, MothershipTick, V2,
 };
 use hopswarm_scenario::layout::{Layout, ObstacleDisc};
 use hopswarm_scenario::{MissionKind, Model, Scenario, ScenarioError};
@@ -117,6 +118,21 @@ pub struct World {
     last_unresponsive: u16,
     /// The rigid-body model's bodies (`bodies` then holds their projection on the map plane).
     rigid: Option<RigidWorld>,
+    /// Buffers reused by every step (no state: their contents never outlive a step).
+    scratch_step: StepScratch,
+}
+
+/// Per-step buffers of [`World::advance_physics`], kept to avoid allocating every step.
+#[derive(Clone, Debug, Default)]
+struct StepScratch {
+    forces: Vec<V2>,
+    acts: Vec<Actuation>,
+    sent: Vec<(usize, Beacon)>,
+    reports: Vec<LanderReport>,
+    start: Vec<V2>,
+    receivers: Vec<usize>,
+    radio: grid::CellGrid,
+    contacts: ContactScratch,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -182,6 +198,7 @@ impl World {
             last_settled: n as u16,
             last_unresponsive: 0,
             rigid,
+            scratch_step: StepScratch::default(),
         })
     }
 
@@ -243,47 +260,82 @@ impl World {
 
     /// Landers counted lost, ascending.
     pub fn lost_landers(&self) -> Vec<LanderId> {
-        (0..self.bodies.len())
-            .filter(|&i| matches!(self.standing[i], Standing::Lost { .. }))
-            .map(|i| i as LanderId)
-            .collect()
+        self.lost_ids().collect()
+    }
+
+    fn lost_ids(&self) -> impl Iterator<Item = LanderId> + '_ {
+        self.standing.iter().enumerate().filter(|(_, s)| matches!(s, Standing::Lost { .. })).map(|(i, _)| i as LanderId)
     }
 
     /// The tick for lander `id` for the step in progress (`shutdown` once the run is done).
     pub fn lander_tick(&self, id: LanderId) -> LanderTick {
+        let mut tick = LanderTick {
+            step: 0,
+            time_ns: 0,
+            dt_ns: 0,
+            lander_id: id,
+            shutdown: false,
+            position_m: [0.0; 2],
+            velocity_m_s: [0.0; 2],
+            heading_rad: 0.0,
+            neighbours: Vec::new(),
+            ranges: Vec::new(),
+            mission: Mission::NONE,
+            body: None,
+        };
+        self.lander_tick_into(id, &mut tick);
+        tick
+    }
+
+    /// [`World::lander_tick`] written over `tick` (every field is set; its lists' capacity is
+    /// reused).
+    pub fn lander_tick_into(&self, id: LanderId, tick: &mut LanderTick) {
         let i = usize::from(id);
         let b = &self.bodies[i];
-        LanderTick {
-            step: self.step,
-            time_ns: self.time_ns(),
-            dt_ns: self.dt_ns,
-            lander_id: id,
-            shutdown: self.is_done(),
-            position_m: b.position_m,
-            velocity_m_s: b.velocity_m_s,
-            heading_rad: b.heading_rad,
-            neighbours: self.inbox[i].clone(),
-            ranges: radio::rangefinder(
-                b.position_m,
-                self.scenario.sensing.sensing_range_m,
-                &self.obstacles,
-                &self.area,
-            ),
-            mission: self.mission,
-            body: self.rigid.as_ref().map(|r| r.body_state(i)),
-        }
+        tick.step = self.step;
+        tick.time_ns = self.time_ns();
+        tick.dt_ns = self.dt_ns;
+        tick.lander_id = id;
+        tick.shutdown = self.is_done();
+        tick.position_m = b.position_m;
+        tick.velocity_m_s = b.velocity_m_s;
+        tick.heading_rad = b.heading_rad;
+        tick.neighbours.clone_from(&self.inbox[i]);
+        radio::rangefinder(
+            b.position_m,
+            self.scenario.sensing.sensing_range_m,
+            &self.obstacles,
+            &self.area,
+            &mut tick.ranges,
+        );
+        tick.mission = self.mission;
+        tick.body = self.rigid.as_ref().map(|r| r.body_state(i));
     }
 
     /// The tick for the mothership for the step in progress.
     pub fn mothership_tick(&self) -> MothershipTick {
-        MothershipTick {
-            step: self.step,
-            time_ns: self.time_ns(),
-            dt_ns: self.dt_ns,
-            shutdown: self.is_done(),
-            reports: self.ms_inbox.clone(),
-            lost_landers: self.lost_landers(),
-        }
+        let mut tick = MothershipTick {
+            step: 0,
+            time_ns: 0,
+            dt_ns: 0,
+            shutdown: false,
+            reports: Vec::new(),
+            lost_landers: Vec::new(),
+        };
+        self.mothership_tick_into(&mut tick);
+        tick
+    }
+
+    /// [`World::mothership_tick`] written over `tick` (every field is set; its lists' capacity
+    /// is reused).
+    pub fn mothership_tick_into(&self, tick: &mut MothershipTick) {
+        tick.step = self.step;
+        tick.time_ns = self.time_ns();
+        tick.dt_ns = self.dt_ns;
+        tick.shutdown = self.is_done();
+        tick.reports.clone_from(&self.ms_inbox);
+        tick.lost_landers.clear();
+        tick.lost_landers.extend(self.lost_ids());
     }
 
     /// Whether `action`, received on lander `from`'s action topic, may be applied this step.
@@ -338,10 +390,14 @@ impl World {
         let n = self.bodies.len();
         let mut unresponsive = Vec::new();
         let mut newly_lost = Vec::new();
-        let mut forces = vec![[0.0f64; 2]; n];
-        let mut acts = vec![hopswarm_proto::Actuation::default(); n];
-        let mut sent: Vec<(usize, Beacon)> = Vec::new();
-        let mut reports: Vec<LanderReport> = Vec::new();
+        let mut scratch = std::mem::take(&mut self.scratch_step);
+        let StepScratch { forces, acts, sent, reports, start, receivers, radio: radio_grid, contacts } = &mut scratch;
+        forces.clear();
+        forces.resize(n, [0.0; 2]);
+        acts.clear();
+        acts.resize(n, Actuation::default());
+        sent.clear();
+        reports.clear();
         for i in 0..n {
             if self.standing[i] != Standing::Active {
                 continue;
@@ -369,25 +425,28 @@ impl World {
 
         // Radio: beacons sent this step reach landers within R_c of the sender, judged on the
         // positions at transmission time (the start of the step); delivered next tick.
-        let start: Vec<[f64; 2]> = self.bodies.iter().map(|b| b.position_m).collect();
-        let receivers: Vec<usize> = (0..n).filter(|&i| self.standing[i] == Standing::Active).collect();
-        self.inbox = radio::route_beacons(&start, &sent, &receivers, self.scenario.radio.comm_range_m, n);
-        self.ms_inbox = reports;
+        start.clear();
+        start.extend(self.bodies.iter().map(|b| b.position_m));
+        receivers.clear();
+        receivers.extend((0..n).filter(|&i| self.standing[i] == Standing::Active));
+        let comm_range_m = self.scenario.radio.comm_range_m;
+        radio::route_beacons(&mut self.inbox, radio_grid, start, sent, receivers, comm_range_m, n);
+        std::mem::swap(&mut self.ms_inbox, reports);
 
         let d = &self.scenario.dynamics;
         let dt_s = self.dt_ns as f64 * 1e-9;
         if let Some(rigid) = &mut self.rigid {
             // Rigid bodies under their actuation; the rest of the world sees their projection.
-            rigid.advance(&acts, dt_s);
+            rigid.advance(acts, dt_s);
             for (i, b) in self.bodies.iter_mut().enumerate() {
                 *b = rigid.planar_view(i);
             }
         } else {
             // Dynamics: eq (12) with the commanded forces, then contacts.
-            for (b, f) in self.bodies.iter_mut().zip(&forces) {
+            for (b, f) in self.bodies.iter_mut().zip(forces.iter()) {
                 integrate_planar(b, *f, d.mass_kg, d.damping_n_s_per_m, dt_s);
             }
-            resolve_contacts(&mut self.bodies, &self.obstacles, &self.area, d.lander_radius_m);
+            resolve_contacts_with(contacts, &mut self.bodies, &self.obstacles, &self.area, d.lander_radius_m);
         }
 
         // Bookkeeping and metrics.
@@ -426,6 +485,7 @@ impl World {
         self.last_settled = settled;
         self.last_unresponsive = unresponsive.len() as u16;
         self.step += 1;
+        self.scratch_step = scratch;
         (unresponsive, newly_lost)
     }
 

@@ -1,26 +1,69 @@
 //! The channel model and the rangefinder.
 //!
-//! Radio: a beacon reaches every active lander within R_c of the sender (inclusive), judged on
-//! the true positions at transmission time; it is delivered in the next tick, receivers' lists
-//! sorted by sender id. Later issues add occlusion and loss here.
+//! Radio: a beacon reaches every active lander within R_c of the sender (inclusive: squared
+//! distance `<= R_c^2`), judged on the true positions at transmission time; it is delivered in
+//! the next tick, receivers' lists sorted by sender id. Later issues add occlusion and loss here.
+//! The pairs are found with a uniform grid ([`CellGrid`], cells of R_c) and every candidate pair
+//! gets the exact test of the all-pairs loop, so the lists are those of the all-pairs loop
+//! ([`route_beacons_all_pairs`], also the fallback when the grid cannot be used), bit for bit.
 //!
 //! Rangefinder: the nearest point of each obstacle disc and each wall within R_s, as an offset
 //! from the lander; obstacles in index order, then walls (-x, +x, -y, +y).
 
+use crate::grid::CellGrid;
 use hopswarm_proto::{Area, Beacon, RangeKind, RangeReading, V2};
 use hopswarm_scenario::layout::ObstacleDisc;
 
+/// Below this many (receiver, sender) pairs the all-pairs loop is used (same result, less
+/// set-up).
+const ALL_PAIRS_BELOW: usize = 256;
+
 /// Route `sent` (sender index, beacon; ascending sender) to `receivers` (ascending), using
-/// `positions` at transmission time. Returns one inbox per lander index in `0..n`.
+/// `positions` at transmission time: `inbox` becomes one list per lander index in `0..n`
+/// (its lists' capacity is reused; `grid` is scratch).
 pub(crate) fn route_beacons(
+    inbox: &mut Vec<Vec<Beacon>>,
+    grid: &mut CellGrid,
     positions: &[V2],
     sent: &[(usize, Beacon)],
     receivers: &[usize],
     comm_range_m: f64,
     n: usize,
-) -> Vec<Vec<Beacon>> {
+) {
+    inbox.resize_with(n, Vec::new);
+    inbox.iter_mut().for_each(Vec::clear);
     let r2 = comm_range_m * comm_range_m;
-    let mut inbox = vec![Vec::new(); n];
+    if receivers.len() * sent.len() < ALL_PAIRS_BELOW
+        || !grid.build(positions, receivers.iter().copied(), comm_range_m.abs())
+    {
+        route_beacons_all_pairs(inbox, positions, sent, receivers, r2);
+        return;
+    }
+    // senders in ascending order, so every receiver's list comes out sorted by sender
+    for &(tx, beacon) in sent {
+        let q = positions[tx];
+        for rx in grid.near(q) {
+            if rx == tx {
+                continue;
+            }
+            let p = positions[rx];
+            let d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
+            if d2 <= r2 {
+                inbox[rx].push(beacon);
+            }
+        }
+    }
+}
+
+/// The reference channel: every (receiver, sender) pair, receivers' lists in sender order;
+/// `inbox` must hold empty lists for every lander index.
+fn route_beacons_all_pairs(
+    inbox: &mut [Vec<Beacon>],
+    positions: &[V2],
+    sent: &[(usize, Beacon)],
+    receivers: &[usize],
+    r2: f64,
+) {
     for &rx in receivers {
         let p = positions[rx];
         for &(tx, beacon) in sent {
@@ -34,12 +77,11 @@ pub(crate) fn route_beacons(
             }
         }
     }
-    inbox
 }
 
-/// Rangefinder returns for a lander at `p`.
-pub(crate) fn rangefinder(p: V2, range_m: f64, obstacles: &[ObstacleDisc], area: &Area) -> Vec<RangeReading> {
-    let mut out = Vec::new();
+/// Rangefinder returns for a lander at `p`, written to `out` (cleared first).
+pub(crate) fn rangefinder(p: V2, range_m: f64, obstacles: &[ObstacleDisc], area: &Area, out: &mut Vec<RangeReading>) {
+    out.clear();
     for o in obstacles {
         let d = [o.center_m[0] - p[0], o.center_m[1] - p[1]];
         let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
@@ -61,5 +103,42 @@ pub(crate) fn rangefinder(p: V2, range_m: f64, obstacles: &[ObstacleDisc], area:
             out.push(RangeReading { kind: RangeKind::Wall, offset_m: [dir[0] * g, dir[1] * g] });
         }
     }
-    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn beacon(id: usize, p: V2) -> Beacon {
+        Beacon { lander_id: id as u16, position_m: p, heading_rad: 0.0, degree: 0 }
+    }
+
+    /// The grid and the all-pairs loop deliver the same lists, also for pairs exactly at R_c,
+    /// coincident landers and inactive receivers.
+    #[test]
+    fn grid_routing_equals_all_pairs() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut inbox, mut grid) = (Vec::new(), CellGrid::default());
+        for round in 0..60 {
+            let n = 2 + round * 2;
+            let rc = [5.0, 1.0, 0.3][round % 3];
+            let side = [30.0, 5.0, 100.0][round % 4 % 3];
+            let mut pos: Vec<V2> = (0..n).map(|_| [side * rnd() - 15.0, side * rnd() - 15.0]).collect();
+            // exactly at range, and coincident
+            pos[1] = [pos[0][0] + rc, pos[0][1]];
+            pos[n - 1] = pos[0];
+            let sent: Vec<(usize, Beacon)> = (0..n).filter(|i| i % 7 != 3).map(|i| (i, beacon(i, pos[i]))).collect();
+            let receivers: Vec<usize> = (0..n).filter(|i| i % 5 != 2).collect();
+            route_beacons(&mut inbox, &mut grid, &pos, &sent, &receivers, rc, n);
+            let mut expect = vec![Vec::new(); n];
+            route_beacons_all_pairs(&mut expect, &pos, &sent, &receivers, rc * rc);
+            assert_eq!(inbox, expect, "round {round}");
+        }
+    }
 }

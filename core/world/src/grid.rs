@@ -1,0 +1,174 @@
+//! A uniform grid of square cells over a set of points, for fixed-radius neighbour search.
+//!
+//! Contract: after [`CellGrid::build`] with cell size `reach_m`, every indexed point within
+//! `reach_m` of a query point `p` (each coordinate difference at most `reach_m`, so also
+//! Euclidean) lies in one of the 3 x 3 cells around `p`'s cell, which [`CellGrid::near`] lists.
+//! Cells are at least `reach_m` wide (`1 + 1e-6` times it, so rounding in the cell index never
+//! separates such points by two cells; wider when the points spread over more cells than the
+//! grid allows), so the grid only prunes: callers apply their own exact test to each candidate.
+//! Within each cell the point indices are ascending (a counting sort by cell, stable in the
+//! order the indices were given).
+//!
+//! The grid holds no floats that reach any result: it decides which pairs are examined, never
+//! how they are computed.
+
+use hopswarm_proto::V2;
+
+/// Relative widening of the cells over the reach, far above the rounding of the cell index.
+const WIDEN: f64 = 1e-6;
+
+/// A reusable uniform grid (buffers kept between builds).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct CellGrid {
+    origin: V2,
+    inv_cell: f64,
+    dims: [usize; 2],
+    /// Cell c's points are `items[start[c]..start[c + 1]]`.
+    start: Vec<u32>,
+    items: Vec<u32>,
+    /// Cell of each indexed point, in indexing order.
+    cell_of: Vec<u32>,
+}
+
+impl CellGrid {
+    /// Index the points `positions[i]` for `i` in `ids` (ascending) with cells of at least
+    /// `reach_m`. Returns false (and the grid must not be queried) when the grid cannot be
+    /// used: no point, a non-finite coordinate, or a reach that is not finite and positive.
+    pub(crate) fn build(&mut self, positions: &[V2], ids: impl Iterator<Item = usize> + Clone, reach_m: f64) -> bool {
+        if !(reach_m.is_finite() && reach_m > 0.0) {
+            return false;
+        }
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        let mut count = 0usize;
+        for i in ids.clone() {
+            let p = positions[i];
+            if !(p[0].is_finite() && p[1].is_finite()) {
+                return false;
+            }
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+            count += 1;
+        }
+        if count == 0 || count > u32::MAX as usize / 2 {
+            return false;
+        }
+        // at most about four cells per point (and never fewer than 64 allowed)
+        let max_cells = (4 * count + 64) as f64;
+        let extent = [hi[0] - lo[0], hi[1] - lo[1]];
+        let mut cell = (reach_m * (1.0 + WIDEN)).max(extent[0].max(extent[1]) / max_cells);
+        if !cell.is_finite() {
+            return false;
+        }
+        let cells_for = |cell: f64| ((extent[0] / cell).floor() + 1.0) * ((extent[1] / cell).floor() + 1.0);
+        while cells_for(cell) > max_cells {
+            cell *= (cells_for(cell) / max_cells).sqrt().max(1.05);
+            if !cell.is_finite() {
+                return false;
+            }
+        }
+        self.origin = lo;
+        self.inv_cell = 1.0 / cell;
+        self.dims = [(extent[0] / cell) as usize + 1, (extent[1] / cell) as usize + 1];
+        let cells = self.dims[0] * self.dims[1];
+
+        self.cell_of.clear();
+        self.start.clear();
+        self.start.resize(cells + 1, 0);
+        for i in ids.clone() {
+            let c = self.cell(positions[i]);
+            self.cell_of.push(c as u32);
+            self.start[c + 1] += 1;
+        }
+        for c in 0..cells {
+            self.start[c + 1] += self.start[c];
+        }
+        self.items.clear();
+        self.items.resize(count, 0);
+        // fill each cell in indexing order; `start[c]` is advanced as a cursor and restored
+        for (k, i) in ids.enumerate() {
+            let c = self.cell_of[k] as usize;
+            self.items[self.start[c] as usize] = i as u32;
+            self.start[c] += 1;
+        }
+        for c in (1..=cells).rev() {
+            self.start[c] = self.start[c - 1];
+        }
+        self.start[0] = 0;
+        true
+    }
+
+    /// The cell of `p` (clamped into the grid: points outside it belong to the border cells).
+    fn cell_xy(&self, p: V2) -> [usize; 2] {
+        let mut out = [0usize; 2];
+        for k in 0..2 {
+            let t = (p[k] - self.origin[k]) * self.inv_cell;
+            // `as` saturates (NaN to 0), so any point maps to a valid cell
+            out[k] = (t.max(0.0) as usize).min(self.dims[k] - 1);
+        }
+        out
+    }
+
+    fn cell(&self, p: V2) -> usize {
+        let [x, y] = self.cell_xy(p);
+        y * self.dims[0] + x
+    }
+
+    /// The indexed points in the 3 x 3 cells around `p`'s cell: a superset of those within the
+    /// reach of `p`, cell by cell (ascending within a cell, not overall).
+    pub(crate) fn near(&self, p: V2) -> impl Iterator<Item = usize> + '_ {
+        let [x, y] = self.cell_xy(p);
+        let (x0, x1) = (x.saturating_sub(1), (x + 1).min(self.dims[0] - 1));
+        let (y0, y1) = (y.saturating_sub(1), (y + 1).min(self.dims[1] - 1));
+        (y0..=y1).flat_map(move |cy| {
+            let row = cy * self.dims[0];
+            let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
+            self.items[a..b].iter().map(|&i| i as usize)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn near_lists_every_point_within_reach() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut grid = CellGrid::default();
+        for round in 0..50 {
+            let n = 1 + round * 3;
+            let scale = [1.0, 30.0, 1e4][round % 3];
+            let pts: Vec<V2> = (0..n).map(|_| [scale * (rnd() - 0.5), scale * rnd()]).collect();
+            let reach = [0.5, 5.0, 0.01][round % 3];
+            assert!(grid.build(&pts, 0..n, reach));
+            for p in &pts {
+                let mut near: Vec<usize> = grid.near(*p).collect();
+                near.sort_unstable();
+                near.dedup();
+                for (j, q) in pts.iter().enumerate() {
+                    if (p[0] - q[0]).abs() <= reach && (p[1] - q[1]).abs() <= reach {
+                        assert!(near.binary_search(&j).is_ok(), "round {round}: {j} missing");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn unusable_inputs_are_refused() {
+        let mut grid = CellGrid::default();
+        assert!(!grid.build(&[[0.0, 0.0]], 0..1, 0.0));
+        assert!(!grid.build(&[[0.0, 0.0]], 0..1, f64::NAN));
+        assert!(!grid.build(&[[f64::NAN, 0.0]], 0..1, 1.0));
+        assert!(!grid.build(&[], 0..0, 1.0));
+        assert!(grid.build(&[[-1e300, 0.0], [1e300, 1e300]], 0..2, 1.0));
+    }
+}
