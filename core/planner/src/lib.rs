@@ -88,14 +88,47 @@ pub struct Plan {
 const COINCIDENT_M: f64 = 1e-9;
 
 /// The critical neighbours among those heard: all of them when there are at most D, else the
-/// D nearest (ties broken by id). Losing one of them would take the lander below D.
+/// D nearest (ties broken by id), nearest first. Losing one of them would take the lander below D.
 pub fn critical_neighbours<'a>(p: &PlannerParams, position_m: V2, heard: &[&'a Beacon]) -> Vec<&'a Beacon> {
-    if p.degree == 0 {
-        return Vec::new();
+    let mut nearest = Vec::new();
+    select_nearest(usize::from(p.degree), position_m, heard.iter().copied(), &mut nearest);
+    nearest.into_iter().map(|n| heard[n.index]).collect()
+}
+
+/// A beacon among the nearest ones heard.
+#[derive(Clone, Copy, Debug)]
+struct Near {
+    dist2_m2: f64,
+    id: LanderId,
+    /// Its index in the list searched.
+    index: usize,
+    position_m: V2,
+}
+
+/// The `count` beacons of `heard` nearest to `position_m` into `out`, nearest first, by
+/// (squared distance, id), ties in `heard` order: the first `count` of a stable sort of `heard`
+/// by that key, found by insertion into `out` (a short list) instead of sorting all of `heard`.
+fn select_nearest<'a>(count: usize, position_m: V2, heard: impl Iterator<Item = &'a Beacon>, out: &mut Vec<Near>) {
+    out.clear();
+    if count == 0 {
+        return;
     }
-    let mut by_distance: Vec<(f64, &Beacon)> = heard.iter().map(|b| (dist2(position_m, b.position_m), *b)).collect();
-    by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.lander_id.cmp(&b.1.lander_id)));
-    by_distance.into_iter().take(usize::from(p.degree)).map(|(_, b)| b).collect()
+    for (index, b) in heard.enumerate() {
+        let d2 = dist2(position_m, b.position_m);
+        // after every entry that sorts before it or equal to it (stability)
+        let at = out.partition_point(|e| e.dist2_m2.total_cmp(&d2).then(e.id.cmp(&b.lander_id)).is_le());
+        if at < count {
+            if out.len() == count {
+                out.pop();
+            }
+            out.insert(at, Near { dist2_m2: d2, id: b.lander_id, index, position_m: b.position_m });
+        }
+    }
+}
+
+/// The beacons `neighbours` holds from other landers than `own_id`.
+fn heard(neighbours: &[Beacon], own_id: LanderId) -> impl Iterator<Item = &Beacon> + Clone {
+    neighbours.iter().filter(move |b| b.lander_id != own_id)
 }
 
 /// Net virtual force on a lander at `position_m` (eq 11, range-limited), saturated.
@@ -107,15 +140,14 @@ pub fn virtual_force(
     ranges: &[RangeReading],
     goal: &MissionGoal,
 ) -> Plan {
-    let heard: Vec<&Beacon> = neighbours.iter().filter(|b| b.lander_id != own_id).collect();
-    let degree = heard.len().min(u16::MAX as usize) as u16;
+    let degree = heard(neighbours, own_id).count().min(u16::MAX as usize) as u16;
     if matches!(goal, MissionGoal::None) {
         return Plan { force_n: [0.0, 0.0], degree };
     }
     // eq (9) acts while the lander hears at most D neighbours: then every one is critical.
     let attract = p.degree > 0 && degree <= p.degree;
     let mut f = [0.0f64; 2];
-    for b in &heard {
+    for b in heard(neighbours, own_id) {
         let (u, r) = away(position_m, b.position_m, own_id, b.lander_id);
         // eq (8): repulsion C_cov / r along r_i - r_j
         let mut mag = p.c_cov / r.max(COINCIDENT_M.sqrt());
@@ -176,6 +208,28 @@ pub fn plan(
     ranges: &[RangeReading],
     goal: &MissionGoal,
 ) -> Plan {
+    plan_with(&mut PlanScratch::default(), p, own_id, position_m, velocity_m_s, neighbours, ranges, goal)
+}
+
+/// Reusable buffers of [`plan_with`] (their contents on entry do not matter).
+#[derive(Clone, Debug, Default)]
+pub struct PlanScratch {
+    /// The critical neighbours, nearest first.
+    critical: Vec<Near>,
+}
+
+/// [`plan`], reusing `scratch` (the same result bit for bit).
+#[allow(clippy::too_many_arguments)]
+pub fn plan_with(
+    scratch: &mut PlanScratch,
+    p: &PlannerParams,
+    own_id: LanderId,
+    position_m: V2,
+    velocity_m_s: V2,
+    neighbours: &[Beacon],
+    ranges: &[RangeReading],
+    goal: &MissionGoal,
+) -> Plan {
     let free = virtual_force(p, own_id, position_m, neighbours, ranges, goal);
     let keep = p.keep_range_m();
     if matches!(goal, MissionGoal::None) || keep <= 0.0 {
@@ -187,8 +241,8 @@ pub fn plan(
             return free;
         }
     }
-    let heard: Vec<&Beacon> = neighbours.iter().filter(|b| b.lander_id != own_id).collect();
-    let critical = critical_neighbours(p, position_m, &heard);
+    select_nearest(usize::from(p.degree), position_m, heard(neighbours, own_id), &mut scratch.critical);
+    let critical = &scratch.critical;
     // The predicted position is affine in the force: x(f) = x0 + k f, with k the displacement
     // per newton over one step. Each critical neighbour b allows |x - b| <= keep: a disc. The
     // lander aims for where the free force would take it, projected onto the intersection of
@@ -197,17 +251,16 @@ pub fn plan(
     let x0 = predict(p, position_m, velocity_m_s, [0.0, 0.0]);
     let k = predict(p, [0.0, 0.0], [0.0, 0.0], [1.0, 0.0])[0];
     let target = [x0[0] + k * free.force_n[0], x0[1] + k * free.force_n[1]];
-    let discs: Vec<(V2, f64)> = critical.iter().map(|b| (b.position_m, keep)).collect();
-    let inside = |x: V2| discs.iter().all(|(c, l)| dist2(x, *c) <= l * l);
+    let inside = |x: V2| critical.iter().all(|c| dist2(x, c.position_m) <= keep * keep);
     if inside(target) {
         return free;
     }
     let project = |mut x: V2| {
         for _ in 0..GUARD_ROUNDS {
-            for (c, l) in &discs {
-                let d = dist2(x, *c).sqrt();
-                if d > *l {
-                    let s = l / d;
+            for c in critical.iter().map(|c| c.position_m) {
+                let d = dist2(x, c).sqrt();
+                if d > keep {
+                    let s = keep / d;
                     x = [c[0] + (x[0] - c[0]) * s, c[1] + (x[1] - c[1]) * s];
                 }
             }
@@ -268,16 +321,19 @@ fn away(at: V2, from: V2, id_a: LanderId, id_b: LanderId) -> (V2, f64) {
 pub struct Lander {
     pub id: LanderId,
     pub params: PlannerParams,
+    /// The planner's buffers (no state: a tick's action depends on the tick alone).
+    scratch: PlanScratch,
 }
 
 impl Lander {
     pub fn new(id: LanderId, params: PlannerParams) -> Self {
-        Lander { id, params }
+        Lander { id, params, scratch: PlanScratch::default() }
     }
 
     /// Answer the tick for step k.
     pub fn step(&mut self, tick: &LanderTick) -> LanderAction {
-        let plan = plan(
+        let plan = plan_with(
+            &mut self.scratch,
             &self.params,
             self.id,
             tick.position_m,

@@ -139,3 +139,36 @@ mod props {
         }
     }
 }
+
+/// The critical neighbours as first written: a stable sort of everything heard by (squared
+/// distance, id), the first D of it.
+fn critical_by_sorting<'a>(p: &PlannerParams, position_m: V2, heard: &[&'a Beacon]) -> Vec<&'a Beacon> {
+    if p.degree == 0 {
+        return Vec::new();
+    }
+    let mut by_distance: Vec<(f64, &Beacon)> = heard.iter().map(|b| (dist2(position_m, b.position_m), *b)).collect();
+    by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.lander_id.cmp(&b.1.lander_id)));
+    by_distance.into_iter().take(usize::from(p.degree)).map(|(_, b)| b).collect()
+}
+
+proptest::proptest! {
+    /// Selecting the D nearest by insertion gives the sort's list, in its order, also with
+    /// equal distances (points on a small lattice) and repeated ids.
+    #[test]
+    fn critical_neighbours_equal_the_first_d_of_a_stable_sort(
+        cells in proptest::collection::vec((0u16..12, -3i8..4, -3i8..4), 0..40),
+        degree in 0u16..10,
+    ) {
+        let mut p = params();
+        p.degree = degree;
+        let beacons: Vec<Beacon> =
+            cells.iter().map(|&(id, x, y)| beacon(id, f64::from(x) * 0.5, f64::from(y) * 0.5)).collect();
+        let heard: Vec<&Beacon> = beacons.iter().collect();
+        let got = critical_neighbours(&p, [0.25, 0.0], &heard);
+        let want = critical_by_sorting(&p, [0.25, 0.0], &heard);
+        proptest::prop_assert_eq!(got.len(), want.len());
+        for (g, w) in got.iter().zip(&want) {
+            proptest::prop_assert!(std::ptr::eq(*g, *w));
+        }
+    }
+}
