@@ -8,9 +8,9 @@
 
 use hopswarm_mission::Mothership;
 use hopswarm_onboard::Onboard;
-use hopswarm_proto::{LanderAction, LanderId};
+use hopswarm_proto::{LanderAction, LanderId, LanderTick, MothershipAction, MothershipTick};
 use hopswarm_scenario::{Scenario, ScenarioError};
-use hopswarm_world::{scenario_goal, StepOutcome, SwarmMetrics, World};
+use hopswarm_world::{scenario_goal, Standing, StepOutcome, SwarmMetrics, World};
 
 /// The in-process twin of a run.
 #[derive(Clone, Debug)]
@@ -22,6 +22,10 @@ pub struct Sim {
     silenced: Vec<bool>,
     /// The landers the scenario's `[faults]` kill at `faults.kill_step`, ascending.
     killed: Vec<LanderId>,
+    /// Buffers reused by every step (no state: rewritten in full before each use).
+    answers: Vec<Option<LanderAction>>,
+    tick: Option<LanderTick>,
+    ms_tick: Option<MothershipTick>,
 }
 
 impl Sim {
@@ -40,7 +44,16 @@ impl Sim {
         let landers = (0..scenario.landers).map(|id| Onboard::new(id, &scenario)).collect();
         let mothership = Mothership::new(scenario_goal(&scenario), scenario.mission.issue_step);
         let killed = hopswarm_scenario::faults::killed_landers(&scenario);
-        Sim { world, landers, mothership, silenced: vec![false; usize::from(scenario.landers)], killed }
+        Sim {
+            world,
+            landers,
+            mothership,
+            silenced: vec![false; usize::from(scenario.landers)],
+            killed,
+            answers: Vec::new(),
+            tick: None,
+            ms_tick: None,
+        }
     }
 
     /// Lander `id`'s onboard software.
@@ -70,15 +83,15 @@ impl Sim {
 
     /// Perform one lockstep step, with the step's ground-truth metrics.
     pub fn step(&mut self) -> StepOutcome {
-        let (answers, ms_action) = self.answers();
-        self.world.advance(&answers, Some(&ms_action))
+        let ms_action = self.answers();
+        self.world.advance(&self.answers, Some(&ms_action))
     }
 
     /// One step without computing metrics (the fast path for optimisers); returns the
     /// landers that did not answer.
     pub fn step_fast(&mut self) -> Vec<LanderId> {
-        let (answers, ms_action) = self.answers();
-        self.world.advance_physics(&answers, Some(&ms_action)).0
+        let ms_action = self.answers();
+        self.world.advance_physics(&self.answers, Some(&ms_action)).0
     }
 
     /// Run to the end on the fast path; the metrics of the final state.
@@ -89,21 +102,36 @@ impl Sim {
         self.world.metrics()
     }
 
-    fn answers(&mut self) -> (Vec<Option<LanderAction>>, hopswarm_proto::MothershipAction) {
+    /// The step's answers into `self.answers` (by lander index), and the mothership's.
+    fn answers(&mut self) -> MothershipAction {
         let n = self.world.lander_count();
-        let mut answers: Vec<Option<LanderAction>> = vec![None; n];
-        for id in self.world.expected_landers() {
-            let i = usize::from(id);
-            if self.silenced[i]
+        self.answers.clear();
+        self.answers.resize(n, None);
+        for i in 0..n {
+            let id = i as LanderId;
+            if self.world.standing()[i] != Standing::Active
+                || self.silenced[i]
                 || hopswarm_scenario::faults::is_killed(self.world.scenario(), &self.killed, id, self.world.step())
             {
                 continue;
             }
-            let tick = self.world.lander_tick(id);
-            answers[i] = Some(self.landers[i].step(&tick));
+            let tick = match &mut self.tick {
+                Some(tick) => {
+                    self.world.lander_tick_into(id, tick);
+                    tick
+                }
+                None => self.tick.insert(self.world.lander_tick(id)),
+            };
+            self.answers[i] = Some(self.landers[i].step(tick));
         }
-        let ms_action = self.mothership.step(&self.world.mothership_tick());
-        (answers, ms_action)
+        let ms_tick = match &mut self.ms_tick {
+            Some(tick) => {
+                self.world.mothership_tick_into(tick);
+                tick
+            }
+            None => self.ms_tick.insert(self.world.mothership_tick()),
+        };
+        self.mothership.step(ms_tick)
     }
 
     /// Run to the end, calling `observe` after every step with the world and the outcome.
