@@ -45,6 +45,11 @@ pub const TRAJECTORY_ROWS: usize = 200;
 /// The settling time is the paper's "time step required for maximum coverage" (Sec. 7) read
 /// as a settling time: the landers of the virtual-force planner never stop dithering by a
 /// few centimetres, so "doesn't move further" is judged on the coverage, which does settle.
+///
+/// Only the steps from the last one back to the last step outside the band are needed: the
+/// live landers' positions are kept for every step and the per-step coverage is computed
+/// backwards from the end until that step is found (each value is the one a forward pass
+/// computes, so the result is the same).
 pub fn measure(world: World) -> Measurement {
     let grid = {
         let area = world.area();
@@ -55,19 +60,29 @@ pub fn measure(world: World) -> Measurement {
     let sensing = world.scenario().sensing.sensing_range_m;
     let mut scratch = CoverageScratch::default();
     let mut sim = Sim::with_world(world);
-    let mut trajectory = Vec::with_capacity(sim.world().scenario().steps as usize);
-    let mut live = Vec::new();
+    // step k's live positions are `live[ends[k - 1]..ends[k]]` (`ends[-1]` = 0)
+    let steps = sim.world().scenario().steps as usize;
+    let mut live = Vec::with_capacity(steps * sim.world().lander_count());
+    let mut ends = Vec::with_capacity(steps);
     while !sim.is_done() {
         sim.step_fast();
         let w = sim.world();
-        live.clear();
         live.extend(
             w.bodies().iter().zip(w.standing()).filter(|(_, s)| **s == Standing::Active).map(|(b, _)| b.position_m),
         );
-        trajectory.push(grid.coverage_with(&mut scratch, &live, sensing).fraction);
+        ends.push(live.len());
     }
-    let last = trajectory.last().copied().unwrap_or(0.0);
-    let settled_from = trajectory.iter().rposition(|c| (c - last).abs() > SETTLE_BAND).map_or(0, |k| k + 1);
+    let mut coverage = |k: usize| {
+        let from = if k == 0 { 0 } else { ends[k - 1] };
+        grid.coverage_with(&mut scratch, &live[from..ends[k]], sensing).fraction
+    };
+    let settled_from = match ends.len() {
+        0 => 0,
+        n => {
+            let last = coverage(n - 1);
+            (0..n - 1).rev().find(|&k| (coverage(k) - last).abs() > SETTLE_BAND).map_or(0, |k| k + 1)
+        }
+    };
     let landers = sim.world().lander_count() as u16;
     let m = sim.metrics();
     Measurement {
