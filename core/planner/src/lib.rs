@@ -115,14 +115,19 @@ fn select_nearest<'a>(count: usize, position_m: V2, heard: impl Iterator<Item = 
     }
     for (index, b) in heard.enumerate() {
         let d2 = dist2(position_m, b.position_m);
-        // after every entry that sorts before it or equal to it (stability)
-        let at = out.partition_point(|e| e.dist2_m2.total_cmp(&d2).then(e.id.cmp(&b.lander_id)).is_le());
-        if at < count {
-            if out.len() == count {
-                out.pop();
-            }
-            out.insert(at, Near { dist2_m2: d2, id: b.lander_id, index, position_m: b.position_m });
+        // it goes after every entry that sorts before it or equal to it (stability)
+        let goes_after = |e: &Near| e.dist2_m2.total_cmp(&d2).then(e.id.cmp(&b.lander_id)).is_le();
+        if out.len() == count && goes_after(&out[count - 1]) {
+            continue;
         }
+        let mut at = out.len();
+        while at > 0 && !goes_after(&out[at - 1]) {
+            at -= 1;
+        }
+        if out.len() == count {
+            out.pop();
+        }
+        out.insert(at, Near { dist2_m2: d2, id: b.lander_id, index, position_m: b.position_m });
     }
 }
 
@@ -185,7 +190,11 @@ pub fn virtual_force(
 /// Where eq (12) takes a lander at `x` with velocity `v` under force `f` in one step.
 pub fn predict(p: &PlannerParams, x: V2, v: V2, f: V2) -> V2 {
     let tau = p.mass_kg / p.damping_n_s_per_m;
-    let decay = (-p.dt_s / tau).exp();
+    predict_with(p, tau, (-p.dt_s / tau).exp(), x, v, f)
+}
+
+/// [`predict`] with its time constant `tau` and its decay `exp(-dt / tau)` given.
+fn predict_with(p: &PlannerParams, tau: f64, decay: f64, x: V2, v: V2, f: V2) -> V2 {
     let mut out = x;
     for k in 0..2 {
         let v_inf = f[k] / p.damping_n_s_per_m;
@@ -248,8 +257,10 @@ pub fn plan_with(
     // lander aims for where the free force would take it, projected onto the intersection of
     // those discs (cyclic projections), and commands the force that lands it there, so a
     // lander held by its links comes to rest instead of chattering.
-    let x0 = predict(p, position_m, velocity_m_s, [0.0, 0.0]);
-    let k = predict(p, [0.0, 0.0], [0.0, 0.0], [1.0, 0.0])[0];
+    let tau = p.mass_kg / p.damping_n_s_per_m;
+    let decay = (-p.dt_s / tau).exp();
+    let x0 = predict_with(p, tau, decay, position_m, velocity_m_s, [0.0, 0.0]);
+    let k = predict_with(p, tau, decay, [0.0, 0.0], [0.0, 0.0], [1.0, 0.0])[0];
     let target = [x0[0] + k * free.force_n[0], x0[1] + k * free.force_n[1]];
     let inside = |x: V2| critical.iter().all(|c| dist2(x, c.position_m) <= keep * keep);
     if inside(target) {
@@ -257,6 +268,7 @@ pub fn plan_with(
     }
     let project = |mut x: V2| {
         for _ in 0..GUARD_ROUNDS {
+            let before = x;
             for c in critical.iter().map(|c| c.position_m) {
                 let d = dist2(x, c).sqrt();
                 if d > keep {
@@ -265,6 +277,11 @@ pub fn plan_with(
                 }
             }
             if inside(x) {
+                break;
+            }
+            // a round is a function of x alone: one that leaves x as it was (bit for bit) leaves
+            // it so every round after it, so the rounds left cannot change the result
+            if x[0].to_bits() == before[0].to_bits() && x[1].to_bits() == before[1].to_bits() {
                 break;
             }
         }
