@@ -4,7 +4,6 @@
 //! body against the obstacles in index order and the walls; see [`resolve_contacts_with`] for
 //! how the pairs are found without examining all of them).
 
-use crate::grid::CellGrid;
 use hopswarm_proto::{Area, V2};
 use hopswarm_scenario::layout::ObstacleDisc;
 
@@ -49,14 +48,17 @@ pub fn resolve_contacts(bodies: &mut [Body], obstacles: &[ObstacleDisc], area: &
     resolve_contacts_with(&mut ContactScratch::default(), bodies, obstacles, area, radius_m);
 }
 
-/// Reusable buffers of [`resolve_contacts_with`] (their contents on entry do not matter).
+/// Reusable buffers of [`resolve_contacts_with`] (their contents on entry never change the
+/// result, only how fast it comes: the bodies' order by x is kept, as the next call's start).
 #[derive(Clone, Debug, Default)]
 pub struct ContactScratch {
-    grid: CellGrid,
-    before: Vec<Body>,
+    /// Body indices by x at the start of the pass.
+    by_x: Vec<usize>,
     start_m: Vec<V2>,
+    /// The pairs (i < j) that start within 3 diameters, in (i, j) order.
+    pairs: Vec<(usize, usize)>,
+    before: Vec<Body>,
     pushed_m: Vec<f64>,
-    near: Vec<usize>,
 }
 
 /// Below this many bodies the lander pairs are all examined (same result, less set-up).
@@ -65,13 +67,13 @@ const ALL_PAIRS_BELOW: usize = 32;
 /// [`resolve_contacts`], reusing `scratch`.
 ///
 /// The lander-lander pass is the all-pairs loop in (i, j > i) order with every pair's contact
-/// applied in place as it is found. It only examines the pairs that a uniform grid of the
-/// positions at the start of the pass (cells of 3 lander diameters) puts in neighbouring cells:
-/// every other pair starts more than 3 diameters apart, and while no body has been pushed by
-/// more than half a diameter in total it is still more than 2 diameters apart when its turn
-/// comes, so the all-pairs loop would skip it too. Should a body be pushed further, the pass
-/// restarts from its start state with all pairs. Either way the result is that of the all-pairs
-/// loop, bit for bit.
+/// applied in place as it is found. It only examines the pairs that start (positions at the
+/// start of the pass, found by a sweep over the bodies sorted by x) within 3 lander diameters:
+/// every other pair starts further apart, and while no body has been pushed by more than half a
+/// diameter in total it is still more than 2 diameters apart when its turn comes, so the
+/// all-pairs loop would skip it too. Should a body be pushed further, the pass restarts from
+/// its start state with all pairs. Either way the result is that of the all-pairs loop, bit for
+/// bit.
 pub fn resolve_contacts_with(
     scratch: &mut ContactScratch,
     bodies: &mut [Body],
@@ -125,10 +127,10 @@ pub fn resolve_contacts_with(
     }
 }
 
-/// The lander-lander pass over the pairs in neighbouring grid cells (see
-/// [`resolve_contacts_with`]). Returns false, with `bodies` as on entry, when the all-pairs
-/// loop must run instead: few bodies, a non-finite position, coordinates so large that rounding
-/// could eat the margin, or a body pushed by more than half a diameter.
+/// The lander-lander pass over the pairs that start close (see [`resolve_contacts_with`]).
+/// Returns false, with `bodies` as on entry, when the all-pairs loop must run instead: few
+/// bodies, a non-finite position, coordinates so large that rounding could eat the margin, or a
+/// body pushed by more than half a diameter.
 fn lander_pairs_near(s: &mut ContactScratch, bodies: &mut [Body], min_gap: f64, skip_d2: f64) -> bool {
     let n = bodies.len();
     if n < ALL_PAIRS_BELOW {
@@ -137,30 +139,51 @@ fn lander_pairs_near(s: &mut ContactScratch, bodies: &mut [Body], min_gap: f64, 
     s.start_m.clear();
     s.start_m.extend(bodies.iter().map(|b| b.position_m));
     // rounding in the updates is about 1e-16 of the coordinates: keep it far below the margin
+    // (this also rejects non-finite positions)
     if !s.start_m.iter().all(|p| p[0].abs().max(p[1].abs()) <= 1e9 * min_gap) {
         return false;
     }
-    if !s.grid.build(&s.start_m, 0..n, 3.0 * min_gap) {
-        return false;
+    // the sweep: with the bodies sorted by x, once one is more than `reach` ahead in x so is
+    // every later one
+    if s.by_x.len() != n {
+        s.by_x.clear();
+        s.by_x.extend(0..n);
     }
+    let start = &s.start_m;
+    // adaptive sort: the order of the last call is nearly sorted
+    s.by_x.sort_by(|&a, &b| start[a][0].total_cmp(&start[b][0]));
+    let reach = 3.0 * min_gap;
+    s.pairs.clear();
+    for (a, &i) in s.by_x.iter().enumerate() {
+        let p = start[i];
+        for &j in &s.by_x[a + 1..] {
+            let q = start[j];
+            if q[0] - p[0] > reach {
+                break;
+            }
+            let d = [q[0] - p[0], q[1] - p[1]];
+            if d[0] * d[0] + d[1] * d[1] <= reach * reach {
+                s.pairs.push((i.min(j), i.max(j)));
+            }
+        }
+    }
+    if s.pairs.is_empty() {
+        return true;
+    }
+    s.pairs.sort_unstable();
     s.before.clear();
     s.before.extend_from_slice(bodies);
     s.pushed_m.clear();
     s.pushed_m.resize(n, 0.0);
     let budget_m = 0.5 * min_gap;
-    for i in 0..n {
-        s.near.clear();
-        s.near.extend(s.grid.near(s.start_m[i]).filter(|&j| j > i));
-        s.near.sort_unstable();
-        for &j in &s.near {
-            let push = lander_pair(bodies, i, j, min_gap, skip_d2);
-            if push != 0.0 {
-                s.pushed_m[i] += push;
-                s.pushed_m[j] += push;
-                if s.pushed_m[i] > budget_m || s.pushed_m[j] > budget_m {
-                    bodies.copy_from_slice(&s.before);
-                    return false;
-                }
+    for &(i, j) in &s.pairs {
+        let push = lander_pair(bodies, i, j, min_gap, skip_d2);
+        if push != 0.0 {
+            s.pushed_m[i] += push;
+            s.pushed_m[j] += push;
+            if s.pushed_m[i] > budget_m || s.pushed_m[j] > budget_m {
+                bodies.copy_from_slice(&s.before);
+                return false;
             }
         }
     }

@@ -1,20 +1,20 @@
 //! A uniform grid of square cells over a set of points, for fixed-radius neighbour search.
 //!
-//! Contract: after [`CellGrid::build`] with cell size `reach_m`, every indexed point within
-//! `reach_m` of a query point `p` (each coordinate difference at most `reach_m`, so also
-//! Euclidean) lies in one of the 3 x 3 cells around `p`'s cell, which [`CellGrid::near`] lists.
-//! Cells are at least `reach_m` wide (`1 + 1e-6` times it, so rounding in the cell index never
-//! separates such points by two cells; wider when the points spread over more cells than the
-//! grid allows), so the grid only prunes: callers apply their own exact test to each candidate.
-//! Within each cell the point indices are ascending (a counting sort by cell, stable in the
-//! order the indices were given).
+//! Contract: after [`CellGrid::build`] with reach `reach_m` and span `s`, every indexed point
+//! within `reach_m` of a query point `p` in each coordinate (so also every point within
+//! `reach_m` in Euclidean distance) lies in the (2s + 1) x (2s + 1) cells around `p`'s cell,
+//! which [`CellGrid::rows_near`] lists. Cells are at least `reach_m / s` wide (`1 + 1e-6` times
+//! it, so rounding in the cell index never puts such points s + 1 cells apart; wider when the
+//! points spread over more cells than the grid allows), so the grid only prunes: callers apply
+//! their own exact test to each candidate. Within each cell the points are in the order they
+//! were indexed (a stable counting sort by cell), with their positions copied alongside.
 //!
-//! The grid holds no floats that reach any result: it decides which pairs are examined, never
-//! how they are computed.
+//! The grid's floats never reach a result: it decides which pairs are examined, never how
+//! they are computed.
 
 use hopswarm_proto::V2;
 
-/// Relative widening of the cells over the reach, far above the rounding of the cell index.
+/// Relative widening of the cells over reach / span, far above the rounding of the cell index.
 const WIDEN: f64 = 1e-6;
 
 /// A reusable uniform grid (buffers kept between builds).
@@ -23,19 +23,27 @@ pub(crate) struct CellGrid {
     origin: V2,
     inv_cell: f64,
     dims: [usize; 2],
-    /// Cell c's points are `items[start[c]..start[c + 1]]`.
+    span: usize,
+    /// Cell c's points are `ids[start[c]..start[c + 1]]`, at `points[start[c]..start[c + 1]]`.
     start: Vec<u32>,
-    items: Vec<u32>,
+    ids: Vec<u32>,
+    points: Vec<V2>,
     /// Cell of each indexed point, in indexing order.
     cell_of: Vec<u32>,
 }
 
 impl CellGrid {
-    /// Index the points `positions[i]` for `i` in `ids` (ascending) with cells of at least
-    /// `reach_m`. Returns false (and the grid must not be queried) when the grid cannot be
-    /// used: no point, a non-finite coordinate, or a reach that is not finite and positive.
-    pub(crate) fn build(&mut self, positions: &[V2], ids: impl Iterator<Item = usize> + Clone, reach_m: f64) -> bool {
-        if !(reach_m.is_finite() && reach_m > 0.0) {
+    /// Index the points `positions[i]` for `i` in `ids` for queries of reach `reach_m` over
+    /// `span` cells each way. Returns false (and the grid must not be queried) when it cannot
+    /// be used: no point, a non-finite coordinate, a reach that is not finite and positive.
+    pub(crate) fn build(
+        &mut self,
+        positions: &[V2],
+        ids: impl Iterator<Item = usize> + Clone,
+        reach_m: f64,
+        span: usize,
+    ) -> bool {
+        if !(reach_m.is_finite() && reach_m > 0.0) || span == 0 {
             return false;
         }
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
@@ -57,20 +65,18 @@ impl CellGrid {
         // at most about four cells per point (and never fewer than 64 allowed)
         let max_cells = (4 * count + 64) as f64;
         let extent = [hi[0] - lo[0], hi[1] - lo[1]];
-        let mut cell = (reach_m * (1.0 + WIDEN)).max(extent[0].max(extent[1]) / max_cells);
+        let mut cell = (reach_m * (1.0 + WIDEN) / span as f64).max(extent[0].max(extent[1]) / max_cells);
         if !cell.is_finite() {
             return false;
         }
         let cells_for = |cell: f64| ((extent[0] / cell).floor() + 1.0) * ((extent[1] / cell).floor() + 1.0);
         while cells_for(cell) > max_cells {
             cell *= (cells_for(cell) / max_cells).sqrt().max(1.05);
-            if !cell.is_finite() {
-                return false;
-            }
         }
         self.origin = lo;
         self.inv_cell = 1.0 / cell;
         self.dims = [(extent[0] / cell) as usize + 1, (extent[1] / cell) as usize + 1];
+        self.span = span;
         let cells = self.dims[0] * self.dims[1];
 
         self.cell_of.clear();
@@ -84,12 +90,16 @@ impl CellGrid {
         for c in 0..cells {
             self.start[c + 1] += self.start[c];
         }
-        self.items.clear();
-        self.items.resize(count, 0);
-        // fill each cell in indexing order; `start[c]` is advanced as a cursor and restored
+        self.ids.clear();
+        self.ids.resize(count, 0);
+        self.points.clear();
+        self.points.resize(count, [0.0; 2]);
+        // fill each cell in indexing order; `start[c]` is advanced as a cursor, then restored
         for (k, i) in ids.enumerate() {
             let c = self.cell_of[k] as usize;
-            self.items[self.start[c] as usize] = i as u32;
+            let at = self.start[c] as usize;
+            self.ids[at] = i as u32;
+            self.points[at] = positions[i];
             self.start[c] += 1;
         }
         for c in (1..=cells).rev() {
@@ -115,16 +125,17 @@ impl CellGrid {
         y * self.dims[0] + x
     }
 
-    /// The indexed points in the 3 x 3 cells around `p`'s cell: a superset of those within the
-    /// reach of `p`, cell by cell (ascending within a cell, not overall).
-    pub(crate) fn near(&self, p: V2) -> impl Iterator<Item = usize> + '_ {
+    /// The indexed points in the cells within `span` of `p`'s cell, one row of cells at a time
+    /// as (ids, positions): a superset of those within the reach of `p`.
+    pub(crate) fn rows_near(&self, p: V2) -> impl Iterator<Item = (&[u32], &[V2])> + '_ {
         let [x, y] = self.cell_xy(p);
-        let (x0, x1) = (x.saturating_sub(1), (x + 1).min(self.dims[0] - 1));
-        let (y0, y1) = (y.saturating_sub(1), (y + 1).min(self.dims[1] - 1));
-        (y0..=y1).flat_map(move |cy| {
+        let s = self.span;
+        let (x0, x1) = (x.saturating_sub(s), (x + s).min(self.dims[0] - 1));
+        let (y0, y1) = (y.saturating_sub(s), (y + s).min(self.dims[1] - 1));
+        (y0..=y1).map(move |cy| {
             let row = cy * self.dims[0];
             let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
-            self.items[a..b].iter().map(|&i| i as usize)
+            (&self.ids[a..b], &self.points[a..b])
         })
     }
 }
@@ -134,7 +145,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn near_lists_every_point_within_reach() {
+    fn rows_near_list_every_point_within_reach() {
         let mut state = 0x2545_f491_4f6c_dd1du64;
         let mut rnd = move || {
             state ^= state << 13;
@@ -143,16 +154,25 @@ mod tests {
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         let mut grid = CellGrid::default();
-        for round in 0..50 {
+        for round in 0..60 {
             let n = 1 + round * 3;
             let scale = [1.0, 30.0, 1e4][round % 3];
             let pts: Vec<V2> = (0..n).map(|_| [scale * (rnd() - 0.5), scale * rnd()]).collect();
             let reach = [0.5, 5.0, 0.01][round % 3];
-            assert!(grid.build(&pts, 0..n, reach));
+            let span = 1 + round % 4;
+            assert!(grid.build(&pts, 0..n, reach, span));
             for p in &pts {
-                let mut near: Vec<usize> = grid.near(*p).collect();
+                let mut near = Vec::new();
+                for (ids, at) in grid.rows_near(*p) {
+                    for (&i, q) in ids.iter().zip(at) {
+                        assert_eq!(pts[i as usize], *q);
+                        near.push(i as usize);
+                    }
+                }
                 near.sort_unstable();
+                let before = near.len();
                 near.dedup();
+                assert_eq!(near.len(), before, "a point listed twice");
                 for (j, q) in pts.iter().enumerate() {
                     if (p[0] - q[0]).abs() <= reach && (p[1] - q[1]).abs() <= reach {
                         assert!(near.binary_search(&j).is_ok(), "round {round}: {j} missing");
@@ -165,10 +185,12 @@ mod tests {
     #[test]
     fn unusable_inputs_are_refused() {
         let mut grid = CellGrid::default();
-        assert!(!grid.build(&[[0.0, 0.0]], 0..1, 0.0));
-        assert!(!grid.build(&[[0.0, 0.0]], 0..1, f64::NAN));
-        assert!(!grid.build(&[[f64::NAN, 0.0]], 0..1, 1.0));
-        assert!(!grid.build(&[], 0..0, 1.0));
-        assert!(grid.build(&[[-1e300, 0.0], [1e300, 1e300]], 0..2, 1.0));
+        assert!(!grid.build(&[[0.0, 0.0]], 0..1, 0.0, 1));
+        assert!(!grid.build(&[[0.0, 0.0]], 0..1, f64::NAN, 1));
+        assert!(!grid.build(&[[0.0, 0.0]], 0..1, 1.0, 0));
+        assert!(!grid.build(&[[f64::NAN, 0.0]], 0..1, 1.0, 1));
+        assert!(!grid.build(&[], 0..0, 1.0, 1));
+        assert!(grid.build(&[[-1e300, 0.0], [1e300, 1e300]], 0..2, 1.0, 2));
+        assert!(!grid.build(&[[-f64::MAX, 0.0], [f64::MAX, 0.0]], 0..2, 1.0, 1));
     }
 }

@@ -3,8 +3,8 @@
 //! Radio: a beacon reaches every active lander within R_c of the sender (inclusive: squared
 //! distance `<= R_c^2`), judged on the true positions at transmission time; it is delivered in
 //! the next tick, receivers' lists sorted by sender id. Later issues add occlusion and loss here.
-//! The pairs are found with a uniform grid ([`CellGrid`], cells of R_c) and every candidate pair
-//! gets the exact test of the all-pairs loop, so the lists are those of the all-pairs loop
+//! The pairs are found with a uniform grid ([`CellGrid`], cells of R_c / 2) and every candidate
+//! pair gets the exact test of the all-pairs loop, so the lists are those of the all-pairs loop
 //! ([`route_beacons_all_pairs`], also the fallback when the grid cannot be used), bit for bit.
 //!
 //! Rangefinder: the nearest point of each obstacle disc and each wall within R_s, as an offset
@@ -17,6 +17,9 @@ use hopswarm_scenario::layout::ObstacleDisc;
 /// Below this many (receiver, sender) pairs the all-pairs loop is used (same result, less
 /// set-up).
 const ALL_PAIRS_BELOW: usize = 256;
+/// Grid cells are R_c / `CELLS_PER_RANGE` wide (a query then spans 5 x 5 cells: fewer
+/// candidates than 3 x 3 cells of R_c).
+const CELLS_PER_RANGE: usize = 2;
 
 /// Route `sent` (sender index, beacon; ascending sender) to `receivers` (ascending), using
 /// `positions` at transmission time: `inbox` becomes one list per lander index in `0..n`
@@ -34,7 +37,7 @@ pub(crate) fn route_beacons(
     inbox.iter_mut().for_each(Vec::clear);
     let r2 = comm_range_m * comm_range_m;
     if receivers.len() * sent.len() < ALL_PAIRS_BELOW
-        || !grid.build(positions, receivers.iter().copied(), comm_range_m.abs())
+        || !grid.build(positions, receivers.iter().copied(), comm_range_m.abs(), CELLS_PER_RANGE)
     {
         route_beacons_all_pairs(inbox, positions, sent, receivers, r2);
         return;
@@ -42,14 +45,13 @@ pub(crate) fn route_beacons(
     // senders in ascending order, so every receiver's list comes out sorted by sender
     for &(tx, beacon) in sent {
         let q = positions[tx];
-        for rx in grid.near(q) {
-            if rx == tx {
-                continue;
-            }
-            let p = positions[rx];
-            let d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
-            if d2 <= r2 {
-                inbox[rx].push(beacon);
+        for (ids, at) in grid.rows_near(q) {
+            // `at[k]` is `positions[ids[k]]`, copied
+            for (&rx, p) in ids.iter().zip(at) {
+                let d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
+                if d2 <= r2 && rx as usize != tx {
+                    inbox[rx as usize].push(beacon);
+                }
             }
         }
     }
