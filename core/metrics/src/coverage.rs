@@ -186,6 +186,7 @@ pub struct CoverageScratch {
     act_cx: Vec<f64>,
     act_cy: Vec<f64>,
     act_hi: Vec<u32>,
+    cut: Vec<[f64; 2]>,
     stack: Vec<[f64; 2]>,
 }
 
@@ -211,28 +212,43 @@ fn row_span(cy: f64, r: f64, y0: f64, h: f64, rows: usize) -> Option<(u32, u32)>
 }
 
 /// Union of the intervals that discs of squared radius `r2` centred at `(cx[k], cy[k])` (sorted by
-/// `cx`) cut on the line `y`, clipped to `[x0, x1]`: writes its disjoint components in increasing
-/// order to `stack[..n]` and returns `n`. `stack.len()` must be at least `cx.len()`.
+/// `cx`) cut on the line `y`, clipped to `[x0, x1]` (`x0 < x1`): writes its disjoint components in
+/// increasing order to `stack[..n]` and returns `n`. `stack.len()` must be at least `cx.len()`;
+/// `cut` is scratch.
 ///
 /// Intervals are visited in order of centre x and merged on a stack of disjoint, increasing
 /// components without sorting: with one radius for all discs, an interval that starts before an
 /// earlier (smaller-cx) one also ends after it (`s < s'` implies `w > w' + cx - cx' >= w'`, so
 /// `t > t'`; clipping preserves this up to ties at `x0`, handled by keeping the larger end), so the
 /// components that start at or after `s` are all swallowed by the new interval.
+///
+/// The clipped intervals are computed first, without branches (so the square roots overlap), for
+/// all discs: a disc that misses the line (`w2 <= 0`) gets `w = 0`, whose clipped interval is
+/// empty (`s >= t`, as `x0 < x1`), so it is skipped like an interval clipped away.
 #[inline]
-fn row_union(y: f64, r2: f64, x0: f64, x1: f64, cx: &[f64], cy: &[f64], stack: &mut [[f64; 2]]) -> usize {
-    let mut sp = 0usize;
-    for (&c, &d) in cx.iter().zip(cy) {
+fn row_union(
+    y: f64,
+    r2: f64,
+    [x0, x1]: [f64; 2],
+    cx: &[f64],
+    cy: &[f64],
+    cut: &mut Vec<[f64; 2]>,
+    stack: &mut [[f64; 2]],
+) -> usize {
+    cut.clear();
+    cut.extend(cx.iter().zip(cy).map(|(&c, &d)| {
         let dy = y - d;
         let w2 = r2 - dy * dy;
-        if w2 <= 0.0 {
-            continue;
-        }
-        let w = w2.sqrt();
+        let w = w2.max(0.0).sqrt();
         let s = c - w;
         let s = if s > x0 { s } else { x0 };
         let t = c + w;
-        let mut t = if t < x1 { t } else { x1 };
+        let t = if t < x1 { t } else { x1 };
+        [s, t]
+    }));
+    let mut sp = 0usize;
+    for &[s, t] in cut.iter() {
+        let mut t = t;
         if s >= t {
             continue;
         }
@@ -420,7 +436,7 @@ impl CoverageGrid {
 
         // Active discs (rows lo..=hi contain the current row), kept sorted by centre x, as
         // separate arrays so the interval pass vectorises.
-        let CoverageScratch { entries, act_cx, act_cy, act_hi, stack } = scratch;
+        let CoverageScratch { entries, act_cx, act_cy, act_hi, cut, stack } = scratch;
         act_cx.clear();
         act_cy.clear();
         act_hi.clear();
@@ -445,7 +461,7 @@ impl CoverageGrid {
                 next += 1;
             }
             let y = y0 + (row as f64 + 0.5) * h;
-            let comps = row_union(y, r2, x0, x1, act_cx, act_cy, stack);
+            let comps = row_union(y, r2, [x0, x1], act_cx, act_cy, cut, stack);
             let i = row as usize;
             let obs = &self.obs_intervals[self.obs_offsets[i] as usize..self.obs_offsets[i + 1] as usize];
             let (len, ov) = measure_disjoint(&stack[..comps], obs);
