@@ -26,18 +26,42 @@ impl Body {
 /// `v(t) = F/mu + (v0 - F/mu) e^{-t mu/m}`, `x(t) = x0 + F/mu t + (v0 - F/mu)(m/mu)(1 - e^{-t mu/m})`.
 /// Stable for any step length (unlike explicit Euler for stiff damping).
 pub fn integrate_planar(b: &mut Body, f_n: V2, mass_kg: f64, damping: f64, dt_s: f64) {
-    let tau = mass_kg / damping;
-    let decay = (-dt_s / tau).exp();
-    let mut moved = false;
-    for k in 0..2 {
-        let v_inf = f_n[k] / damping;
-        let v0 = b.velocity_m_s[k];
-        b.position_m[k] += v_inf * dt_s + (v0 - v_inf) * tau * (1.0 - decay);
-        b.velocity_m_s[k] = v_inf + (v0 - v_inf) * decay;
-        moved |= b.velocity_m_s[k].abs() > 1e-9;
+    PlanarStep::new(mass_kg, damping, dt_s).integrate(b, f_n);
+}
+
+/// One step of eq (12) for given constants, its time constant and decay computed once for any
+/// number of bodies: [`PlanarStep::integrate`] is [`integrate_planar`], bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanarStep {
+    damping: f64,
+    dt_s: f64,
+    /// `m / mu`, s.
+    tau: f64,
+    /// `e^{-dt / tau}`.
+    decay: f64,
+}
+
+impl PlanarStep {
+    /// The step of `dt_s` for a body of `mass_kg` under linear damping `damping` (N s/m).
+    pub fn new(mass_kg: f64, damping: f64, dt_s: f64) -> PlanarStep {
+        let tau = mass_kg / damping;
+        PlanarStep { damping, dt_s, tau, decay: (-dt_s / tau).exp() }
     }
-    if moved {
-        b.heading_rad = b.velocity_m_s[1].atan2(b.velocity_m_s[0]);
+
+    /// Advance `b` by one step under the constant force `f_n` (see [`integrate_planar`]).
+    pub fn integrate(&self, b: &mut Body, f_n: V2) {
+        let PlanarStep { damping, dt_s, tau, decay } = *self;
+        let mut moved = false;
+        for k in 0..2 {
+            let v_inf = f_n[k] / damping;
+            let v0 = b.velocity_m_s[k];
+            b.position_m[k] += v_inf * dt_s + (v0 - v_inf) * tau * (1.0 - decay);
+            b.velocity_m_s[k] = v_inf + (v0 - v_inf) * decay;
+            moved |= b.velocity_m_s[k].abs() > 1e-9;
+        }
+        if moved {
+            b.heading_rad = b.velocity_m_s[1].atan2(b.velocity_m_s[0]);
+        }
     }
 }
 
@@ -260,10 +284,10 @@ mod tests {
         }
     }
 
-    /// Sparse swarms (grid pass), crowded ones (pushed past the budget: all pairs again) and
-    /// coincident or exactly touching landers all give the reference bits.
+    /// Sparse swarms (pass over the close pairs), crowded ones (pushed past the budget: all pairs
+    /// again) and coincident or exactly touching landers all give the reference bits.
     #[test]
-    fn grid_pass_equals_all_pairs() {
+    fn close_pair_pass_equals_all_pairs() {
         let mut state = 0xd1b5_4a32_d192_ed03u64;
         let mut rnd = move || {
             state ^= state << 13;
@@ -274,7 +298,7 @@ mod tests {
         // a huge area: only the lander pairs act
         let area = Area { min_m: [-1e6, -1e6], max_m: [1e6, 1e6] };
         let mut scratch = ContactScratch::default();
-        let (mut grid_runs, mut touching) = (0, 0);
+        let (mut close_runs, mut touching) = (0, 0);
         for round in 0..300 {
             let n = 2 + round % 150;
             let side = [30.0, 10.0, 3.0, 1.0][round % 4];
@@ -298,12 +322,12 @@ mod tests {
                 skip_d2 = skip_d2.next_up();
             }
             if lander_pairs_near(&mut scratch, &mut probe, 2.0 * radius, skip_d2) {
-                grid_runs += 1;
+                close_runs += 1;
                 touching += usize::from(probe != bodies);
             }
             resolve_contacts_with(&mut scratch, &mut bodies, &[], &area, radius);
             assert_eq!(bodies, expect, "round {round}: n {n} side {side}");
         }
-        assert!(grid_runs > 50 && touching > 20, "grid pass used {grid_runs} times, {touching} with contacts");
+        assert!(close_runs > 50 && touching > 20, "close-pair pass used {close_runs} times, {touching} with contacts");
     }
 }

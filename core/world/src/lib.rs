@@ -18,7 +18,7 @@ mod grid;
 mod radio;
 pub mod rigid;
 
-pub use dynamics::{integrate_planar, resolve_contacts, resolve_contacts_with, Body, ContactScratch};
+pub use dynamics::{integrate_planar, resolve_contacts, resolve_contacts_with, Body, ContactScratch, PlanarStep};
 pub use rigid::{build_terrain, RigidSetup, RigidWorld};
 
 use hopswarm_metrics::{components, convex_hull_area, degrees, CoverageGrid, CoverageScratch, Disc, Rect};
@@ -443,8 +443,9 @@ impl World {
             }
         } else {
             // Dynamics: eq (12) with the commanded forces, then contacts.
+            let eq12 = PlanarStep::new(d.mass_kg, d.damping_n_s_per_m, dt_s);
             for (b, f) in self.bodies.iter_mut().zip(forces.iter()) {
-                integrate_planar(b, *f, d.mass_kg, d.damping_n_s_per_m, dt_s);
+                eq12.integrate(b, *f);
             }
             resolve_contacts_with(contacts, &mut self.bodies, &self.obstacles, &self.area, d.lander_radius_m);
         }

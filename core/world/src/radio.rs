@@ -86,7 +86,15 @@ pub(crate) fn rangefinder(p: V2, range_m: f64, obstacles: &[ObstacleDisc], area:
     out.clear();
     for o in obstacles {
         let d = [o.center_m[0] - p[0], o.center_m[1] - p[1]];
-        let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        let d2 = d[0] * d[0] + d[1] * d[1];
+        // Beyond `far` the gap exceeds the range by far more than any rounding (a relative 1e-9
+        // against about 1e-16 per operation), so the disc is out of range: skipped without the
+        // root. Closer discs take the exact test below.
+        let far = (o.radius_m + range_m) * (1.0 + 1e-9) + 1e-9;
+        if far > 0.0 && d2 > far * far {
+            continue;
+        }
+        let r = d2.sqrt();
         let gap = r - o.radius_m;
         if gap <= range_m && r > 1e-12 {
             let s = gap.max(1e-6) / r;
@@ -113,6 +121,52 @@ mod tests {
 
     fn beacon(id: usize, p: V2) -> Beacon {
         Beacon { lander_id: id as u16, position_m: p, heading_rad: 0.0, degree: 0 }
+    }
+
+    /// The rangefinder as first written: every obstacle's root taken.
+    fn rangefinder_reference(p: V2, range_m: f64, obstacles: &[ObstacleDisc]) -> Vec<RangeReading> {
+        let mut out = Vec::new();
+        for o in obstacles {
+            let d = [o.center_m[0] - p[0], o.center_m[1] - p[1]];
+            let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+            let gap = r - o.radius_m;
+            if gap <= range_m && r > 1e-12 {
+                let s = gap.max(1e-6) / r;
+                out.push(RangeReading { kind: RangeKind::Obstacle, offset_m: [d[0] * s, d[1] * s] });
+            }
+        }
+        out
+    }
+
+    /// Skipping far obstacles without the root changes no reading, also for discs exactly at,
+    /// just inside and just beyond the range.
+    #[test]
+    fn far_obstacles_skipped_without_the_root_change_nothing() {
+        let mut state = 0x5851_f42d_4c95_7f2du64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let area = Area { min_m: [-1e9, -1e9], max_m: [1e9, 1e9] };
+        let mut out = Vec::new();
+        for round in 0..2000 {
+            let range = [2.5, 0.1, 7.0][round % 3];
+            let p = [30.0 * rnd() - 15.0, 30.0 * rnd() - 15.0];
+            let mut obstacles: Vec<ObstacleDisc> = (0..6)
+                .map(|_| ObstacleDisc { center_m: [30.0 * rnd() - 15.0, 30.0 * rnd() - 15.0], radius_m: 0.3 + rnd() })
+                .collect();
+            for (k, o) in obstacles.iter_mut().enumerate().take(3) {
+                // at the edge of the range along a random direction, nudged by 0 or 1 ulp
+                let a = std::f64::consts::TAU * rnd();
+                let mut dist = o.radius_m + range;
+                dist = [dist, dist.next_up(), dist.next_down()][k];
+                o.center_m = [p[0] + dist * a.cos(), p[1] + dist * a.sin()];
+            }
+            rangefinder(p, range, &obstacles, &area, &mut out);
+            assert_eq!(out, rangefinder_reference(p, range, &obstacles), "round {round}");
+        }
     }
 
     /// The grid and the all-pairs loop deliver the same lists, also for pairs exactly at R_c,
