@@ -21,8 +21,9 @@ fn stream(mut state: u64) -> impl FnMut() -> f64 {
 fn main() {
     let mut rnd = stream(0x9e37_79b9_7f4a_7c15);
     let rect = Rect { min: [-15.0, -15.0], max: [15.0, 15.0] };
-    let obstacles: Vec<Disc> =
-        (0..8).map(|_| Disc { center: [30.0 * rnd() - 15.0, 30.0 * rnd() - 15.0], radius: 0.3 + 0.7 * rnd() }).collect();
+    let obstacles: Vec<Disc> = (0..8)
+        .map(|_| Disc { center: [30.0 * rnd() - 15.0, 30.0 * rnd() - 15.0], radius: 0.3 + 0.7 * rnd() })
+        .collect();
     let mut checksum = 0u64;
     for rows in [200usize, 1000] {
         let grid = CoverageGrid::new(rect, &obstacles, rows);

@@ -4,8 +4,10 @@
 //! `scenarios/coverage.toml`, best of 10:
 //!
 //! - `fast`: [`Sim::run_fast`] (no per-step metrics);
-//! - `eval`: what one design evaluation does (`hopswarm_design::measure`): 10 % of the landers
-//!   killed at step 20, [`Sim::step_fast`] and a 200-row coverage of the live landers every step.
+//! - `eval`: the twin as the design search's evaluations run it, with the per-step coverage done
+//!   forwards: 10 % of the landers killed at step 20, [`Sim::step_fast`] and a 200-row coverage of
+//!   the live landers every step (`hopswarm_design::measure` itself is timed by
+//!   `cargo bench -p hopswarm-design --bench measure`).
 //!
 //! `cargo bench -p hopswarm-sim --bench twin -- --fingerprint` prints instead one line per run
 //! (coverage and donut scenarios, several N and seeds, with and without kills): a hash of every
