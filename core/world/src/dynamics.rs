@@ -83,6 +83,8 @@ pub struct ContactScratch {
     pairs: Vec<(usize, usize)>,
     before: Vec<Body>,
     pushed_m: Vec<f64>,
+    /// [`far_d2`] of each obstacle's reach.
+    obstacle_far_d2: Vec<f64>,
 }
 
 /// Below this many bodies the lander pairs are all examined (same result, less set-up).
@@ -107,12 +109,7 @@ pub fn resolve_contacts_with(
 ) {
     let min_gap = 2.0 * radius_m;
     if min_gap > 0.0 {
-        // sqrt is monotone, so a squared distance of at least `skip_d2` has a distance of at
-        // least `min_gap`: such pairs are skipped without taking the root
-        let mut skip_d2 = min_gap * min_gap;
-        while skip_d2.sqrt() < min_gap {
-            skip_d2 = skip_d2.next_up();
-        }
+        let skip_d2 = far_d2(min_gap);
         if !lander_pairs_near(scratch, bodies, min_gap, skip_d2) {
             for i in 0..bodies.len() {
                 for j in (i + 1)..bodies.len() {
@@ -121,11 +118,18 @@ pub fn resolve_contacts_with(
             }
         }
     }
+    scratch.obstacle_far_d2.clear();
+    scratch.obstacle_far_d2.extend(obstacles.iter().map(|o| far_d2(o.radius_m + radius_m)));
     for b in bodies.iter_mut() {
-        for o in obstacles {
+        for (o, &far) in obstacles.iter().zip(&scratch.obstacle_far_d2) {
             let d = [b.position_m[0] - o.center_m[0], b.position_m[1] - o.center_m[1]];
-            let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+            let d2 = d[0] * d[0] + d[1] * d[1];
             let reach = o.radius_m + radius_m;
+            // clear of the obstacle for sure: no root needed (as for the lander pairs)
+            if d2 >= far {
+                continue;
+            }
+            let r = d2.sqrt();
             if r >= reach {
                 continue;
             }
@@ -149,6 +153,18 @@ pub fn resolve_contacts_with(
             }
         }
     }
+}
+
+/// A squared distance from which on the distance (`sqrt`, correctly rounded, so monotone) is at
+/// least `reach`: `d2 >= far_d2(reach)` implies `d2.sqrt() >= reach`, so such a pair can be
+/// skipped without the root. NaN for a NaN reach (nothing is skipped).
+fn far_d2(reach: f64) -> f64 {
+    let mut d2 = reach * reach;
+    // at most a step or two: `reach * reach` is within half an ulp of the exact square
+    while d2.sqrt() < reach {
+        d2 = d2.next_up();
+    }
+    d2
 }
 
 /// The lander-lander pass over the pairs that start close (see [`resolve_contacts_with`]).
@@ -317,11 +333,7 @@ mod tests {
             let mut expect = bodies.clone();
             reference_pairs(&mut expect, radius);
             let mut probe = bodies.clone();
-            let mut skip_d2 = 4.0 * radius * radius;
-            while skip_d2.sqrt() < 2.0 * radius {
-                skip_d2 = skip_d2.next_up();
-            }
-            if lander_pairs_near(&mut scratch, &mut probe, 2.0 * radius, skip_d2) {
+            if lander_pairs_near(&mut scratch, &mut probe, 2.0 * radius, far_d2(2.0 * radius)) {
                 close_runs += 1;
                 touching += usize::from(probe != bodies);
             }
