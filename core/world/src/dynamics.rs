@@ -300,6 +300,82 @@ mod tests {
         }
     }
 
+    /// The obstacle and wall pass as first written: every obstacle's root taken.
+    fn reference_obstacles(bodies: &mut [Body], obstacles: &[ObstacleDisc], area: &Area, radius_m: f64) {
+        for b in bodies.iter_mut() {
+            for o in obstacles {
+                let d = [b.position_m[0] - o.center_m[0], b.position_m[1] - o.center_m[1]];
+                let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                let reach = o.radius_m + radius_m;
+                if r >= reach {
+                    continue;
+                }
+                let u = if r > 1e-12 { [d[0] / r, d[1] / r] } else { [1.0, 0.0] };
+                b.position_m = [o.center_m[0] + reach * u[0], o.center_m[1] + reach * u[1]];
+                let vn = b.velocity_m_s[0] * u[0] + b.velocity_m_s[1] * u[1];
+                if vn < 0.0 {
+                    b.velocity_m_s[0] -= vn * u[0];
+                    b.velocity_m_s[1] -= vn * u[1];
+                }
+            }
+            for k in 0..2 {
+                let lo = area.min_m[k] + radius_m;
+                let hi = area.max_m[k] - radius_m;
+                if b.position_m[k] < lo {
+                    b.position_m[k] = lo;
+                    b.velocity_m_s[k] = b.velocity_m_s[k].max(0.0);
+                } else if b.position_m[k] > hi {
+                    b.position_m[k] = hi;
+                    b.velocity_m_s[k] = b.velocity_m_s[k].min(0.0);
+                }
+            }
+        }
+    }
+
+    /// Bodies inside, at, just beyond and far from obstacles: the obstacle pass that skips
+    /// the root of clear bodies gives the reference bits.
+    #[test]
+    fn obstacle_pass_equals_the_reference() {
+        let mut state = 0x2f8e_b1d5_8a3c_4e61u64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let area = Area { min_m: [-15.0, -15.0], max_m: [15.0, 15.0] };
+        let mut scratch = ContactScratch::default();
+        let mut moved = 0;
+        for round in 0..500 {
+            let radius = [0.1, 0.25][round % 2];
+            let obstacles: Vec<ObstacleDisc> = (0..8)
+                .map(|_| ObstacleDisc { center_m: [30.0 * rnd() - 15.0, 30.0 * rnd() - 15.0], radius_m: 0.3 + rnd() })
+                .collect();
+            // a body per obstacle at its reach (exactly, an ulp in, an ulp out, or well inside),
+            // and a few anywhere
+            let mut bodies = Vec::new();
+            for (k, o) in obstacles.iter().enumerate() {
+                let a = std::f64::consts::TAU * rnd();
+                let reach = o.radius_m + radius;
+                let dist = [reach, reach.next_down(), reach.next_up(), 0.5 * reach][(round + k) % 4];
+                bodies.push(Body {
+                    position_m: [o.center_m[0] + dist * a.cos(), o.center_m[1] + dist * a.sin()],
+                    velocity_m_s: [rnd() - 0.5, rnd() - 0.5],
+                    heading_rad: 0.0,
+                });
+            }
+            bodies.extend((0..4).map(|_| Body::at_rest([30.0 * rnd() - 15.0, 30.0 * rnd() - 15.0])));
+            let mut expect = bodies.clone();
+            reference_pairs(&mut expect, radius);
+            reference_obstacles(&mut expect, &obstacles, &area, radius);
+            let before = bodies.clone();
+            resolve_contacts_with(&mut scratch, &mut bodies, &obstacles, &area, radius);
+            assert_eq!(bodies, expect, "round {round}");
+            moved += usize::from(bodies != before);
+        }
+        assert!(moved > 100, "only {moved} rounds with a contact");
+    }
+
     /// Sparse swarms (pass over the close pairs), crowded ones (pushed past the budget: all pairs
     /// again) and coincident or exactly touching landers all give the reference bits.
     #[test]
