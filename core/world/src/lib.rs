@@ -106,8 +106,11 @@ pub struct World {
     bodies: Vec<Body>,
     standing: Vec<Standing>,
     missed: Vec<u32>,
-    /// Beacons heard by each lander, to deliver in the next tick (index = receiver).
-    inbox: Vec<Vec<Beacon>>,
+    /// The senders heard by each lander (index = receiver; sender indices, ascending), whose
+    /// beacons (in `on_air`) its next tick delivers.
+    inbox: Vec<Vec<u32>>,
+    /// The beacon each lander sent in the last step (by index; read through `inbox` only).
+    on_air: Vec<Beacon>,
     /// Reports for the mothership's next tick, sorted by lander id.
     ms_inbox: Vec<LanderReport>,
     mission: Mission,
@@ -190,6 +193,7 @@ impl World {
             standing: vec![Standing::Active; n],
             missed: vec![0; n],
             inbox: vec![Vec::new(); n],
+            on_air: Vec::new(),
             ms_inbox: Vec::new(),
             mission: Mission::NONE,
             coverage,
@@ -300,7 +304,8 @@ impl World {
         tick.position_m = b.position_m;
         tick.velocity_m_s = b.velocity_m_s;
         tick.heading_rad = b.heading_rad;
-        tick.neighbours.clone_from(&self.inbox[i]);
+        tick.neighbours.clear();
+        tick.neighbours.extend(self.inbox[i].iter().map(|&k| self.on_air[k as usize]));
         radio::rangefinder(
             b.position_m,
             self.scenario.sensing.sensing_range_m,
@@ -431,6 +436,10 @@ impl World {
         receivers.extend((0..n).filter(|&i| self.standing[i] == Standing::Active));
         let comm_range_m = self.scenario.radio.comm_range_m;
         radio::route_beacons(&mut self.inbox, radio_grid, start, sent, receivers, comm_range_m, n);
+        self.on_air.resize(n, Beacon { lander_id: 0, position_m: [0.0; 2], heading_rad: 0.0, degree: 0 });
+        for &(tx, beacon) in sent.iter() {
+            self.on_air[tx] = beacon;
+        }
         std::mem::swap(&mut self.ms_inbox, reports);
 
         let d = &self.scenario.dynamics;

@@ -22,10 +22,10 @@ const ALL_PAIRS_BELOW: usize = 256;
 const CELLS_PER_RANGE: usize = 2;
 
 /// Route `sent` (sender index, beacon; ascending sender) to `receivers` (ascending), using
-/// `positions` at transmission time: `inbox` becomes one list per lander index in `0..n`
-/// (its lists' capacity is reused; `grid` is scratch).
+/// `positions` at transmission time: `inbox` becomes one list per lander index in `0..n` of the
+/// indices of the senders heard, ascending (its lists' capacity is reused; `grid` is scratch).
 pub(crate) fn route_beacons(
-    inbox: &mut Vec<Vec<Beacon>>,
+    inbox: &mut Vec<Vec<u32>>,
     grid: &mut CellGrid,
     positions: &[V2],
     sent: &[(usize, Beacon)],
@@ -43,14 +43,14 @@ pub(crate) fn route_beacons(
         return;
     }
     // senders in ascending order, so every receiver's list comes out sorted by sender
-    for &(tx, beacon) in sent {
+    for &(tx, _) in sent {
         let q = positions[tx];
         for (ids, at) in grid.rows_near(q) {
             // `at[k]` is `positions[ids[k]]`, copied
             for (&rx, p) in ids.iter().zip(at) {
                 let d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
                 if d2 <= r2 && rx as usize != tx {
-                    inbox[rx as usize].push(beacon);
+                    inbox[rx as usize].push(tx as u32);
                 }
             }
         }
@@ -60,7 +60,7 @@ pub(crate) fn route_beacons(
 /// The reference channel: every (receiver, sender) pair, receivers' lists in sender order;
 /// `inbox` must hold empty lists for every lander index.
 fn route_beacons_all_pairs(
-    inbox: &mut [Vec<Beacon>],
+    inbox: &mut [Vec<u32>],
     positions: &[V2],
     sent: &[(usize, Beacon)],
     receivers: &[usize],
@@ -68,14 +68,14 @@ fn route_beacons_all_pairs(
 ) {
     for &rx in receivers {
         let p = positions[rx];
-        for &(tx, beacon) in sent {
+        for &(tx, _) in sent {
             if tx == rx {
                 continue;
             }
             let q = positions[tx];
             let d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
             if d2 <= r2 {
-                inbox[rx].push(beacon);
+                inbox[rx].push(tx as u32);
             }
         }
     }
