@@ -186,7 +186,8 @@ pub struct CoverageScratch {
     act_cx: Vec<f64>,
     act_cy: Vec<f64>,
     act_hi: Vec<u32>,
-    cut: Vec<[f64; 2]>,
+    cut_s: Vec<f64>,
+    cut_t: Vec<f64>,
     stack: Vec<[f64; 2]>,
 }
 
@@ -214,7 +215,7 @@ fn row_span(cy: f64, r: f64, y0: f64, h: f64, rows: usize) -> Option<(u32, u32)>
 /// Union of the intervals that discs of squared radius `r2` centred at `(cx[k], cy[k])` (sorted by
 /// `cx`) cut on the line `y`, clipped to `[x0, x1]` (`x0 < x1`): writes its disjoint components in
 /// increasing order to `stack[..n]` and returns `n`. `stack.len()` must be at least `cx.len()`;
-/// `cut` is scratch.
+/// `cut_s` and `cut_t` are scratch.
 ///
 /// Intervals are visited in order of centre x and merged on a stack of disjoint, increasing
 /// components without sorting: with one radius for all discs, an interval that starts before an
@@ -232,22 +233,24 @@ fn row_union(
     [x0, x1]: [f64; 2],
     cx: &[f64],
     cy: &[f64],
-    cut: &mut Vec<[f64; 2]>,
+    [cut_s, cut_t]: [&mut Vec<f64>; 2],
     stack: &mut [[f64; 2]],
 ) -> usize {
-    cut.clear();
-    cut.extend(cx.iter().zip(cy).map(|(&c, &d)| {
-        let dy = y - d;
+    let n = cx.len().min(cy.len());
+    cut_s.resize(n, 0.0);
+    cut_t.resize(n, 0.0);
+    let (cx, cy, cut_s, cut_t) = (&cx[..n], &cy[..n], &mut cut_s[..n], &mut cut_t[..n]);
+    for k in 0..n {
+        let dy = y - cy[k];
         let w2 = r2 - dy * dy;
         let w = w2.max(0.0).sqrt();
-        let s = c - w;
-        let s = if s > x0 { s } else { x0 };
-        let t = c + w;
-        let t = if t < x1 { t } else { x1 };
-        [s, t]
-    }));
+        let s = cx[k] - w;
+        cut_s[k] = if s > x0 { s } else { x0 };
+        let t = cx[k] + w;
+        cut_t[k] = if t < x1 { t } else { x1 };
+    }
     let mut sp = 0usize;
-    for &[s, t] in cut.iter() {
+    for (&s, &t) in cut_s.iter().zip(cut_t.iter()) {
         let mut t = t;
         if s >= t {
             continue;
@@ -436,7 +439,7 @@ impl CoverageGrid {
 
         // Active discs (rows lo..=hi contain the current row), kept sorted by centre x, as
         // separate arrays so the interval pass vectorises.
-        let CoverageScratch { entries, act_cx, act_cy, act_hi, cut, stack } = scratch;
+        let CoverageScratch { entries, act_cx, act_cy, act_hi, cut_s, cut_t, stack } = scratch;
         act_cx.clear();
         act_cy.clear();
         act_hi.clear();
@@ -461,7 +464,7 @@ impl CoverageGrid {
                 next += 1;
             }
             let y = y0 + (row as f64 + 0.5) * h;
-            let comps = row_union(y, r2, [x0, x1], act_cx, act_cy, cut, stack);
+            let comps = row_union(y, r2, [x0, x1], act_cx, act_cy, [cut_s, cut_t], stack);
             let i = row as usize;
             let obs = &self.obs_intervals[self.obs_offsets[i] as usize..self.obs_offsets[i + 1] as usize];
             let (len, ov) = measure_disjoint(&stack[..comps], obs);
