@@ -9,6 +9,9 @@
 //! - `hopswarm plot RUN.mcap --kind positions|coverage --out FILE.png` draws it;
 //! - `hopswarm report RUN_DIR` writes an HTML page of a run (the launcher does it after each run).
 //!
+//! - `hopswarm evolve [--out DIR]` runs the paper's design search (NSGA-II, Sec. 7) and
+//!   `hopswarm score DESIGN.toml...` scores designs against the human one on the same seeds;
+//! - `hopswarm nsga2 --problem zdt1|zdt2|zdt3|dtlz2` runs NSGA-II alone on a test problem;
 //! - `hopswarm gravity --shape FILE.obj --units km|m --density D [--fast] [--points FILE.csv]`
 //!   evaluates the exact polyhedron field (or the cached fast field) at points.
 //!
