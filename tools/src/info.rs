@@ -59,6 +59,20 @@ impl Recording {
     }
 }
 
+impl Recording {
+    /// Call `f(message)` (topic, schema, channel metadata, log time, payload) for every
+    /// readable message in file order; a cut recording ends at its last complete chunk.
+    pub fn for_each_full(&self, mut f: impl FnMut(&mcap::Message) -> anyhow::Result<()>) -> anyhow::Result<()> {
+        let stream = mcap::MessageStream::new(&self.bytes)
+            .with_context(|| format!("{}: not a readable MCAP file", self.path.display()))?;
+        for m in stream {
+            let Ok(m) = m else { break };
+            f(&m)?;
+        }
+        Ok(())
+    }
+}
+
 /// What a recording holds (see [`Recording::open`]).
 pub fn read(path: &Path) -> anyhow::Result<Info> {
     Ok(Recording::open(path)?.info)

@@ -7,6 +7,8 @@
 //! - `hopswarm info RUN.mcap` says what a recording holds, like `ros2 bag info`;
 //! - `hopswarm resim RUN.mcap` re-runs the recorded scenario in-process and compares bit for bit;
 //! - `hopswarm plot RUN.mcap --kind positions|coverage --out FILE.png` draws it;
+//! - `hopswarm replay RUN.mcap [--rate R] [--loop] [--topics ...] [--from T] [--to T]`
+//!   republishes a recording on ROS 2 with its /clock;
 //! - `hopswarm report RUN_DIR` writes an HTML page of a run (the launcher does it after each run).
 //!
 //! - `hopswarm evolve [--out DIR]` runs the paper's design search (NSGA-II, Sec. 7) and
@@ -22,6 +24,7 @@ mod gravity;
 mod info;
 mod nsga2;
 mod plot;
+mod replay;
 mod report;
 mod resim;
 mod resim_lander;
@@ -88,6 +91,32 @@ enum Command {
         /// Image size in pixels, WIDTHxHEIGHT.
         #[arg(long, default_value = "1200x800")]
         size: String,
+    },
+    /// Republish a recording on ROS 2 with its /clock, types and QoS (like `ros2 bag play
+    /// --clock`), paced in sim time.
+    Replay {
+        file: PathBuf,
+        /// Sim seconds per wall second.
+        #[arg(long, default_value_t = 1.0)]
+        rate: f64,
+        /// Start again at the end, until Ctrl-C.
+        #[arg(long = "loop")]
+        looped: bool,
+        /// Only these topics (comma-separated; /clock is always published).
+        #[arg(long, value_delimiter = ',')]
+        topics: Vec<String>,
+        /// Start at this many seconds of sim time after the recording's first message.
+        #[arg(long)]
+        from: Option<f64>,
+        /// Stop at this many seconds of sim time after the recording's first message.
+        #[arg(long)]
+        to: Option<f64>,
+        /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
+        #[arg(long)]
+        domain: Option<u16>,
+        /// Seconds to wait after creating the publishers, for subscribers to discover them.
+        #[arg(long, default_value_t = 1.0)]
+        delay: f64,
     },
     /// Write RUN_DIR/report.html (metrics table, pictures, scenario) for a run folder.
     Report {
@@ -388,6 +417,17 @@ fn utc_stamp() -> String {
     format!("{y:04}{m:02}{d:02}-{:02}{:02}{:02}", rem / 3600, rem % 3600 / 60, rem % 60)
 }
 
+/// A progress bar on stderr (hidden when stderr is not a terminal) with `template`.
+fn progress_bar(len: u64, template: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    if std::io::stderr().is_terminal() {
+        bar.set_style(indicatif::ProgressStyle::with_template(template).expect("a valid template"));
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar
+}
+
 /// Run `f` on a rayon pool of `threads` workers (default: the global pool, one per core).
 fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> T {
     match threads {
@@ -461,6 +501,45 @@ fn main() -> anyhow::Result<()> {
                 PlotKind::Evolution => unreachable!("handled above"),
             }
             out(&format!("{}\n", png.display()));
+        }
+        Command::Replay { file, rate, looped, topics, from, to, domain, delay } => {
+            if !(rate.is_finite() && rate > 0.0 && rate <= 1e6) {
+                bad_input(format!("--rate {rate} is out of range (allowed: 0 < x <= 1e6)"));
+            }
+            if !(delay.is_finite() && (0.0..=600.0).contains(&delay)) {
+                bad_input(format!("--delay {delay} is out of range (allowed: 0 <= x <= 600 s)"));
+            }
+            let rec = info::Recording::open(&file).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            let duration = (rec.info.end_ns - rec.info.start_ns) as f64 * 1e-9;
+            for (flag, v) in [("--from", from), ("--to", to)] {
+                if let Some(v) = v {
+                    if !(v.is_finite() && (0.0..=duration).contains(&v)) {
+                        bad_input(format!(
+                            "{flag} {v} is out of range (allowed: 0 <= x <= {duration} s, the recording's length)"
+                        ));
+                    }
+                }
+            }
+            if let (Some(a), Some(b)) = (from, to) {
+                if a >= b {
+                    bad_input(format!("--from {a} must be before --to {b}"));
+                }
+            }
+            let domain = hopswarm_ros::domain_id(domain).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+            let flag = stop.clone();
+            ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))?;
+            let opts = replay::Options { rate, looped, topics, from_s: from, to_s: to, domain, delay_s: delay };
+            let o = replay::run(&rec, &opts, stop).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            out(&format!(
+                "{}: replayed {} messages in {} pass(es) on domain {domain}, {:.2}x sim time (asked {rate}x), \
+                 latest message {:.1} ms late\n",
+                file.display(),
+                o.messages,
+                o.passes,
+                o.achieved_rate,
+                o.max_lag_s * 1e3
+            ));
         }
         Command::Report { run_dir, recording } => {
             let rec = recording.unwrap_or_else(|| run_dir.join("run.mcap"));
@@ -601,17 +680,7 @@ fn main() -> anyhow::Result<()> {
                 .unwrap_or_else(|e| bad_input(format!("{}: cannot create the output folder: {e}", dir.display())));
             let human = hopswarm_design::Design::of(&base);
             let total = (runs * population * (generations + 1)) as u64;
-            let bar = indicatif::ProgressBar::new(total);
-            if std::io::stderr().is_terminal() {
-                bar.set_style(
-                    indicatif::ProgressStyle::with_template(
-                        "evolve {bar:40} {pos}/{len} evaluations, {per_sec}, eta {eta}",
-                    )
-                    .expect("template"),
-                );
-            } else {
-                bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-            }
+            let bar = progress_bar(total, "evolve {bar:40} {pos}/{len} evaluations, {per_sec}, eta {eta}");
             eprintln!(
                 "hopswarm evolve: {runs} runs x population {population} x {generations} generations \
                  ({total} evaluations, {} model, {} threads) into {}",

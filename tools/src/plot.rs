@@ -11,6 +11,7 @@ use hopswarm_msgs::lander_msgs::SwarmMetrics;
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_scenario::layout::Layout;
 use hopswarm_scenario::{MissionKind, Scenario};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -141,23 +142,9 @@ pub fn coverage(runs: &[Run], out: &Path, size: (u32, u32)) -> anyhow::Result<()
         .draw()
         .map_err(err)?;
     for (i, r) in runs.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        chart
-            .draw_series(LineSeries::new(
-                r.metrics.iter().map(|m| (m.step as f64 + 1.0, m.coverage)),
-                color.stroke_width(2),
-            ))
-            .map_err(err)?
-            .label(r.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        line(&mut chart, r.metrics.iter().map(|m| (m.step as f64 + 1.0, m.coverage)), i, &r.label)?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart)?;
     root.present().map_err(err)?;
     Ok(())
 }
@@ -219,21 +206,35 @@ pub fn evolution(csv: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()>
             .draw()
             .map_err(err)?;
         for (i, (k, label)) in series.into_iter().enumerate() {
-            let color = Palette99::pick(i).to_rgba();
-            chart
-                .draw_series(LineSeries::new(rows.iter().map(|(g, v)| (*g, v[k])), color.stroke_width(2)))
-                .map_err(err)?
-                .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+            line(&mut chart, rows.iter().map(|(g, v)| (*g, v[k])), i, label)?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart)?;
     }
     root.present().map_err(err)?;
     Ok(())
+}
+
+/// A chart with f64 axes on a bitmap.
+type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draw one labelled line in the palette's `i`-th colour.
+fn line(chart: &mut Chart, points: impl IntoIterator<Item = (f64, f64)>, i: usize, label: &str) -> anyhow::Result<()> {
+    let color = Palette99::pick(i).to_rgba();
+    chart
+        .draw_series(LineSeries::new(points, color.stroke_width(2)))
+        .map_err(err)?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+    Ok(())
+}
+
+/// The series labels, lower right.
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> anyhow::Result<()> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerRight)
+        .draw()
+        .map_err(err)
 }

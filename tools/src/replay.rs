@@ -1,0 +1,206 @@
+//! `hopswarm replay RUN.mcap`: republish a recording on ROS 2, like `ros2 bag play --clock`.
+//!
+//! Every recorded topic (or those asked for) is published again with its recorded type and
+//! the QoS it was offered with (the channel's `offered_qos_profiles`), messages in log-time
+//! order, paced so that sim time advances `rate` times faster than the wall clock. `/clock` is
+//! the recording's own (one per step), published with the rest, so nodes using sim time follow
+//! the replay. Payloads are decoded into the Rust wire types and re-encoded, which gives the
+//! recorded bytes (the CDR encoding is canonical): stamps are the recorded ones.
+
+use crate::info::Recording;
+use anyhow::Context as _;
+use hopswarm_msgs::{RosMessage, TypeVisitor};
+use hopswarm_record::QosDesc;
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// What to replay and how fast.
+pub struct Options {
+    pub rate: f64,
+    pub looped: bool,
+    /// Topics to replay (all when empty; `/clock` always).
+    pub topics: Vec<String>,
+    /// Window in seconds of sim time from the recording's first message.
+    pub from_s: Option<f64>,
+    pub to_s: Option<f64>,
+    pub domain: u16,
+    /// Wall seconds between creating the publishers and the first message (discovery).
+    pub delay_s: f64,
+}
+
+/// What a replay did.
+pub struct Outcome {
+    pub messages: u64,
+    pub passes: u64,
+    /// Sim seconds replayed per wall second over the last pass.
+    pub achieved_rate: f64,
+    /// The latest any message went out after its due time, s.
+    pub max_lag_s: f64,
+}
+
+/// A type-erased publisher: decode a recorded payload, publish it.
+trait Republish {
+    fn republish(&self, cdr: &[u8]) -> anyhow::Result<()>;
+}
+
+impl<M: RosMessage> Republish for ros2_client::Publisher<M> {
+    fn republish(&self, cdr: &[u8]) -> anyhow::Result<()> {
+        let m: M = hopswarm_msgs::decode(cdr)?;
+        self.publish(m).map_err(|e| anyhow::anyhow!("publish failed: {e:?}"))
+    }
+}
+
+/// Creates the publisher of the registered type whose ROS name is `ros_type`.
+struct Maker<'a> {
+    node: &'a mut ros2_client::Node,
+    topic: &'a str,
+    ros_type: &'a str,
+    qos: QosDesc,
+    made: Option<anyhow::Result<Box<dyn Republish>>>,
+}
+
+impl TypeVisitor for Maker<'_> {
+    fn visit<M: RosMessage>(&mut self) {
+        if self.made.is_none() && M::ROS_NAME == self.ros_type {
+            self.made = Some(
+                hopswarm_ros::publisher::<M>(self.node, self.topic, self.qos)
+                    .map(|p| Box::new(p) as Box<dyn Republish>),
+            );
+        }
+    }
+}
+
+/// The QoS in a channel's `offered_qos_profiles` YAML (as rosbag2 and our recorder write it:
+/// integer enums; reliability 1 = reliable, durability 1 = transient local).
+pub fn parse_qos(yaml: &str) -> Option<QosDesc> {
+    let key = |name: &str| -> Option<u32> {
+        yaml.lines().find_map(|l| l.trim().trim_start_matches("- ").strip_prefix(name)?.trim().parse().ok())
+    };
+    Some(QosDesc {
+        reliable: key("reliability:")? == 1,
+        transient_local: key("durability:")? == 1,
+        depth: key("depth:")?,
+    })
+}
+
+/// One message to send.
+struct Entry {
+    log_time: u64,
+    channel: usize,
+    data: Vec<u8>,
+}
+
+pub fn run(rec: &Recording, opts: &Options, stop: Arc<AtomicBool>) -> anyhow::Result<Outcome> {
+    let path = rec.path.display().to_string();
+    let known: BTreeMap<&str, &str> = rec.info.topics.iter().map(|(t, i)| (t.as_str(), i.ros_type.as_str())).collect();
+    for t in &opts.topics {
+        if !known.contains_key(t.as_str()) {
+            let all: Vec<&str> = known.keys().copied().filter(|k| !k.starts_with("/lander_")).collect();
+            anyhow::bail!(
+                "{path}: topic {t} is not in the recording (it has {} topics: {}, and /lander_NNN/...)",
+                known.len(),
+                all.join(", ")
+            );
+        }
+    }
+    let wanted = |topic: &str| topic == "/clock" || opts.topics.is_empty() || opts.topics.iter().any(|t| t == topic);
+
+    // the messages in the window, with their channels' QoS
+    let start_ns = rec.info.start_ns;
+    let from_ns = start_ns + opts.from_s.map_or(0, |s| (s * 1e9) as u64);
+    let to_ns = opts.to_s.map_or(u64::MAX, |s| start_ns + (s * 1e9) as u64);
+    let mut channels: Vec<(String, String, QosDesc)> = Vec::new();
+    let mut index: BTreeMap<String, usize> = BTreeMap::new();
+    let mut entries: Vec<Entry> = Vec::new();
+    rec.for_each_full(|m| {
+        if !wanted(&m.channel.topic) || m.log_time < from_ns || m.log_time > to_ns {
+            return Ok(());
+        }
+        let ch = match index.get(&m.channel.topic) {
+            Some(&c) => c,
+            None => {
+                let ros_type = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
+                let qos = m
+                    .channel
+                    .metadata
+                    .get("offered_qos_profiles")
+                    .and_then(|y| parse_qos(y))
+                    .unwrap_or(hopswarm_ros::qos::TELEMETRY);
+                channels.push((m.channel.topic.clone(), ros_type, qos));
+                index.insert(m.channel.topic.clone(), channels.len() - 1);
+                channels.len() - 1
+            }
+        };
+        entries.push(Entry { log_time: m.log_time, channel: ch, data: m.data.to_vec() });
+        Ok(())
+    })?;
+    if entries.is_empty() {
+        anyhow::bail!("{path}: no messages in the chosen window and topics");
+    }
+    entries.sort_by_key(|e| e.log_time); // stable: file order within a time
+
+    let ctx = hopswarm_ros::context(opts.domain)?;
+    let mut node = hopswarm_ros::node(&ctx, "/", "hopswarm_replay")?;
+    let mut pubs: Vec<Box<dyn Republish>> = Vec::with_capacity(channels.len());
+    for (topic, ros_type, qos) in &channels {
+        let mut maker = Maker { node: &mut node, topic, ros_type, qos: *qos, made: None };
+        hopswarm_msgs::visit_types(&mut maker);
+        let made = maker
+            .made
+            .with_context(|| format!("{path}: topic {topic} has type {ros_type:?}, not a hopswarm message type"))?;
+        pubs.push(made?);
+    }
+    std::thread::sleep(Duration::from_secs_f64(opts.delay_s));
+
+    let bar = crate::progress_bar(entries.len() as u64, "replay {bar:40} {pos}/{len} messages, sim {msg}");
+    let t_first = entries[0].log_time;
+    let (mut messages, mut passes, mut max_lag, mut achieved) = (0u64, 0u64, 0.0f64, 0.0f64);
+    'outer: loop {
+        bar.reset();
+        let t0 = Instant::now();
+        for e in &entries {
+            if stop.load(Ordering::Relaxed) {
+                break 'outer;
+            }
+            let due = Duration::from_secs_f64((e.log_time - t_first) as f64 * 1e-9 / opts.rate);
+            let now = t0.elapsed();
+            if due > now {
+                std::thread::sleep(due - now);
+            } else {
+                max_lag = max_lag.max((now - due).as_secs_f64());
+            }
+            pubs[e.channel].republish(&e.data).with_context(|| format!("{path}: {}", channels[e.channel].0))?;
+            messages += 1;
+            bar.inc(1);
+            bar.set_message(format!("{:.1} s", (e.log_time - start_ns) as f64 * 1e-9));
+        }
+        passes += 1;
+        let span = (entries.last().map_or(t_first, |e| e.log_time) - t_first) as f64 * 1e-9;
+        achieved = span / t0.elapsed().as_secs_f64().max(1e-9);
+        if !opts.looped {
+            break;
+        }
+    }
+    bar.finish_and_clear();
+    // let reliable writers deliver the tail before the participant leaves
+    std::thread::sleep(Duration::from_millis(500));
+    drop(pubs);
+    drop(node);
+    drop(ctx);
+    Ok(Outcome { messages, passes, achieved_rate: achieved, max_lag_s: max_lag })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn qos_round_trips_through_the_recorders_yaml() {
+        for q in [hopswarm_ros::qos::LOCKSTEP, hopswarm_ros::qos::CLOCK, hopswarm_ros::qos::TF_STATIC] {
+            assert_eq!(parse_qos(&q.offered_yaml()), Some(q));
+        }
+        assert_eq!(parse_qos("nonsense"), None);
+    }
+}
