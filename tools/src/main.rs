@@ -24,6 +24,7 @@ mod gravity;
 mod info;
 mod nsga2;
 mod plot;
+mod plot_lander;
 mod replay;
 mod report;
 mod resim;
@@ -74,8 +75,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Pictures (PNG): `positions` (Figs 15, 17) or `coverage` (Fig 16) of recordings, or
-    /// `evolution` (Figs 18-19) of `hopswarm evolve`'s generations.csv.
+    /// Pictures (PNG): `positions` (Figs 15, 17), `coverage` (Fig 16), `lander` (a rigid-body
+    /// lander's trajectory, Euler angles, rates and wheel speeds, Figs 7-10) and `gravity` (the
+    /// shape's |g| in its equatorial plane, Fig 2) of recordings; `evolution` (Figs 18-19) of
+    /// `hopswarm evolve`'s generations.csv.
     Plot {
         /// One recording (`positions`), several (`coverage`, one line each), or one
         /// generations.csv (`evolution`).
@@ -83,6 +86,9 @@ enum Command {
         files: Vec<PathBuf>,
         #[arg(long, value_enum)]
         kind: PlotKind,
+        /// The lander (`lander`).
+        #[arg(long, default_value_t = 0)]
+        lander: u16,
         /// Steps to show (`positions`), e.g. 0,15,30,60,100,200; default: first, middle, last.
         #[arg(long, value_delimiter = ',')]
         at: Vec<u64>,
@@ -261,6 +267,8 @@ enum Units {
 enum PlotKind {
     Positions,
     Coverage,
+    Lander,
+    Gravity,
     Evolution,
 }
 
@@ -472,17 +480,29 @@ fn main() -> anyhow::Result<()> {
                 out(&info::render(&file, &info));
             }
         }
-        Command::Plot { files, kind, at, out: png, size } => {
+        Command::Plot { files, kind, lander, at, out: png, size } => {
             let (w, h) = size
                 .split_once('x')
                 .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)))
                 .filter(|&(w, h)| (200..=8000).contains(&w) && (200..=8000).contains(&h))
                 .unwrap_or_else(|| bad_input(format!("--size {size}: expected WIDTHxHEIGHT, each 200..=8000")));
-            if let PlotKind::Evolution = kind {
+            let single = |what: &str| {
                 if files.len() != 1 {
-                    bad_input("--kind evolution takes exactly one generations.csv");
+                    bad_input(format!("--kind {what} takes exactly one file"));
                 }
-                plot::evolution(&files[0], &png, (w, h)).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+                &files[0]
+            };
+            let drawn = match kind {
+                PlotKind::Evolution => Some(plot::evolution(single("evolution"), &png, (w, h))),
+                PlotKind::Lander => Some(
+                    plot_lander::load(single("lander"), lander)
+                        .and_then(|series| plot_lander::lander(&series, &png, (w, h))),
+                ),
+                PlotKind::Gravity => Some(plot_lander::gravity(single("gravity"), &png, (w, h))),
+                PlotKind::Positions | PlotKind::Coverage => None,
+            };
+            if let Some(result) = drawn {
+                result.unwrap_or_else(|e| bad_input(format!("{e:#}")));
                 out(&format!("{}\n", png.display()));
                 return Ok(());
             }
@@ -498,7 +518,7 @@ fn main() -> anyhow::Result<()> {
                     plot::positions(&runs[0], &steps, &png, (w, h)).unwrap_or_else(|e| bad_input(format!("{e:#}")));
                 }
                 PlotKind::Coverage => plot::coverage(&runs, &png, (w, h))?,
-                PlotKind::Evolution => unreachable!("handled above"),
+                PlotKind::Evolution | PlotKind::Lander | PlotKind::Gravity => unreachable!("handled above"),
             }
             out(&format!("{}\n", png.display()));
         }

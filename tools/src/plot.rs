@@ -51,7 +51,7 @@ pub fn load(path: &Path) -> anyhow::Result<Run> {
     Ok(Run { label, scenario, layout, positions, metrics, info: rec.info })
 }
 
-fn err(e: impl std::fmt::Display) -> anyhow::Error {
+pub(crate) fn err(e: impl std::fmt::Display) -> anyhow::Error {
     anyhow::anyhow!("drawing: {e}")
 }
 
@@ -215,10 +215,15 @@ pub fn evolution(csv: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()>
 }
 
 /// A chart with f64 axes on a bitmap.
-type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub(crate) type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Draw one labelled line in the palette's `i`-th colour.
-fn line(chart: &mut Chart, points: impl IntoIterator<Item = (f64, f64)>, i: usize, label: &str) -> anyhow::Result<()> {
+pub(crate) fn line(
+    chart: &mut Chart,
+    points: impl IntoIterator<Item = (f64, f64)>,
+    i: usize,
+    label: &str,
+) -> anyhow::Result<()> {
     let color = Palette99::pick(i).to_rgba();
     chart
         .draw_series(LineSeries::new(points, color.stroke_width(2)))
@@ -229,7 +234,7 @@ fn line(chart: &mut Chart, points: impl IntoIterator<Item = (f64, f64)>, i: usiz
 }
 
 /// The series labels, lower right.
-fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> anyhow::Result<()> {
+pub(crate) fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> anyhow::Result<()> {
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.8))

@@ -1,0 +1,116 @@
+//! Inspecting recordings of every shipped scenario (issue 6): `hopswarm resim` passes on a fresh
+//! recording of each (coverage and donut planar, hop and castalia rigid body) and fails naming
+//! the step and lander on an altered one; the rigid-body pictures (`--kind lander`, Figs 7-10,
+//! and `--kind gravity`, Fig 2) are valid PNGs of the asked size with real content; bad lander
+//! ids and wrong recordings give one line and exit 2.
+
+use hopswarm_msgs::tf2_msgs::TFMessage;
+use hopswarm_tests::{bin, domain_for, launch, rewrite_mcap, root};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn hopswarm(args: &[&str]) -> Output {
+    Command::new(bin("hopswarm"))
+        .args(args)
+        .env("HOPSWARM_CACHE_DIR", hopswarm_tests::cache_dir())
+        .output()
+        .expect("hopswarm runs")
+}
+
+fn record(tmp: &Path, scenario: &str, args: &[&str]) -> PathBuf {
+    let dir = tmp.join(scenario.trim_end_matches(".toml"));
+    let out = launch(&root().join("scenarios").join(scenario), domain_for(&format!("inspect_{scenario}")), &dir, args);
+    assert!(out.status.success(), "{scenario}: swarm.sh failed: {}", String::from_utf8_lossy(&out.stderr));
+    dir.join("run.mcap")
+}
+
+/// A PNG of `size` with more than `min_bytes` (a blank page compresses to a few kB).
+fn assert_png(path: &Path, size: (u32, u32), min_bytes: usize) {
+    let png = std::fs::read(path).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
+    let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
+    assert_eq!((w, h), size, "{}", path.display());
+    assert!(png.len() > min_bytes, "{}: only {} bytes", path.display(), png.len());
+}
+
+fn one_line_error(out: &Output, want: &str) {
+    assert_eq!(out.status.code(), Some(2), "{want}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains(want), "{err}");
+}
+
+#[test]
+fn every_scenario_resims_and_the_rigid_body_pictures_draw() {
+    let tmp = tempfile::tempdir().unwrap();
+    let recordings = [
+        ("coverage.toml", record(tmp.path(), "coverage.toml", &["--landers", "8", "--steps", "40"])),
+        ("donut.toml", record(tmp.path(), "donut.toml", &["--landers", "8", "--steps", "40"])),
+        ("hop.toml", record(tmp.path(), "hop.toml", &[])),
+        ("castalia.toml", record(tmp.path(), "castalia.toml", &["--landers", "3", "--steps", "60"])),
+    ];
+    for (name, mcap) in &recordings {
+        let out = hopswarm(&["resim", mcap.to_str().unwrap()]);
+        assert!(out.status.success(), "{name}: resim failed: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(String::from_utf8_lossy(&out.stdout).contains("identical, bit for bit"), "{name}");
+    }
+    // an altered castalia recording (lander 1's z on /tf at step 30, one ulp) names step and lander
+    let castalia = &recordings[3].1;
+    let altered = tmp.path().join("altered.mcap");
+    rewrite_mcap(castalia, &altered, |topic, idx, data| {
+        if topic == "/tf" && idx == 30 {
+            let mut m: TFMessage = hopswarm_msgs::decode(data).unwrap();
+            let x = &mut m.transforms[1].transform.translation.x;
+            *x = f64::from_bits(x.to_bits() + 1);
+            *data = hopswarm_msgs::encode(&m);
+        }
+    });
+    let bad = hopswarm(&["resim", altered.to_str().unwrap()]);
+    assert_eq!(bad.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("differs at step 30, lander 1: position.x"), "{err}");
+
+    // Figs 7-10 from the hop recording, Fig 2 from the castalia one
+    let hop = &recordings[2].1;
+    let lander_png = tmp.path().join("lander.png");
+    let out = hopswarm(&[
+        "plot",
+        hop.to_str().unwrap(),
+        "--kind",
+        "lander",
+        "--lander",
+        "0",
+        "--size",
+        "1000x700",
+        "--out",
+        lander_png.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_png(&lander_png, (1000, 700), 30_000);
+    let gravity_png = tmp.path().join("gravity.png");
+    let out = hopswarm(&[
+        "plot",
+        castalia.to_str().unwrap(),
+        "--kind",
+        "gravity",
+        "--size",
+        "800x500",
+        "--out",
+        gravity_png.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_png(&gravity_png, (800, 500), 40_000);
+
+    // bad input
+    let junk = tmp.path().join("x.png");
+    let j = junk.to_str().unwrap();
+    one_line_error(
+        &hopswarm(&["plot", hop.to_str().unwrap(), "--kind", "lander", "--lander", "5", "--out", j]),
+        "--lander 5 is out of range (the recording has landers 0..=0)",
+    );
+    let coverage = recordings[0].1.to_str().unwrap();
+    one_line_error(&hopswarm(&["plot", coverage, "--kind", "lander", "--out", j]), "needs a rigid_body recording");
+    one_line_error(&hopswarm(&["plot", hop.to_str().unwrap(), "--kind", "gravity", "--out", j]), "on a mesh terrain");
+    one_line_error(&hopswarm(&["resim", coverage, "--lander", "8"]), "--lander 8 is out of range");
+}
