@@ -95,6 +95,9 @@ fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
+/// A time-series panel: (samples, title, unit, the three series' names).
+type Panel<'a> = (&'a [(f64, [f64; 3])], &'a str, &'a str, [&'a str; 3]);
+
 /// Figs 7-10: four panels of lander `series`.
 pub fn lander(series: &LanderSeries, out: &Path, size: (u32, u32)) -> anyhow::Result<()> {
     let root = BitMapBackend::new(out, size).into_drawing_area();
@@ -129,7 +132,7 @@ pub fn lander(series: &LanderSeries, out: &Path, size: (u32, u32)) -> anyhow::Re
     let rpm: Vec<(f64, [f64; 3])> =
         series.wheels.iter().map(|(t, w)| (*t, w.map(|v| v * 60.0 / (2.0 * std::f64::consts::PI)))).collect();
     let deg_s: Vec<(f64, [f64; 3])> = series.gyro.iter().map(|(t, w)| (*t, w.map(f64::to_degrees))).collect();
-    let specs: [(&[(f64, [f64; 3])], &str, &str, [&str; 3]); 3] = [
+    let specs: [Panel; 3] = [
         (&euler, "Euler angles (Fig 8)", "angle (deg)", ["roll", "pitch", "yaw"]),
         (&deg_s, "body rates, gyro (Fig 9)", "rate (deg/s)", ["x", "y", "z"]),
         (&rpm, "reaction wheel speeds (Fig 10)", "speed (rpm)", ["wheel x", "wheel y", "wheel z"]),
