@@ -2,7 +2,8 @@
 //! recording of each (coverage and donut planar, hop and castalia rigid body) and fails naming
 //! the step and lander on an altered one; the rigid-body pictures (`--kind lander`, Figs 7-10,
 //! and `--kind gravity`, Fig 2) are valid PNGs of the asked size with real content; bad lander
-//! ids and wrong recordings give one line and exit 2.
+//! ids and wrong recordings give one line and exit 2; the run report of a rigid-body run shows
+//! the lander telemetry and every picture it references exists.
 
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_tests::{bin, domain_for, launch, rewrite_mcap, root};
@@ -101,6 +102,14 @@ fn every_scenario_resims_and_the_rigid_body_pictures_draw() {
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_png(&gravity_png, (800, 500), 40_000);
+
+    // the launcher's report of the hop run shows lander 0's telemetry, and every picture exists
+    let page = std::fs::read_to_string(hop.parent().unwrap().join("report.html")).unwrap();
+    let images: Vec<&str> = page.split("<img src=\"").skip(1).map(|r| r.split('"').next().unwrap()).collect();
+    assert!(images.contains(&"lander.png"), "{images:?}");
+    for img in images {
+        assert!(hop.parent().unwrap().join(img).exists(), "report.html shows {img}, which is missing");
+    }
 
     // bad input
     let junk = tmp.path().join("x.png");
