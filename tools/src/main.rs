@@ -13,6 +13,8 @@
 //!
 //! - `hopswarm evolve [--out DIR]` runs the paper's design search (NSGA-II, Sec. 7) and
 //!   `hopswarm score DESIGN.toml...` scores designs against the human one on the same seeds;
+//! - `hopswarm crater --mass KG --speed M_S --impactor-density --target-density --gravity
+//!   [--material NAME]` prints an impact's crater diameter and regime;
 //! - `hopswarm nsga2 --problem zdt1|zdt2|zdt3|dtlz2` runs NSGA-II alone on a test problem;
 //! - `hopswarm gravity --shape FILE.obj --units km|m --density D [--fast] [--points FILE.csv]`
 //!   evaluates the exact polyhedron field (or the cached fast field) at points.
@@ -141,6 +143,29 @@ enum Command {
         /// report the differences.
         #[arg(long, requires = "lander")]
         with: Option<PathBuf>,
+    },
+    /// The crater of an impact (Housen & Holsapple 2011 point-source scaling, the smaller of
+    /// the gravity- and strength-regime radii) and its ejecta speeds.
+    Crater {
+        /// Impactor mass, kg.
+        #[arg(long, allow_negative_numbers = true)]
+        mass: f64,
+        /// Impact speed, m/s.
+        #[arg(long, allow_negative_numbers = true)]
+        speed: f64,
+        /// Impactor density, kg/m^3.
+        #[arg(long, allow_negative_numbers = true)]
+        impactor_density: f64,
+        /// Target bulk density, kg/m^3.
+        #[arg(long, allow_negative_numbers = true)]
+        target_density: f64,
+        /// Local gravity, m/s^2.
+        #[arg(long, allow_negative_numbers = true)]
+        gravity: f64,
+        /// Target material of Housen & Holsapple's Table 3 (water, rock, weakly-cemented-basalt,
+        /// sand, glass-micro-spheres, sand-fly-ash, perlite-sand).
+        #[arg(long, default_value = "sand")]
+        material: String,
     },
     /// NSGA-II alone on a test problem with a known front (pymoo's default real-coded
     /// configuration: SBX eta 15 p 0.9, polynomial mutation eta 20 p 1/n, duplicates eliminated).
@@ -644,6 +669,34 @@ fn main() -> anyhow::Result<()> {
                 }
                 None => print!("{text}"),
             }
+        }
+        Command::Crater { mass, speed, impactor_density, target_density, gravity, material } => {
+            let material =
+                hopswarm_impact::material(&material).unwrap_or_else(|e| bad_input(format!("--material: {e}")));
+            let imp = hopswarm_impact::Impactor { mass_kg: mass, speed_m_s: speed, density_kg_m3: impactor_density };
+            let c = hopswarm_impact::crater(imp, target_density, gravity, material).unwrap_or_else(|e| bad_input(e));
+            let e = hopswarm_impact::Ejecta::of(c);
+            let r = c.radius_m;
+            let fmt = |v: Option<f64>| v.map_or("none".to_string(), |x| format!("{:.3} m", 2.0 * x));
+            out(&format!(
+                "crater diameter {:.3} m ({} regime)\n\
+                 material {}: gravity-regime diameter {}, strength-regime diameter {}\n\
+                 impactor radius {:.4} m, kinetic energy {:.4e} J\n\
+                 ejecta launch speed at R/4 {:.4} m/s, R/2 {:.4} m/s, rim {:.4} m/s (capped at {:.1} m/s); \
+                 launched mass {:.4e} kg\n",
+                2.0 * r,
+                c.regime.name(),
+                material.name,
+                fmt(c.gravity_radius_m),
+                fmt(c.strength_radius_m),
+                imp.radius_m(),
+                imp.kinetic_energy_j(),
+                e.speed_m_s(r / 4.0),
+                e.speed_m_s(r / 2.0),
+                e.speed_m_s(r),
+                e.cap_fraction * speed,
+                e.total_mass_kg()
+            ));
         }
         Command::Nsga2 { problem, population, generations, seed, threads, out: csv } => {
             let outcome = with_threads(threads, || nsga2::run(problem, population, generations, seed))

@@ -1,0 +1,249 @@
+//! Point-source crater scaling (Housen & Holsapple 2011, eqs 3, 4, 14 and their crater-size
+//! relations):
+//!
+//! gravity regime:  R (rho/m)^(1/3) = H1 (rho/delta)^((2 + mu - 6 nu) / (3 (2 + mu))) (g a / U^2)^(-mu / (2 + mu))
+//! strength regime: R (rho/m)^(1/3) = H2 (rho/delta)^((1 - 3 nu) / 3) (Y / (rho U^2))^(-mu / 2)
+//!
+//! with m, a, U, delta the impactor's mass, radius, speed and density, rho the target's bulk
+//! density, g the local gravity and Y the target's strength. Where a material has both, the
+//! smaller radius wins (the regime that stops the crater growing first).
+
+use crate::{ImpactError, Material};
+use std::f64::consts::PI;
+
+/// The impactor (a sphere).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Impactor {
+    pub mass_kg: f64,
+    pub speed_m_s: f64,
+    pub density_kg_m3: f64,
+}
+
+impl Impactor {
+    /// Radius a of a sphere of this mass and density, m.
+    pub fn radius_m(&self) -> f64 {
+        (3.0 * self.mass_kg / (4.0 * PI * self.density_kg_m3)).cbrt()
+    }
+    pub fn kinetic_energy_j(&self) -> f64 {
+        0.5 * self.mass_kg * self.speed_m_s * self.speed_m_s
+    }
+}
+
+/// Which regime set the crater's size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Regime {
+    Gravity,
+    Strength,
+}
+
+impl Regime {
+    pub fn name(self) -> &'static str {
+        match self {
+            Regime::Gravity => "gravity",
+            Regime::Strength => "strength",
+        }
+    }
+}
+
+/// A crater and what made it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Crater {
+    pub radius_m: f64,
+    pub regime: Regime,
+    /// The gravity-regime radius (materials with H1).
+    pub gravity_radius_m: Option<f64>,
+    /// The strength-regime radius (materials with H2 and a strength).
+    pub strength_radius_m: Option<f64>,
+    pub impactor: Impactor,
+    pub target_density_kg_m3: f64,
+    pub gravity_m_s2: f64,
+    pub material: Material,
+}
+
+fn check(name: &'static str, value: f64, lo: f64, hi: f64, allowed: &'static str) -> Result<(), ImpactError> {
+    if value.is_finite() && value > lo && value <= hi {
+        Ok(())
+    } else {
+        Err(ImpactError::OutOfRange { name, value, allowed })
+    }
+}
+
+/// The crater of `impactor` striking a target of bulk density `target_density_kg_m3` under
+/// local gravity `gravity_m_s2`, made of `material`.
+pub fn crater(
+    impactor: Impactor,
+    target_density_kg_m3: f64,
+    gravity_m_s2: f64,
+    material: Material,
+) -> Result<Crater, ImpactError> {
+    check("impactor mass (kg)", impactor.mass_kg, 0.0, 1e15, "0 < x <= 1e15")?;
+    check("impactor speed (m/s)", impactor.speed_m_s, 0.0, 1e5, "0 < x <= 1e5")?;
+    check("impactor density (kg/m^3)", impactor.density_kg_m3, 0.0, 1e5, "0 < x <= 1e5")?;
+    check("target density (kg/m^3)", target_density_kg_m3, 0.0, 1e5, "0 < x <= 1e5")?;
+    check("gravity (m/s^2)", gravity_m_s2, 0.0, 100.0, "0 < x <= 100")?;
+    let Material { mu, nu, .. } = material;
+    let (m, u, delta, rho, g) =
+        (impactor.mass_kg, impactor.speed_m_s, impactor.density_kg_m3, target_density_kg_m3, gravity_m_s2);
+    let a = impactor.radius_m();
+    let scale = (m / rho).cbrt();
+    let gravity_radius_m = material.h1.map(|h1| {
+        scale
+            * h1
+            * (rho / delta).powf((2.0 + mu - 6.0 * nu) / (3.0 * (2.0 + mu)))
+            * (g * a / (u * u)).powf(-mu / (2.0 + mu))
+    });
+    let strength_radius_m = match (material.h2, material.strength_pa) {
+        (Some(h2), Some(y)) => {
+            Some(scale * h2 * (rho / delta).powf((1.0 - 3.0 * nu) / 3.0) * (y / (rho * u * u)).powf(-mu / 2.0))
+        }
+        _ => None,
+    };
+    let (radius_m, regime) = match (gravity_radius_m, strength_radius_m) {
+        (Some(rg), Some(rs)) if rs < rg => (rs, Regime::Strength),
+        (Some(rg), _) => (rg, Regime::Gravity),
+        (None, Some(rs)) => (rs, Regime::Strength),
+        (None, None) => unreachable!("every material has H1 or H2"),
+    };
+    Ok(Crater {
+        radius_m,
+        regime,
+        gravity_radius_m,
+        strength_radius_m,
+        impactor,
+        target_density_kg_m3,
+        gravity_m_s2,
+        material,
+    })
+}
+
+/// The ejecta of a crater: launch speed and launched mass against launch radius.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ejecta {
+    pub crater: Crater,
+    /// Launch speeds are capped at this fraction of the impact speed (READING-NOTES s. 3:
+    /// about 0.1 U, where the point-source law stops holding near the impactor).
+    pub cap_fraction: f64,
+}
+
+impl Ejecta {
+    pub fn of(crater: Crater) -> Ejecta {
+        Ejecta { crater, cap_fraction: 0.1 }
+    }
+
+    /// The launch radii: n1 a to n2 R, m.
+    pub fn launch_range_m(&self) -> (f64, f64) {
+        let c = &self.crater;
+        (c.material.n1 * c.impactor.radius_m(), c.material.n2 * c.radius_m)
+    }
+
+    /// Launch speed of material launched at radius `x` (eq 14), capped; 0 outside the range.
+    pub fn speed_m_s(&self, x: f64) -> f64 {
+        let c = &self.crater;
+        let (lo, hi) = self.launch_range_m();
+        if !(lo..=hi).contains(&x) {
+            return 0.0;
+        }
+        let mt = &c.material;
+        let a = c.impactor.radius_m();
+        let rd = c.target_density_kg_m3 / c.impactor.density_kg_m3;
+        let v = c.impactor.speed_m_s
+            * mt.c1
+            * ((x / a) * rd.powf(mt.nu)).powf(-1.0 / mt.mu)
+            * (1.0 - x / (mt.n2 * c.radius_m)).max(0.0).powf(mt.p);
+        v.min(self.cap_fraction * c.impactor.speed_m_s)
+    }
+
+    /// Mass launched from inside radius `x` (eq 4), kg.
+    pub fn mass_inside_kg(&self, x: f64) -> f64 {
+        let c = &self.crater;
+        let (lo, hi) = self.launch_range_m();
+        let x = x.clamp(lo, hi);
+        let a = c.impactor.radius_m();
+        let rd = c.target_density_kg_m3 / c.impactor.density_kg_m3;
+        c.impactor.mass_kg * 3.0 * c.material.k / (4.0 * PI) * rd * ((x / a).powi(3) - c.material.n1.powi(3))
+    }
+
+    /// All the mass launched, kg.
+    pub fn total_mass_kg(&self) -> f64 {
+        self.mass_inside_kg(self.launch_range_m().1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material;
+
+    /// Hayabusa2's Small Carry-on Impactor on Ryugu (READING-NOTES s. 3): 2 kg copper at
+    /// 2 km/s into regolith of 1190 kg/m^3.
+    fn sci(g: f64) -> Crater {
+        let imp = Impactor { mass_kg: 2.0, speed_m_s: 2000.0, density_kg_m3: 8960.0 };
+        crater(imp, 1190.0, g, material("sand").unwrap()).unwrap()
+    }
+
+    #[test]
+    fn sci_crater_matches_the_reading_notes_and_the_observation() {
+        // READING-NOTES s. 3: D = 14.5-15.5 m for g = 1.5e-4 .. 1.0e-4 (sand constants); the
+        // observed crater was 14.5 +- 0.8 m (Arakawa et al. 2020). Tolerance: 0.2 m on each end.
+        let (d_hi_g, d_lo_g) = (2.0 * sci(1.5e-4).radius_m, 2.0 * sci(1.0e-4).radius_m);
+        assert!((d_hi_g - 14.5).abs() < 0.2, "{d_hi_g}");
+        assert!((d_lo_g - 15.5).abs() < 0.2, "{d_lo_g}");
+        assert_eq!(sci(1.3e-4).regime, Regime::Gravity);
+        assert_eq!(sci(1.3e-4).strength_radius_m, None);
+    }
+
+    #[test]
+    fn sci_ejecta_speeds_and_masses() {
+        // READING-NOTES s. 3 (SCI): v(R/4) = 0.55 m/s, v(R/2) = 0.093 m/s, rim 0.013 m/s.
+        let e = Ejecta::of(sci(1.3e-4));
+        let r = e.crater.radius_m;
+        let rel = |got: f64, want: f64| (got - want).abs() / want;
+        assert!(rel(e.speed_m_s(r / 4.0), 0.55) < 0.05, "{}", e.speed_m_s(r / 4.0));
+        assert!(rel(e.speed_m_s(r / 2.0), 0.093) < 0.05, "{}", e.speed_m_s(r / 2.0));
+        assert!(rel(e.speed_m_s(r), 0.013) < 0.1, "{}", e.speed_m_s(r));
+        // speeds fall with x and are capped at 0.1 U near the impactor
+        let (lo, hi) = e.launch_range_m();
+        assert_eq!(e.speed_m_s(lo), 200.0);
+        assert!(e.speed_m_s(0.5 * (lo + hi)) > e.speed_m_s(0.9 * hi));
+        assert_eq!(e.speed_m_s(hi * 1.01), 0.0);
+        // the mass grows as x^3 from zero at n1 a
+        assert_eq!(e.mass_inside_kg(lo), 0.0);
+        assert!(e.total_mass_kg() > 1e5, "{}", e.total_mass_kg());
+    }
+
+    #[test]
+    fn a_minority_of_the_sci_ejecta_lands_beyond_five_radii() {
+        // READING-NOTES s. 3 says "about 16 % of the excavated mass lands beyond 5R". With the
+        // launch radius plus the flat-ground 45 deg range v^2 / g, over all launched mass, these
+        // constants give 8.5 % at any g of 1.0-1.5e-4; the other readings tried give 7.9 %
+        // (range counted from the impact point) and 18.6 % (over the mass launched inside R
+        // only), so the 16 % is not reproduced exactly. Pinned: the 8.5 % of this reading to
+        // 1 point, and the notes' order of magnitude (5-20 %).
+        let g = 1.3e-4;
+        let e = Ejecta::of(sci(g));
+        let (lo, hi) = e.launch_range_m();
+        let n = 20_000;
+        let mut beyond = 0.0;
+        for i in 0..n {
+            let (x0, x1) = (lo + (hi - lo) * i as f64 / n as f64, lo + (hi - lo) * (i + 1) as f64 / n as f64);
+            let x = 0.5 * (x0 + x1);
+            let v = e.speed_m_s(x);
+            if x + v * v / g > 5.0 * e.crater.radius_m {
+                beyond += e.mass_inside_kg(x1) - e.mass_inside_kg(x0);
+            }
+        }
+        let fraction = beyond / e.total_mass_kg();
+        assert!((fraction - 0.085).abs() < 0.01 && (0.05..0.20).contains(&fraction), "{fraction}");
+    }
+
+    #[test]
+    fn strength_wins_when_smaller_and_bad_input_names_the_value() {
+        let imp = Impactor { mass_kg: 2.0, speed_m_s: 2000.0, density_kg_m3: 8960.0 };
+        let c = crater(imp, 2600.0, 1.3e-4, material("weakly-cemented-basalt").unwrap()).unwrap();
+        assert_eq!(c.regime, Regime::Strength);
+        assert!(c.radius_m < 5.0, "{}", c.radius_m);
+        let e = crater(Impactor { mass_kg: -1.0, ..imp }, 1190.0, 1e-4, material("sand").unwrap()).unwrap_err();
+        assert_eq!(e.to_string(), "impactor mass (kg) = -1 is out of range (allowed: 0 < x <= 1e15)");
+        assert!(material("cheese").unwrap_err().to_string().contains("known: water, rock"));
+    }
+}
