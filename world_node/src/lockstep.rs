@@ -13,7 +13,7 @@ use hopswarm_msgs::nav_msgs::Odometry;
 use hopswarm_msgs::rosgraph_msgs::Clock;
 use hopswarm_msgs::sensor_msgs::Imu;
 use hopswarm_msgs::tf2_msgs::TFMessage;
-use hopswarm_msgs::visualization_msgs::MarkerArray;
+use hopswarm_msgs::visualization_msgs::{Marker, MarkerArray};
 use hopswarm_msgs::RosMessage;
 use hopswarm_proto::{LanderId, MothershipAction as DomainMsAction};
 use hopswarm_record::{Channel, Recorder};
@@ -116,6 +116,16 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     let metrics = out::<SwarmMetrics>(&mut node, &mut rec, names::METRICS, qos::TELEMETRY)?;
     let markers = out::<MarkerArray>(&mut node, &mut rec, names::MARKERS, qos::TELEMETRY)?;
     let diagnostics = out::<DiagnosticArray>(&mut node, &mut rec, names::DIAGNOSTICS, qos::TELEMETRY)?;
+    // The static scene (rigid-body model): `/tf_static` and the terrain's shape, latched,
+    // published and recorded once when stepping starts.
+    let scene = match world.rigid() {
+        Some(_) => Some((
+            out::<TFMessage>(&mut node, &mut rec, names::TF_STATIC, qos::TF_STATIC)?,
+            out::<Marker>(&mut node, &mut rec, names::ASTEROID_MESH, qos::LATCHED)?,
+            terrain_marker(&world, &scenario, &args)?,
+        )),
+        None => None,
+    };
 
     rec.start();
     let spinner = node.spinner().context("node spinner")?;
@@ -158,6 +168,17 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     }
     let discovery_s = started.elapsed().as_secs_f64();
     eprintln!("world_node: all {n} landers and the mothership matched in {discovery_s:.1} s; stepping");
+    let scene = match scene {
+        Some((tf_static, mesh, marker)) => {
+            let t0 = world.time_ns();
+            if let Some(m) = views::tf_static(&world, t0) {
+                tf_static.send(&mut rec, t0, m)?;
+            }
+            mesh.send(&mut rec, t0, marker)?;
+            Some((tf_static, mesh))
+        }
+        None => None,
+    };
 
     // Forward every answer into one queue; the first writer of a lander's action topic owns it.
     let mut forwarders = Vec::new();
@@ -422,10 +443,19 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         let _ = f.await; // the subscriptions drop with their tasks, before the participant
     }
     spin.abort();
-    drop((ticks, odoms, imus, statuses, ms_tick, clock, tf, metrics, markers, diagnostics));
+    drop((ticks, odoms, imus, statuses, ms_tick, clock, tf, metrics, markers, diagnostics, scene));
     drop(node);
     drop(ctx);
     Ok(if signalled { End::Signalled } else { End::Complete })
+}
+
+/// The terrain's shape as a marker: the mesh of a mesh terrain (read again through the same
+/// loader the world used, so the same vertices), the plate on `flat`.
+fn terrain_marker(world: &hopswarm_world::World, scenario: &Scenario, args: &Args) -> anyhow::Result<Marker> {
+    Ok(match hopswarm_terrain_io::load_mesh(scenario, &args.scenario)? {
+        Some(mesh) => views::asteroid_mesh(mesh.vertices(), mesh.faces(), world.time_ns()),
+        None => views::flat_plate(world, world.time_ns()),
+    })
 }
 
 /// Progress on stderr: a bar on a terminal, a line every 10 % otherwise.

@@ -4,7 +4,9 @@
 //! it publishes `/lander_NNN/tick` to every live lander and `/mothership/tick`, waits for every
 //! answer (up to the scenario's timeout), applies them in lander-id order, integrates, and
 //! publishes `/clock`, `/tf`, `/lander_NNN/odom`, `/swarm/metrics`, `/swarm/markers` and
-//! `/diagnostics`. Everything it publishes or accepts goes to the MCAP recording, in step order.
+//! `/diagnostics`; in the rigid-body model it also publishes, once when stepping starts and
+//! latched, `/tf_static` (`asteroid` under `map`) and the terrain's shape on `/asteroid/mesh`.
+//! Everything it publishes or accepts goes to the MCAP recording, in step order.
 //!
 //! Exit codes: 0 run complete, 1 runtime failure (nodes never appeared, recording failed),
 //! 2 bad input, 130 stopped by a signal (the recording is still finished and indexed).

@@ -1,5 +1,6 @@
 //! The standard views of the world for people and tools: `/tf`, odometry, markers,
-//! diagnostics, built from the world core's state. Pure functions, no I/O.
+//! diagnostics, built from the world core's state, and (rigid-body model) the static scene:
+//! `/tf_static` and the terrain's shape. Pure functions, no I/O.
 
 use hopswarm_msgs::builtin_interfaces::{Duration, Time};
 use hopswarm_msgs::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
@@ -201,6 +202,91 @@ pub fn markers(world: &World, stamp_ns: u64) -> MarkerArray {
     MarkerArray { markers: out }
 }
 
+/// Rigid-body model: `/tf_static` with the terrain frame `asteroid` under `map`, or `None` in the
+/// planar model. `map` is the site's tangent-plane chart (origin on the surface, east, north,
+/// up); `asteroid` is the frame the dynamics integrate in (for a body: body-fixed, origin at the
+/// centre of mass), so `p_map = rotation * p_asteroid + translation`, exactly the chart the
+/// landers' poses on `/tf` are expressed in.
+pub fn tf_static(world: &World, stamp_ns: u64) -> Option<TFMessage> {
+    let site = &world.rigid()?.setup.site;
+    let (o, rows) = (site.origin(), [site.east(), site.north(), site.up()]);
+    // map_from_asteroid has the chart axes as rows; the asteroid origin sits at -o in the chart
+    let m = rows.map(|r| [r.x, r.y, r.z]);
+    let t = rows.map(|r| -(r.x * o.x + r.y * o.y + r.z * o.z));
+    Some(TFMessage {
+        transforms: vec![TransformStamped {
+            header: header(stamp_ns),
+            child_frame_id: names::ASTEROID_FRAME.to_string(),
+            transform: Transform { translation: v3(t), rotation: quat_from_matrix(&m) },
+        }],
+    })
+}
+
+/// The unit quaternion of a rotation matrix (rows `m[i]`), by Shepperd's method: the largest of
+/// w, x, y, z is taken from the diagonal, the others from the off-diagonal sums, so no branch
+/// divides by a small number.
+fn quat_from_matrix(m: &[[f64; 3]; 3]) -> Quaternion {
+    let trace = m[0][0] + m[1][1] + m[2][2];
+    let (w, x, y, z) = if trace > 0.0 {
+        let s = 2.0 * (trace + 1.0).sqrt();
+        (s / 4.0, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s)
+    } else if m[0][0] > m[1][1] && m[0][0] > m[2][2] {
+        let s = 2.0 * (1.0 + m[0][0] - m[1][1] - m[2][2]).sqrt();
+        ((m[2][1] - m[1][2]) / s, s / 4.0, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s)
+    } else if m[1][1] > m[2][2] {
+        let s = 2.0 * (1.0 + m[1][1] - m[0][0] - m[2][2]).sqrt();
+        ((m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, s / 4.0, (m[1][2] + m[2][1]) / s)
+    } else {
+        let s = 2.0 * (1.0 + m[2][2] - m[0][0] - m[1][1]).sqrt();
+        ((m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, s / 4.0)
+    };
+    let n = (w * w + x * x + y * y + z * z).sqrt();
+    Quaternion { x: x / n, y: y / n, z: z / n, w: w / n }
+}
+
+/// The colour of the terrain marker: regolith grey, opaque (one colour for the whole marker).
+const TERRAIN_COLOR: ColorRGBA = ColorRGBA { r: 0.55, g: 0.52, b: 0.48, a: 1.0 };
+
+/// How far the `flat` plate reaches beyond the target area on each side, m.
+const PLATE_MARGIN_M: f64 = 10.0;
+
+fn terrain_marker(stamp_ns: u64, points: Vec<Point>) -> Marker {
+    Marker {
+        header: Header { stamp: Time::from_nanos(stamp_ns), frame_id: names::ASTEROID_FRAME.to_string() },
+        ns: "terrain".to_string(),
+        id: 0,
+        r#type: Marker::TRIANGLE_LIST,
+        action: Marker::ADD,
+        pose: Pose::default(),
+        scale: Vector3 { x: 1.0, y: 1.0, z: 1.0 },
+        color: TERRAIN_COLOR,
+        lifetime: Duration::default(), // forever
+        frame_locked: true,
+        points,
+        ..Default::default()
+    }
+}
+
+/// Rigid-body model on a mesh terrain: the shape model as one `TRIANGLE_LIST` marker in frame
+/// `asteroid`, three points per face in the mesh's face order and winding (outward normals), the
+/// vertices exactly as the dynamics use them (m).
+pub fn asteroid_mesh(vertices: &[[f64; 3]], faces: &[[u32; 3]], stamp_ns: u64) -> Marker {
+    let points =
+        faces.iter().flat_map(|f| f.map(|i| vertices[i as usize])).map(|[x, y, z]| Point { x, y, z }).collect();
+    terrain_marker(stamp_ns, points)
+}
+
+/// Rigid-body model on the `flat` terrain: the plate `z = 0` of frame `asteroid` (two
+/// triangles, upward normal) under the target area plus [`PLATE_MARGIN_M`] on each side.
+/// Boulders are not drawn here: `/swarm/markers` shows them as obstacles.
+pub fn flat_plate(world: &World, stamp_ns: u64) -> Marker {
+    let a = world.area();
+    let (x0, y0) = (a.min_m[0] - PLATE_MARGIN_M, a.min_m[1] - PLATE_MARGIN_M);
+    let (x1, y1) = (a.max_m[0] + PLATE_MARGIN_M, a.max_m[1] + PLATE_MARGIN_M);
+    let points = [[x0, y0], [x1, y0], [x1, y1], [x0, y0], [x1, y1], [x0, y1]].iter().map(|&p| point(p)).collect();
+    terrain_marker(stamp_ns, points)
+}
+
 /// Counters the world keeps about the lockstep and the input it refused.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Counters {
@@ -281,4 +367,95 @@ pub fn diagnostics(world: &World, c: &Counters, stamp_ns: u64) -> DiagnosticArra
         }
     }
     DiagnosticArray { header: header(stamp_ns), status }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `q` applied to `v` (v + 2w (q x v) + 2 q x (q x v)).
+    fn rotate(q: &Quaternion, v: [f64; 3]) -> [f64; 3] {
+        let cross = |a: [f64; 3], b: [f64; 3]| {
+            [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+        };
+        let u = [q.x, q.y, q.z];
+        let t = cross(u, v).map(|c| 2.0 * c);
+        let ut = cross(u, t);
+        [0, 1, 2].map(|i| v[i] + q.w * t[i] + ut[i])
+    }
+
+    fn matrix(q: &Quaternion) -> [[f64; 3]; 3] {
+        let cols = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].map(|e| rotate(q, e));
+        [0, 1, 2].map(|i| [cols[0][i], cols[1][i], cols[2][i]])
+    }
+
+    #[test]
+    fn quaternion_from_matrix_round_trips_in_every_branch() {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let cases = [
+            Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 },
+            Quaternion { x: 1.0, y: 0.0, z: 0.0, w: 0.0 },
+            Quaternion { x: 0.0, y: 1.0, z: 0.0, w: 0.0 },
+            Quaternion { x: 0.0, y: 0.0, z: 1.0, w: 0.0 },
+            Quaternion { x: h, y: 0.0, z: h, w: 0.0 },
+            Quaternion { x: 0.1, y: -0.7, z: 0.3, w: 0.2 },
+            Quaternion { x: 0.5, y: 0.5, z: -0.5, w: 0.5 },
+        ];
+        for q in cases {
+            let n = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
+            let q = Quaternion { x: q.x / n, y: q.y / n, z: q.z / n, w: q.w / n };
+            let back = quat_from_matrix(&matrix(&q));
+            // q and -q are the same rotation
+            let dot = q.x * back.x + q.y * back.y + q.z * back.z + q.w * back.w;
+            assert!((dot.abs() - 1.0).abs() < 1e-14, "{q:?} -> {back:?}");
+        }
+    }
+
+    fn rigid_world(kind: &str) -> World {
+        let text = format!(
+            "name = \"t\"\nlanders = 3\nsteps = 1\n[dynamics]\nmodel = \"rigid_body\"\n[terrain]\nkind = \"{kind}\"\n\
+             fast_gravity = false\nsite_direction = [1.0, 0.2, 0.1]\n"
+        );
+        let s = hopswarm_scenario::Scenario::from_toml(&text, "t.toml").unwrap();
+        hopswarm_terrain_io::load_world(&s, std::path::Path::new("t.toml")).unwrap()
+    }
+
+    #[test]
+    fn tf_static_maps_the_terrain_frame_onto_the_landers_map_poses() {
+        for kind in ["two_lobed", "flat"] {
+            let w = rigid_world(kind);
+            let tf = tf_static(&w, 0).unwrap();
+            assert_eq!(tf.transforms.len(), 1);
+            let t = &tf.transforms[0];
+            assert_eq!((t.header.frame_id.as_str(), t.child_frame_id.as_str()), ("map", "asteroid"));
+            let r = w.rigid().unwrap();
+            for i in 0..w.lander_count() {
+                let p = r.states[i].pos_m;
+                let q = rotate(&t.transform.rotation, [p.x, p.y, p.z]);
+                let tr = &t.transform.translation;
+                let got = [q[0] + tr.x, q[1] + tr.y, q[2] + tr.z];
+                let (want, _) = r.pose_map(i);
+                assert!((0..3).all(|c| (got[c] - want[c]).abs() < 1e-9), "{kind}, lander {i}: {got:?} != {want:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_terrain_marker_has_three_points_per_face_in_the_asteroid_frame() {
+        let vertices = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let faces = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+        let m = asteroid_mesh(&vertices, &faces, 7);
+        assert_eq!((m.r#type, m.header.frame_id.as_str(), m.points.len()), (Marker::TRIANGLE_LIST, "asteroid", 12));
+        assert_eq!(m.points[3..6], [point([0.0, 0.0]), point([1.0, 0.0]), Point { x: 0.0, y: 0.0, z: 1.0 }]);
+        assert!(m.colors.is_empty() && m.color.a == 1.0);
+        let plate = flat_plate(&rigid_world("flat"), 0);
+        assert_eq!(plate.points.len(), 6);
+        assert!(plate.points.iter().all(|p| p.z == 0.0));
+    }
+
+    #[test]
+    fn the_planar_model_has_no_static_scene() {
+        let s = hopswarm_scenario::Scenario::from_toml("name = \"t\"\nlanders = 2\nsteps = 1\n", "t.toml").unwrap();
+        assert_eq!(tf_static(&World::new(&s, "t.toml").unwrap(), 0), None);
+    }
 }

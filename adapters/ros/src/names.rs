@@ -36,3 +36,8 @@ pub const METRICS: &str = "/swarm/metrics";
 pub const MARKERS: &str = "/swarm/markers";
 pub const DIAGNOSTICS: &str = "/diagnostics";
 pub const MAP_FRAME: &str = "map";
+/// Rigid-body model: the terrain's own frame (an asteroid's body-fixed frame, origin at its
+/// centre of mass; the `flat` plate's frame), a child of `map` on `/tf_static`.
+pub const ASTEROID_FRAME: &str = "asteroid";
+/// Rigid-body model: the terrain's shape as one `visualization_msgs/msg/Marker`, latched.
+pub const ASTEROID_MESH: &str = "/asteroid/mesh";

@@ -31,5 +31,7 @@ pub const TELEMETRY: QosDesc = QosDesc { reliable: true, transient_local: false,
 pub const TF: QosDesc = QosDesc { reliable: true, transient_local: false, depth: 100 };
 /// `/tf_static`.
 pub const TF_STATIC: QosDesc = QosDesc { reliable: true, transient_local: true, depth: 1 };
+/// Published once and kept for late joiners, like `/tf_static` (the terrain's shape).
+pub const LATCHED: QosDesc = QosDesc { reliable: true, transient_local: true, depth: 1 };
 /// `/clock`.
 pub const CLOCK: QosDesc = QosDesc { reliable: false, transient_local: false, depth: 1 };
