@@ -3,47 +3,17 @@
 //! in `asteroid`) in the same frames as the landers on `/tf`, and the shipped layout
 //! (`docs/foxglove/hopswarm.json`) names only panels, topics and fields the recording has.
 
+use hopswarm_asteroid::Polyhedron;
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_msgs::visualization_msgs::Marker;
 use hopswarm_scenario::Scenario;
+use hopswarm_terrain::MeshTerrain;
 use hopswarm_tests::{domain_for, launch, messages, root, topic_counts, venv_python};
 use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 use std::process::Command;
-
-/// The closest point of triangle `abc` to `p` (Ericson, Real-Time Collision Detection, 5.1.5).
-fn closest_on_triangle(p: Point3<f64>, a: Point3<f64>, b: Point3<f64>, c: Point3<f64>) -> Point3<f64> {
-    let (ab, ac, ap) = (b - a, c - a, p - a);
-    let (d1, d2) = (ab.dot(&ap), ac.dot(&ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = p - b;
-    let (d3, d4) = (ab.dot(&bp), ac.dot(&bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return a + ab * (d1 / (d1 - d3));
-    }
-    let cp = p - c;
-    let (d5, d6) = (ab.dot(&cp), ac.dot(&cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return a + ac * (d2 / (d2 - d6));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
-        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    }
-    let denom = 1.0 / (va + vb + vc);
-    a + ab * (vb * denom) + ac * (vc * denom)
-}
+use std::sync::Arc;
 
 /// The topic of a Foxglove message path (`/topic.field[0].sub` -> `/topic`) and its first field.
 fn split_path(path: &str) -> (&str, Option<&str>) {
@@ -180,12 +150,11 @@ fn a_castalia_recording_shows_the_body_under_the_landers_and_the_layout_matches_
     assert_eq!((first.header.frame_id.as_str(), first.child_frame_id.as_str()), ("map", "lander_000/base_link"));
     let p = &first.transform.translation;
     let in_asteroid = Point3::from(map_from_asteroid.inverse() * (Vector3::new(p.x, p.y, p.z) - translation));
-    let pt = |q: &hopswarm_msgs::geometry_msgs::Point| Point3::new(q.x, q.y, q.z);
-    let distance = marker
-        .points
-        .chunks(3)
-        .map(|f| (closest_on_triangle(in_asteroid, pt(&f[0]), pt(&f[1]), pt(&f[2])) - in_asteroid).norm())
-        .fold(f64::INFINITY, f64::min);
+    // the distance to the shape model (whose vertices the marker equals, checked above), by the
+    // terrain's own mesh query (validated against brute force in core/terrain/tests)
+    let gravity = Arc::new(Polyhedron::with_codata_g(&mesh, 2100.0).unwrap());
+    let terrain = MeshTerrain::new(mesh.clone(), gravity, 0.0).unwrap();
+    let distance = terrain.probe_mesh(&in_asteroid, 10.0).map_or(f64::INFINITY, |p| p.distance_m.abs());
     // a standing lander's centre is a spike's length plus half its cube above the ground (0.15 m);
     // 2 m leaves room for a lander deployed onto a boulder, which the mesh does not have
     assert!(distance < 2.0, "lander 0 is {distance} m from the recorded surface");
