@@ -336,13 +336,7 @@ mod tests {
     /// the root of clear bodies gives the reference bits.
     #[test]
     fn obstacle_pass_equals_the_reference() {
-        let mut state = 0x2f8e_b1d5_8a3c_4e61u64;
-        let mut rnd = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_rng::uniform(0x2f8e_b1d5_8a3c_4e61u64);
         let area = Area { min_m: [-15.0, -15.0], max_m: [15.0, 15.0] };
         let mut scratch = ContactScratch::default();
         let mut moved = 0;
@@ -380,13 +374,7 @@ mod tests {
     /// again) and coincident or exactly touching landers all give the reference bits.
     #[test]
     fn close_pair_pass_equals_all_pairs() {
-        let mut state = 0xd1b5_4a32_d192_ed03u64;
-        let mut rnd = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_rng::uniform(0xd1b5_4a32_d192_ed03u64);
         // a huge area: only the lander pairs act
         let area = Area { min_m: [-1e6, -1e6], max_m: [1e6, 1e6] };
         let mut scratch = ContactScratch::default();

@@ -146,13 +146,7 @@ mod tests {
 
     #[test]
     fn rows_near_list_every_point_within_reach() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_rng::uniform(0x2545_f491_4f6c_dd1du64);
         let mut grid = CellGrid::default();
         for round in 0..60 {
             let n = 1 + round * 3;

@@ -544,3 +544,17 @@ pub fn scenario_goal(s: &Scenario) -> MissionGoal {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod test_rng {
+    /// A seeded xorshift64 stream of uniform values in [0, 1) for the equivalence tests
+    /// (a fixed, dependency-free generator so the test inputs never change).
+    pub(crate) fn uniform(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+}

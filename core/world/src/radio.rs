@@ -142,13 +142,7 @@ mod tests {
     /// just inside and just beyond the range.
     #[test]
     fn far_obstacles_skipped_without_the_root_change_nothing() {
-        let mut state = 0x5851_f42d_4c95_7f2du64;
-        let mut rnd = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_rng::uniform(0x5851_f42d_4c95_7f2du64);
         let area = Area { min_m: [-1e9, -1e9], max_m: [1e9, 1e9] };
         let mut out = Vec::new();
         for round in 0..2000 {
@@ -173,13 +167,7 @@ mod tests {
     /// coincident landers and inactive receivers.
     #[test]
     fn grid_routing_equals_all_pairs() {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_rng::uniform(0x9e37_79b9_7f4a_7c15u64);
         let (mut inbox, mut grid) = (Vec::new(), CellGrid::default());
         for round in 0..60 {
             let n = 2 + round * 2;
