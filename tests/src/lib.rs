@@ -133,3 +133,14 @@ pub fn rewrite_mcap(src: &Path, dst: &Path, mut edit: impl FnMut(&str, usize, &m
     }
     w.finish().unwrap();
 }
+
+/// Assert that `path` is a PNG of `size` (its IHDR width and height) holding more than
+/// `min_bytes`: a blank canvas compresses to a few kB, axes, text and data make far more.
+pub fn assert_png(path: &Path, size: (u32, u32), min_bytes: usize) {
+    let png = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{}: not a PNG", path.display());
+    let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
+    assert_eq!((w, h), size, "{}", path.display());
+    assert!(png.len() > min_bytes, "{}: only {} bytes", path.display(), png.len());
+}

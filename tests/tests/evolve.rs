@@ -41,14 +41,8 @@ fn the_paper_protocol_runs_with_the_defaults_and_beats_the_human_design() {
     for f in ["generations.csv", "generations_by_run.csv", "pareto.csv", "finalists.csv", "best.toml", "summary.json"] {
         assert!(dir.join(f).exists(), "{f} missing");
     }
-    // Figs 18-19: a PNG of the default size (IHDR width and height, big-endian at 16..24)
-    let png = std::fs::read(dir.join("evolution.png")).unwrap();
-    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    assert_eq!(
-        (u32::from_be_bytes(png[16..20].try_into().unwrap()), u32::from_be_bytes(png[20..24].try_into().unwrap())),
-        (1400, 600)
-    );
-    assert!(png.len() > 20_000, "a picture with lines, not a blank page ({} bytes)", png.len());
+    // Figs 18-19: a PNG of the default size with lines on it
+    hopswarm_tests::assert_png(&dir.join("evolution.png"), (1400, 600), 20_000);
     // generation 0..=40, one row each, the run mean
     let gens = std::fs::read_to_string(dir.join("generations.csv")).unwrap();
     assert_eq!(gens.lines().count(), 1 + 41);

@@ -6,7 +6,7 @@
 //! the lander telemetry and every picture it references exists.
 
 use hopswarm_msgs::tf2_msgs::TFMessage;
-use hopswarm_tests::{bin, domain_for, launch, rewrite_mcap, root};
+use hopswarm_tests::{assert_png, bin, domain_for, launch, rewrite_mcap, root};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -23,16 +23,6 @@ fn record(tmp: &Path, scenario: &str, args: &[&str]) -> PathBuf {
     let out = launch(&root().join("scenarios").join(scenario), domain_for(&format!("inspect_{scenario}")), &dir, args);
     assert!(out.status.success(), "{scenario}: swarm.sh failed: {}", String::from_utf8_lossy(&out.stderr));
     dir.join("run.mcap")
-}
-
-/// A PNG of `size` with more than `min_bytes` (a blank page compresses to a few kB).
-fn assert_png(path: &Path, size: (u32, u32), min_bytes: usize) {
-    let png = std::fs::read(path).unwrap();
-    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
-    let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
-    let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
-    assert_eq!((w, h), size, "{}", path.display());
-    assert!(png.len() > min_bytes, "{}: only {} bytes", path.display(), png.len());
 }
 
 fn one_line_error(out: &Output, want: &str) {
@@ -74,33 +64,18 @@ fn every_scenario_resims_and_the_rigid_body_pictures_draw() {
 
     // Figs 7-10 from the hop recording, Fig 2 from the castalia one
     let hop = &recordings[2].1;
-    let lander_png = tmp.path().join("lander.png");
-    let out = hopswarm(&[
-        "plot",
-        hop.to_str().unwrap(),
-        "--kind",
-        "lander",
-        "--lander",
-        "0",
-        "--size",
-        "1000x700",
-        "--out",
-        lander_png.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_png(&lander_png, (1000, 700), 30_000);
-    let gravity_png = tmp.path().join("gravity.png");
-    let out = hopswarm(&[
-        "plot",
-        castalia.to_str().unwrap(),
-        "--kind",
-        "gravity",
-        "--size",
-        "800x500",
-        "--out",
-        gravity_png.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let draw = |rec: &Path, kind: &str, extra: &[&str], size: (u32, u32)| {
+        let png = tmp.path().join(format!("{kind}.png"));
+        let size_arg = format!("{}x{}", size.0, size.1);
+        let mut args = vec!["plot", rec.to_str().unwrap(), "--kind", kind, "--size", &size_arg, "--out"];
+        args.push(png.to_str().unwrap());
+        args.extend(extra);
+        let out = hopswarm(&args);
+        assert!(out.status.success(), "{kind}: {}", String::from_utf8_lossy(&out.stderr));
+        png
+    };
+    assert_png(&draw(hop, "lander", &["--lander", "0"], (1000, 700)), (1000, 700), 30_000);
+    let gravity_png = draw(castalia, "gravity", &[], (800, 500));
     assert_png(&gravity_png, (800, 500), 40_000);
 
     // the launcher's report of the hop run shows lander 0's telemetry, and every picture exists

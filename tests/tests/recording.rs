@@ -84,13 +84,7 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
             .output()
             .unwrap();
         assert!(o.status.success(), "{kind}: {}", String::from_utf8_lossy(&o.stderr));
-        let bytes = std::fs::read(&png).unwrap();
-        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{kind}: not a PNG");
-        let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
-        let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
-        assert_eq!((w, h), size, "{kind}");
-        // a blank canvas of this size compresses to a few kB; axes, text and data make far more
-        assert!(bytes.len() > 20_000, "{kind}: only {} bytes", bytes.len());
+        hopswarm_tests::assert_png(&png, size, 20_000);
     }
     let o = Command::new(bin("hopswarm"))
         .args(["plot", "--kind", "positions", "--at", "999", "--out"])
