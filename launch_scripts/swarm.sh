@@ -1,20 +1,25 @@
 #!/usr/bin/env bash
 # Start a whole hopswarm run from one scenario file: the world, the mothership and one
-# lander_node process per lander, all on one ROS 2 domain; wait for the run to finish.
+# lander_node process per lander (or several landers per process, see --per-process), all on
+# one ROS 2 domain; wait for the run to finish.
 #
 # usage: launch_scripts/swarm.sh SCENARIO.toml [--landers N] [--steps K] [--seed S]
 #                                [--record FILE.mcap] [--domain ID] [--run-dir DIR]
-#                                [--batch N] [--batch-interval S] [--no-build]
+#                                [--per-process K] [--batch N] [--batch-interval S] [--no-build]
 #
 #   --record FILE   MCAP recording (default: RUN_DIR/run.mcap)
 #   --no-record     do not record (for benchmarks)
 #   --domain ID     ROS domain id (default: $ROS_DOMAIN_ID, else 0)
 #   --run-dir DIR   where the resolved scenario, logs, summary and recording go
 #                   (default: runs/NAME-YYYYmmdd-HHMMSS)
-#   --batch N       start landers N at a time (default 10) ...
+#   --per-process K host K landers in each lander_node process (one DDS participant, one
+#                   ROS 2 node per lander). Default 1 up to 96 landers; beyond that the
+#                   landers are split over 4 processes, since one host allows about 120
+#                   DDS participants per domain. The run's results do not depend on it.
+#   --batch N       start lander processes N at a time (default 10) ...
 #   --batch-interval S  ... S seconds apart (default 0.3): staggering avoids a discovery storm
 #   --no-build      do not run `cargo build --release` first
-#   --lander-args ID:ARGS  extra arguments for lander ID's process (test hooks)
+#   --lander-args ID:ARGS  extra arguments for the process of lander ID (test hooks)
 #
 # Exit codes: 0 run complete; the world's code if it failed (1 runtime, 2 bad input);
 # 1 if the mothership failed; 130 when stopped by Ctrl-C/SIGTERM (children stopped, recording
@@ -22,13 +27,13 @@
 set -uo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,29p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 
 [ $# -ge 1 ] || usage
 scenario="$1"; shift
 case "$scenario" in -h|--help) usage ;; esac
 declare -A lander_extra=()
-overrides=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1
+overrides=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1 per_process=
 while [ $# -gt 0 ]; do
   case "$1" in
     --landers|--steps|--seed) [ $# -ge 2 ] || usage; overrides+=("$1" "$2"); shift 2 ;;
@@ -36,6 +41,7 @@ while [ $# -gt 0 ]; do
     --domain) [ $# -ge 2 ] || usage; domain="$2"; shift 2 ;;
     --run-dir) [ $# -ge 2 ] || usage; run_dir="$2"; shift 2 ;;
     --batch) [ $# -ge 2 ] || usage; batch="$2"; shift 2 ;;
+    --per-process) [ $# -ge 2 ] || usage; per_process="$2"; shift 2 ;;
     --batch-interval) [ $# -ge 2 ] || usage; interval="$2"; shift 2 ;;
     --lander-args) [ $# -ge 2 ] || usage; lander_extra["${2%%:*}"]="${2#*:}"; shift 2 ;;
     --no-build) build=0; shift ;;
@@ -49,6 +55,7 @@ domain="${domain:-${ROS_DOMAIN_ID:-0}}"
 case "$domain" in ''|*[!0-9]*) echo "swarm.sh: --domain $domain is not a domain id (allowed: 0..=232)" >&2; exit 2 ;; esac
 [ "$domain" -le 232 ] || { echo "swarm.sh: --domain $domain is out of range (allowed: 0..=232)" >&2; exit 2; }
 case "$batch" in ''|*[!0-9]*|0) echo "swarm.sh: --batch $batch must be a positive integer" >&2; exit 2 ;; esac
+case "$per_process" in *[!0-9]*|0) echo "swarm.sh: --per-process $per_process must be a positive integer" >&2; exit 2 ;; esac
 
 if [ $build -eq 1 ]; then
   (cd "$root" && cargo build --release --quiet --bins) || { echo "swarm.sh: build failed" >&2; exit 1; }
@@ -64,9 +71,14 @@ mkdir -p "$run_dir/logs" || exit 1
 resolved="$run_dir/scenario.toml"
 "$bin/hopswarm" scenario resolve "$scenario" "${overrides[@]}" --out "$resolved" || exit 2
 landers="$(sed -n 's/^landers = \([0-9]*\)$/\1/p' "$resolved" | head -1)"
-if [ "$landers" -gt 110 ]; then
-  echo "swarm.sh: warning: $landers landers plus world and mothership is more DDS participants than one host" \
-       "allows per domain (about 120); expect 'Could not find free ParticipantId'" >&2
+if [ -z "$per_process" ]; then
+  if [ "$landers" -gt 96 ]; then per_process=$(( (landers + 3) / 4 )); else per_process=1; fi
+fi
+lander_procs=$(( (landers + per_process - 1) / per_process ))
+if [ "$lander_procs" -gt 110 ]; then
+  echo "swarm.sh: warning: $lander_procs lander processes plus world and mothership is more DDS participants" \
+       "than one host allows per domain (about 120); expect 'Could not find free ParticipantId'" \
+       "(use --per-process)" >&2
 fi
 record="${record:-$run_dir/run.mcap}"
 record_args=()
@@ -102,19 +114,31 @@ stop_all() {
 }
 trap stop_all INT TERM
 
-echo "swarm.sh: run $name with $landers landers on domain $domain; logs in $run_dir" >&2
+echo "swarm.sh: run $name with $landers landers in $lander_procs lander processes on domain $domain; logs in $run_dir" >&2
 "$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" \
   --summary "$run_dir/summary.json" 2> >(tee "$run_dir/logs/world.log" >&2) &
 world_pid=$!; pids+=("$world_pid")
 "$bin/mothership_node" --scenario "$resolved" --domain "$domain" >"$run_dir/logs/mothership.log" 2>&1 &
 ms_pid=$!; pids+=("$ms_pid")
-for ((i = 0; i < landers; i++)); do
+for ((p = 0; p < lander_procs; p++)); do
   [ $stopping -eq 1 ] && break
-  log="$run_dir/logs/$(printf 'lander_%03d' "$i").log"
-  # shellcheck disable=SC2086
-  "$bin/lander_node" --scenario "$resolved" --id "$i" --domain "$domain" ${lander_extra[$i]:-} >"$log" 2>&1 &
-  lander_of_pid[$!]=$i; pids+=("$!")
-  if (( (i + 1) % batch == 0 && i + 1 < landers )); then sleep "$interval"; fi
+  first=$(( p * per_process )); last=$(( first + per_process - 1 ))
+  [ $last -lt $landers ] || last=$(( landers - 1 ))
+  extra=""
+  for ((i = first; i <= last; i++)); do extra="$extra ${lander_extra[$i]:-}"; done
+  if [ $per_process -eq 1 ]; then
+    log="$run_dir/logs/$(printf 'lander_%03d' "$first").log"
+    # shellcheck disable=SC2086
+    "$bin/lander_node" --scenario "$resolved" --id "$first" --domain "$domain" $extra >"$log" 2>&1 &
+    lander_of_pid[$!]="lander $first"
+  else
+    log="$run_dir/logs/$(printf 'landers_%03d-%03d' "$first" "$last").log"
+    # shellcheck disable=SC2086
+    "$bin/lander_node" --scenario "$resolved" --ids "$first-$last" --domain "$domain" $extra >"$log" 2>&1 &
+    lander_of_pid[$!]="landers $first-$last"
+  fi
+  pids+=("$!")
+  if (( (p + 1) % batch == 0 && p + 1 < lander_procs )); then sleep "$interval"; fi
 done
 
 world_code="" ms_code=""
@@ -128,7 +152,7 @@ while [ -z "$world_code" ]; do
     ms_code=$code
     [ "$code" -ne 0 ] && echo "swarm.sh: mothership exited with code $code (see $run_dir/logs/mothership.log)" >&2
   elif [ -n "${lander_of_pid[$done_pid]:-}" ]; then
-    [ "$code" -ne 0 ] && echo "swarm.sh: lander ${lander_of_pid[$done_pid]} (pid $done_pid) exited with code $code; the world carries on without it" >&2
+    [ "$code" -ne 0 ] && echo "swarm.sh: ${lander_of_pid[$done_pid]} (pid $done_pid) exited with code $code; the world carries on without it" >&2
   fi
   pids=($(for p in "${pids[@]}"; do [ "$p" != "$done_pid" ] && echo "$p"; done))
   unset done_pid

@@ -1,29 +1,44 @@
-//! `lander_node`: one lander as its own ROS 2 node (`/lander_NNN/lander`).
+//! `lander_node`: landers as ROS 2 nodes (`/lander_NNN/lander`), one per process by default.
 //!
-//! It subscribes to nothing but its own `/lander_NNN/tick`, runs the lander core
+//! Each lander node subscribes to nothing but its own `/lander_NNN/tick`, runs the lander core
 //! ([`hopswarm_onboard::Onboard`]: the planner, and in the rigid-body model the attitude control and
-//! hop sequencer) on each tick, and answers on `/lander_NNN/action`. All it
-//! knows of the other landers is the beacons the world delivered in the tick. Time comes from
-//! the tick, never from the wall clock. Exit codes: 0 at the end of the run, 1 on a runtime
-//! failure (the world vanished), 2 on bad input.
+//! hop sequencer) on each tick, and answers on `/lander_NNN/action`. All it knows of the other
+//! landers is the beacons the world delivered in the tick. Time comes from the tick, never from
+//! the wall clock.
+//!
+//! `--ids 0-31` hosts several landers in one process (the shared-process mode): one DDS
+//! participant, and still one ROS 2 node per lander in its own namespace, each on its own task,
+//! as ROS 2 composition does. One host gives at most about 120 DDS participants per domain, so
+//! this is how a host runs the genotype's 127 landers. A lander's behaviour does not depend on
+//! how it is hosted.
+//!
+//! Exit codes: 0 at the end of the run, 1 on a runtime failure (the world vanished), 2 on bad
+//! input.
 
 use clap::Parser;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
 use hopswarm_onboard::Onboard;
 use hopswarm_proto::LanderId;
 use hopswarm_ros::{convert, names, qos, Next};
+use hopswarm_scenario::Scenario;
+use ros2_client::{Node, Publisher, Subscription};
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Duration;
 
 #[derive(Parser, Debug)]
-#[command(version, about = "One lander of a hopswarm swarm, as a ROS 2 node")]
+#[command(version, about = "Landers of a hopswarm swarm, as ROS 2 nodes (one per process, or several with --ids)")]
 struct Args {
     /// The scenario file (the same one every process of the run reads).
     #[arg(long)]
     scenario: PathBuf,
-    /// This lander's id, 0..landers.
+    /// This process's lander id, 0..landers.
+    #[arg(long, required_unless_present = "ids", conflicts_with = "ids")]
+    id: Option<u32>,
+    /// Host several landers in this process (one DDS participant, one node each): a list of ids
+    /// and ranges, e.g. `0-31` or `0-3,8,10-12`.
     #[arg(long)]
-    id: u32,
+    ids: Option<String>,
     /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
     #[arg(long)]
     domain: Option<u16>,
@@ -36,46 +51,143 @@ struct Args {
     crash_at_step: Option<u64>,
 }
 
+/// Parse `--ids`: comma-separated ids and inclusive ranges, each below `landers`; the result is
+/// ascending and without repeats.
+fn parse_ids(spec: &str, landers: u16) -> Result<Vec<LanderId>, String> {
+    let mut ids = Vec::new();
+    for part in spec.split(',').map(str::trim) {
+        let num = |s: &str| -> Result<u32, String> {
+            s.trim().parse::<u32>().map_err(|_| format!("--ids {spec:?}: {s:?} is not a lander id"))
+        };
+        let (a, b) = match part.split_once('-') {
+            Some((a, b)) => (num(a)?, num(b)?),
+            None => (num(part)?, num(part)?),
+        };
+        if a > b {
+            return Err(format!("--ids {spec:?}: range {part} is empty"));
+        }
+        if b >= u32::from(landers) {
+            return Err(format!("--ids {spec:?}: lander {b} is out of range (allowed: 0..={})", landers - 1));
+        }
+        ids.extend((a..=b).map(|i| i as LanderId));
+    }
+    ids.sort_unstable();
+    ids.dedup();
+    Ok(ids)
+}
+
 fn main() {
     hopswarm_ros::init_logging();
     let args = Args::parse();
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "lander_node");
-    if args.id >= u32::from(scenario.landers) {
-        eprintln!(
-            "lander_node: --id {} is not a lander of {} (scenario `{}` has ids 0..={})",
-            args.id,
+    let ids = match (&args.ids, args.id) {
+        (Some(spec), _) => parse_ids(spec, scenario.landers),
+        (None, Some(id)) if id < u32::from(scenario.landers) => Ok(vec![id as LanderId]),
+        (None, id) => Err(format!(
+            "--id {} is not a lander of {} (scenario `{}` has ids 0..={})",
+            id.unwrap_or_default(),
             args.scenario.display(),
             scenario.name,
             scenario.landers - 1
-        );
-        std::process::exit(2);
-    }
-    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
-    match rt.block_on(run(args, scenario)) {
-        Ok(()) => {}
+        )),
+    };
+    let ids = match ids {
+        Ok(ids) => ids,
         Err(e) => {
-            eprintln!("lander_node: {e:#}");
-            std::process::exit(1);
+            eprintln!("lander_node: {e}");
+            std::process::exit(2);
         }
+    };
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
+    if let Err(e) = rt.block_on(run(&args, Arc::new(scenario), &ids)) {
+        eprintln!("lander_node: {e:#}");
+        std::process::exit(1);
     }
 }
 
-async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Result<()> {
-    let id = args.id as LanderId;
+/// One hosted lander's ROS side.
+struct Endpoints {
+    ticks: Subscription<LanderTick>,
+    actions: Publisher<LanderAction>,
+    node: Node,
+}
+
+/// Test hooks, the same for every lander of the process.
+#[derive(Clone, Copy)]
+struct Hooks {
+    nan_from_step: Option<u64>,
+    crash_at_step: Option<u64>,
+}
+
+async fn run(args: &Args, scenario: Arc<Scenario>, ids: &[LanderId]) -> anyhow::Result<()> {
     let domain = hopswarm_ros::domain_id(args.domain)?;
     let ctx = hopswarm_ros::context(domain)?;
-    let mut node = hopswarm_ros::node(&ctx, &names::lander_ns(id), "lander")?;
-    let ticks = hopswarm_ros::subscription::<LanderTick>(&mut node, &names::tick(id), qos::LOCKSTEP)?;
-    let actions = hopswarm_ros::publisher::<LanderAction>(&mut node, &names::action(id), qos::LOCKSTEP)?;
-    // No spinner: it would add ros2-client's own /clock reader, and a lander needs no graph
-    // events. The node subscribes to its tick and nothing else.
+    let mut endpoints = Vec::with_capacity(ids.len());
+    for &id in ids {
+        let mut node = hopswarm_ros::node(&ctx, &names::lander_ns(id), "lander")?;
+        let ticks = hopswarm_ros::subscription::<LanderTick>(&mut node, &names::tick(id), qos::LOCKSTEP)?;
+        let actions = hopswarm_ros::publisher::<LanderAction>(&mut node, &names::action(id), qos::LOCKSTEP)?;
+        // No spinner: it would add ros2-client's own /clock reader, and a lander needs no graph
+        // events. The node subscribes to its tick and nothing else.
+        endpoints.push(Endpoints { ticks, actions, node });
+    }
+    if ids.len() > 1 {
+        eprintln!(
+            "lander_node: hosting {} landers ({}..={}) on one participant",
+            ids.len(),
+            ids[0],
+            ids[ids.len() - 1]
+        );
+    }
+    let hooks = Hooks { nan_from_step: args.nan_from_step, crash_at_step: args.crash_at_step };
+    let stop = tokio::sync::watch::channel(false);
+    let mut tasks = tokio::task::JoinSet::new();
+    for (&id, ep) in ids.iter().zip(endpoints) {
+        let scenario = scenario.clone();
+        let stopped = stop.1.clone();
+        tasks.spawn(async move { fly(id, ep, &scenario, hooks, stopped).await });
+    }
+    // A shutdown signal stops every hosted lander.
+    let signal = tokio::spawn(async move {
+        hopswarm_ros::shutdown_signal().await;
+        let _ = stop.0.send(true);
+    });
+    let mut failures = Vec::new();
+    while let Some(r) = tasks.join_next().await {
+        match r {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => failures.push(e),
+            Err(e) => failures.push(anyhow::anyhow!("a lander task failed: {e}")),
+        }
+    }
+    signal.abort();
+    // let the last actions' acknowledgements and the participant's goodbye go out
+    tokio::time::sleep(Duration::from_millis(50)).await;
+    drop(ctx);
+    match failures.len() {
+        0 => Ok(()),
+        1 => Err(failures.remove(0)),
+        k => Err(failures.remove(0).context(format!("and {} more of the {} hosted landers failed", k - 1, ids.len()))),
+    }
+}
 
-    let mut lander = Onboard::new(id, &scenario);
-    let killed = hopswarm_scenario::faults::killed_landers(&scenario);
+/// One lander's loop: tick in, action out, until the world says the run is over.
+async fn fly(
+    id: LanderId,
+    ep: Endpoints,
+    scenario: &Scenario,
+    hooks: Hooks,
+    mut stopped: tokio::sync::watch::Receiver<bool>,
+) -> anyhow::Result<()> {
+    let Endpoints { ticks, actions, node } = ep;
+    let mut lander = Onboard::new(id, scenario);
+    let killed = hopswarm_scenario::faults::killed_landers(scenario);
     let first_wait = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
     let idle = Duration::from_secs(scenario.lockstep.idle_timeout_s);
     let mut stream = Box::pin(ticks.async_stream());
-    let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
+    let mut stop = Box::pin(async move {
+        let _ = stopped.wait_for(|s| *s).await;
+    });
     let mut last_step: Option<u64> = None;
     let mut rejected = 0u64;
     let outcome = loop {
@@ -115,19 +227,19 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
         if last_step.is_some_and(|s| tick.step <= s) {
             continue; // a repeat of a step already answered
         }
-        if args.crash_at_step.is_some_and(|s| tick.step >= s) {
+        if hooks.crash_at_step.is_some_and(|s| tick.step >= s) {
             std::process::exit(3);
         }
-        if hopswarm_scenario::faults::is_killed(&scenario, &killed, id, tick.step) {
+        if hopswarm_scenario::faults::is_killed(scenario, &killed, id, tick.step) {
             tracing::warn!(
-                "lander {id}: failing at step {} as the scenario's [faults] say (kill_fraction {}); exiting",
+                "lander {id}: failing at step {} as the scenario's [faults] say (kill_fraction {}); stopping",
                 tick.step,
                 scenario.faults.kill_fraction
             );
             break Ok(());
         }
         let mut action = lander.step(&tick);
-        if args.nan_from_step.is_some_and(|s| tick.step >= s) {
+        if hooks.nan_from_step.is_some_and(|s| tick.step >= s) {
             action.force_n = [f64::NAN, f64::INFINITY];
         }
         last_step = Some(tick.step);
@@ -136,11 +248,25 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
         }
     };
     drop(stream);
-    // let the last action's acknowledgement and the participant's goodbye go out
+    // let the last action's acknowledgement go out before the endpoints are dropped
     tokio::time::sleep(Duration::from_millis(50)).await;
     drop(actions);
     drop(ticks);
     drop(node);
-    drop(ctx);
     outcome
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_ids;
+
+    #[test]
+    fn ids_are_lists_and_ranges_checked_against_the_swarm() {
+        assert_eq!(parse_ids("0-3,8,10-11", 20).unwrap(), vec![0, 1, 2, 3, 8, 10, 11]);
+        assert_eq!(parse_ids("5", 6).unwrap(), vec![5]);
+        assert_eq!(parse_ids("3,1-3", 6).unwrap(), vec![1, 2, 3]);
+        assert!(parse_ids("0-6", 6).unwrap_err().contains("lander 6 is out of range (allowed: 0..=5)"));
+        assert!(parse_ids("4-2", 6).unwrap_err().contains("range 4-2 is empty"));
+        assert!(parse_ids("a", 6).unwrap_err().contains("\"a\" is not a lander id"));
+    }
 }

@@ -49,6 +49,24 @@ fn a_lander_id_the_scenario_lacks_exits_2() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--id 40 is not a lander") && err.contains("ids 0..=39"), "{err}");
+    for (ids, says) in [("30-40", "lander 40 is out of range (allowed: 0..=39)"), ("5-2", "range 5-2 is empty")] {
+        let out = Command::new(bin("lander_node"))
+            .arg("--scenario")
+            .arg(root().join("scenarios/coverage.toml"))
+            .args(["--ids", ids])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says) && err.lines().count() == 1, "{err}");
+    }
+    let out = Command::new(root().join("launch_scripts/swarm.sh"))
+        .arg(root().join("scenarios/coverage.toml"))
+        .args(["--per-process", "0", "--no-build"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--per-process 0 must be a positive integer"));
 }
 
 #[test]

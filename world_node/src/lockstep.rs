@@ -73,6 +73,7 @@ fn metadata(scenario: &Scenario) -> BTreeMap<String, String> {
 }
 
 pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
+    let launched = Instant::now();
     let mut world = match hopswarm_terrain_io::load_world(&scenario, &args.scenario) {
         Ok(w) => w,
         Err(e) => {
@@ -89,6 +90,11 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
 
     let ctx = hopswarm_ros::context(domain)?;
     let mut node = hopswarm_ros::node(&ctx, "/", "world")?;
+    // Spin from the start: the spinner drains the participant's status events (the matches the
+    // discovery wait counts), and RustDDS drops them once 2048 are queued, which a swarm of
+    // 127 landers matching while the world still creates its endpoints would exceed.
+    let spinner = node.spinner().context("node spinner")?;
+    let spin = tokio::spawn(spinner.spin());
     let (tx, mut rx) = mpsc::unbounded_channel::<Inbound>();
 
     let mut ticks = Vec::with_capacity(n);
@@ -107,6 +113,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         }
         action_subs.push(hopswarm_ros::subscription::<LanderAction>(&mut node, &names::action(id), qos::LOCKSTEP)?);
         action_channels.push(rec.channel::<LanderAction>(&names::action(id), qos::LOCKSTEP)?);
+        tokio::task::yield_now().await; // let the spinner drain the status events
     }
     let ms_tick = out::<MothershipTick>(&mut node, &mut rec, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
     let ms_sub = hopswarm_ros::subscription::<MothershipAction>(&mut node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
@@ -138,8 +145,6 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     let mut impact_published = false;
 
     rec.start();
-    let spinner = node.spinner().context("node spinner")?;
-    let spin = tokio::spawn(spinner.spin());
 
     // Discovery: every lander's tick reader and action writer, and the mothership's, matched.
     let started = Instant::now();
@@ -177,7 +182,11 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         }
     }
     let discovery_s = started.elapsed().as_secs_f64();
-    eprintln!("world_node: all {n} landers and the mothership matched in {discovery_s:.1} s; stepping");
+    let ready_s = launched.elapsed().as_secs_f64();
+    eprintln!(
+        "world_node: all {n} landers and the mothership matched in {discovery_s:.1} s ({ready_s:.1} s after the \
+         world started); stepping"
+    );
     let scene = match scene {
         Some((tf_static, mesh, marker)) => {
             let t0 = world.time_ns();
@@ -469,6 +478,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
             "landers": n,
             "steps": steps_done,
             "discovery_s": discovery_s,
+            "ready_s": ready_s,
             "loop_s": loop_s,
             "steps_per_s": rate,
             "recorded_messages": messages,

@@ -1,0 +1,229 @@
+//! Real faults in the distributed run: lander processes killed with SIGKILL mid-run, the world
+//! killed mid-run, and an impostor answering for another lander. The swarm carries on, the
+//! recording keeps what was written, and no process outlives the run.
+
+use hopswarm_msgs::lander_msgs::LanderAction;
+use hopswarm_msgs::tf2_msgs::TFMessage;
+use hopswarm_scenario::Scenario;
+use hopswarm_sim::Sim;
+use hopswarm_tests::{bin, cache_dir, domain_for, launch, messages, root, summary, topic_counts, venv_python};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn pids_matching(pattern: &str) -> Vec<u32> {
+    let out = Command::new("pgrep").args(["-f", pattern]).output().unwrap();
+    String::from_utf8_lossy(&out.stdout).lines().filter_map(|l| l.trim().parse().ok()).collect()
+}
+
+fn kill9(pid: u32) {
+    assert!(Command::new("kill").args(["-KILL", &pid.to_string()]).status().unwrap().success(), "kill -9 {pid}");
+}
+
+/// The coverage scenario with `extra` TOML appended, written to `dir/name`.
+fn coverage_with(dir: &Path, name: &str, extra: &str) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("scenarios/coverage.toml")).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, format!("{text}\n{extra}\n")).unwrap();
+    p
+}
+
+/// Start the launcher in the background (stderr to `dir/launcher.log`).
+fn spawn_launcher(scenario: &Path, domain: u16, dir: &Path, args: &[&str]) -> Child {
+    std::fs::create_dir_all(dir).unwrap();
+    Command::new(root().join("launch_scripts/swarm.sh"))
+        .arg(scenario)
+        .args(args)
+        .args(["--no-build", "--domain", &domain.to_string(), "--run-dir"])
+        .arg(dir.join("run"))
+        .env("HOPSWARM_LOG", "error")
+        .env("HOPSWARM_CACHE_DIR", cache_dir())
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::create(dir.join("launcher.log")).unwrap())
+        .spawn()
+        .unwrap()
+}
+
+/// Wait until the world's log contains `needle` (panics after `limit`).
+fn wait_for_world_log(run: &Path, needle: &str, limit: Duration) {
+    let t0 = Instant::now();
+    while !std::fs::read_to_string(run.join("logs/world.log")).unwrap_or_default().contains(needle) {
+        assert!(t0.elapsed() < limit, "the world's log never said {needle:?}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// The step of the last answer the world accepted from lander `id`, from the recording.
+fn last_answered_step(mcap: &Path, id: u16) -> u64 {
+    let answers = messages(mcap, &format!("/lander_{id:03}/action"));
+    let last: LanderAction = hopswarm_msgs::decode(&answers.last().expect("some answers").1).unwrap();
+    last.step
+}
+
+#[test]
+fn four_of_forty_lander_processes_killed_mid_run_are_lost_at_the_right_steps_and_the_swarm_carries_on() {
+    let tmp = tempfile::tempdir().unwrap();
+    let steps = 2000u64;
+    // a shorter step timeout than the default 2 s keeps the test quick; still 100x a step's time
+    let scenario = coverage_with(tmp.path(), "s.toml", "[lockstep]\ntimeout_ms = 1000\n");
+    let domain = domain_for("faults_sigkill_4_of_40");
+    let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "40", "--steps", "2000"]);
+    let run = tmp.path().join("run");
+    let resolved = run.join("scenario.toml").display().to_string();
+    let victims = [(400u64, [3u16, 17]), (1000, [22, 35])];
+    for (at, ids) in victims {
+        wait_for_world_log(&run, &format!("step {at}/{steps} "), Duration::from_secs(180));
+        for id in ids {
+            let pids = pids_matching(&format!("lander_node --scenario {resolved} --id {id} --domain"));
+            assert_eq!(pids.len(), 1, "lander {id}'s process: {pids:?}");
+            kill9(pids[0]);
+        }
+    }
+    let status = launcher.wait().unwrap();
+    let log = std::fs::read_to_string(tmp.path().join("launcher.log")).unwrap();
+    assert!(status.success(), "{log}");
+    let s = summary(&run);
+    assert_eq!(s["steps"], steps);
+    assert_eq!(s["lost"], serde_json::json!([3, 17, 22, 35]), "{s}");
+    let mcap = run.join("run.mcap");
+    // lost at the right steps: `lockstep.lost_after_missed` (3) steps after the last answer
+    for entry in s["lost_at"].as_array().unwrap() {
+        let id = entry["id"].as_u64().unwrap() as u16;
+        let last = last_answered_step(&mcap, id);
+        assert_eq!(entry["step"].as_u64().unwrap(), last + 3, "lander {id}, last answer at step {last}");
+        let killed_after = if [3, 17].contains(&id) { 400 } else { 1000 };
+        assert!(last >= killed_after - 1 && last < steps, "lander {id} answered until step {last}");
+        assert!(log.contains(&format!("lander {id} lost at step {} (no answer for 3 steps)", last + 3)), "{log}");
+        assert!(log.contains(&format!("swarm.sh: lander {id} (pid")), "the launcher reports the death: {log}");
+    }
+    // the mothership reports each loss
+    let ms = std::fs::read_to_string(run.join("logs/mothership.log")).unwrap();
+    for id in [3, 17, 22, 35] {
+        assert!(ms.contains(&format!("lander {id} reported lost by the world")), "{ms}");
+    }
+    // every survivor ends with at least one neighbour (the min degree is over the active landers)
+    assert!(s["final_min_degree"].as_u64().unwrap() >= 1, "{s}");
+    // the recording is complete and valid: finished, every step, and it re-simulates bit for bit
+    let bytes = std::fs::read(&mcap).unwrap();
+    assert!(mcap::Summary::read(&bytes).unwrap().is_some(), "a finished recording");
+    let counts = topic_counts(&mcap);
+    assert_eq!(counts["/clock"], steps);
+    assert_eq!(counts["/tf"], steps);
+    let resim = Command::new(bin("hopswarm")).arg("resim").arg(&mcap).output().unwrap();
+    assert!(resim.status.success(), "{}", String::from_utf8_lossy(&resim.stderr));
+}
+
+#[test]
+fn a_killed_world_leaves_a_readable_partial_recording_and_no_process_behind() {
+    let tmp = tempfile::tempdir().unwrap();
+    let steps = 20000u64;
+    // the nodes give up 5 s after the last tick (default 30 s)
+    let scenario = coverage_with(tmp.path(), "s.toml", "[lockstep]\nidle_timeout_s = 5\n");
+    let domain = domain_for("faults_world_killed");
+    let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "6", "--steps", "20000"]);
+    let run = tmp.path().join("run");
+    let marker = run.display().to_string();
+    let kill_after = 6000u64;
+    wait_for_world_log(&run, &format!("step {kill_after}/{steps} "), Duration::from_secs(180));
+    // No supervisor: the launcher goes first, so the nodes must notice the world's death alone.
+    kill9(launcher.id());
+    let _ = launcher.wait();
+    let world = pids_matching(&format!("world_node --scenario {marker}"));
+    assert_eq!(world.len(), 1, "the world's process: {world:?}");
+    kill9(world[0]);
+    let killed = Instant::now();
+    while !pids_matching(&marker).is_empty() {
+        assert!(killed.elapsed() < Duration::from_secs(30), "processes left 30 s later: {:?}", pids_matching(&marker));
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    // The lander logs say why they left.
+    let lander_log = std::fs::read_to_string(run.join("logs/lander_000.log")).unwrap();
+    assert!(lander_log.contains("no tick from the world for 5 s"), "{lander_log}");
+    // The standard Python reader recovers the recording up to a recent step: the world closes
+    // a chunk every 50 steps.
+    let out = Command::new(venv_python())
+        .arg(root().join("tests/python/check_partial_recording.py"))
+        .arg(run.join("run.mcap"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let last_step = r["last_clock_ns"].as_u64().expect("some /clock recovered") / 1_000_000_000;
+    assert!(last_step + 50 >= kill_after && last_step < steps, "recovered up to step {last_step}: {r}");
+    assert_eq!(r["topics"]["/clock"].as_u64().unwrap(), last_step + 1, "every step up to there: {r}");
+    assert!(r["stopped"].is_string(), "the file was unfinished: {r}");
+}
+
+#[test]
+fn an_impostor_answering_for_lander_5_is_rejected_counted_and_changes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let steps = 4000u64;
+    let domain = domain_for("faults_impostor");
+    let scenario = root().join("scenarios/coverage.toml");
+    let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "8", "--steps", "4000"]);
+    let run = tmp.path().join("run");
+    // the impostor joins once lander 5's real process has answered (and so owns the topic)
+    wait_for_world_log(&run, "stepping", Duration::from_secs(120));
+    let mut impostor = Command::new(bin("hopswarm_impostor"))
+        .args(["--lander", "5", "--domain", &domain.to_string()])
+        .stderr(std::fs::File::create(tmp.path().join("impostor.log")).unwrap())
+        .spawn()
+        .unwrap();
+    let status = launcher.wait().unwrap();
+    let _ = impostor.kill();
+    let _ = impostor.wait();
+    let log = std::fs::read_to_string(tmp.path().join("launcher.log")).unwrap();
+    assert!(status.success(), "{log}");
+    let imp_log = std::fs::read_to_string(tmp.path().join("impostor.log")).unwrap();
+    assert!(imp_log.contains("answering as lander 5"), "the impostor took part: {imp_log}");
+    let s = summary(&run);
+    assert!(s["rejected_impostor"].as_u64().unwrap() > 0, "{s}");
+    assert_eq!(s["lost"], serde_json::json!([]));
+    assert_eq!(s["unresponsive_answers"], 0);
+    assert!(log.contains("lander 5: a second process publishes /lander_005/action"), "{log}");
+    // said in /diagnostics
+    let diags = messages(&run.join("run.mcap"), "/diagnostics");
+    let last: hopswarm_msgs::diagnostic_msgs::DiagnosticArray =
+        hopswarm_msgs::decode(&diags.last().unwrap().1).unwrap();
+    let v =
+        last.status[0].values.iter().find(|v| v.key == "rejected_impostor").expect("rejected_impostor in /diagnostics");
+    assert_eq!(v.value, s["rejected_impostor"].to_string());
+    // lander 5 answered every step itself, and the run equals the run without the impostor
+    // (the in-process twin of the same scenario), bit for bit
+    assert_eq!(messages(&run.join("run.mcap"), "/lander_005/action").len() as u64, steps);
+    let sc = Scenario::from_toml(&std::fs::read_to_string(run.join("scenario.toml")).unwrap(), "s").unwrap();
+    let mut sim = Sim::new(&sc, "s").unwrap();
+    for (k, (_, payload)) in messages(&run.join("run.mcap"), "/tf").iter().enumerate() {
+        sim.step();
+        let tf: TFMessage = hopswarm_msgs::decode(payload).unwrap();
+        for (t, p) in tf.transforms.iter().zip(sim.positions()) {
+            assert_eq!(t.transform.translation.x.to_bits(), p[0].to_bits(), "step {k}");
+            assert_eq!(t.transform.translation.y.to_bits(), p[1].to_bits(), "step {k}");
+        }
+    }
+}
+
+#[test]
+fn a_second_swarm_on_another_domain_is_not_seen() {
+    // Two swarms of the same scenario at once, on two domains: neither sees the other's
+    // landers (each world would reject or count a stranger's answers), both give the twin's
+    // result.
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = root().join("scenarios/coverage.toml");
+    let a = spawn_launcher(&scenario, domain_for("faults_domain_a"), &tmp.path().join("a"), &["--landers", "6"]);
+    let out_b = launch(&scenario, domain_for("faults_domain_b"), &tmp.path().join("b/run"), &["--landers", "6"]);
+    let mut a = a;
+    assert!(a.wait().unwrap().success());
+    assert!(out_b.status.success(), "{}", String::from_utf8_lossy(&out_b.stderr));
+    for dir in [tmp.path().join("a/run"), tmp.path().join("b/run")] {
+        let s = summary(&dir);
+        assert_eq!(s["rejected_total"], 0, "{s}");
+        assert_eq!(s["rejected_impostor"], 0, "{s}");
+        assert_eq!(s["lost"], serde_json::json!([]));
+    }
+    assert_eq!(
+        std::fs::read(tmp.path().join("a/run/run.mcap")).unwrap(),
+        std::fs::read(tmp.path().join("b/run/run.mcap")).unwrap(),
+        "same scenario, same recording"
+    );
+}
