@@ -13,9 +13,10 @@
 #   --run-dir DIR   where the resolved scenario, logs, summary and recording go
 #                   (default: runs/NAME-YYYYmmdd-HHMMSS)
 #   --per-process K host K landers in each lander_node process (one DDS participant, one
-#                   ROS 2 node per lander). Default 1 up to 96 landers; beyond that the
-#                   landers are split over 4 processes, since one host allows about 120
-#                   DDS participants per domain. The run's results do not depend on it.
+#                   ROS 2 node per lander). Default 1 up to 64 landers; beyond that the
+#                   landers are split over 4 processes: one host allows about 120 DDS
+#                   participants per domain, and on 2 cores 100 one-lander processes do not
+#                   finish discovery. The run's results do not depend on it.
 #   --batch N       start lander processes N at a time (default 10) ...
 #   --batch-interval S  ... S seconds apart (default 0.3): staggering avoids a discovery storm
 #   --no-build      do not run `cargo build --release` first
@@ -72,7 +73,7 @@ resolved="$run_dir/scenario.toml"
 "$bin/hopswarm" scenario resolve "$scenario" "${overrides[@]}" --out "$resolved" || exit 2
 landers="$(sed -n 's/^landers = \([0-9]*\)$/\1/p' "$resolved" | head -1)"
 if [ -z "$per_process" ]; then
-  if [ "$landers" -gt 96 ]; then per_process=$(( (landers + 3) / 4 )); else per_process=1; fi
+  if [ "$landers" -gt 64 ]; then per_process=$(( (landers + 3) / 4 )); else per_process=1; fi
 fi
 lander_procs=$(( (landers + per_process - 1) / per_process ))
 if [ "$lander_procs" -gt 110 ]; then

@@ -231,10 +231,9 @@ async fn fly(
             std::process::exit(3);
         }
         if hopswarm_scenario::faults::is_killed(scenario, &killed, id, tick.step) {
-            tracing::warn!(
-                "lander {id}: failing at step {} as the scenario's [faults] say (kill_fraction {}); stopping",
-                tick.step,
-                scenario.faults.kill_fraction
+            eprintln!(
+                "lander_node: lander {id}: failing at step {} as the scenario's [faults] say; stopping",
+                tick.step
             );
             break Ok(());
         }

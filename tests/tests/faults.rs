@@ -227,3 +227,35 @@ fn a_second_swarm_on_another_domain_is_not_seen() {
         "same scenario, same recording"
     );
 }
+
+#[test]
+fn scenario_faults_do_the_same_in_the_distributed_run_as_in_the_twin() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = coverage_with(
+        tmp.path(),
+        "s.toml",
+        "[[faults.events]]\nkind = \"radio\"\nlander = 2\nstep = 10\nsteps = 20\n\
+         [[faults.events]]\nkind = \"thruster\"\nlander = 4\nstep = 5\n\
+         [[faults.events]]\nkind = \"kill\"\nlander = 6\nstep = 30\n",
+    );
+    let dir = tmp.path().join("run");
+    let out = launch(&scenario, domain_for("faults_events"), &dir, &["--landers", "10", "--steps", "80"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("lander 6 lost at step 32"), "{err}");
+    let s = summary(&dir);
+    assert_eq!(s["lost_at"], serde_json::json!([{"id": 6, "step": 32}]));
+    let lander6 = std::fs::read_to_string(dir.join("logs/lander_006.log")).unwrap();
+    assert!(lander6.contains("failing at step 30 as the scenario's [faults] say"), "{lander6}");
+    let sc = Scenario::from_toml(&std::fs::read_to_string(dir.join("scenario.toml")).unwrap(), "s").unwrap();
+    assert_eq!(sc.faults.events.len(), 3, "the resolved scenario keeps the events");
+    let mut sim = Sim::new(&sc, "s").unwrap();
+    for (k, (_, payload)) in messages(&dir.join("run.mcap"), "/tf").iter().enumerate() {
+        sim.step();
+        let tf: TFMessage = hopswarm_msgs::decode(payload).unwrap();
+        for (t, p) in tf.transforms.iter().zip(sim.positions()) {
+            assert_eq!(t.transform.translation.x.to_bits(), p[0].to_bits(), "step {k}");
+            assert_eq!(t.transform.translation.y.to_bits(), p[1].to_bits(), "step {k}");
+        }
+    }
+}

@@ -62,7 +62,7 @@ fn the_genotypes_largest_swarm_of_127_landers_runs_to_completion_on_one_host() {
     );
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
-    // beyond 96 landers the launcher shares processes by itself: 4 participants, not 127
+    // beyond 64 landers the launcher shares processes by itself: 4 participants, not 127
     assert!(err.contains("127 landers in 4 lander processes"), "{err}");
     let s = summary(&dir);
     assert_eq!(s["landers"], 127);

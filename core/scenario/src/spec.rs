@@ -665,6 +665,62 @@ pub struct Faults {
     pub kill_fraction: f64,
     /// The step at which those landers fail.
     pub kill_step: u64,
+    /// Named faults of single landers (`[[faults.events]]`), applied by the world (hardware)
+    /// or by the lander itself (`kill`), identically in the twin and the distributed run.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub events: Vec<FaultEvent>,
+}
+
+/// One lander's fault from `step` on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultEvent {
+    pub kind: FaultKind,
+    /// The lander's id.
+    pub lander: u16,
+    /// The first step the fault acts on.
+    pub step: u64,
+    /// How many steps it lasts; 0 (the default) for the rest of the run. `kill` is always for
+    /// the rest of the run.
+    #[serde(default)]
+    pub steps: u64,
+    /// `wheel` only: the failed wheel, 0, 1 or 2 (body x, y, z).
+    #[serde(default)]
+    pub axis: u8,
+}
+
+/// What fails.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultKind {
+    /// The radio: the lander's beacons, reports and data go nowhere and it hears nothing.
+    Radio,
+    /// The thruster is stuck shut: the planar model's commanded force and the rigid-body
+    /// model's thrust have no effect.
+    Thruster,
+    /// One reaction wheel (`axis`) gives no torque (rigid-body model).
+    Wheel,
+    /// The lander stops for good: it gives no answer from `step` on (its process exits), and
+    /// the world counts it lost after `lockstep.lost_after_missed` steps.
+    Kill,
+}
+
+impl FaultKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FaultKind::Radio => "radio",
+            FaultKind::Thruster => "thruster",
+            FaultKind::Wheel => "wheel",
+            FaultKind::Kill => "kill",
+        }
+    }
+}
+
+impl FaultEvent {
+    /// Whether the fault acts at `step`.
+    pub fn active_at(&self, step: u64) -> bool {
+        step >= self.step && (self.steps == 0 || self.kind == FaultKind::Kill || step < self.step + self.steps)
+    }
 }
 
 fn d_seed() -> u64 {

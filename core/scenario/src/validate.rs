@@ -172,6 +172,24 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     if s.faults.kill_step >= s.steps {
         return Err(c.err("faults.kill_step", s.faults.kill_step, &format!("0..{} (before the last step)", s.steps)));
     }
+    for (k, e) in s.faults.events.iter().enumerate() {
+        let key = |f: &str| format!("faults.events[{k}].{f}");
+        c.i(&key("lander"), e.lander.into(), 0, u64::from(s.landers) - 1)?;
+        if e.step >= s.steps {
+            return Err(c.err(&key("step"), e.step, &format!("0..{} (before the last step)", s.steps)));
+        }
+        c.i(&key("axis"), e.axis.into(), 0, 2)?;
+        if e.kind == crate::FaultKind::Wheel && s.dynamics.model != Model::RigidBody {
+            return Err(c.err(
+                &key("kind"),
+                "\"wheel\"",
+                "radio, thruster or kill (wheels need dynamics.model = \"rigid_body\")",
+            ));
+        }
+        if e.kind == crate::FaultKind::Kill && e.steps != 0 {
+            return Err(c.err(&key("steps"), e.steps, "0 (a killed lander does not come back)"));
+        }
+    }
     let ms = &s.mothership;
     c.f("mothership.station_range_m", ms.station_range_m, 0.0, 1e9, false)?;
     c.f("mothership.inclination_deg", ms.inclination_deg, -180.0, 180.0, true)?;

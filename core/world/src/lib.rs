@@ -31,7 +31,7 @@ use hopswarm_proto::{
     MothershipAction, MothershipTick, NO_ROUTE, V2,
 };
 use hopswarm_scenario::layout::{Layout, ObstacleDisc};
-use hopswarm_scenario::{MissionKind, Model, Scenario, ScenarioError};
+use hopswarm_scenario::{FaultKind, MissionKind, Model, Scenario, ScenarioError};
 
 /// Why an answer was refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -471,11 +471,27 @@ impl World {
                     self.missed[i] = 0;
                     forces[i] = a.force_n;
                     acts[i] = a.actuation;
-                    sent.push((i, a.beacon));
-                    if let Some(d) = data_out.get_mut(i) {
-                        *d = a.data;
+                    let mut radio_up = true;
+                    // the scenario's hardware faults: what the lander commands, its hardware
+                    // does not do
+                    for f in hopswarm_scenario::faults::hardware_faults(&self.scenario, i as LanderId, self.step) {
+                        match f.kind {
+                            FaultKind::Radio => radio_up = false,
+                            FaultKind::Thruster => {
+                                forces[i] = [0.0; 2];
+                                acts[i].thrust_s = 0.0;
+                            }
+                            FaultKind::Wheel => acts[i].wheel_torque_nm[usize::from(f.axis)] = 0.0,
+                            FaultKind::Kill => {}
+                        }
                     }
-                    reports.push(a.report);
+                    if radio_up {
+                        sent.push((i, a.beacon));
+                        if let Some(d) = data_out.get_mut(i) {
+                            *d = a.data;
+                        }
+                        reports.push(a.report);
+                    }
                 }
                 None => {
                     unresponsive.push(i as LanderId);
@@ -493,7 +509,7 @@ impl World {
         start.clear();
         start.extend(self.bodies.iter().map(|b| b.position_m));
         receivers.clear();
-        receivers.extend((0..n).filter(|&i| self.standing[i] == Standing::Active));
+        receivers.extend((0..n).filter(|&i| self.standing[i] == Standing::Active && self.radio_up(i, self.step)));
         let comm_range_m = self.scenario.radio.comm_range_m;
         radio::route_beacons(&mut self.inbox, radio_grid, start, sent, receivers, comm_range_m, n);
         self.on_air.resize(
@@ -605,12 +621,14 @@ impl World {
         }
         if let (Some(sci), Some(rigid)) = (&mut self.science, &self.rigid) {
             let active: Vec<bool> = self.standing.iter().map(|s| *s == Standing::Active).collect();
+            let radio_up: Vec<bool> = (0..n).map(|i| radio_works(&self.scenario, i, self.step)).collect();
             let cloud = self.impact.as_ref().and_then(|imp| imp.cloud.as_ref());
             let t_next_s = (self.step + 1) as f64 * dt_s;
             sci.after_step(
                 rigid,
                 &data_out,
                 &active,
+                &radio_up,
                 start,
                 self.scenario.radio.comm_range_m,
                 self.mission.goal.site(),
@@ -624,6 +642,11 @@ impl World {
         self.step += 1;
         self.scratch_step = scratch;
         (unresponsive, newly_lost)
+    }
+
+    /// Whether lander `i`'s radio works at `step` (scenario `[[faults.events]]` of kind `radio`).
+    pub fn radio_up(&self, i: usize, step: u64) -> bool {
+        radio_works(&self.scenario, i, step)
     }
 
     /// Ground-truth metrics of the current state (after the last integrated step).
@@ -674,6 +697,11 @@ pub fn scenario_goal(s: &Scenario) -> MissionGoal {
             MissionGoal::Ring { area, site_m: s.mission.site_m, safe_radius_m: s.mission.safe_radius_m }
         }
     }
+}
+
+/// Whether lander `i`'s radio works at `step` in scenario `s`.
+fn radio_works(s: &Scenario, i: usize, step: u64) -> bool {
+    !hopswarm_scenario::faults::hardware_faults(s, i as LanderId, step).any(|f| f.kind == FaultKind::Radio)
 }
 
 #[cfg(test)]

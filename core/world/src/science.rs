@@ -144,6 +144,7 @@ impl ScienceWorld {
         rigid: &RigidWorld,
         sent: &[Option<DataTx>],
         active: &[bool],
+        radio_up: &[bool],
         start_xy: &[V2],
         comm_range_m: f64,
         watched: Option<V2>,
@@ -169,7 +170,7 @@ impl ScienceWorld {
                 }
                 DataHop::Lander(j) => {
                     let j = usize::from(j);
-                    let ok = j < n && j != i && active[j] && {
+                    let ok = j < n && j != i && active[j] && radio_up[j] && {
                         let (p, q) = (start_xy[i], start_xy[j]);
                         (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) <= r2
                     };
@@ -207,7 +208,7 @@ impl ScienceWorld {
                 continue;
             }
             let p = rigid.states[i].pos_m;
-            sci.mothership_in_view = self_sees(self.mask_sin, terrain, &p, &ms);
+            sci.mothership_in_view = radio_up[i] && self_sees(self.mask_sin, terrain, &p, &ms);
             sci.camera_in_view = aim.map(|site| {
                 camera_count(terrain, &p, &site, &points, self.fov_cos, self.camera_range_m, self.camera_elevation_rad)
             });
