@@ -18,7 +18,7 @@
 use clap::Parser;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
 use hopswarm_onboard::Onboard;
-use hopswarm_proto::LanderId;
+use hopswarm_proto::{LanderId, JOIN_STEP};
 use hopswarm_ros::{convert, names, qos, Next};
 use hopswarm_scenario::Scenario;
 use ros2_client::{Node, Publisher, Subscription};
@@ -42,6 +42,11 @@ struct Args {
     /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
     #[arg(long)]
     domain: Option<u16>,
+    /// Rejoin a run in progress (a restarted lander the world counted lost): ask the world
+    /// every half second until it ticks this lander again. The lander starts afresh from what
+    /// the world's ticks tell it.
+    #[arg(long)]
+    rejoin: bool,
     /// Test hook: from this step on, answer with a NaN force (a broken lander), so tests can
     /// check that the world rejects and counts such answers.
     #[arg(long, hide = true)]
@@ -117,6 +122,7 @@ struct Endpoints {
 struct Hooks {
     nan_from_step: Option<u64>,
     crash_at_step: Option<u64>,
+    rejoin: bool,
 }
 
 async fn run(args: &Args, scenario: Arc<Scenario>, ids: &[LanderId]) -> anyhow::Result<()> {
@@ -139,7 +145,7 @@ async fn run(args: &Args, scenario: Arc<Scenario>, ids: &[LanderId]) -> anyhow::
             ids[ids.len() - 1]
         );
     }
-    let hooks = Hooks { nan_from_step: args.nan_from_step, crash_at_step: args.crash_at_step };
+    let hooks = Hooks { nan_from_step: args.nan_from_step, crash_at_step: args.crash_at_step, rejoin: args.rejoin };
     let stop = tokio::sync::watch::channel(false);
     let mut tasks = tokio::task::JoinSet::new();
     for (&id, ep) in ids.iter().zip(endpoints) {
@@ -190,11 +196,32 @@ async fn fly(
     });
     let mut last_step: Option<u64> = None;
     let mut rejected = 0u64;
+    // joining a run in progress: how long we have asked, and when we give up
+    let mut asked = Duration::ZERO;
+    let ask_every = Duration::from_millis(500);
     let outcome = loop {
-        let wait = if last_step.is_some() { idle } else { first_wait };
+        let joining = hooks.rejoin && last_step.is_none();
+        let wait = if joining {
+            ask_every
+        } else if last_step.is_some() {
+            idle
+        } else {
+            first_wait
+        };
         let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, wait).await {
             Next::Tick(m) => m,
             Next::Signal => break Ok(()),
+            Next::Idle(_) if joining && asked < first_wait => {
+                let join = LanderAction { step: JOIN_STEP, lander_id: id, ..LanderAction::default() };
+                if let Err(e) = actions.async_publish(join).await {
+                    tracing::warn!("lander {id}: cannot ask to rejoin: {e:?}");
+                }
+                if asked.is_zero() {
+                    eprintln!("lander_node: lander {id}: asking the world to rejoin the run");
+                }
+                asked += ask_every;
+                continue;
+            }
             Next::Idle(w) => {
                 break Err(anyhow::anyhow!(
                     "lander {id}: no tick from the world for {} s (last step {last_step:?}); exiting",
@@ -223,6 +250,9 @@ async fn fly(
         };
         if tick.shutdown {
             break Ok(());
+        }
+        if hooks.rejoin && last_step.is_none() {
+            eprintln!("lander_node: lander {id}: rejoined, ticked again from step {}", tick.step);
         }
         if last_step.is_some_and(|s| tick.step <= s) {
             continue; // a repeat of a step already answered

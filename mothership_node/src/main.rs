@@ -107,6 +107,13 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
                 known_lost.push(*id);
             }
         }
+        known_lost.retain(|id| {
+            let back = !ms.lost().contains(id);
+            if back {
+                eprintln!("mothership_node: lander {id} is back (rejoined) at step {}", tick.step);
+            }
+            !back
+        });
         if let Some(m) = &action.issue {
             eprintln!(
                 "mothership_node: {} phase: issuing mission {:?} at step {}",

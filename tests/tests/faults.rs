@@ -259,3 +259,65 @@ fn scenario_faults_do_the_same_in_the_distributed_run_as_in_the_twin() {
         }
     }
 }
+
+#[test]
+fn a_killed_lander_restarted_mid_run_rejoins_with_its_state_from_the_world() {
+    let tmp = tempfile::tempdir().unwrap();
+    let steps = 6000u64;
+    let domain = domain_for("faults_rejoin");
+    let scenario = coverage_with(tmp.path(), "s.toml", "[lockstep]\ntimeout_ms = 1000\n");
+    let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "8", "--steps", "6000"]);
+    let run = tmp.path().join("run");
+    let resolved = run.join("scenario.toml");
+    wait_for_world_log(&run, &format!("step 600/{steps} "), Duration::from_secs(120));
+    let pids = pids_matching(&format!("lander_node --scenario {} --id 3 --domain", resolved.display()));
+    assert_eq!(pids.len(), 1, "{pids:?}");
+    kill9(pids[0]);
+    wait_for_world_log(&run, "lander 3 lost at step", Duration::from_secs(60));
+    // a new process for lander 3
+    let restarted = Command::new(bin("lander_node"))
+        .arg("--scenario")
+        .arg(&resolved)
+        .args(["--id", "3", "--rejoin", "--domain", &domain.to_string()])
+        .env("HOPSWARM_LOG", "error")
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let status = launcher.wait().unwrap();
+    let restarted = restarted.wait_with_output().unwrap();
+    let log = std::fs::read_to_string(tmp.path().join("launcher.log")).unwrap();
+    let rlog = String::from_utf8_lossy(&restarted.stderr);
+    assert!(status.success(), "{log}");
+    assert!(restarted.status.success(), "the restarted lander ends with the run: {rlog}");
+    assert!(rlog.contains("asking the world to rejoin") && rlog.contains("rejoined, ticked again from step"), "{rlog}");
+    let s = summary(&run);
+    assert_eq!(s["lost"], serde_json::json!([]), "back in the swarm at the end: {s}");
+    let rejoined = s["rejoined"].as_array().unwrap();
+    assert_eq!(rejoined.len(), 1, "{s}");
+    let back_at = rejoined[0]["step"].as_u64().unwrap();
+    assert!(back_at > 603 && back_at < steps, "{s}");
+    assert!(log.contains(&format!("lander 3 rejoined at step {back_at}")), "{log}");
+    let ms = std::fs::read_to_string(run.join("logs/mothership.log")).unwrap();
+    assert!(ms.contains("lander 3 reported lost") && ms.contains("lander 3 is back (rejoined)"), "{ms}");
+    // it answered from the step it rejoined to the end
+    let mcap = run.join("run.mcap");
+    let answers: Vec<u64> = messages(&mcap, "/lander_003/action")
+        .iter()
+        .map(|(_, p)| hopswarm_msgs::decode::<LanderAction>(p).unwrap().step)
+        .collect();
+    let after: Vec<u64> = answers.iter().copied().filter(|&k| k >= back_at).collect();
+    assert_eq!(after, (back_at..steps).collect::<Vec<_>>());
+    // its first tick after the restart carried the body the world kept for it
+    let ticks = messages(&mcap, "/lander_003/tick");
+    let tf = messages(&mcap, "/tf");
+    let first_back: hopswarm_msgs::lander_msgs::LanderTick = ticks
+        .iter()
+        .map(|(_, p)| hopswarm_msgs::decode::<hopswarm_msgs::lander_msgs::LanderTick>(p).unwrap())
+        .find(|t| t.step == back_at)
+        .expect("ticked again");
+    let before: TFMessage = hopswarm_msgs::decode(&tf[back_at as usize - 1].1).unwrap();
+    assert_eq!(first_back.position.x.to_bits(), before.transforms[3].transform.translation.x.to_bits());
+    // and the recording re-simulates bit for bit, the rejoin included
+    let resim = Command::new(bin("hopswarm")).arg("resim").arg(&mcap).output().unwrap();
+    assert!(resim.status.success(), "{}", String::from_utf8_lossy(&resim.stderr));
+}

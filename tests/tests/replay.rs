@@ -12,13 +12,9 @@ use std::time::{Duration, Instant};
 
 const RATE: f64 = 20.0;
 
-fn record(dir: &Path) {
-    let out = launch(
-        &root().join("scenarios/coverage.toml"),
-        domain_for("replay_record"),
-        dir,
-        &["--landers", "6", "--steps", "100"],
-    );
+fn record(dir: &Path, test: &str) {
+    let out =
+        launch(&root().join("scenarios/coverage.toml"), domain_for(test), dir, &["--landers", "6", "--steps", "100"]);
     assert!(out.status.success(), "swarm.sh failed: {}", String::from_utf8_lossy(&out.stderr));
 }
 
@@ -26,7 +22,7 @@ fn record(dir: &Path) {
 fn a_cyclone_subscriber_receives_the_replay_in_order_with_recorded_stamps_at_the_rate() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");
-    record(&run);
+    record(&run, "replay_record");
     let mcap = run.join("run.mcap");
     let recorded: Vec<Odometry> =
         messages(&mcap, "/lander_000/odom").iter().map(|(_, d)| hopswarm_msgs::decode(d).unwrap()).collect();
@@ -96,7 +92,8 @@ fn bad_input_exits_2_with_one_line() {
     let junk = tmp.path().join("junk.mcap");
     std::fs::write(&junk, b"this is not an mcap file").unwrap();
     let run = tmp.path().join("run");
-    record(&run);
+    // its own domain: the two tests run at once
+    record(&run, "replay_record_bad_input");
     let mcap = run.join("run.mcap");
     let bytes = std::fs::read(&mcap).unwrap();
     let cut = tmp.path().join("cut.mcap");

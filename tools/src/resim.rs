@@ -4,7 +4,8 @@
 //!
 //! Compared per step: every lander's position on `/tf` (x, y), and the world's ground-truth
 //! `/swarm/metrics` (every field). Landers the world counted unresponsive are replayed as
-//! silent from the step the recording shows them missing.
+//! silent from the step the recording shows them missing, and a lander counted lost that
+//! answers again is replayed as rejoining (with fresh onboard software) at that step.
 
 use hopswarm_msgs::lander_msgs::{LanderAction, SwarmMetrics};
 use hopswarm_msgs::tf2_msgs::TFMessage;
@@ -55,6 +56,14 @@ pub fn run(path: &Path) -> anyhow::Result<Report> {
     for k in 0..steps {
         // replay the recorded silences: a lander expected but absent from the step's answers
         let heard = answered.get(&k).cloned().unwrap_or_default();
+        // and the rejoins: a lander counted lost that answers again was taken back for this step
+        for &id in &heard {
+            if sim.world().standing().get(usize::from(id)).is_some_and(|s| *s != hopswarm_world::Standing::Active) {
+                sim.rejoin(id)
+                    .map_err(|why| anyhow::anyhow!("step {k}: lander {id} answers, but cannot rejoin: {why}"))?;
+                silenced.remove(&id);
+            }
+        }
         for id in sim.world().expected_landers() {
             if !heard.contains(&id) && silenced.insert(id) {
                 sim.silence(id);

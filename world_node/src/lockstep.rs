@@ -15,11 +15,11 @@ use hopswarm_msgs::sensor_msgs::Imu;
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_msgs::visualization_msgs::{Marker, MarkerArray};
 use hopswarm_msgs::RosMessage;
-use hopswarm_proto::{LanderId, MothershipAction as DomainMsAction};
+use hopswarm_proto::{LanderId, MothershipAction as DomainMsAction, JOIN_STEP};
 use hopswarm_record::{Channel, Recorder};
 use hopswarm_ros::{convert, names, qos, QosDesc};
 use hopswarm_scenario::Scenario;
-use hopswarm_world::Reject;
+use hopswarm_world::{Reject, Standing};
 use ros2_client::{Gid, Node, Publisher};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -234,6 +234,8 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     let mut counters = Counters::default();
     let mut owners: BTreeMap<LanderId, Gid> = BTreeMap::new();
     let mut impostors_reported = std::collections::BTreeSet::new();
+    let mut joins: BTreeMap<LanderId, Gid> = BTreeMap::new();
+    let mut rejoined: Vec<serde_json::Value> = Vec::new();
     let timeout = Duration::from_millis(scenario.lockstep.timeout_ms);
     let t = &scenario.telemetry;
     let flush_every = 50u64;
@@ -280,6 +282,21 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
                     Err(e) => tracing::warn!("mothership: malformed action rejected: {e}"),
                 },
                 Inbound::Lander { id, msg, writer } => {
+                    if msg.step == JOIN_STEP && msg.lander_id == id {
+                        // a restarted process asks to rejoin: taken at the end of the step
+                        if matches!(world.standing().get(usize::from(id)), Some(Standing::Lost { .. })) {
+                            joins.entry(id).or_insert(writer);
+                        } else {
+                            counters.rejected_impostor += 1;
+                            if impostors_reported.insert(id) {
+                                eprintln!(
+                                    "world_node: lander {id}: a second process asks to join as lander {id}, which \
+                                     is running; refused"
+                                );
+                            }
+                        }
+                        continue;
+                    }
                     let owner = *owners.entry(id).or_insert(writer);
                     if owner != writer {
                         counters.rejected_impostor += 1;
@@ -372,6 +389,21 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         }
         if ms_answer.is_none() {
             tracing::warn!("step {k}: no answer from the mothership");
+        }
+        // Rejoins take effect from the next step; the new process owns the lander's topic.
+        for (id, writer) in std::mem::take(&mut joins) {
+            match world.rejoin(id) {
+                Ok(()) => {
+                    owners.insert(id, writer);
+                    impostors_reported.remove(&id);
+                    rejoined.push(serde_json::json!({"id": id, "step": k + 1}));
+                    eprintln!("world_node: lander {id} rejoined at step {} (a restarted process)", k + 1);
+                }
+                Err(why) => {
+                    counters.rejected_not_expected += 1;
+                    eprintln!("world_node: lander {id}: rejoin refused at step {k}: {why}");
+                }
+            }
         }
 
         let after_ns = world.time_ns();
@@ -487,6 +519,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
                 hopswarm_world::Standing::Lost { at_step } => Some(serde_json::json!({"id": i, "step": at_step})),
                 hopswarm_world::Standing::Active => None,
             }).collect::<Vec<_>>(),
+            "rejoined": rejoined,
             "unresponsive_answers": counters.unresponsive,
             "rejected_total": counters.rejected_total(),
             "rejected_non_finite": counters.rejected_non_finite,

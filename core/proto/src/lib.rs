@@ -68,6 +68,10 @@ pub struct Beacon {
 /// "No route to the mothership known" in [`Beacon::hops_to_mothership`].
 pub const NO_ROUTE: u16 = u16::MAX;
 
+/// A [`LanderAction`] with this step is no answer but a request to rejoin the run: a lander
+/// process restarted after the world counted it lost sends it until it is ticked again.
+pub const JOIN_STEP: u64 = u64::MAX;
+
 /// What a science record holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RecordKind {

@@ -87,6 +87,17 @@ impl Sim {
         self.silenced[usize::from(id)] = true;
     }
 
+    /// Lander `id`, counted lost, rejoins from the next step with fresh onboard software (a
+    /// restarted process: all it knows is what the world's ticks tell it), as
+    /// [`World::rejoin`].
+    pub fn rejoin(&mut self, id: LanderId) -> Result<(), &'static str> {
+        self.world.rejoin(id)?;
+        let i = usize::from(id);
+        self.landers[i] = Onboard::new(id, self.world.scenario());
+        self.silenced[i] = false;
+        Ok(())
+    }
+
     /// Perform one lockstep step, with the step's ground-truth metrics.
     pub fn step(&mut self) -> StepOutcome {
         let ms_action = self.answers();

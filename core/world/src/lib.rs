@@ -300,6 +300,24 @@ impl World {
         (0..self.bodies.len()).filter(|&i| self.standing[i] == Standing::Active).map(|i| i as LanderId).collect()
     }
 
+    /// Take lander `id` back into the lockstep from the next step on (a restarted process asked
+    /// to rejoin): it is ticked and waited for again, with its body as the world kept it. Only a
+    /// lander counted lost for its silence can rejoin; one the impact destroyed cannot.
+    pub fn rejoin(&mut self, id: LanderId) -> Result<(), &'static str> {
+        let i = usize::from(id);
+        match self.standing.get(i) {
+            None => return Err("no such lander"),
+            Some(Standing::Active) => return Err("it is not lost"),
+            Some(Standing::Lost { .. }) => {}
+        }
+        if self.impact.as_ref().is_some_and(|imp| imp.fates[i].lost.is_some()) {
+            return Err("the impact destroyed it");
+        }
+        self.standing[i] = Standing::Active;
+        self.missed[i] = 0;
+        Ok(())
+    }
+
     /// Landers counted lost, ascending.
     pub fn lost_landers(&self) -> Vec<LanderId> {
         self.lost_ids().collect()
