@@ -247,6 +247,16 @@ fn scenario_faults_do_the_same_in_the_distributed_run_as_in_the_twin() {
     assert_eq!(s["lost_at"], serde_json::json!([{"id": 6, "step": 32}]));
     let lander6 = std::fs::read_to_string(dir.join("logs/lander_006.log")).unwrap();
     assert!(lander6.contains("failing at step 30 as the scenario's [faults] say"), "{lander6}");
+    // /diagnostics says which hardware fault acts (the last one: the stuck thruster, for good)
+    let diags = messages(&dir.join("run.mcap"), "/diagnostics");
+    let last: hopswarm_msgs::diagnostic_msgs::DiagnosticArray =
+        hopswarm_msgs::decode(&diags.last().unwrap().1).unwrap();
+    assert!(
+        last.status.iter().any(|st| st.name.ends_with("lander_004")
+            && st.message == "thruster failed (scenario fault from step 5, for good)"),
+        "{:?}",
+        last.status.iter().map(|s| &s.message).collect::<Vec<_>>()
+    );
     let sc = Scenario::from_toml(&std::fs::read_to_string(dir.join("scenario.toml")).unwrap(), "s").unwrap();
     assert_eq!(sc.faults.events.len(), 3, "the resolved scenario keeps the events");
     let mut sim = Sim::new(&sc, "s").unwrap();

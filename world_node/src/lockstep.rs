@@ -396,6 +396,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
                 Ok(()) => {
                     owners.insert(id, writer);
                     impostors_reported.remove(&id);
+                    counters.rejoined += 1;
                     rejoined.push(serde_json::json!({"id": id, "step": k + 1}));
                     eprintln!("world_node: lander {id} rejoined at step {} (a restarted process)", k + 1);
                 }

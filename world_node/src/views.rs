@@ -299,6 +299,8 @@ pub struct Counters {
     pub rejected_impostor: u64,
     pub rejected_malformed: u64,
     pub duplicate_answers: u64,
+    /// Landers taken back after a restart (`lander_node --rejoin`).
+    pub rejoined: u64,
 }
 
 impl Counters {
@@ -353,6 +355,7 @@ pub fn diagnostics(world: &World, c: &Counters, stamp_ns: u64) -> DiagnosticArra
             kv("rejected_impostor", c.rejected_impostor),
             kv("rejected_malformed", c.rejected_malformed),
             kv("duplicate_answers", c.duplicate_answers),
+            kv("landers_rejoined", c.rejoined),
         ],
     }];
     for (i, st) in world.standing().iter().enumerate() {
@@ -363,6 +366,25 @@ pub fn diagnostics(world: &World, c: &Counters, stamp_ns: u64) -> DiagnosticArra
                 message: format!("lost at step {at_step}"),
                 hardware_id: names::lander_ns(i as LanderId),
                 values: vec![kv("lost_at_step", at_step)],
+            });
+        }
+    }
+    // the scenario's hardware faults acting now (`[[faults.events]]`)
+    let (scenario, k) = (world.scenario(), world.step().saturating_sub(1));
+    for i in 0..world.lander_count() {
+        let id = i as LanderId;
+        for f in hopswarm_scenario::faults::hardware_faults(scenario, id, k) {
+            let what = match f.kind {
+                hopswarm_scenario::FaultKind::Wheel => format!("wheel {} failed", f.axis),
+                kind => format!("{} failed", kind.as_str()),
+            };
+            let until = if f.steps == 0 { "for good".to_string() } else { format!("for {} steps", f.steps) };
+            status.push(DiagnosticStatus {
+                level: DiagnosticStatus::WARN,
+                name: format!("world_node: {}", names::lander_ns(id)),
+                message: format!("{what} (scenario fault from step {}, {until})", f.step),
+                hardware_id: names::lander_ns(id),
+                values: vec![kv("fault", f.kind.as_str()), kv("fault_from_step", f.step)],
             });
         }
     }
