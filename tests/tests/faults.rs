@@ -331,3 +331,28 @@ fn a_killed_lander_restarted_mid_run_rejoins_with_its_state_from_the_world() {
     let resim = Command::new(bin("hopswarm")).arg("resim").arg(&mcap).output().unwrap();
     assert!(resim.status.success(), "{}", String::from_utf8_lossy(&resim.stderr));
 }
+
+#[test]
+fn a_killed_mothership_is_waited_for_three_steps_then_the_run_goes_on() {
+    let tmp = tempfile::tempdir().unwrap();
+    let steps = 3000u64;
+    let domain = domain_for("faults_mothership_killed");
+    let scenario = coverage_with(tmp.path(), "s.toml", "[lockstep]\ntimeout_ms = 1000\n");
+    let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "6", "--steps", "3000"]);
+    let run = tmp.path().join("run");
+    wait_for_world_log(&run, &format!("step 600/{steps} "), Duration::from_secs(120));
+    let ms = pids_matching(&format!("mothership_node --scenario {}", run.join("scenario.toml").display()));
+    assert_eq!(ms.len(), 1, "{ms:?}");
+    kill9(ms[0]);
+    let status = launcher.wait().unwrap();
+    let log = std::fs::read_to_string(tmp.path().join("launcher.log")).unwrap();
+    // the run completes; the launcher still says the mothership failed
+    assert_eq!(status.code(), Some(1), "{log}");
+    assert!(log.contains("mothership exited with code 137"), "{log}");
+    assert!(log.contains("no longer waited for, the run goes on with its last mission"), "{log}");
+    let s = summary(&run);
+    assert_eq!(s["steps"], steps);
+    assert_eq!(s["lost"], serde_json::json!([]));
+    // three 1 s timeouts, not one per remaining step
+    assert!(s["loop_s"].as_f64().unwrap() < 60.0, "{s}");
+}

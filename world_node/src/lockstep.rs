@@ -235,6 +235,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
     let mut owners: BTreeMap<LanderId, Gid> = BTreeMap::new();
     let mut impostors_reported = std::collections::BTreeSet::new();
     let mut joins: BTreeMap<LanderId, Gid> = BTreeMap::new();
+    let mut ms_missed = 0u32;
     let mut rejoined: Vec<serde_json::Value> = Vec::new();
     let timeout = Duration::from_millis(scenario.lockstep.timeout_ms);
     let t = &scenario.telemetry;
@@ -261,7 +262,8 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         let mut pending = expected.len();
         let mut ms_answer: Option<(DomainMsAction, MothershipAction)> = None;
         let step_deadline = tokio::time::Instant::now() + timeout;
-        while pending > 0 || ms_answer.is_none() {
+        let wait_for_ms = ms_missed < scenario.lockstep.lost_after_missed;
+        while pending > 0 || (ms_answer.is_none() && wait_for_ms) {
             let msg = tokio::select! {
                 m = tokio::time::timeout_at(step_deadline, rx.recv()) => m,
                 _ = &mut stop => { signalled = true; break; }
@@ -387,8 +389,22 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
                 ),
             }
         }
+        // A silent mothership is waited for until it missed `lost_after_missed` steps in a row;
+        // then the run goes on with its last mission, and any answer in time is still taken.
         if ms_answer.is_none() {
             tracing::warn!("step {k}: no answer from the mothership");
+            ms_missed += 1;
+            if ms_missed == scenario.lockstep.lost_after_missed {
+                eprintln!(
+                    "world_node: the mothership gave no answer for {ms_missed} steps (step {k}); no longer waited \
+                     for, the run goes on with its last mission"
+                );
+            }
+        } else {
+            if ms_missed >= scenario.lockstep.lost_after_missed {
+                eprintln!("world_node: the mothership answers again at step {k}");
+            }
+            ms_missed = 0;
         }
         // Rejoins take effect from the next step; the new process owns the lander's topic.
         for (id, writer) in std::mem::take(&mut joins) {

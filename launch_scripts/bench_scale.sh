@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Benchmarks of issue 7 (scale), run as benchmarks, not tests: launch-to-step-0 time and steps/s
+# of the coverage scenario, distributed,
+#   - one process per lander for 10, 40, 65 and 100 landers (the baseline), and
+#   - shared processes (4 lander_node processes, one DDS participant each, one ROS 2 node per
+#     lander) for 40, 65, 100 and 127 landers,
+# each the median of REPEATS runs (one run for 100 one-each: its discovery takes minutes).
+# "Ready" is the world's time from its start to step 0 (the launcher starts it first and every
+# lander process right after). A run that loses landers says how many.
+# usage: launch_scripts/bench_scale.sh [--steps K] [--repeats R] [--domain ID] [--out FILE.md]
+# Needs a quiet machine: close other work.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+steps=1000 repeats=3 domain=${ROS_DOMAIN_ID:-61} out=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --steps) steps="$2"; shift 2 ;;
+    --repeats) repeats="$2"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    *) echo "bench_scale.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+(cd "$root" && cargo build --release --quiet --bins)
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+scenario="$root/scenarios/coverage.toml"
+
+median() { python3 -c "import statistics,sys; print(statistics.median(float(x) for x in sys.argv[1:]))" "$@"; }
+
+# one run: prints "ready_s steps_per_s lost" (or "- - failed" if the run failed)
+run() {
+  local n=$1 per=$2 dir="$tmp/run-$1-$2-$RANDOM"
+  if "$root/launch_scripts/swarm.sh" "$scenario" --landers "$n" --steps "$steps" --per-process "$per" \
+      --domain "$domain" --run-dir "$dir" --no-build --no-record >/dev/null 2>&1; then
+    python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"{s['ready_s']:.2f} {s['steps_per_s']:.1f} {len(s['lost'])}\")" \
+      "$dir/summary.json"
+  else
+    echo "- - failed"
+  fi
+}
+
+echo "bench_scale.sh: $(nproc) cores, $steps steps per run, $repeats repeats; this takes several minutes" >&2
+table="| landers | hosting | lander processes | ready (s) | steps/s | lost | target |\n|---|---|---|---|---|---|---|\n"
+measure() {
+  local n=$1 per=$2 label=$3 reps=$4 target=$5 r=() s=() lost=0 failed=0
+  for _ in $(seq 1 "$reps"); do
+    read -r a b c < <(run "$n" "$per")
+    if [ "$c" = failed ]; then failed=$((failed + 1)); continue; fi
+    r+=("$a"); s+=("$b"); lost=$((lost > c ? lost : c))
+  done
+  local procs=$(( (n + per - 1) / per ))
+  if [ ${#r[@]} -eq 0 ]; then
+    table+="| $n | $label | $procs | failed ($failed of $reps) | - | - | $target |\n"
+  else
+    table+="| $n | $label | $procs | $(median "${r[@]}") | $(median "${s[@]}") | $lost | $target |\n"
+  fi
+  echo "bench_scale.sh: $n landers, $label: done" >&2
+}
+for n in 10 40 65; do measure "$n" 1 "one process each" "$repeats" "-"; done
+measure 100 1 "one process each" 1 "ready <= 30 s, >= 100 steps/s"
+for n in 40 65 100; do measure "$n" $(( (n + 3) / 4 )) "shared" "$repeats" "-"; done
+measure 127 32 "shared" "$repeats" ">= 100 steps/s"
+printf "%b" "$table"
+[ -n "$out" ] && printf "%b" "$table" > "$out"
+exit 0
