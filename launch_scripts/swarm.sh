@@ -6,6 +6,7 @@
 # usage: launch_scripts/swarm.sh SCENARIO.toml [--landers N] [--steps K] [--seed S]
 #                                [--record FILE.mcap] [--domain ID] [--run-dir DIR]
 #                                [--per-process K] [--batch N] [--batch-interval S] [--no-build]
+#                                [--role all|world|mothership|landers] [--ids A-B]
 #
 #   --record FILE   MCAP recording (default: RUN_DIR/run.mcap)
 #   --no-record     do not record (for benchmarks)
@@ -17,6 +18,11 @@
 #                   landers are split over 4 processes: one host allows about 120 DDS
 #                   participants per domain, and on 2 cores 100 one-lander processes do not
 #                   finish discovery. The run's results do not depend on it.
+#   --role R        start only one part of the swarm on this host (default all): the world
+#                   (it records and waits for every lander wherever it runs), the
+#                   mothership, or landers (--ids A-B, default all); every part finds the
+#                   others by DDS discovery on --domain. Give every part the same scenario
+#                   and overrides. The multi-host recipe is in the README.
 #   --batch N       start lander processes N at a time (default 10) ...
 #   --batch-interval S  ... S seconds apart (default 0.3): staggering avoids a discovery storm
 #   --no-build      do not run `cargo build --release` first
@@ -28,13 +34,14 @@
 set -uo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,29p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,35p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 
 [ $# -ge 1 ] || usage
 scenario="$1"; shift
 case "$scenario" in -h|--help) usage ;; esac
 declare -A lander_extra=()
-overrides=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1 per_process=
+overrides=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1 per_process="" role=all ids=""
+
 while [ $# -gt 0 ]; do
   case "$1" in
     --landers|--steps|--seed) [ $# -ge 2 ] || usage; overrides+=("$1" "$2"); shift 2 ;;
@@ -43,6 +50,8 @@ while [ $# -gt 0 ]; do
     --run-dir) [ $# -ge 2 ] || usage; run_dir="$2"; shift 2 ;;
     --batch) [ $# -ge 2 ] || usage; batch="$2"; shift 2 ;;
     --per-process) [ $# -ge 2 ] || usage; per_process="$2"; shift 2 ;;
+    --role) [ $# -ge 2 ] || usage; role="$2"; shift 2 ;;
+    --ids) [ $# -ge 2 ] || usage; ids="$2"; shift 2 ;;
     --batch-interval) [ $# -ge 2 ] || usage; interval="$2"; shift 2 ;;
     --lander-args) [ $# -ge 2 ] || usage; lander_extra["${2%%:*}"]="${2#*:}"; shift 2 ;;
     --no-build) build=0; shift ;;
@@ -57,6 +66,8 @@ case "$domain" in ''|*[!0-9]*) echo "swarm.sh: --domain $domain is not a domain 
 [ "$domain" -le 232 ] || { echo "swarm.sh: --domain $domain is out of range (allowed: 0..=232)" >&2; exit 2; }
 case "$batch" in ''|*[!0-9]*|0) echo "swarm.sh: --batch $batch must be a positive integer" >&2; exit 2 ;; esac
 case "$per_process" in *[!0-9]*|0) echo "swarm.sh: --per-process $per_process must be a positive integer" >&2; exit 2 ;; esac
+case "$role" in all|world|mothership|landers) ;; *) echo "swarm.sh: --role $role must be all, world, mothership or landers" >&2; exit 2 ;; esac
+if [ -n "$ids" ] && [ "$role" != landers ]; then echo "swarm.sh: --ids needs --role landers" >&2; exit 2; fi
 
 if [ $build -eq 1 ]; then
   (cd "$root" && cargo build --release --quiet --bins) || { echo "swarm.sh: build failed" >&2; exit 1; }
@@ -72,10 +83,26 @@ mkdir -p "$run_dir/logs" || exit 1
 resolved="$run_dir/scenario.toml"
 "$bin/hopswarm" scenario resolve "$scenario" "${overrides[@]}" --out "$resolved" || exit 2
 landers="$(sed -n 's/^landers = \([0-9]*\)$/\1/p' "$resolved" | head -1)"
-if [ -z "$per_process" ]; then
-  if [ "$landers" -gt 64 ]; then per_process=$(( (landers + 3) / 4 )); else per_process=1; fi
+# the landers this host runs: first_id..=last_id
+first_id=0 last_id=$((landers - 1))
+if [ "$role" = world ] || [ "$role" = mothership ]; then
+  first_id=0 last_id=-1
+elif [ -n "$ids" ]; then
+  case "$ids" in
+    *[!0-9-]*|-*|*-|*-*-*|'') echo "swarm.sh: --ids $ids must be A-B or one id" >&2; exit 2 ;;
+    *-*) first_id="${ids%-*}" last_id="${ids#*-}" ;;
+    *) first_id="$ids" last_id="$ids" ;;
+  esac
+  first_id=$((10#$first_id)) last_id=$((10#$last_id))
+  if [ "$first_id" -gt "$last_id" ] || [ "$last_id" -ge "$landers" ]; then
+    echo "swarm.sh: --ids $ids is not a range of the scenario's landers (0..=$((landers - 1)))" >&2; exit 2
+  fi
 fi
-lander_procs=$(( (landers + per_process - 1) / per_process ))
+here=$((last_id - first_id + 1))
+if [ -z "$per_process" ]; then
+  if [ "$here" -gt 64 ]; then per_process=$(( (here + 3) / 4 )); else per_process=1; fi
+fi
+lander_procs=$(( (here + per_process - 1) / per_process ))
 if [ "$lander_procs" -gt 110 ]; then
   echo "swarm.sh: warning: $lander_procs lander processes plus world and mothership is more DDS participants" \
        "than one host allows per domain (about 120); expect 'Could not find free ParticipantId'" \
@@ -115,16 +142,25 @@ stop_all() {
 }
 trap stop_all INT TERM
 
-echo "swarm.sh: run $name with $landers landers in $lander_procs lander processes on domain $domain; logs in $run_dir" >&2
-"$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" \
-  --summary "$run_dir/summary.json" 2> >(tee "$run_dir/logs/world.log" >&2) &
-world_pid=$!; pids+=("$world_pid")
-"$bin/mothership_node" --scenario "$resolved" --domain "$domain" >"$run_dir/logs/mothership.log" 2>&1 &
-ms_pid=$!; pids+=("$ms_pid")
+case "$role" in
+  all) echo "swarm.sh: run $name with $landers landers in $lander_procs lander processes on domain $domain; logs in $run_dir" >&2 ;;
+  world) echo "swarm.sh: run $name: the world for $landers landers on domain $domain (the other parts run elsewhere); logs in $run_dir" >&2 ;;
+  mothership) echo "swarm.sh: run $name: the mothership on domain $domain; logs in $run_dir" >&2 ;;
+  landers) echo "swarm.sh: run $name: landers $first_id-$last_id of $landers in $lander_procs lander processes on domain $domain; logs in $run_dir" >&2 ;;
+esac
+if [ "$role" = all ] || [ "$role" = world ]; then
+  "$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" \
+    --summary "$run_dir/summary.json" 2> >(tee "$run_dir/logs/world.log" >&2) &
+  world_pid=$!; pids+=("$world_pid")
+fi
+if [ "$role" = all ] || [ "$role" = mothership ]; then
+  "$bin/mothership_node" --scenario "$resolved" --domain "$domain" >"$run_dir/logs/mothership.log" 2>&1 &
+  ms_pid=$!; pids+=("$ms_pid")
+fi
 for ((p = 0; p < lander_procs; p++)); do
   [ $stopping -eq 1 ] && break
-  first=$(( p * per_process )); last=$(( first + per_process - 1 ))
-  [ $last -lt $landers ] || last=$(( landers - 1 ))
+  first=$(( first_id + p * per_process )); last=$(( first + per_process - 1 ))
+  [ $last -le $last_id ] || last=$last_id
   extra=""
   for ((i = first; i <= last; i++)); do extra="$extra ${lander_extra[$i]:-}"; done
   if [ $per_process -eq 1 ]; then
@@ -142,8 +178,10 @@ for ((p = 0; p < lander_procs; p++)); do
   if (( (p + 1) % batch == 0 && p + 1 < lander_procs )); then sleep "$interval"; fi
 done
 
-world_code="" ms_code=""
-while [ -z "$world_code" ]; do
+world_code="" ms_code="" landers_failed=0
+# without the world here: wait for every part started on this host
+[ -n "$world_pid" ] || world_code=none
+while [ -z "$world_code" ] || { [ "$world_code" = none ] && [ ${#pids[@]} -gt 0 ]; }; do
   wait -n -p done_pid "${pids[@]}" 2>/dev/null
   code=$?
   [ -n "${done_pid:-}" ] || { sleep 0.1; continue; }
@@ -153,7 +191,10 @@ while [ -z "$world_code" ]; do
     ms_code=$code
     [ "$code" -ne 0 ] && echo "swarm.sh: mothership exited with code $code (see $run_dir/logs/mothership.log)" >&2
   elif [ -n "${lander_of_pid[$done_pid]:-}" ]; then
-    [ "$code" -ne 0 ] && echo "swarm.sh: ${lander_of_pid[$done_pid]} (pid $done_pid) exited with code $code; the world carries on without it" >&2
+    if [ "$code" -ne 0 ]; then
+      landers_failed=$((landers_failed + 1))
+      echo "swarm.sh: ${lander_of_pid[$done_pid]} (pid $done_pid) exited with code $code; the world carries on without it" >&2
+    fi
   fi
   pids=($(for p in "${pids[@]}"; do [ "$p" != "$done_pid" ] && echo "$p"; done))
   unset done_pid
@@ -172,6 +213,19 @@ for p in "${pids[@]}"; do
   if [ "$p" = "$ms_pid" ]; then ms_code=$code; fi
 done
 
+if [ "$world_code" = none ]; then
+  # a host without the world: the mothership's code, or whether its landers ended cleanly
+  if [ -n "$ms_pid" ] && [ "${ms_code:-1}" -ne 0 ]; then
+    echo "swarm.sh: mothership_node failed with code ${ms_code:-?}" >&2
+    exit 1
+  fi
+  if [ $landers_failed -gt 0 ]; then
+    echo "swarm.sh: $landers_failed of $lander_procs lander processes failed (see $run_dir/logs)" >&2
+    exit 1
+  fi
+  echo "swarm.sh: $role part complete; logs in $run_dir" >&2
+  exit 0
+fi
 if [ "$world_code" -ne 0 ]; then
   echo "swarm.sh: world_node failed with code $world_code (see $run_dir/logs/world.log)" >&2
   exit "$world_code"

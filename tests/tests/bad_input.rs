@@ -67,6 +67,38 @@ fn a_lander_id_the_scenario_lacks_exits_2() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--per-process 0 must be a positive integer"));
+    for (args, says) in [
+        (vec!["--role", "robot"], "--role robot must be all, world, mothership or landers"),
+        (vec!["--ids", "0-3"], "--ids needs --role landers"),
+        (vec!["--role", "landers", "--ids", "30-40"], "--ids 30-40 is not a range of the scenario's landers (0..=39)"),
+    ] {
+        let out = Command::new(root().join("launch_scripts/swarm.sh"))
+            .arg(root().join("scenarios/coverage.toml"))
+            .args(&args)
+            .args(["--no-build", "--run-dir"])
+            .arg(tempfile::tempdir().unwrap().path().join("r"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(says),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    for (args, says) in [
+        (vec!["up", "3", "--name", "muchtoolong"], "is longer than 8 characters"),
+        (vec!["up", "0"], "N = 0 must be 1..=200"),
+        (vec!["link", "1", "sideways"], "link state sideways must be up or down"),
+    ] {
+        let out = Command::new(root().join("launch_scripts/testnet.sh")).args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(says),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
 }
 
 #[test]

@@ -1,0 +1,125 @@
+//! The swarm across hosts (issue 8): test hosts are network namespaces joined by a bridge
+//! (`launch_scripts/testnet.sh`), each with its own address, multicast and port space, and each
+//! part of the swarm is started on its host with `swarm.sh --role`. Needs root (CI runs as
+//! root). The namespaces are removed when a test ends, pass or fail.
+
+use hopswarm_tests::{cache_dir, domain_for, launch, root, summary};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+
+/// A test network of `hosts` namespaces; removed on drop (also when the test panics).
+struct Net {
+    name: String,
+}
+
+impl Net {
+    fn up(name: &str, hosts: usize, subnet: u8) -> Net {
+        assert_eq!(
+            String::from_utf8_lossy(&Command::new("id").arg("-u").output().unwrap().stdout).trim(),
+            "0",
+            "the multi-host tests need root (network namespaces); CI runs as root"
+        );
+        let net = Net { name: name.to_string() };
+        let out = Command::new(root().join("launch_scripts/testnet.sh"))
+            .args(["up", &hosts.to_string(), "--name", name, "--subnet", &subnet.to_string()])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "testnet.sh up: {}", String::from_utf8_lossy(&out.stderr));
+        net
+    }
+
+    /// Start `swarm.sh SCENARIO ARGS` on host `i`, logging to `log`.
+    fn swarm(&self, i: usize, scenario: &Path, args: &[&str], log: &Path) -> Child {
+        Command::new(root().join("launch_scripts/testnet.sh"))
+            .args(["exec", &i.to_string(), "--name", &self.name, "--"])
+            .arg(root().join("launch_scripts/swarm.sh"))
+            .arg(scenario)
+            .args(args)
+            .arg("--no-build")
+            .env("HOPSWARM_LOG", "error")
+            .env("HOPSWARM_CACHE_DIR", cache_dir())
+            .stdout(Stdio::null())
+            .stderr(std::fs::File::create(log).unwrap())
+            .spawn()
+            .unwrap()
+    }
+
+    fn namespaces(&self) -> Vec<String> {
+        let out = Command::new("ip").args(["netns", "list"]).output().unwrap();
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter_map(|l| l.split_whitespace().next())
+            .filter(|ns| ns.starts_with(&format!("{}-", self.name)))
+            .map(str::to_string)
+            .collect()
+    }
+}
+
+impl Drop for Net {
+    fn drop(&mut self) {
+        let _ = Command::new(root().join("launch_scripts/testnet.sh")).args(["down", "--name", &self.name]).status();
+    }
+}
+
+fn wait_ok(mut child: Child, what: &str, log: &Path) {
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{what}: {status}\n{}", std::fs::read_to_string(log).unwrap_or_default());
+}
+
+#[test]
+fn world_mothership_and_40_landers_on_five_hosts_record_the_single_host_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = root().join("scenarios/coverage.toml");
+    // the single-host run of the same seed
+    let single = tmp.path().join("single");
+    let out = launch(&scenario, domain_for("multihost_single"), &single, &["--landers", "40"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+
+    let net = Net::up("hsmh5", 5, 11);
+    let domain = domain_for("multihost_five").to_string();
+    let dir = tmp.path().join("multi");
+    let part = |role: &str| dir.join(role);
+    let common = |role: &str| -> Vec<String> {
+        ["--landers", "40", "--domain", &domain, "--run-dir", part(role).to_str().unwrap(), "--role"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    };
+    let args = |role: &str, extra: &[&str]| -> Vec<String> {
+        let mut a = common(role);
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = |role: &str| dir.join(format!("{role}.log"));
+    let parts = [
+        (0, "world", args("world", &["world"])),
+        (1, "mothership", args("mothership", &["mothership"])),
+        (2, "landers-a", args("landers-a", &["landers", "--ids", "0-13"])),
+        (3, "landers-b", args("landers-b", &["landers", "--ids", "14-26"])),
+        (4, "landers-c", args("landers-c", &["landers", "--ids", "27-39"])),
+    ];
+    let children: Vec<_> = parts
+        .iter()
+        .map(|(host, role, a)| {
+            let a: Vec<&str> = a.iter().map(String::as_str).collect();
+            (role, net.swarm(*host, &scenario, &a, &log(role)))
+        })
+        .collect();
+    for (role, child) in children {
+        wait_ok(child, role, &log(role));
+    }
+    let s = summary(&part("world"));
+    assert_eq!(s["lost"], serde_json::json!([]), "{s}");
+    assert_eq!(s["unresponsive_answers"], 0, "{s}");
+    assert_eq!(
+        std::fs::read(single.join("run.mcap")).unwrap(),
+        std::fs::read(part("world").join("run.mcap")).unwrap(),
+        "the five-host recording equals the single-host one, byte for byte"
+    );
+    // each host ran its own part
+    assert!(part("landers-b").join("logs/lander_020.log").exists());
+    assert!(!part("landers-b").join("logs/lander_000.log").exists());
+    drop(net);
+    assert!(Net { name: "hsmh5".into() }.namespaces().is_empty(), "namespaces left behind");
+}
