@@ -196,36 +196,51 @@ async fn fly(
     });
     let mut last_step: Option<u64> = None;
     let mut rejected = 0u64;
-    // joining a run in progress: how long we have asked, and when we give up
+    // joining a run in progress (--rejoin): how long we have asked, and when we give up
     let mut asked = Duration::ZERO;
     let ask_every = Duration::from_millis(500);
+    // Silence after the first tick: once it is longer than the world takes to count a lander
+    // lost (a cut link, a stalled host), ask to rejoin, every half second, until ticked again
+    // or `idle` has passed.
+    let lockstep = &scenario.lockstep;
+    let ask_after =
+        Duration::from_millis(lockstep.timeout_ms * u64::from(lockstep.lost_after_missed)) + Duration::from_secs(1);
+    let mut silent = Duration::ZERO;
     let outcome = loop {
         let joining = hooks.rejoin && last_step.is_none();
-        let wait = if joining {
-            ask_every
-        } else if last_step.is_some() {
-            idle
-        } else {
-            first_wait
-        };
+        let wait = if joining || last_step.is_some() { ask_every } else { first_wait };
         let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, wait).await {
-            Next::Tick(m) => m,
+            Next::Tick(m) => {
+                silent = Duration::ZERO;
+                m
+            }
             Next::Signal => break Ok(()),
             Next::Idle(_) if joining && asked < first_wait => {
-                let join = LanderAction { step: JOIN_STEP, lander_id: id, ..LanderAction::default() };
-                if let Err(e) = actions.async_publish(join).await {
-                    tracing::warn!("lander {id}: cannot ask to rejoin: {e:?}");
-                }
+                ask_to_join(&actions, id).await;
                 if asked.is_zero() {
                     eprintln!("lander_node: lander {id}: asking the world to rejoin the run");
                 }
                 asked += ask_every;
                 continue;
             }
-            Next::Idle(w) => {
+            Next::Idle(_) if last_step.is_some() && silent + ask_every < idle => {
+                silent += ask_every;
+                if silent >= ask_after {
+                    if silent < ask_after + ask_every {
+                        eprintln!(
+                            "lander_node: lander {id}: no tick for {:.1} s after step {}; asking the world to rejoin",
+                            silent.as_secs_f64(),
+                            last_step.unwrap_or_default()
+                        );
+                    }
+                    ask_to_join(&actions, id).await;
+                }
+                continue;
+            }
+            Next::Idle(_) => {
                 break Err(anyhow::anyhow!(
                     "lander {id}: no tick from the world for {} s (last step {last_step:?}); exiting",
-                    w.as_secs()
+                    if last_step.is_some() { idle } else { first_wait }.as_secs()
                 ))
             }
             Next::Closed => break Err(anyhow::anyhow!("lander {id}: tick stream closed")),
@@ -257,6 +272,17 @@ async fn fly(
         if last_step.is_some_and(|s| tick.step <= s) {
             continue; // a repeat of a step already answered
         }
+        // More than `lost_after_missed` steps without a tick: the world counted this lander
+        // lost and took it back. It starts afresh from what the tick says, as a restarted
+        // process does (and as the twin and `hopswarm resim` replay a rejoin).
+        if last_step.is_some_and(|s| tick.step > s + u64::from(lockstep.lost_after_missed)) {
+            eprintln!(
+                "lander_node: lander {id}: rejoined at step {} (last tick {}); onboard software restarted",
+                tick.step,
+                last_step.unwrap_or_default()
+            );
+            lander = Onboard::new(id, scenario);
+        }
         if hooks.crash_at_step.is_some_and(|s| tick.step >= s) {
             std::process::exit(3);
         }
@@ -283,6 +309,14 @@ async fn fly(
     drop(ticks);
     drop(node);
     outcome
+}
+
+/// Ask the world to take this lander back ([`JOIN_STEP`]).
+async fn ask_to_join(actions: &Publisher<LanderAction>, id: LanderId) {
+    let join = LanderAction { step: JOIN_STEP, lander_id: id, ..LanderAction::default() };
+    if let Err(e) = actions.async_publish(join).await {
+        tracing::warn!("lander {id}: cannot ask to rejoin: {e:?}");
+    }
 }
 
 #[cfg(test)]

@@ -123,3 +123,81 @@ fn world_mothership_and_40_landers_on_five_hosts_record_the_single_host_bytes() 
     drop(net);
     assert!(Net { name: "hsmh5".into() }.namespaces().is_empty(), "namespaces left behind");
 }
+
+#[test]
+fn a_lander_host_cut_off_for_10_s_is_lost_then_rejoins_and_the_run_completes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = root().join("scenarios/coverage.toml");
+    let net = Net::up("hsmhpart", 4, 12);
+    let domain = domain_for("multihost_partition").to_string();
+    let dir = tmp.path().to_path_buf();
+    let steps = "30000";
+    let run = |role: &str| dir.join(role);
+    let args = |role: &str, extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = ["--landers", "12", "--steps", steps, "--domain", &domain, "--run-dir"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        a.push(run(role).display().to_string());
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let log = |role: &str| dir.join(format!("{role}.log"));
+    let parts = [
+        (0, "world", args("world", &["--role", "world"])),
+        (1, "mothership", args("mothership", &["--role", "mothership"])),
+        (2, "landers-a", args("landers-a", &["--role", "landers", "--ids", "0-5"])),
+        (3, "landers-b", args("landers-b", &["--role", "landers", "--ids", "6-11"])),
+    ];
+    let children: Vec<_> = parts
+        .iter()
+        .map(|(host, role, a)| {
+            let a: Vec<&str> = a.iter().map(String::as_str).collect();
+            (role, net.swarm(*host, &scenario, &a, &log(role)))
+        })
+        .collect();
+    // cut host 3 (landers 6-11) off for 10 s, early in the run
+    let world_log = run("world").join("logs/world.log");
+    let t0 = std::time::Instant::now();
+    while !std::fs::read_to_string(&world_log).unwrap_or_default().contains("step 3000/30000 ") {
+        assert!(t0.elapsed() < std::time::Duration::from_secs(180), "the run never reached step 3000");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let link = |state: &str| {
+        let st = Command::new(root().join("launch_scripts/testnet.sh"))
+            .args(["link", "3", state, "--name", "hsmhpart"])
+            .status()
+            .unwrap();
+        assert!(st.success(), "testnet.sh link 3 {state}");
+    };
+    link("down");
+    std::thread::sleep(std::time::Duration::from_secs(10));
+    link("up");
+    for (role, child) in children {
+        wait_ok(child, role, &log(role));
+    }
+    let s = summary(&run("world"));
+    let wlog = std::fs::read_to_string(&world_log).unwrap();
+    for id in 6..12 {
+        assert!(wlog.contains(&format!("lander {id} lost at step")), "lander {id} lost: {wlog}");
+        assert!(wlog.contains(&format!("lander {id} rejoined at step")), "lander {id} rejoined: {wlog}");
+    }
+    assert_eq!(s["lost"], serde_json::json!([]), "all back at the end: {s}");
+    assert_eq!(s["rejoined"].as_array().unwrap().len(), 6, "{s}");
+    assert!(s["unresponsive_answers"].as_u64().unwrap() >= 18, "3 missed steps each: {s}");
+    // in the recording: /diagnostics reported them lost during the cut, and rejoined after
+    let mcap = run("world").join("run.mcap");
+    let diags: Vec<hopswarm_msgs::diagnostic_msgs::DiagnosticArray> = hopswarm_tests::messages(&mcap, "/diagnostics")
+        .iter()
+        .map(|(_, p)| hopswarm_msgs::decode(p).unwrap())
+        .collect();
+    assert!(diags.iter().any(|d| d.status.iter().filter(|st| st.message.starts_with("lost at step")).count() == 6));
+    let last = diags.last().unwrap();
+    let value = |k: &str| last.status[0].values.iter().find(|v| v.key == k).unwrap().value.clone();
+    assert_eq!(value("landers_rejoined"), "6");
+    assert_eq!(value("landers_lost"), "0");
+    // and hopswarm resim replays the cut and the rejoins bit for bit
+    let resim = Command::new(hopswarm_tests::bin("hopswarm")).arg("resim").arg(&mcap).output().unwrap();
+    assert!(resim.status.success(), "{}", String::from_utf8_lossy(&resim.stderr));
+    drop(net);
+}

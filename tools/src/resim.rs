@@ -4,8 +4,9 @@
 //!
 //! Compared per step: every lander's position on `/tf` (x, y), and the world's ground-truth
 //! `/swarm/metrics` (every field). Landers the world counted unresponsive are replayed as
-//! silent from the step the recording shows them missing, and a lander counted lost that
-//! answers again is replayed as rejoining (with fresh onboard software) at that step.
+//! silent at each step the recording shows them missing (their software still ran on the
+//! tick), and a lander counted lost that answers again is replayed as rejoining (with fresh
+//! onboard software) at that step.
 
 use hopswarm_msgs::lander_msgs::{LanderAction, SwarmMetrics};
 use hopswarm_msgs::tf2_msgs::TFMessage;
@@ -51,22 +52,21 @@ pub fn run(path: &Path) -> anyhow::Result<Report> {
         Ok(())
     })?;
     let mut sim = Sim::with_world(hopswarm_terrain_io::load_world(&scenario, path)?);
-    let mut silenced = BTreeSet::new();
     let steps = tf.len().min(metrics.len()) as u64;
     for k in 0..steps {
         // replay the recorded silences: a lander expected but absent from the step's answers
+        // (its process ran on the tick, or was gone: the same to the world)
         let heard = answered.get(&k).cloned().unwrap_or_default();
         // and the rejoins: a lander counted lost that answers again was taken back for this step
         for &id in &heard {
             if sim.world().standing().get(usize::from(id)).is_some_and(|s| *s != hopswarm_world::Standing::Active) {
                 sim.rejoin(id)
                     .map_err(|why| anyhow::anyhow!("step {k}: lander {id} answers, but cannot rejoin: {why}"))?;
-                silenced.remove(&id);
             }
         }
         for id in sim.world().expected_landers() {
-            if !heard.contains(&id) && silenced.insert(id) {
-                sim.silence(id);
+            if !heard.contains(&id) {
+                sim.drop_answer(id);
             }
         }
         let out = sim.step();

@@ -288,6 +288,9 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
                         // a restarted process asks to rejoin: taken at the end of the step
                         if matches!(world.standing().get(usize::from(id)), Some(Standing::Lost { .. })) {
                             joins.entry(id).or_insert(writer);
+                        } else if owners.get(&id) == Some(&writer) {
+                            // the lander itself, after a long silence (it was slow, not lost)
+                            tracing::debug!("lander {id}: asks to rejoin but is still in the run");
                         } else {
                             counters.rejected_impostor += 1;
                             if impostors_reported.insert(id) {

@@ -26,6 +26,8 @@ pub struct Sim {
     mothership: Mothership,
     /// `silenced[i]`: lander i no longer answers (a failed lander, for fault studies).
     silenced: Vec<bool>,
+    /// `dropped[i]`: lander i's answer to the next step is computed but does not arrive.
+    dropped: Vec<bool>,
     /// The landers the scenario's `[faults]` kill at `faults.kill_step`, ascending.
     killed: Vec<LanderId>,
     /// Buffers reused by every step (no state: rewritten in full before each use).
@@ -55,6 +57,7 @@ impl Sim {
             landers,
             mothership,
             silenced: vec![false; usize::from(scenario.landers)],
+            dropped: vec![false; usize::from(scenario.landers)],
             killed,
             answers: Vec::new(),
             tick: None,
@@ -98,6 +101,13 @@ impl Sim {
         Ok(())
     }
 
+    /// Lander `id`'s answer to the next step does not reach the world, though the lander got
+    /// its tick and its software ran (a late answer, a cut link): what the world's log shows as
+    /// a missed step of a live process.
+    pub fn drop_answer(&mut self, id: LanderId) {
+        self.dropped[usize::from(id)] = true;
+    }
+
     /// Perform one lockstep step, with the step's ground-truth metrics.
     pub fn step(&mut self) -> StepOutcome {
         let ms_action = self.answers();
@@ -126,6 +136,7 @@ impl Sim {
         self.answers.resize(n, None);
         for i in 0..n {
             let id = i as LanderId;
+            let dropped = std::mem::take(&mut self.dropped[i]);
             if self.world.standing()[i] != Standing::Active
                 || self.silenced[i]
                 || hopswarm_scenario::faults::is_killed(self.world.scenario(), &self.killed, id, self.world.step())
@@ -139,7 +150,10 @@ impl Sim {
                 }
                 None => self.tick.insert(self.world.lander_tick(id)),
             };
-            self.answers[i] = Some(self.landers[i].step(tick));
+            let answer = self.landers[i].step(tick);
+            if !dropped {
+                self.answers[i] = Some(answer);
+            }
         }
         let ms_tick = match &mut self.ms_tick {
             Some(tick) => {
