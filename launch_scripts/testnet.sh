@@ -7,6 +7,8 @@
 #        launch_scripts/testnet.sh down [--name NAME]
 #        launch_scripts/testnet.sh exec I [--name NAME] -- COMMAND [ARGS...]
 #        launch_scripts/testnet.sh link I up|down [--name NAME]    (a partition: host I's link)
+#        launch_scripts/testnet.sh loss I PERCENT [--name NAME]    (drop that share of the packets
+#                                  host I receives on its link, at random; 0 ends it; needs nft)
 #        launch_scripts/testnet.sh list [--name NAME]
 #
 #   --name NAME   prefix of every namespace and link (default hsnet; at most 8 characters, so
@@ -20,7 +22,7 @@
 # bridge, and succeeds when there is nothing to remove. Exit codes: 0 done, 1 failed, 2 bad use.
 set -euo pipefail
 
-usage() { sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 die() { echo "testnet.sh: $*" >&2; exit 1; }
 
 [ $# -ge 1 ] || usage
@@ -28,14 +30,20 @@ cmd="$1"; shift
 name=hsnet subnet=0 count="" host="" state="" rest=()
 case "$cmd" in
   up) [ $# -ge 1 ] || usage; count="$1"; shift ;;
-  exec|link) [ $# -ge 1 ] || usage; host="$1"; shift ;;
+  exec|link|loss) [ $# -ge 1 ] || usage; host="$1"; shift ;;
   down|list) ;;
   -h|--help) usage ;;
-  *) echo "testnet.sh: unknown command $cmd (up, down, exec, link, list)" >&2; exit 2 ;;
+  *) echo "testnet.sh: unknown command $cmd (up, down, exec, link, loss, list)" >&2; exit 2 ;;
 esac
 if [ "$cmd" = link ]; then
   [ $# -ge 1 ] || usage; state="$1"; shift
   case "$state" in up|down) ;; *) echo "testnet.sh: link state $state must be up or down" >&2; exit 2 ;; esac
+fi
+percent=""
+if [ "$cmd" = loss ]; then
+  [ $# -ge 1 ] || usage; percent="$1"; shift
+  case "$percent" in ''|*[!0-9]*) echo "testnet.sh: loss $percent must be a whole percentage 0..=100" >&2; exit 2 ;; esac
+  [ "$percent" -le 100 ] || { echo "testnet.sh: loss $percent must be a whole percentage 0..=100" >&2; exit 2; }
 fi
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -101,6 +109,24 @@ case "$cmd" in
     ip link set "$name-v$host" "$state"
     # a link going down takes its routes with it: the multicast route comes back with the link
     if [ "$state" = up ]; then ip -n "$name-$host" route replace 224.0.0.0/4 dev eth0; fi
+    ;;
+  loss)
+    ip netns list | awk '{print $1}' | grep -qx "$name-$host" || die "no host $name-$host (testnet.sh up first)"
+    command -v nft >/dev/null || die "needs nft (apt-get install nftables)"
+    ip netns exec "$name-$host" nft delete table inet hsloss 2>/dev/null || true
+    if [ "$percent" -gt 0 ]; then
+      # meta random is uniform over 32 bits: drop below PERCENT/100 of 2^32
+      limit=$(( (percent * 4294967296) / 100 ))
+      [ "$limit" -le 4294967295 ] || limit=4294967295
+      ip netns exec "$name-$host" nft -f - <<NFT || die "cannot set loss on $name-$host"
+table inet hsloss {
+  chain input {
+    type filter hook input priority 0;
+    iifname "eth0" meta random < $limit drop
+  }
+}
+NFT
+    fi
     ;;
   list)
     for ns in $(namespaces); do

@@ -90,6 +90,7 @@ fn a_lander_id_the_scenario_lacks_exits_2() {
         (vec!["up", "3", "--name", "muchtoolong"], "is longer than 8 characters"),
         (vec!["up", "0"], "N = 0 must be 1..=200"),
         (vec!["link", "1", "sideways"], "link state sideways must be up or down"),
+        (vec!["loss", "1", "150"], "loss 150 must be a whole percentage 0..=100"),
     ] {
         let out = Command::new(root().join("launch_scripts/testnet.sh")).args(&args).output().unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");

@@ -201,3 +201,64 @@ fn a_lander_host_cut_off_for_10_s_is_lost_then_rejoins_and_the_run_completes() {
     assert!(resim.status.success(), "{}", String::from_utf8_lossy(&resim.stderr));
     drop(net);
 }
+
+#[test]
+fn five_percent_loss_on_every_host_still_gives_the_single_host_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    // every message eventually arrives (reliable DDS repairs the losses); the step timeout is
+    // long enough that no repair outlasts it, so the lockstep result cannot change
+    let text = std::fs::read_to_string(root().join("scenarios/coverage.toml")).unwrap();
+    let scenario = tmp.path().join("s.toml");
+    std::fs::write(&scenario, format!("{text}\n[lockstep]\ntimeout_ms = 20000\n")).unwrap();
+    let single = tmp.path().join("single");
+    let out = launch(&scenario, domain_for("multihost_loss_single"), &single, &["--landers", "12", "--steps", "60"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+
+    let net = Net::up("hsmhloss", 4, 13);
+    for host in 0..4 {
+        let st = Command::new(root().join("launch_scripts/testnet.sh"))
+            .args(["loss", &host.to_string(), "5", "--name", "hsmhloss"])
+            .status()
+            .unwrap();
+        assert!(st.success(), "testnet.sh loss {host} 5 (needs nft: tests/run.sh installs nftables)");
+    }
+    let domain = domain_for("multihost_loss").to_string();
+    let dir = tmp.path().join("multi");
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |role: &str| dir.join(role);
+    let args = |role: &str, extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = ["--landers", "12", "--steps", "60", "--domain", &domain, "--run-dir"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        a.push(run(role).display().to_string());
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let log = |role: &str| dir.join(format!("{role}.log"));
+    let parts = [
+        (0, "world", args("world", &["--role", "world"])),
+        (1, "mothership", args("mothership", &["--role", "mothership"])),
+        (2, "landers-a", args("landers-a", &["--role", "landers", "--ids", "0-5"])),
+        (3, "landers-b", args("landers-b", &["--role", "landers", "--ids", "6-11"])),
+    ];
+    let children: Vec<_> = parts
+        .iter()
+        .map(|(host, role, a)| {
+            let a: Vec<&str> = a.iter().map(String::as_str).collect();
+            (role, net.swarm(*host, &scenario, &a, &log(role)))
+        })
+        .collect();
+    for (role, child) in children {
+        wait_ok(child, role, &log(role));
+    }
+    let s = summary(&run("world"));
+    assert_eq!(s["unresponsive_answers"], 0, "{s}");
+    eprintln!("5 % loss: {} steps/s", s["steps_per_s"]);
+    assert_eq!(
+        std::fs::read(single.join("run.mcap")).unwrap(),
+        std::fs::read(run("world").join("run.mcap")).unwrap(),
+        "with 5 % loss the recording equals the single-host one, byte for byte"
+    );
+    drop(net);
+}
