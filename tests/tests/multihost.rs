@@ -262,3 +262,51 @@ fn five_percent_loss_on_every_host_still_gives_the_single_host_bytes() {
     );
     drop(net);
 }
+
+#[test]
+fn a_160_lander_swarm_over_two_lander_hosts_runs_to_completion() {
+    // More landers than one host's participant limit would allow one process each; each
+    // lander host shares processes (the launcher's default beyond 64 landers per host).
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = root().join("scenarios/coverage.toml");
+    let net = Net::up("hsmh160", 4, 14);
+    let domain = domain_for("multihost_160").to_string();
+    let dir = tmp.path().to_path_buf();
+    let run = |role: &str| dir.join(role);
+    let args = |role: &str, extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = ["--landers", "160", "--steps", "100", "--domain", &domain, "--run-dir"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        a.push(run(role).display().to_string());
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let log = |role: &str| dir.join(format!("{role}.log"));
+    let parts = [
+        (0, "world", args("world", &["--role", "world"])),
+        (1, "mothership", args("mothership", &["--role", "mothership"])),
+        (2, "landers-a", args("landers-a", &["--role", "landers", "--ids", "0-79"])),
+        (3, "landers-b", args("landers-b", &["--role", "landers", "--ids", "80-159"])),
+    ];
+    let children: Vec<_> = parts
+        .iter()
+        .map(|(host, role, a)| {
+            let a: Vec<&str> = a.iter().map(String::as_str).collect();
+            (role, net.swarm(*host, &scenario, &a, &log(role)))
+        })
+        .collect();
+    for (role, child) in children {
+        wait_ok(child, role, &log(role));
+    }
+    let landers_log = std::fs::read_to_string(log("landers-b")).unwrap();
+    assert!(landers_log.contains("landers 80-159 of 160 in 4 lander processes"), "{landers_log}");
+    let s = summary(&run("world"));
+    assert_eq!(s["landers"], 160);
+    assert_eq!(s["steps"], 100);
+    assert_eq!(s["lost"], serde_json::json!([]), "{s}");
+    assert_eq!(s["unresponsive_answers"], 0, "{s}");
+    let counts = hopswarm_tests::topic_counts(&run("world").join("run.mcap"));
+    assert_eq!(counts["/lander_159/action"], 100);
+    drop(net);
+}
