@@ -225,6 +225,11 @@ async fn fly(
             }
             Next::Idle(_) if last_step.is_some() && silent + ask_every < idle => {
                 silent += ask_every;
+                if silent >= ask_after && last_step == Some(scenario.steps.saturating_sub(1)) {
+                    // the run's last step was answered; its shutdown tick was lost (a lossy link)
+                    eprintln!("lander_node: lander {id}: answered the run's last step; no shutdown tick came; done");
+                    break Ok(());
+                }
                 if silent >= ask_after {
                     if silent < ask_after + ask_every {
                         eprintln!(

@@ -52,11 +52,24 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Resul
     let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
     let mut last_step: Option<u64> = None;
     let mut known_lost: Vec<u16> = Vec::new();
+    // after the run's last step, a lost shutdown tick (a lossy link) is waited for this long
+    let lockstep = &scenario.lockstep;
+    let end_wait =
+        Duration::from_millis(lockstep.timeout_ms * u64::from(lockstep.lost_after_missed)) + Duration::from_secs(1);
+    let last = scenario.steps.saturating_sub(1);
     let outcome = loop {
-        let wait = if last_step.is_some() { idle } else { first_wait };
+        let wait = match last_step {
+            Some(s) if s == last => end_wait.min(idle),
+            Some(_) => idle,
+            None => first_wait,
+        };
         let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, wait).await {
             Next::Tick(m) => m,
             Next::Signal => break Ok(()),
+            Next::Idle(_) if last_step == Some(last) => {
+                eprintln!("mothership_node: answered the run's last step; no shutdown tick came; done");
+                break Ok(());
+            }
             Next::Idle(w) => {
                 break Err(anyhow::anyhow!("no tick from the world for {} s (last step {last_step:?})", w.as_secs()))
             }

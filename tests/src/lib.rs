@@ -144,3 +144,24 @@ pub fn assert_png(path: &Path, size: (u32, u32), min_bytes: usize) {
     assert_eq!((w, h), size, "{}", path.display());
     assert!(png.len() > min_bytes, "{}: only {} bytes", path.display(), png.len());
 }
+
+/// Assert that the run in `run_dir` (its resolved `scenario.toml` and `run.mcap`) equals the
+/// in-process twin of the same scenario bit for bit: every lander's position on `/tf`, every
+/// step. Returns the resolved scenario.
+pub fn assert_matches_twin(run_dir: &Path) -> hopswarm_scenario::Scenario {
+    let text = std::fs::read_to_string(run_dir.join("scenario.toml")).expect("resolved scenario");
+    let s = hopswarm_scenario::Scenario::from_toml(&text, "scenario.toml").expect("valid scenario");
+    let mut sim = hopswarm_sim::Sim::new(&s, "scenario.toml").expect("the twin builds");
+    let tf = messages(&run_dir.join("run.mcap"), "/tf");
+    assert_eq!(tf.len() as u64, s.steps, "one /tf per step");
+    for (k, (_, payload)) in tf.iter().enumerate() {
+        sim.step();
+        let msg: hopswarm_msgs::tf2_msgs::TFMessage = hopswarm_msgs::decode(payload).expect("a /tf message");
+        assert_eq!(msg.transforms.len(), usize::from(s.landers), "step {k}: one transform per lander");
+        for (i, (t, p)) in msg.transforms.iter().zip(sim.positions()).enumerate() {
+            let got = [t.transform.translation.x.to_bits(), t.transform.translation.y.to_bits()];
+            assert_eq!(got, [p[0].to_bits(), p[1].to_bits()], "step {k}, lander {i}: distributed vs twin");
+        }
+    }
+    s
+}

@@ -4,9 +4,9 @@
 
 use hopswarm_msgs::lander_msgs::LanderAction;
 use hopswarm_msgs::tf2_msgs::TFMessage;
-use hopswarm_scenario::Scenario;
-use hopswarm_sim::Sim;
-use hopswarm_tests::{bin, cache_dir, domain_for, launch, messages, root, summary, topic_counts, venv_python};
+use hopswarm_tests::{
+    assert_matches_twin, bin, cache_dir, domain_for, launch, messages, root, summary, topic_counts, venv_python,
+};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -191,16 +191,7 @@ fn an_impostor_answering_for_lander_5_is_rejected_counted_and_changes_nothing() 
     // lander 5 answered every step itself, and the run equals the run without the impostor
     // (the in-process twin of the same scenario), bit for bit
     assert_eq!(messages(&run.join("run.mcap"), "/lander_005/action").len() as u64, steps);
-    let sc = Scenario::from_toml(&std::fs::read_to_string(run.join("scenario.toml")).unwrap(), "s").unwrap();
-    let mut sim = Sim::new(&sc, "s").unwrap();
-    for (k, (_, payload)) in messages(&run.join("run.mcap"), "/tf").iter().enumerate() {
-        sim.step();
-        let tf: TFMessage = hopswarm_msgs::decode(payload).unwrap();
-        for (t, p) in tf.transforms.iter().zip(sim.positions()) {
-            assert_eq!(t.transform.translation.x.to_bits(), p[0].to_bits(), "step {k}");
-            assert_eq!(t.transform.translation.y.to_bits(), p[1].to_bits(), "step {k}");
-        }
-    }
+    assert_matches_twin(&run);
 }
 
 #[test]
@@ -257,17 +248,8 @@ fn scenario_faults_do_the_same_in_the_distributed_run_as_in_the_twin() {
         "{:?}",
         last.status.iter().map(|s| &s.message).collect::<Vec<_>>()
     );
-    let sc = Scenario::from_toml(&std::fs::read_to_string(dir.join("scenario.toml")).unwrap(), "s").unwrap();
+    let sc = assert_matches_twin(&dir);
     assert_eq!(sc.faults.events.len(), 3, "the resolved scenario keeps the events");
-    let mut sim = Sim::new(&sc, "s").unwrap();
-    for (k, (_, payload)) in messages(&dir.join("run.mcap"), "/tf").iter().enumerate() {
-        sim.step();
-        let tf: TFMessage = hopswarm_msgs::decode(payload).unwrap();
-        for (t, p) in tf.transforms.iter().zip(sim.positions()) {
-            assert_eq!(t.transform.translation.x.to_bits(), p[0].to_bits(), "step {k}");
-            assert_eq!(t.transform.translation.y.to_bits(), p[1].to_bits(), "step {k}");
-        }
-    }
 }
 
 #[test]

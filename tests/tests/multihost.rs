@@ -4,7 +4,7 @@
 //! root). The namespaces are removed when a test ends, pass or fail.
 
 use hopswarm_tests::{cache_dir, domain_for, launch, root, summary};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
 /// A test network of `hosts` namespaces; removed on drop (also when the test panics).
@@ -61,9 +61,43 @@ impl Drop for Net {
     }
 }
 
-fn wait_ok(mut child: Child, what: &str, log: &Path) {
-    let status = child.wait().unwrap();
-    assert!(status.success(), "{what}: {status}\n{}", std::fs::read_to_string(log).unwrap_or_default());
+/// The parts of one swarm, each started with `swarm.sh SCENARIO COMMON --run-dir DIR/ROLE
+/// --role ...` on its host, logging to `DIR/ROLE.log`.
+struct Parts {
+    dir: PathBuf,
+    children: Vec<(String, Child)>,
+}
+
+impl Parts {
+    /// Start `parts` (host, role name, role arguments) on `net`.
+    fn start(net: &Net, scenario: &Path, dir: &Path, common: &[&str], parts: &[(usize, &str, &[&str])]) -> Parts {
+        std::fs::create_dir_all(dir).unwrap();
+        let children = parts
+            .iter()
+            .map(|&(host, role, extra)| {
+                let run_dir = dir.join(role).display().to_string();
+                let mut args: Vec<&str> = common.to_vec();
+                args.extend(["--run-dir", &run_dir]);
+                args.extend(extra);
+                (role.to_string(), net.swarm(host, scenario, &args, &dir.join(format!("{role}.log"))))
+            })
+            .collect();
+        Parts { dir: dir.to_path_buf(), children }
+    }
+
+    /// The run folder of part `role`.
+    fn run(&self, role: &str) -> PathBuf {
+        self.dir.join(role)
+    }
+
+    /// Wait for every part; each must succeed.
+    fn wait(&mut self) {
+        for (role, child) in &mut self.children {
+            let status = child.wait().unwrap();
+            let log = std::fs::read_to_string(self.dir.join(format!("{role}.log"))).unwrap_or_default();
+            assert!(status.success(), "{role}: {status}\n{log}");
+        }
+    }
 }
 
 #[test]
@@ -77,38 +111,22 @@ fn world_mothership_and_40_landers_on_five_hosts_record_the_single_host_bytes() 
 
     let net = Net::up("hsmh5", 5, 11);
     let domain = domain_for("multihost_five").to_string();
-    let dir = tmp.path().join("multi");
-    let part = |role: &str| dir.join(role);
-    let common = |role: &str| -> Vec<String> {
-        ["--landers", "40", "--domain", &domain, "--run-dir", part(role).to_str().unwrap(), "--role"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect()
-    };
-    let args = |role: &str, extra: &[&str]| -> Vec<String> {
-        let mut a = common(role);
-        a.extend(extra.iter().map(|s| s.to_string()));
-        a
-    };
-    std::fs::create_dir_all(&dir).unwrap();
-    let log = |role: &str| dir.join(format!("{role}.log"));
-    let parts = [
-        (0, "world", args("world", &["world"])),
-        (1, "mothership", args("mothership", &["mothership"])),
-        (2, "landers-a", args("landers-a", &["landers", "--ids", "0-13"])),
-        (3, "landers-b", args("landers-b", &["landers", "--ids", "14-26"])),
-        (4, "landers-c", args("landers-c", &["landers", "--ids", "27-39"])),
-    ];
-    let children: Vec<_> = parts
-        .iter()
-        .map(|(host, role, a)| {
-            let a: Vec<&str> = a.iter().map(String::as_str).collect();
-            (role, net.swarm(*host, &scenario, &a, &log(role)))
-        })
-        .collect();
-    for (role, child) in children {
-        wait_ok(child, role, &log(role));
-    }
+    let common = ["--landers", "40", "--domain", &domain];
+    let mut parts = Parts::start(
+        &net,
+        &scenario,
+        &tmp.path().join("multi"),
+        &common,
+        &[
+            (0, "world", &["--role", "world"]),
+            (1, "mothership", &["--role", "mothership"]),
+            (2, "landers-a", &["--role", "landers", "--ids", "0-13"]),
+            (3, "landers-b", &["--role", "landers", "--ids", "14-26"]),
+            (4, "landers-c", &["--role", "landers", "--ids", "27-39"]),
+        ],
+    );
+    parts.wait();
+    let part = |role: &str| parts.run(role);
     let s = summary(&part("world"));
     assert_eq!(s["lost"], serde_json::json!([]), "{s}");
     assert_eq!(s["unresponsive_answers"], 0, "{s}");
@@ -130,32 +148,20 @@ fn a_lander_host_cut_off_for_10_s_is_lost_then_rejoins_and_the_run_completes() {
     let scenario = root().join("scenarios/coverage.toml");
     let net = Net::up("hsmhpart", 4, 12);
     let domain = domain_for("multihost_partition").to_string();
-    let dir = tmp.path().to_path_buf();
-    let steps = "30000";
-    let run = |role: &str| dir.join(role);
-    let args = |role: &str, extra: &[&str]| -> Vec<String> {
-        let mut a: Vec<String> = ["--landers", "12", "--steps", steps, "--domain", &domain, "--run-dir"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        a.push(run(role).display().to_string());
-        a.extend(extra.iter().map(|s| s.to_string()));
-        a
-    };
-    let log = |role: &str| dir.join(format!("{role}.log"));
-    let parts = [
-        (0, "world", args("world", &["--role", "world"])),
-        (1, "mothership", args("mothership", &["--role", "mothership"])),
-        (2, "landers-a", args("landers-a", &["--role", "landers", "--ids", "0-5"])),
-        (3, "landers-b", args("landers-b", &["--role", "landers", "--ids", "6-11"])),
-    ];
-    let children: Vec<_> = parts
-        .iter()
-        .map(|(host, role, a)| {
-            let a: Vec<&str> = a.iter().map(String::as_str).collect();
-            (role, net.swarm(*host, &scenario, &a, &log(role)))
-        })
-        .collect();
+    let common = ["--landers", "12", "--steps", "30000", "--domain", &domain];
+    let mut parts = Parts::start(
+        &net,
+        &scenario,
+        tmp.path(),
+        &common,
+        &[
+            (0, "world", &["--role", "world"]),
+            (1, "mothership", &["--role", "mothership"]),
+            (2, "landers-a", &["--role", "landers", "--ids", "0-5"]),
+            (3, "landers-b", &["--role", "landers", "--ids", "6-11"]),
+        ],
+    );
+    let run = |role: &str| tmp.path().join(role);
     // cut host 3 (landers 6-11) off for 10 s, early in the run
     let world_log = run("world").join("logs/world.log");
     let t0 = std::time::Instant::now();
@@ -173,9 +179,7 @@ fn a_lander_host_cut_off_for_10_s_is_lost_then_rejoins_and_the_run_completes() {
     link("down");
     std::thread::sleep(std::time::Duration::from_secs(10));
     link("up");
-    for (role, child) in children {
-        wait_ok(child, role, &log(role));
-    }
+    parts.wait();
     let s = summary(&run("world"));
     let wlog = std::fs::read_to_string(&world_log).unwrap();
     for id in 6..12 {
@@ -223,35 +227,21 @@ fn five_percent_loss_on_every_host_still_gives_the_single_host_bytes() {
         assert!(st.success(), "testnet.sh loss {host} 5 (needs nft: tests/run.sh installs nftables)");
     }
     let domain = domain_for("multihost_loss").to_string();
-    let dir = tmp.path().join("multi");
-    std::fs::create_dir_all(&dir).unwrap();
-    let run = |role: &str| dir.join(role);
-    let args = |role: &str, extra: &[&str]| -> Vec<String> {
-        let mut a: Vec<String> = ["--landers", "12", "--steps", "60", "--domain", &domain, "--run-dir"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        a.push(run(role).display().to_string());
-        a.extend(extra.iter().map(|s| s.to_string()));
-        a
-    };
-    let log = |role: &str| dir.join(format!("{role}.log"));
-    let parts = [
-        (0, "world", args("world", &["--role", "world"])),
-        (1, "mothership", args("mothership", &["--role", "mothership"])),
-        (2, "landers-a", args("landers-a", &["--role", "landers", "--ids", "0-5"])),
-        (3, "landers-b", args("landers-b", &["--role", "landers", "--ids", "6-11"])),
-    ];
-    let children: Vec<_> = parts
-        .iter()
-        .map(|(host, role, a)| {
-            let a: Vec<&str> = a.iter().map(String::as_str).collect();
-            (role, net.swarm(*host, &scenario, &a, &log(role)))
-        })
-        .collect();
-    for (role, child) in children {
-        wait_ok(child, role, &log(role));
-    }
+    let common = ["--landers", "12", "--steps", "60", "--domain", &domain];
+    let mut parts = Parts::start(
+        &net,
+        &scenario,
+        &tmp.path().join("multi"),
+        &common,
+        &[
+            (0, "world", &["--role", "world"]),
+            (1, "mothership", &["--role", "mothership"]),
+            (2, "landers-a", &["--role", "landers", "--ids", "0-5"]),
+            (3, "landers-b", &["--role", "landers", "--ids", "6-11"]),
+        ],
+    );
+    parts.wait();
+    let run = |role: &str| parts.run(role);
     let s = summary(&run("world"));
     assert_eq!(s["unresponsive_answers"], 0, "{s}");
     eprintln!("5 % loss: {} steps/s", s["steps_per_s"]);
@@ -271,35 +261,22 @@ fn a_160_lander_swarm_over_two_lander_hosts_runs_to_completion() {
     let scenario = root().join("scenarios/coverage.toml");
     let net = Net::up("hsmh160", 4, 14);
     let domain = domain_for("multihost_160").to_string();
-    let dir = tmp.path().to_path_buf();
-    let run = |role: &str| dir.join(role);
-    let args = |role: &str, extra: &[&str]| -> Vec<String> {
-        let mut a: Vec<String> = ["--landers", "160", "--steps", "100", "--domain", &domain, "--run-dir"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        a.push(run(role).display().to_string());
-        a.extend(extra.iter().map(|s| s.to_string()));
-        a
-    };
-    let log = |role: &str| dir.join(format!("{role}.log"));
-    let parts = [
-        (0, "world", args("world", &["--role", "world"])),
-        (1, "mothership", args("mothership", &["--role", "mothership"])),
-        (2, "landers-a", args("landers-a", &["--role", "landers", "--ids", "0-79"])),
-        (3, "landers-b", args("landers-b", &["--role", "landers", "--ids", "80-159"])),
-    ];
-    let children: Vec<_> = parts
-        .iter()
-        .map(|(host, role, a)| {
-            let a: Vec<&str> = a.iter().map(String::as_str).collect();
-            (role, net.swarm(*host, &scenario, &a, &log(role)))
-        })
-        .collect();
-    for (role, child) in children {
-        wait_ok(child, role, &log(role));
-    }
-    let landers_log = std::fs::read_to_string(log("landers-b")).unwrap();
+    let common = ["--landers", "160", "--steps", "100", "--domain", &domain];
+    let mut parts = Parts::start(
+        &net,
+        &scenario,
+        tmp.path(),
+        &common,
+        &[
+            (0, "world", &["--role", "world"]),
+            (1, "mothership", &["--role", "mothership"]),
+            (2, "landers-a", &["--role", "landers", "--ids", "0-79"]),
+            (3, "landers-b", &["--role", "landers", "--ids", "80-159"]),
+        ],
+    );
+    parts.wait();
+    let run = |role: &str| parts.run(role);
+    let landers_log = std::fs::read_to_string(tmp.path().join("landers-b.log")).unwrap();
     assert!(landers_log.contains("landers 80-159 of 160 in 4 lander processes"), "{landers_log}");
     let s = summary(&run("world"));
     assert_eq!(s["landers"], 160);

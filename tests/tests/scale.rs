@@ -2,27 +2,7 @@
 //! one ROS 2 node per lander) gives the same run as one process per lander, and the genotype's
 //! largest swarm, 127 landers, runs to completion on one host.
 
-use hopswarm_msgs::tf2_msgs::TFMessage;
-use hopswarm_scenario::Scenario;
-use hopswarm_sim::Sim;
-use hopswarm_tests::{domain_for, launch, messages, root, summary, topic_counts};
-use std::path::Path;
-
-fn assert_matches_twin(run: &Path) {
-    let s = Scenario::from_toml(&std::fs::read_to_string(run.join("scenario.toml")).unwrap(), "s").unwrap();
-    let mut sim = Sim::new(&s, "s").unwrap();
-    let tf = messages(&run.join("run.mcap"), "/tf");
-    assert_eq!(tf.len() as u64, s.steps);
-    for (k, (_, payload)) in tf.iter().enumerate() {
-        sim.step();
-        let msg: TFMessage = hopswarm_msgs::decode(payload).unwrap();
-        assert_eq!(msg.transforms.len(), usize::from(s.landers));
-        for (i, (t, p)) in msg.transforms.iter().zip(sim.positions()).enumerate() {
-            let got = [t.transform.translation.x.to_bits(), t.transform.translation.y.to_bits()];
-            assert_eq!(got, [p[0].to_bits(), p[1].to_bits()], "step {k}, lander {i}");
-        }
-    }
-}
+use hopswarm_tests::{assert_matches_twin, domain_for, launch, root, summary, topic_counts};
 
 #[test]
 fn landers_sharing_processes_give_the_same_recording_as_one_process_each() {
