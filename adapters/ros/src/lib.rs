@@ -13,8 +13,11 @@ use ros2_client::{
     Context, ContextOptions, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, Subscription,
 };
 
-/// The default `HOPSWARM_LOG` filter: warnings, without ros2-client's ROS_DISTRO notice.
-pub const DEFAULT_LOG_FILTER: &str = "warn,ros2_client::distributions=error";
+/// The default `HOPSWARM_LOG` filter: warnings, without ros2-client's ROS_DISTRO notice and
+/// without its node module, which logs an error for every endpoint not matched yet each time
+/// the world polls the match counts during discovery (hundreds per run; the world reports
+/// discovery itself). `HOPSWARM_LOG=warn` shows them all.
+pub const DEFAULT_LOG_FILTER: &str = "warn,ros2_client::distributions=error,ros2_client::node=off";
 
 /// The ROS domain id: `--domain` if given, else `ROS_DOMAIN_ID`, else 0.
 pub fn domain_id(flag: Option<u16>) -> anyhow::Result<u16> {
