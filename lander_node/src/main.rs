@@ -223,12 +223,18 @@ async fn fly(
                 asked += ask_every;
                 continue;
             }
-            Next::Idle(_) if last_step.is_some() && silent + ask_every < idle => {
+            Next::Idle(_) if last_step.is_some() => {
                 silent += ask_every;
-                if silent >= ask_after && last_step == Some(scenario.steps.saturating_sub(1)) {
+                if silent >= ask_after.min(idle) && last_step == Some(scenario.steps.saturating_sub(1)) {
                     // the run's last step was answered; its shutdown tick was lost (a lossy link)
                     eprintln!("lander_node: lander {id}: answered the run's last step; no shutdown tick came; done");
                     break Ok(());
+                }
+                if silent >= idle {
+                    break Err(anyhow::anyhow!(
+                        "lander {id}: no tick from the world for {} s (last step {last_step:?}); exiting",
+                        idle.as_secs()
+                    ));
                 }
                 if silent >= ask_after {
                     if silent < ask_after + ask_every {
@@ -245,7 +251,7 @@ async fn fly(
             Next::Idle(_) => {
                 break Err(anyhow::anyhow!(
                     "lander {id}: no tick from the world for {} s (last step {last_step:?}); exiting",
-                    if last_step.is_some() { idle } else { first_wait }.as_secs()
+                    first_wait.as_secs()
                 ))
             }
             Next::Closed => break Err(anyhow::anyhow!("lander {id}: tick stream closed")),
