@@ -65,29 +65,28 @@ fn a_failed_wheel_gives_no_torque_and_changes_the_hop() {
     // the wheel the paper's hop works hardest, found without the fault
     let free = scenario("hop.toml", "");
     let mut twin = Sim::new(&free, "f").unwrap();
-    let mut twin_spun = [0.0f64; 3];
-    while !twin.is_done() {
-        twin.step();
-        let w = twin.world().rigid().unwrap().states[0].wheel_speed_rad_s;
-        for a in 0..3 {
-            twin_spun[a] = twin_spun[a].max(w[a].abs());
-        }
-    }
+    let twin_spun = fastest_wheels(&mut twin);
     let axis = (0..3).max_by(|&a, &b| twin_spun[a].total_cmp(&twin_spun[b])).unwrap();
     assert!(twin_spun[axis] > 0.0, "the hop turns a wheel: {twin_spun:?}");
     let s =
         scenario("hop.toml", &format!("[[faults.events]]\nkind = \"wheel\"\nlander = 0\nstep = 0\naxis = {axis}\n"));
     let mut sim = Sim::new(&s, "s").unwrap();
-    let mut spun = [0.0f64; 3];
-    while !sim.is_done() {
-        sim.step();
-        let w = sim.world().rigid().unwrap().states[0].wheel_speed_rad_s;
-        for a in 0..3 {
-            spun[a] = spun[a].max(w[a].abs());
-        }
-    }
+    let spun = fastest_wheels(&mut sim);
     assert_eq!(spun[axis], 0.0, "wheel {axis} never turned (without the fault: {twin_spun:?})");
     // without that wheel the lander cannot turn on its spikes as the hop needs: it ends elsewhere
     let (end, free_end) = (sim.world().rigid().unwrap().states[0].pos_m, twin.world().rigid().unwrap().states[0].pos_m);
     assert!((end - free_end).norm() > 0.1, "the failed wheel changed the hop: {end} vs {free_end}");
+}
+
+/// Run `sim` to its end; the fastest each of lander 0's wheels turned, rad/s.
+fn fastest_wheels(sim: &mut Sim) -> [f64; 3] {
+    let mut spun = [0.0f64; 3];
+    while !sim.is_done() {
+        sim.step();
+        let w = sim.world().rigid().unwrap().states[0].wheel_speed_rad_s;
+        for (m, x) in spun.iter_mut().zip(w) {
+            *m = m.max(x.abs());
+        }
+    }
+    spun
 }
