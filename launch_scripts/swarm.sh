@@ -7,6 +7,7 @@
 #                                [--record FILE.mcap] [--domain ID] [--run-dir DIR]
 #                                [--per-process K] [--batch N] [--batch-interval S] [--no-build]
 #                                [--role all|world|mothership|landers] [--ids A-B]
+#                                [--keystore DIR]
 #
 #   --record FILE   MCAP recording (default: RUN_DIR/run.mcap)
 #   --no-record     do not record (for benchmarks)
@@ -23,6 +24,12 @@
 #                   mothership, or landers (--ids A-B, default all); every part finds the
 #                   others by DDS discovery on --domain. Give every part the same scenario
 #                   and overrides. The multi-host recipe is in the README.
+#   --keystore DIR  secure mode: every node joins with its identity enrolled in the DDS
+#                   Security keystore DIR (`hopswarm keys init DIR --landers N`); traffic is
+#                   authenticated, access-controlled and encrypted. The default hosting is then
+#                   at most 10 lander processes (one lander each up to 10 landers, else
+#                   ceil(N/10) per process, the ranges `keys init` enrols); a shared process
+#                   needs its range enrolled (`hopswarm keys enrol DIR --landers A-B`).
 #   --batch N       start lander processes N at a time (default 10) ...
 #   --batch-interval S  ... S seconds apart (default 0.3): staggering avoids a discovery storm
 #   --no-build      do not run `cargo build --release` first
@@ -34,13 +41,13 @@
 set -uo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,35p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,40p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 
 [ $# -ge 1 ] || usage
 scenario="$1"; shift
 case "$scenario" in -h|--help) usage ;; esac
 declare -A lander_extra=()
-overrides=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1 per_process="" role=all ids=""
+overrides=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1 per_process="" role=all ids="" keystore=""
 
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -52,6 +59,7 @@ while [ $# -gt 0 ]; do
     --per-process) [ $# -ge 2 ] || usage; per_process="$2"; shift 2 ;;
     --role) [ $# -ge 2 ] || usage; role="$2"; shift 2 ;;
     --ids) [ $# -ge 2 ] || usage; ids="$2"; shift 2 ;;
+    --keystore) [ $# -ge 2 ] || usage; keystore="$2"; shift 2 ;;
     --batch-interval) [ $# -ge 2 ] || usage; interval="$2"; shift 2 ;;
     --lander-args) [ $# -ge 2 ] || usage; lander_extra["${2%%:*}"]="${2#*:}"; shift 2 ;;
     --no-build) build=0; shift ;;
@@ -100,13 +108,35 @@ elif [ -n "$ids" ]; then
 fi
 here=$((last_id - first_id + 1))
 if [ -z "$per_process" ]; then
-  if [ "$here" -gt 64 ]; then per_process=$(( (here + 3) / 4 )); else per_process=1; fi
+  if [ -n "$keystore" ]; then
+    # secure: every pair of participants authenticates (a handshake each), which on 2 cores
+    # gets through about 12 participants, not 42: at most 10 lander processes
+    per_process=$(( (here + 9) / 10 ))
+  elif [ "$here" -gt 64 ]; then per_process=$(( (here + 3) / 4 )); else per_process=1; fi
 fi
 lander_procs=$(( (here + per_process - 1) / per_process ))
 if [ "$lander_procs" -gt 110 ]; then
   echo "swarm.sh: warning: $lander_procs lander processes plus world and mothership is more DDS participants" \
        "than one host allows per domain (about 120); expect 'Could not find free ParticipantId'" \
        "(use --per-process)" >&2
+fi
+sec=()
+if [ -n "$keystore" ]; then
+  [ -d "$keystore/enclaves" ] || { echo "swarm.sh: --keystore $keystore: not a keystore (no enclaves/; create one with hopswarm keys init $keystore --landers $landers)" >&2; exit 2; }
+  keystore="$(cd "$keystore" && pwd)"
+  sec=(--keystore "$keystore")
+  # every enclave this host needs, checked before anything starts
+  need=()
+  { [ "$role" = all ] || [ "$role" = world ]; } && need+=("world:--world")
+  { [ "$role" = all ] || [ "$role" = mothership ]; } && need+=("mothership:--mothership")
+  for ((p = 0; p < lander_procs; p++)); do
+    a=$(( first_id + p * per_process )); b=$(( a + per_process - 1 )); [ $b -le $last_id ] || b=$last_id
+    if [ $a -eq $b ]; then need+=("$(printf 'lander_%03d' $a):--lander $a"); else need+=("$(printf 'landers_%03d-%03d' $a $b):--landers $a-$b"); fi
+  done
+  for n in "${need[@]}"; do
+    [ -f "$keystore/enclaves/hopswarm/${n%%:*}/key.pem" ] || {
+      echo "swarm.sh: --keystore $keystore: ${n%%:*} is not enrolled (run hopswarm keys enrol $keystore ${n#*:})" >&2; exit 2; }
+  done
 fi
 record="${record:-$run_dir/run.mcap}"
 record_args=()
@@ -143,18 +173,18 @@ stop_all() {
 trap stop_all INT TERM
 
 case "$role" in
-  all) echo "swarm.sh: run $name with $landers landers in $lander_procs lander processes on domain $domain; logs in $run_dir" >&2 ;;
+  all) echo "swarm.sh: run $name with $landers landers in $lander_procs lander processes on domain $domain${keystore:+, secure (keystore $keystore)}; logs in $run_dir" >&2 ;;
   world) echo "swarm.sh: run $name: the world for $landers landers on domain $domain (the other parts run elsewhere); logs in $run_dir" >&2 ;;
   mothership) echo "swarm.sh: run $name: the mothership on domain $domain; logs in $run_dir" >&2 ;;
   landers) echo "swarm.sh: run $name: landers $first_id-$last_id of $landers in $lander_procs lander processes on domain $domain; logs in $run_dir" >&2 ;;
 esac
 if [ "$role" = all ] || [ "$role" = world ]; then
-  "$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" \
+  "$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" "${sec[@]}" \
     --summary "$run_dir/summary.json" 2> >(tee "$run_dir/logs/world.log" >&2) &
   world_pid=$!; pids+=("$world_pid")
 fi
 if [ "$role" = all ] || [ "$role" = mothership ]; then
-  "$bin/mothership_node" --scenario "$resolved" --domain "$domain" >"$run_dir/logs/mothership.log" 2>&1 &
+  "$bin/mothership_node" --scenario "$resolved" --domain "$domain" "${sec[@]}" >"$run_dir/logs/mothership.log" 2>&1 &
   ms_pid=$!; pids+=("$ms_pid")
 fi
 for ((p = 0; p < lander_procs; p++)); do
@@ -166,12 +196,12 @@ for ((p = 0; p < lander_procs; p++)); do
   if [ $per_process -eq 1 ]; then
     log="$run_dir/logs/$(printf 'lander_%03d' "$first").log"
     # shellcheck disable=SC2086
-    "$bin/lander_node" --scenario "$resolved" --id "$first" --domain "$domain" $extra >"$log" 2>&1 &
+    "$bin/lander_node" --scenario "$resolved" --id "$first" --domain "$domain" "${sec[@]}" $extra >"$log" 2>&1 &
     lander_of_pid[$!]="lander $first"
   else
     log="$run_dir/logs/$(printf 'landers_%03d-%03d' "$first" "$last").log"
     # shellcheck disable=SC2086
-    "$bin/lander_node" --scenario "$resolved" --ids "$first-$last" --domain "$domain" $extra >"$log" 2>&1 &
+    "$bin/lander_node" --scenario "$resolved" --ids "$first-$last" --domain "$domain" "${sec[@]}" $extra >"$log" 2>&1 &
     lander_of_pid[$!]="landers $first-$last"
   fi
   pids+=("$!")

@@ -19,6 +19,7 @@ use clap::Parser;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
 use hopswarm_onboard::Onboard;
 use hopswarm_proto::{LanderId, JOIN_STEP};
+use hopswarm_ros::security::Enclave;
 use hopswarm_ros::{convert, names, qos, Next};
 use hopswarm_scenario::Scenario;
 use ros2_client::{Node, Publisher, Subscription};
@@ -42,6 +43,10 @@ struct Args {
     /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
     #[arg(long)]
     domain: Option<u16>,
+    /// Run with DDS Security: the keystore made by `hopswarm keys init` (this node uses its
+    /// enrolled enclave, `enclaves/hopswarm/lander_NNN (or landers_AAA-BBB with --ids)`). Without it the node runs open.
+    #[arg(long)]
+    keystore: Option<PathBuf>,
     /// Rejoin a run in progress (a restarted lander the world counted lost): ask the world
     /// every half second until it ticks this lander again. The lander starts afresh from what
     /// the world's ticks tell it.
@@ -103,8 +108,16 @@ fn main() {
             std::process::exit(2);
         }
     };
+    let enclave = Enclave::for_landers(&ids).expect("at least one lander id");
+    let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &enclave) {
+        Ok(dir) => dir,
+        Err(e) => {
+            eprintln!("lander_node: {e}");
+            std::process::exit(2);
+        }
+    };
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
-    if let Err(e) = rt.block_on(run(&args, Arc::new(scenario), &ids)) {
+    if let Err(e) = rt.block_on(run(&args, Arc::new(scenario), &ids, enclave.as_deref())) {
         eprintln!("lander_node: {e:#}");
         std::process::exit(1);
     }
@@ -125,9 +138,17 @@ struct Hooks {
     rejoin: bool,
 }
 
-async fn run(args: &Args, scenario: Arc<Scenario>, ids: &[LanderId]) -> anyhow::Result<()> {
-    let domain = hopswarm_ros::domain_id(args.domain)?;
-    let ctx = hopswarm_ros::context(domain)?;
+/// How long a secure lander waits for the world's tick writers before it starts a fresh
+/// participant (a 10-lander secure swarm is ready in about 8 s on 2 cores).
+const SECURE_RETRY: Duration = Duration::from_secs(20);
+
+/// A participant on `domain` and the hosted landers' nodes and endpoints.
+fn connect(
+    domain: u16,
+    enclave: Option<&std::path::Path>,
+    ids: &[LanderId],
+) -> anyhow::Result<(ros2_client::Context, Vec<Endpoints>)> {
+    let ctx = hopswarm_ros::secure_context(domain, enclave)?;
     let mut endpoints = Vec::with_capacity(ids.len());
     for &id in ids {
         let mut node = hopswarm_ros::node(&ctx, &names::lander_ns(id), "lander")?;
@@ -137,6 +158,42 @@ async fn run(args: &Args, scenario: Arc<Scenario>, ids: &[LanderId]) -> anyhow::
         // events. The node subscribes to its tick and nothing else.
         endpoints.push(Endpoints { ticks, actions, node });
     }
+    Ok((ctx, endpoints))
+}
+
+async fn run(
+    args: &Args,
+    scenario: Arc<Scenario>,
+    ids: &[LanderId],
+    enclave: Option<&std::path::Path>,
+) -> anyhow::Result<()> {
+    let domain = hopswarm_ros::domain_id(args.domain)?;
+    let (ctx, endpoints) = loop {
+        let (ctx, endpoints) = connect(domain, enclave, ids)?;
+        if enclave.is_none() {
+            break (ctx, endpoints);
+        }
+        // Secure mode: RustDDS 0.15.1's authentication handshake can stall for good between
+        // two participants (each side ignores the other's message as "not related to the
+        // message that we have sent"). Until the world's tick writers are discovered (which
+        // needs a completed handshake), start a fresh participant every SECURE_RETRY.
+        let t0 = std::time::Instant::now();
+        let seen =
+            |eps: &[Endpoints]| ids.iter().zip(eps).all(|(&id, ep)| ep.node.publisher_count(&names::tick(id)) > 0);
+        while !seen(&endpoints) && t0.elapsed() < SECURE_RETRY {
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
+        if seen(&endpoints) {
+            break (ctx, endpoints);
+        }
+        eprintln!(
+            "lander_node: {}: no authenticated world after {} s; starting a fresh DDS participant",
+            Enclave::for_landers(ids).expect("ids"),
+            SECURE_RETRY.as_secs()
+        );
+        drop(endpoints);
+        drop(ctx);
+    };
     if ids.len() > 1 {
         eprintln!(
             "lander_node: hosting {} landers ({}..={}) on one participant",

@@ -9,6 +9,7 @@
 use clap::Parser;
 use hopswarm_mission::Mothership;
 use hopswarm_msgs::lander_msgs::{MothershipAction, MothershipTick};
+use hopswarm_ros::security::Enclave;
 use hopswarm_ros::{convert, names, qos, Next};
 use std::path::PathBuf;
 use std::time::Duration;
@@ -22,25 +23,62 @@ struct Args {
     /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
     #[arg(long)]
     domain: Option<u16>,
+    /// Run with DDS Security: the keystore made by `hopswarm keys init` (this node uses its
+    /// enrolled enclave, `enclaves/hopswarm/mothership`). Without it the node runs open.
+    #[arg(long)]
+    keystore: Option<PathBuf>,
 }
 
 fn main() {
     hopswarm_ros::init_logging();
     let args = Args::parse();
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "mothership_node");
+    let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::Mothership) {
+        Ok(dir) => dir,
+        Err(e) => {
+            eprintln!("mothership_node: {e}");
+            std::process::exit(2);
+        }
+    };
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
-    if let Err(e) = rt.block_on(run(args, scenario)) {
+    if let Err(e) = rt.block_on(run(args, scenario, enclave)) {
         eprintln!("mothership_node: {e:#}");
         std::process::exit(1);
     }
 }
 
-async fn run(args: Args, scenario: hopswarm_scenario::Scenario) -> anyhow::Result<()> {
+/// How long the secure mothership waits for the world's tick writer before it starts a fresh
+/// participant.
+const SECURE_RETRY: Duration = Duration::from_secs(20);
+
+async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<PathBuf>) -> anyhow::Result<()> {
     let domain = hopswarm_ros::domain_id(args.domain)?;
-    let ctx = hopswarm_ros::context(domain)?;
-    let mut node = hopswarm_ros::node(&ctx, names::MOTHERSHIP_NS, "mothership")?;
-    let ticks = hopswarm_ros::subscription::<MothershipTick>(&mut node, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
-    let actions = hopswarm_ros::publisher::<MothershipAction>(&mut node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
+    let connect = || -> anyhow::Result<_> {
+        let ctx = hopswarm_ros::secure_context(domain, enclave.as_deref())?;
+        let mut node = hopswarm_ros::node(&ctx, names::MOTHERSHIP_NS, "mothership")?;
+        let ticks = hopswarm_ros::subscription::<MothershipTick>(&mut node, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
+        let actions = hopswarm_ros::publisher::<MothershipAction>(&mut node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
+        Ok((ctx, node, ticks, actions))
+    };
+    let (_ctx, _node, ticks, actions) = loop {
+        let parts = connect()?;
+        if enclave.is_none() {
+            break parts;
+        }
+        // Secure mode: a stalled DDS Security handshake with the world (RustDDS 0.15.1) is
+        // left behind with the participant; see lander_node's SECURE_RETRY.
+        let t0 = std::time::Instant::now();
+        while parts.1.publisher_count(names::MOTHERSHIP_TICK) == 0 && t0.elapsed() < SECURE_RETRY {
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
+        if parts.1.publisher_count(names::MOTHERSHIP_TICK) > 0 {
+            break parts;
+        }
+        eprintln!(
+            "mothership_node: no authenticated world after {} s; starting a fresh DDS participant",
+            SECURE_RETRY.as_secs()
+        );
+    };
     // No spinner: it would add ros2-client's own /clock reader; the node needs no graph events.
 
     let (lead, observe) = hopswarm_world::observation_steps(&scenario);

@@ -6,7 +6,8 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 /// The repository root.
 pub fn root() -> PathBuf {
@@ -164,4 +165,29 @@ pub fn assert_matches_twin(run_dir: &Path) -> hopswarm_scenario::Scenario {
         }
     }
     s
+}
+
+/// Start the launcher in the background (stderr to `dir/launcher.log`).
+pub fn spawn_launcher(scenario: &Path, domain: u16, dir: &Path, args: &[&str]) -> Child {
+    std::fs::create_dir_all(dir).unwrap();
+    Command::new(root().join("launch_scripts/swarm.sh"))
+        .arg(scenario)
+        .args(args)
+        .args(["--no-build", "--domain", &domain.to_string(), "--run-dir"])
+        .arg(dir.join("run"))
+        .env("HOPSWARM_LOG", "error")
+        .env("HOPSWARM_CACHE_DIR", cache_dir())
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::create(dir.join("launcher.log")).unwrap())
+        .spawn()
+        .unwrap()
+}
+
+/// Wait until the world's log contains `needle` (panics after `limit`).
+pub fn wait_for_world_log(run: &Path, needle: &str, limit: Duration) {
+    let t0 = Instant::now();
+    while !std::fs::read_to_string(run.join("logs/world.log")).unwrap_or_default().contains(needle) {
+        assert!(t0.elapsed() < limit, "the world's log never said {needle:?}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
 }

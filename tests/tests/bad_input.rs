@@ -144,3 +144,44 @@ fn bad_rigid_body_input_exits_2_with_one_line() {
         }
     }
 }
+
+#[test]
+fn bad_keystore_commands_exit_2_with_one_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ks = tmp.path().join("keys");
+    let ks = ks.to_str().unwrap();
+    let keys = |args: &[&str]| Command::new(bin("hopswarm")).arg("keys").args(args).output().unwrap();
+    for (args, says) in [
+        (vec!["enrol", ks, "--lander", "1"], "not a keystore"),
+        (vec!["init", ks, "--days", "0"], "--days 0 is out of range (allowed: 1..=36500)"),
+        (vec!["init", ks, "--start", "2026-02-30"], "--start \"2026-02-30\": expected a date YYYY-MM-DD"),
+    ] {
+        let out = keys(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says) && err.trim().lines().count() == 1, "{args:?}: {err}");
+    }
+    assert!(keys(&["init", ks]).status.success());
+    for (args, says) in [
+        (vec!["init", ks], "already a keystore"),
+        (vec!["enrol", ks, "--landers", "5-2"], "expected a range A-B of lander ids"),
+        (vec!["enrol", ks, "--observer", "a/b"], "a name of letters, digits and _"),
+    ] {
+        let out = keys(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says) && err.trim().lines().count() == 1, "{args:?}: {err}");
+    }
+    // a world started with a keystore that lacks its enclave says which and how to enrol it
+    std::fs::remove_dir_all(tmp.path().join("keys/enclaves/hopswarm/world")).unwrap();
+    let out = Command::new(bin("world_node"))
+        .args(["--scenario", root().join("scenarios/coverage.toml").to_str().unwrap(), "--keystore", ks])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("world is not enrolled") && err.contains("hopswarm keys enrol") && err.contains("--world"),
+        "{err}"
+    );
+}

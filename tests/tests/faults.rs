@@ -5,10 +5,11 @@
 use hopswarm_msgs::lander_msgs::LanderAction;
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_tests::{
-    assert_matches_twin, bin, cache_dir, domain_for, launch, messages, root, summary, topic_counts, venv_python,
+    assert_matches_twin, bin, domain_for, launch, messages, root, spawn_launcher, summary, topic_counts, venv_python,
+    wait_for_world_log,
 };
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn pids_matching(pattern: &str) -> Vec<u32> {
@@ -26,31 +27,6 @@ fn coverage_with(dir: &Path, name: &str, extra: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, format!("{text}\n{extra}\n")).unwrap();
     p
-}
-
-/// Start the launcher in the background (stderr to `dir/launcher.log`).
-fn spawn_launcher(scenario: &Path, domain: u16, dir: &Path, args: &[&str]) -> Child {
-    std::fs::create_dir_all(dir).unwrap();
-    Command::new(root().join("launch_scripts/swarm.sh"))
-        .arg(scenario)
-        .args(args)
-        .args(["--no-build", "--domain", &domain.to_string(), "--run-dir"])
-        .arg(dir.join("run"))
-        .env("HOPSWARM_LOG", "error")
-        .env("HOPSWARM_CACHE_DIR", cache_dir())
-        .stdout(Stdio::null())
-        .stderr(std::fs::File::create(dir.join("launcher.log")).unwrap())
-        .spawn()
-        .unwrap()
-}
-
-/// Wait until the world's log contains `needle` (panics after `limit`).
-fn wait_for_world_log(run: &Path, needle: &str, limit: Duration) {
-    let t0 = Instant::now();
-    while !std::fs::read_to_string(run.join("logs/world.log")).unwrap_or_default().contains(needle) {
-        assert!(t0.elapsed() < limit, "the world's log never said {needle:?}");
-        std::thread::sleep(Duration::from_millis(20));
-    }
 }
 
 /// The step of the last answer the world accepted from lander `id`, from the recording.

@@ -12,6 +12,10 @@
 //!   republishes a recording on ROS 2 with its /clock;
 //! - `hopswarm report RUN_DIR` writes an HTML page of a run (the launcher does it after each run).
 //!
+//! - `hopswarm keys init DIR [--landers N]` and `hopswarm keys enrol DIR --lander K` (or
+//!   `--world`, `--mothership`, `--landers A-B`, `--observer NAME`) make a DDS Security keystore
+//!   for secure runs (`swarm.sh --keystore DIR`);
+//!
 //! - `hopswarm evolve [--out DIR]` runs the paper's design search (NSGA-II, Sec. 7) and
 //!   `hopswarm score DESIGN.toml...` scores designs against the human one on the same seeds;
 //! - `hopswarm crater --mass KG --speed M_S --impactor-density --target-density --gravity
@@ -25,6 +29,7 @@
 mod evolve;
 mod gravity;
 mod info;
+mod keys;
 mod nsga2;
 mod plot;
 mod plot_impact;
@@ -52,6 +57,9 @@ enum Command {
     /// Scenario files.
     #[command(subcommand)]
     Scenario(ScenarioCmd),
+    /// DDS Security keystore: enrol the swarm's nodes for secure runs.
+    #[command(subcommand)]
+    Keys(KeysCmd),
     /// The exact polyhedron gravity of a shape at points read as CSV (`x_m,y_m,z_m`).
     Gravity {
         /// Wavefront OBJ shape (closed, outward-oriented triangles).
@@ -299,6 +307,92 @@ enum PlotKind {
     Gravity,
     Evolution,
     Impact,
+}
+
+#[derive(Subcommand)]
+enum KeysCmd {
+    /// Create a keystore: identity and permissions CAs, signed governance, and the enrolment
+    /// of the world, the mothership and landers 0..N (one lander per process).
+    Init {
+        dir: PathBuf,
+        /// Enrol landers 0..N as well.
+        #[arg(long, default_value_t = 0)]
+        landers: u16,
+        #[command(flatten)]
+        period: PeriodArgs,
+    },
+    /// Enrol one more node: its own certificate and permissions for exactly its topics.
+    Enrol {
+        dir: PathBuf,
+        #[command(flatten)]
+        who: WhoArgs,
+        #[command(flatten)]
+        period: PeriodArgs,
+    },
+}
+
+#[derive(Args, Clone, Debug)]
+#[group(required = true, multiple = false)]
+struct WhoArgs {
+    /// The world node.
+    #[arg(long)]
+    world: bool,
+    /// The mothership node.
+    #[arg(long)]
+    mothership: bool,
+    /// Lander K, in its own process.
+    #[arg(long)]
+    lander: Option<u16>,
+    /// Landers A-B hosted in one process (`lander_node --ids A-B`).
+    #[arg(long)]
+    landers: Option<String>,
+    /// A read-only observer NAME (may read every swarm topic, may write none).
+    #[arg(long)]
+    observer: Option<String>,
+}
+
+#[derive(Args, Clone, Debug)]
+struct PeriodArgs {
+    /// Days the enrolment (certificate and permissions) is valid.
+    #[arg(long, default_value_t = 365)]
+    days: u32,
+    /// First valid day, YYYY-MM-DD in UTC (default: now).
+    #[arg(long)]
+    start: Option<String>,
+}
+
+impl PeriodArgs {
+    fn get(&self) -> keys::Period {
+        if self.days == 0 || self.days > 36500 {
+            bad_input(format!("--days {} is out of range (allowed: 1..=36500)", self.days));
+        }
+        let start = match &self.start {
+            Some(s) => keys::parse_start(s).unwrap_or_else(|e| bad_input(e)),
+            None => chrono::Utc::now(),
+        };
+        keys::Period { start, days: self.days }
+    }
+}
+
+impl WhoArgs {
+    fn get(&self) -> hopswarm_ros::security::Enclave {
+        use hopswarm_ros::security::Enclave;
+        if self.world {
+            Enclave::World
+        } else if self.mothership {
+            Enclave::Mothership
+        } else if let Some(k) = self.lander {
+            Enclave::Landers(k..=k)
+        } else if let Some(r) = &self.landers {
+            Enclave::Landers(keys::parse_range(r).unwrap_or_else(|e| bad_input(e)))
+        } else {
+            let name = self.observer.clone().unwrap_or_default();
+            if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+                bad_input(format!("--observer {name:?}: a name of letters, digits and _"));
+            }
+            Enclave::Observer(name)
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -647,6 +741,20 @@ fn main() -> anyhow::Result<()> {
                     std::process::exit(1);
                 }
             }
+        }
+        Command::Keys(KeysCmd::Init { dir, landers, period }) => {
+            let enclaves = keys::swarm_enclaves(landers);
+            keys::init(&dir, period.get(), &enclaves).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            out(&format!(
+                "keystore {}: CAs created, enrolled world, mothership{}\n",
+                dir.display(),
+                if landers > 0 { format!(" and landers 0..={}", landers - 1) } else { String::new() }
+            ));
+        }
+        Command::Keys(KeysCmd::Enrol { dir, who, period }) => {
+            let enclave = who.get();
+            keys::enrol(&dir, &enclave, period.get()).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            out(&format!("keystore {}: enrolled {enclave}\n", dir.display()));
         }
         Command::Scenario(ScenarioCmd::Check { file }) => {
             let s = load(&file, &OverrideArgs::default());

@@ -72,7 +72,7 @@ fn metadata(scenario: &Scenario) -> BTreeMap<String, String> {
     m
 }
 
-pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
+pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::PathBuf>) -> anyhow::Result<End> {
     let launched = Instant::now();
     let mut world = match hopswarm_terrain_io::load_world(&scenario, &args.scenario) {
         Ok(w) => w,
@@ -88,7 +88,7 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
         None => None,
     });
 
-    let ctx = hopswarm_ros::context(domain)?;
+    let ctx = hopswarm_ros::secure_context(domain, enclave.as_deref())?;
     let mut node = hopswarm_ros::node(&ctx, "/", "world")?;
     // Spin from the start: the spinner drains the participant's status events (the matches the
     // discovery wait counts), and RustDDS drops them once 2048 are queued, which a swarm of
@@ -524,6 +524,12 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
             counters.rejected_total()
         );
     }
+    if enclave.is_some() {
+        eprintln!(
+            "world_node: secure run; DDS Security refused {} participant(s) or attempt(s)",
+            hopswarm_ros::security::refusals::count()
+        );
+    }
     if let Some(path) = &args.summary {
         let summary = serde_json::json!({
             "scenario": scenario.name,
@@ -544,6 +550,9 @@ pub async fn run(args: Args, scenario: Scenario) -> anyhow::Result<End> {
             "rejected_total": counters.rejected_total(),
             "rejected_non_finite": counters.rejected_non_finite,
             "rejected_impostor": counters.rejected_impostor,
+            // participants DDS Security refused (secure mode; not recorded: intruders come and
+            // go with wall-clock time, the recording must not depend on them)
+            "security_refused": hopswarm_ros::security::refusals::count(),
             "impact": world.impact().map(|imp| {
                 let t = imp.tally();
                 let (hit, lofted, escaped) = imp.fate_lists();

@@ -16,6 +16,7 @@ mod recording;
 mod views;
 
 use clap::Parser;
+use hopswarm_ros::security::Enclave;
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -30,6 +31,10 @@ pub struct Args {
     /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
     #[arg(long)]
     domain: Option<u16>,
+    /// Run with DDS Security: the keystore made by `hopswarm keys init` (this node uses its
+    /// enrolled enclave, `enclaves/hopswarm/world`). Without it the node runs open.
+    #[arg(long)]
+    keystore: Option<PathBuf>,
     /// Write a JSON summary of the run (timings, final metrics, counters) to this file.
     #[arg(long)]
     summary: Option<PathBuf>,
@@ -39,8 +44,15 @@ fn main() {
     hopswarm_ros::init_logging();
     let args = Args::parse();
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "world_node");
+    let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::World) {
+        Ok(dir) => dir,
+        Err(e) => {
+            eprintln!("world_node: {e}");
+            std::process::exit(2);
+        }
+    };
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
-    match rt.block_on(lockstep::run(args, scenario)) {
+    match rt.block_on(lockstep::run(args, scenario, enclave)) {
         Ok(lockstep::End::Complete) => {}
         Ok(lockstep::End::Signalled) => std::process::exit(130),
         Err(e) => {

@@ -5,6 +5,7 @@
 pub mod convert;
 pub mod names;
 pub mod qos;
+pub mod security;
 
 use anyhow::Context as _;
 use hopswarm_msgs::RosMessage;
@@ -18,6 +19,15 @@ use ros2_client::{
 /// the world polls the match counts during discovery (hundreds per run; the world reports
 /// discovery itself). `HOPSWARM_LOG=warn` shows them all.
 pub const DEFAULT_LOG_FILTER: &str = "warn,ros2_client::distributions=error,ros2_client::node=off";
+
+/// The default filter of a secure node (`--keystore`): also without RustDDS's security
+/// modules, which log every start-up race of the key exchange as an error (a sample that
+/// arrives before its keys, resent later by the reliable protocol) and match the participant's
+/// own builtin endpoints with a warning each. DDS Security's refusals of other participants are
+/// still said, once each, by [`security::RefusalLog`].
+pub const SECURE_LOG_FILTER: &str = "warn,ros2_client::distributions=error,ros2_client::node=off,\
+rustdds::security=off,rustdds::discovery::secure_discovery=off,rustdds::rtps::message_receiver=off,\
+rustdds::rtps::writer=off,rustdds::rtps::reader=off,rustdds::rtps::dp_event_loop=error";
 
 /// The ROS domain id: `--domain` if given, else `ROS_DOMAIN_ID`, else 0.
 pub fn domain_id(flag: Option<u16>) -> anyhow::Result<u16> {
@@ -45,8 +55,25 @@ fn check_domain(d: u16) -> anyhow::Result<u16> {
 
 /// One DDS participant on `domain`.
 pub fn context(domain: u16) -> anyhow::Result<Context> {
-    Context::with_options(ContextOptions::new().domain_id(domain))
-        .with_context(|| format!("cannot create a DDS participant on domain {domain} (too many on this host?)"))
+    secure_context(domain, None)
+}
+
+/// One DDS participant on `domain`; with `enclave` (an enrolled identity's directory, see
+/// [`security`]) it authenticates, checks access and encrypts with DDS Security.
+pub fn secure_context(domain: u16, enclave: Option<&std::path::Path>) -> anyhow::Result<Context> {
+    let mut opts = ContextOptions::new().domain_id(domain);
+    if let Some(dir) = enclave {
+        // The keys `hopswarm keys` writes are not password-protected (RustDDS reads only those).
+        opts = opts.enable_security(dir, String::new());
+    }
+    Context::with_options(opts).with_context(|| match enclave {
+        None => format!("cannot create a DDS participant on domain {domain} (too many on this host?)"),
+        Some(dir) => format!(
+            "cannot create a secure DDS participant on domain {domain} with {} (expired, foreign or \
+             damaged enrolment?)",
+            dir.display()
+        ),
+    })
 }
 
 /// A node with rosout and parameter services off (they multiply discovery traffic).
@@ -112,13 +139,26 @@ pub async fn shutdown_signal() {
     }
 }
 
-/// Log to stderr with `HOPSWARM_LOG` (an `EnvFilter` spec), default [`DEFAULT_LOG_FILTER`].
+/// Log to stderr with `HOPSWARM_LOG` (an `EnvFilter` spec), default [`DEFAULT_LOG_FILTER`]
+/// ([`SECURE_LOG_FILTER`] with `--keystore`);
+/// and, whatever the filter, pick DDS Security's refusals out of RustDDS's log
+/// ([`security::refusals`]), each said once.
 pub fn init_logging() {
-    tracing_subscriber::fmt()
-        .with_writer(std::io::stderr)
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG").unwrap_or_else(|_| DEFAULT_LOG_FILTER.into()),
-        )
+    use tracing_subscriber::layer::SubscriberExt as _;
+    use tracing_subscriber::util::SubscriberInitExt as _;
+    use tracing_subscriber::Layer as _;
+    let program = std::env::args()
+        .next()
+        .and_then(|a| std::path::Path::new(&a).file_name().map(|f| f.to_string_lossy().into_owned()))
+        .unwrap_or_else(|| "hopswarm".into());
+    let secure = std::env::args().any(|a| a == "--keystore" || a.starts_with("--keystore="));
+    let default = if secure { SECURE_LOG_FILTER } else { DEFAULT_LOG_FILTER };
+    let filter = tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG").unwrap_or_else(|_| default.into());
+    let refusals = tracing_subscriber::filter::Targets::new()
+        .with_target("rustdds::discovery::secure_discovery", tracing::Level::INFO);
+    tracing_subscriber::registry()
+        .with(tracing_subscriber::fmt::layer().with_writer(std::io::stderr).with_filter(filter))
+        .with(security::RefusalLog { program: Box::leak(program.into_boxed_str()) }.with_filter(refusals))
         .init();
 }
 

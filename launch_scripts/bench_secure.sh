@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Benchmarks of issue 9 (DDS Security), run as benchmarks, not tests: launch-to-step-0 time
+# ("ready", the world's time from its start to step 0) and steps/s of the coverage scenario,
+# open versus secure (`swarm.sh --keystore`), for 10 landers with one process each and 40
+# landers in the secure default hosting (10 processes of 4) and one process each; each the
+# median of REPEATS runs (one secure run of 40 one-each: its discovery does not finish),
+# unrecorded.
+# usage: launch_scripts/bench_secure.sh [--steps K] [--repeats R] [--domain ID] [--out FILE.md]
+# Needs a quiet machine: close other work.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+steps=1000 repeats=3 domain=${ROS_DOMAIN_ID:-62} out=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --steps) steps="$2"; shift 2 ;;
+    --repeats) repeats="$2"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    *) echo "bench_secure.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+(cd "$root" && cargo build --release --quiet --bins)
+bin="${CARGO_TARGET_DIR:-$root/target}/release"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+scenario="$root/scenarios/coverage.toml"
+# one keystore for every run: the world, the mothership, landers 0..39 one by one and in the
+# launcher's secure ranges of 4
+"$bin/hopswarm" keys init "$tmp/keys" --landers 40 >/dev/null
+
+median() { python3 -c "import statistics,sys; print(statistics.median(float(x) for x in sys.argv[1:]))" "$@"; }
+
+# one run: prints "ready_s steps_per_s lost" (or "- - failed")
+run() {
+  local n=$1 per=$2 mode=$3 dir="$tmp/run-$RANDOM$RANDOM" sec=()
+  [ "$mode" = secure ] && sec=(--keystore "$tmp/keys")
+  if "$root/launch_scripts/swarm.sh" "$scenario" --landers "$n" --steps "$steps" --per-process "$per" \
+      --domain "$domain" --run-dir "$dir" --no-build --no-record "${sec[@]}" >/dev/null 2>&1; then
+    python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"{s['ready_s']:.2f} {s['steps_per_s']:.1f} {len(s['lost'])}\")" \
+      "$dir/summary.json"
+  else
+    echo "- - failed"
+  fi
+}
+
+echo "bench_secure.sh: $(nproc) cores, $steps steps per run, $repeats repeats; this takes several minutes" >&2
+table="| landers | lander processes | mode | ready (s) | steps/s | lost | failed runs |\n|---|---|---|---|---|---|---|\n"
+declare -A rate=()
+measure() {
+  local n=$1 per=$2 mode=$3 reps=${4:-$repeats} r=() s=() lost=0 failed=0
+  for _ in $(seq 1 "$reps"); do
+    read -r a b c < <(run "$n" "$per" "$mode")
+    if [ "$c" = failed ]; then failed=$((failed + 1)); continue; fi
+    r+=("$a"); s+=("$b"); lost=$((lost > c ? lost : c))
+  done
+  local procs=$(( (n + per - 1) / per ))
+  if [ ${#r[@]} -eq 0 ]; then
+    table+="| $n | $procs | $mode | - | - | - | $failed of $reps |\n"
+  else
+    rate["$n-$per-$mode"]="$(median "${r[@]}") $(median "${s[@]}")"
+    table+="| $n | $procs | $mode | $(median "${r[@]}") | $(median "${s[@]}") | $lost | $failed of $reps |\n"
+  fi
+  echo "bench_secure.sh: $n landers in $procs processes, $mode: done" >&2
+}
+for cfg in "10 1" "40 4"; do
+  read -r n per <<<"$cfg"
+  measure "$n" "$per" open
+  measure "$n" "$per" secure
+done
+measure 40 1 open
+measure 40 1 secure 1
+ratios=""
+for cfg in "10 1" "40 4" "40 1"; do
+  read -r n per <<<"$cfg"
+  if [ -n "${rate[$n-$per-open]:-}" ] && [ -n "${rate[$n-$per-secure]:-}" ]; then
+    read -r ro so <<<"${rate[$n-$per-open]}"; read -r rs ss <<<"${rate[$n-$per-secure]}"
+    ratios+="- $n landers, $(( (n + per - 1) / per )) processes: secure/open ready $(python3 -c "print(f'{$rs/$ro:.1f}x')"), steps/s $(python3 -c "print(f'{$ss/$so:.2f}x')")\n"
+  fi
+done
+report="$(printf '%b' "$table")
+
+$(printf '%b' "$ratios")"
+echo "$report"
+if [ -n "$out" ]; then echo "$report" >"$out"; fi

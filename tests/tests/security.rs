@@ -1,0 +1,262 @@
+//! DDS Security (issue 9): a swarm enrolled with `hopswarm keys` runs in secure mode
+//! (`swarm.sh --keystore`) with the open-mode result, while strangers try to get in:
+//!
+//! - an unenrolled participant: Eclipse Cyclone DDS from PyPI (`tests/python/cyclone_peer.py`,
+//!   the interoperability test's peer) and ros2-client without security (`hopswarm_impostor`);
+//! - an impostor holding lander 3's certificate and key that claims lander 5's topics: its own
+//!   DDS refuses it the topics;
+//! - lander 3's certificate with permissions for lander 5 forged under another permissions CA;
+//! - a certificate from another keystore (a foreign identity CA);
+//! - an expired enrolment.
+//!
+//! None of them hears a tick or gets an action in; the recording equals the open run's, byte
+//! for byte.
+
+use hopswarm_tests::{bin, domain_for, launch, root, spawn_launcher, summary, venv_python, wait_for_world_log};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const LANDERS: &str = "8";
+const STEPS: &str = "6000";
+
+fn keys(args: &[&str]) {
+    let out = Command::new(bin("hopswarm")).arg("keys").args(args).output().unwrap();
+    assert!(out.status.success(), "hopswarm keys {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+fn enclave(keystore: &Path, name: &str) -> PathBuf {
+    keystore.join("enclaves/hopswarm").join(name)
+}
+
+fn openssl(args: &[&str]) {
+    let out = Command::new("openssl").args(args).output().expect("the openssl command");
+    assert!(out.status.success(), "openssl {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// Lander 3's identity (certificate and key from the swarm's keystore) with a permissions
+/// document granting lander 5's topics, signed by `foreign`'s permissions CA, as an attacker
+/// who stole lander 3's key but not the swarm's permissions CA would make it.
+fn forge(swarm: &Path, foreign: &Path, out: &Path) {
+    std::fs::create_dir_all(out).unwrap();
+    let l3 = enclave(swarm, "lander_003");
+    for f in ["cert.pem", "key.pem", "identity_ca.cert.pem"] {
+        std::fs::copy(l3.join(f), out.join(f)).unwrap();
+    }
+    for f in ["permissions_ca.cert.pem", "governance.p7s"] {
+        std::fs::copy(enclave(foreign, "lander_003").join(f), out.join(f)).unwrap();
+    }
+    let xml = std::fs::read_to_string(l3.join("permissions.xml")).unwrap().replace("lander_003/", "lander_005/");
+    assert!(xml.contains("<topic>rt/lander_005/action</topic>"));
+    std::fs::write(out.join("permissions.xml"), xml).unwrap();
+    let pca = foreign.join("public/permissions_ca.cert.pem");
+    let pkey = foreign.join("private/permissions_ca.key.pem");
+    openssl(&[
+        "smime",
+        "-sign",
+        "-text",
+        "-in",
+        out.join("permissions.xml").to_str().unwrap(),
+        "-out",
+        out.join("permissions.p7s").to_str().unwrap(),
+        "-signer",
+        pca.to_str().unwrap(),
+        "-inkey",
+        pkey.to_str().unwrap(),
+    ]);
+}
+
+/// An intruder claiming lander 5, for `secs` seconds, with `enclave` (open if `None`).
+fn intruder(domain: u16, enclave: Option<&Path>, secs: u32, log: &Path) -> Child {
+    node_as_lander_5(domain, enclave, secs, log, &[])
+}
+
+fn node_as_lander_5(domain: u16, enclave: Option<&Path>, secs: u32, log: &Path, extra: &[&str]) -> Child {
+    let mut cmd = Command::new(bin("hopswarm_impostor"));
+    cmd.args(["--lander", "5", "--domain", &domain.to_string(), "--for", &secs.to_string()]).args(extra);
+    if let Some(e) = enclave {
+        cmd.arg("--enclave").arg(e);
+    }
+    cmd.env("HOPSWARM_LOG", "error").stdout(Stdio::null()).stderr(std::fs::File::create(log).unwrap());
+    cmd.spawn().unwrap()
+}
+
+fn wait_with_limit(child: &mut Child, limit: Duration) -> std::process::ExitStatus {
+    let t0 = Instant::now();
+    loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            return s;
+        }
+        if t0.elapsed() > limit {
+            let _ = child.kill();
+            return child.wait().unwrap();
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (ks, foreign, stale) = (tmp.path().join("keys"), tmp.path().join("foreign"), tmp.path().join("stale"));
+    keys(&["init", ks.to_str().unwrap(), "--landers", LANDERS]);
+    keys(&["init", foreign.to_str().unwrap(), "--landers", LANDERS]);
+    keys(&["enrol", ks.to_str().unwrap(), "--observer", "lab"]);
+    // the swarm's own CAs, but an enrolment that ended in 2020
+    let cp = Command::new("cp").arg("-a").arg(&ks).arg(&stale).status().unwrap();
+    assert!(cp.success());
+    keys(&["enrol", stale.to_str().unwrap(), "--lander", "5", "--start", "2020-01-01", "--days", "30"]);
+    let forged = tmp.path().join("forged");
+    forge(&ks, &foreign, &forged);
+    // no private key in the keystore is readable by others
+    for key in [ks.join("private/identity_ca.key.pem"), enclave(&ks, "lander_003").join("key.pem")] {
+        use std::os::unix::fs::PermissionsExt as _;
+        assert_eq!(std::fs::metadata(&key).unwrap().permissions().mode() & 0o077, 0, "{}", key.display());
+    }
+
+    let domain = domain_for("security_secure_swarm");
+    // the unenrolled Cyclone DDS peer listens from before the swarm starts
+    let peer_json = tmp.path().join("peer.json");
+    let mut peer = Command::new(venv_python())
+        .arg(root().join("tests/python/cyclone_peer.py"))
+        .arg(domain.to_string())
+        .arg(&peer_json)
+        .args(["--timeout", "25"])
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::create(tmp.path().join("peer.log")).unwrap())
+        .spawn()
+        .unwrap();
+    let scenario = root().join("scenarios/coverage.toml");
+    let ks_arg = ks.to_str().unwrap().to_string();
+    let mut launcher =
+        spawn_launcher(&scenario, domain, tmp.path(), &["--landers", LANDERS, "--steps", STEPS, "--keystore", &ks_arg]);
+    let run = tmp.path().join("run");
+    wait_for_world_log(&run, "stepping", Duration::from_secs(120));
+    let logs = tmp.path();
+    let mut intruders = [
+        ("unenrolled ros2-client", intruder(domain, None, 10, &logs.join("open.log"))),
+        ("lander 3's identity", intruder(domain, Some(&enclave(&ks, "lander_003")), 10, &logs.join("l3.log"))),
+        ("forged permissions", intruder(domain, Some(&forged), 10, &logs.join("forged.log"))),
+        (
+            "foreign identity CA",
+            intruder(domain, Some(&enclave(&foreign, "lander_005")), 10, &logs.join("foreign.log")),
+        ),
+        ("expired enrolment", intruder(domain, Some(&enclave(&stale, "lander_005")), 10, &logs.join("stale.log"))),
+    ];
+    // an enrolled observer may read lander 5's ticks (and publishes nothing)
+    let mut observer =
+        node_as_lander_5(domain, Some(&enclave(&ks, "observer_lab")), 6, &logs.join("observer.log"), &["--listen"]);
+    let status = wait_with_limit(&mut launcher, Duration::from_secs(300));
+    let launcher_log = std::fs::read_to_string(tmp.path().join("launcher.log")).unwrap();
+    assert!(status.success(), "{launcher_log}");
+    let log_of = |name: &str| std::fs::read_to_string(logs.join(name)).unwrap();
+    for ((what, child), file) in
+        intruders.iter_mut().zip(["open.log", "l3.log", "forged.log", "foreign.log", "stale.log"])
+    {
+        let st = wait_with_limit(child, Duration::from_secs(30));
+        let log = log_of(file);
+        match *what {
+            // lander 3's own DDS refuses it lander 5's topics
+            "lander 3's identity" => {
+                assert_eq!(st.code(), Some(3), "{what}: {log}");
+                assert!(log.contains("refused"), "{what}: {log}");
+            }
+            // its own permissions are out of date: no participant at all
+            "expired enrolment" => {
+                assert!(!st.success(), "{what}: {log}");
+                assert!(log.contains("cannot create a secure DDS participant"), "{what}: {log}");
+            }
+            // it runs, and hears nothing and gets nothing in
+            _ => {
+                assert!(st.success(), "{what}: {log}");
+                assert!(log.contains("heard 0 ticks, sent 0 actions"), "{what}: {log}");
+            }
+        }
+    }
+    let st = wait_with_limit(&mut observer, Duration::from_secs(30));
+    let log = log_of("observer.log");
+    assert!(st.success(), "observer: {log}");
+    let heard: u64 = log.split("heard ").nth(1).and_then(|r| r.split(' ').next()).and_then(|n| n.parse().ok()).unwrap();
+    assert!(heard > 0 && log.contains("sent 0 actions"), "the observer heard ticks: {log}");
+    let st = wait_with_limit(&mut peer, Duration::from_secs(60));
+    let peer_log = std::fs::read_to_string(tmp.path().join("peer.log")).unwrap();
+    let p: serde_json::Value = serde_json::from_slice(&std::fs::read(&peer_json).unwrap()).unwrap();
+    // it saw the open intruder's endpoints (they are not secured), and nothing of the swarm's
+    let allowed = |t: &str| {
+        ["rt/lander_005/action", "rt/lander_005/tick", "ros_discovery_info", "rt/parameter_events"].contains(&t)
+    };
+    for kind in ["dds_topics", "dds_reader_topics"] {
+        let seen: Vec<&String> = p[kind].as_object().unwrap().keys().collect();
+        assert!(
+            seen.iter().all(|t| allowed(t)),
+            "the Cyclone peer discovered swarm endpoints: {kind} {seen:?}\n{peer_log}"
+        );
+    }
+    assert!(matches!(st.code(), Some(1) | Some(3)), "the Cyclone peer received samples: {peer_log}");
+    assert_eq!(p["clock_ns"], serde_json::json!([]), "{p}");
+    assert_eq!(p["odom"], serde_json::json!([]), "{p}");
+
+    let s = summary(&run);
+    assert_eq!(s["lost"], serde_json::json!([]), "{s}");
+    assert_eq!(s["rejected_total"], 0, "{s}");
+    assert_eq!(s["rejected_impostor"], 0, "nothing got as far as the world's checks: {s}");
+    // The world's DDS said it refused the Cyclone peer and the open intruder (unauthenticated)
+    // and the forged permissions (checked once the identity is). The foreign certificate is
+    // said only when the world answers its handshake request; when the world is the one that
+    // asks (the larger GUID asks), the stranger's own DDS drops the handshake and the world
+    // just never completes it.
+    let world_log = std::fs::read_to_string(run.join("logs/world.log")).unwrap();
+    let refused = s["security_refused"].as_u64().unwrap();
+    assert!(refused >= 3, "{refused} refusals\n{world_log}");
+    for said in ["incompatible Security, not matching", "Could not verify signature on remote permissions"] {
+        assert!(world_log.contains(said), "{said:?} not in the world's log:\n{world_log}");
+    }
+    assert_eq!(world_log.matches("DDS Security refused a participant:").count() as u64, refused, "{world_log}");
+    // no private key in the logs or the recording
+    let secret = std::fs::read_to_string(enclave(&ks, "world").join("key.pem")).unwrap();
+    let body: String = secret.lines().filter(|l| !l.starts_with("-----")).collect();
+    let rec = std::fs::read(run.join("run.mcap")).unwrap();
+    assert!(!rec.windows(body.len().min(40)).any(|w| w == &body.as_bytes()[..body.len().min(40)]));
+    for f in std::fs::read_dir(run.join("logs")).unwrap() {
+        let text = std::fs::read_to_string(f.unwrap().path()).unwrap();
+        assert!(!text.contains(&body[..40]));
+    }
+
+    // the same scenario in open mode records the same bytes
+    let open: Output = launch(
+        &scenario,
+        domain_for("security_open_swarm"),
+        &tmp.path().join("open"),
+        &["--landers", LANDERS, "--steps", STEPS],
+    );
+    assert!(open.status.success(), "{}", String::from_utf8_lossy(&open.stderr));
+    assert!(rec == std::fs::read(tmp.path().join("open/run.mcap")).unwrap(), "secure and open recordings differ");
+}
+
+#[test]
+fn a_node_that_is_not_enrolled_is_refused_with_the_command_that_enrols_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ks = tmp.path().join("keys");
+    keys(&["init", ks.to_str().unwrap(), "--landers", "2"]);
+    let scenario = root().join("scenarios/coverage.toml");
+    // the launcher checks every enclave before it starts anything
+    let out = launch(
+        &scenario,
+        domain_for("security_not_enrolled"),
+        &tmp.path().join("run"),
+        &["--landers", "3", "--keystore", ks.to_str().unwrap()],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("lander_002 is not enrolled (run hopswarm keys enrol"), "{err}");
+    assert!(err.contains("--lander 2)"), "{err}");
+    // and so does a node started by hand
+    let out = Command::new(bin("lander_node"))
+        .args(["--scenario", scenario.to_str().unwrap(), "--id", "2", "--keystore", ks.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("lander_002 is not enrolled") && err.contains("--lander 2`"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
