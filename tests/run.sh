@@ -10,11 +10,16 @@ step() { echo "== $*" >&2; }
 step "python test peers (.venv)"
 tests/python/setup_venv.sh
 # The multi-host tests (tests/tests/multihost.rs) make network namespaces (root, iproute2) and
-# drop packets with nftables: install it if it is missing and we may.
-if ! command -v nft >/dev/null 2>&1 && [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null 2>&1; then
-  step "system packages (nftables, for the network-fault tests)"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -q nftables >/dev/null 2>&1 \
-    || { apt-get update -q >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -q nftables >/dev/null; }
+# drop packets with nftables; the security tests capture packets with tcpdump and forge a
+# permissions document with openssl: install what is missing, if we may.
+missing=()
+for tool in nft:nftables tcpdump:tcpdump openssl:openssl; do
+  command -v "${tool%%:*}" >/dev/null 2>&1 || missing+=("${tool#*:}")
+done
+if [ ${#missing[@]} -gt 0 ] && [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null 2>&1; then
+  step "system packages (${missing[*]}, for the network-fault and security tests)"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q "${missing[@]}" >/dev/null 2>&1 \
+    || { apt-get update -q >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -q "${missing[@]}" >/dev/null; }
 fi
 step "cargo fmt --check"
 cargo fmt --all --check

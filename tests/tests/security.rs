@@ -260,3 +260,55 @@ fn a_node_that_is_not_enrolled_is_refused_with_the_command_that_enrols_it() {
     assert!(err.contains("lander_002 is not enrolled") && err.contains("--lander 2`"), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
 }
+
+/// Capture the UDP traffic of `domain` (its RTPS port range, 7400 + 250 d ...) while `run`
+/// runs; the capture's bytes.
+fn capture(domain: u16, dir: &Path, run: impl FnOnce()) -> Vec<u8> {
+    let base = 7400 + 250 * u32::from(domain);
+    let pcap = dir.join(format!("d{domain}.pcap"));
+    let mut tcpdump = Command::new("tcpdump")
+        .args(["-i", "any", "-U", "-s", "0", "-w"])
+        .arg(&pcap)
+        .arg(format!("udp portrange {}-{}", base, base + 249))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("tcpdump (tests/run.sh installs it)");
+    // tcpdump says "listening on ..." once it captures
+    let mut err = std::io::BufReader::new(tcpdump.stderr.take().unwrap());
+    let mut said = String::new();
+    while !said.contains("listening") {
+        let mut line = String::new();
+        assert!(std::io::BufRead::read_line(&mut err, &mut line).unwrap() > 0, "tcpdump: {said}");
+        said.push_str(&line);
+    }
+    run();
+    std::thread::sleep(Duration::from_millis(500));
+    let _ = Command::new("kill").arg("-INT").arg(tcpdump.id().to_string()).status();
+    tcpdump.wait().unwrap();
+    std::fs::read(&pcap).unwrap()
+}
+
+#[test]
+fn the_samples_on_the_wire_are_encrypted() {
+    // ros2-client's `ros_discovery_info` samples carry every node's namespace as a CDR string
+    // ("/lander_000" and its NUL): plain on the wire in open mode, not in secure mode.
+    let tmp = tempfile::tempdir().unwrap();
+    let ks = tmp.path().join("keys");
+    keys(&["init", ks.to_str().unwrap(), "--landers", "3"]);
+    let scenario = root().join("scenarios/coverage.toml");
+    let swarm = |domain: u16, name: &str, extra: &[&str]| {
+        let mut args = vec!["--landers", "3", "--steps", "300", "--no-record"];
+        args.extend_from_slice(extra);
+        let out = launch(&scenario, domain, &tmp.path().join(name), &args);
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+    };
+    let count = |hay: &[u8], needle: &[u8]| hay.windows(needle.len()).filter(|w| *w == needle).count();
+    let (open_d, secure_d) = (domain_for("security_wire_open"), domain_for("security_wire_secure"));
+    let open = capture(open_d, tmp.path(), || swarm(open_d, "open", &[]));
+    let secure = capture(secure_d, tmp.path(), || swarm(secure_d, "secure", &["--keystore", ks.to_str().unwrap()]));
+    assert!(count(&open, b"/lander_000\0") > 0, "the open capture holds the plain sample ({} bytes)", open.len());
+    assert!(secure.len() > open.len() / 2, "the secure run was captured ({} bytes)", secure.len());
+    assert_eq!(count(&secure, b"/lander_000\0"), 0, "a plain sample in the secure capture");
+    assert_eq!(count(&secure, b"/mothership\0"), 0, "a plain sample in the secure capture");
+}
