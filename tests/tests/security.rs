@@ -17,8 +17,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const LANDERS: &str = "8";
-const STEPS: &str = "6000";
+// the coverage scenario's 40 landers, in the secure default hosting (10 processes of 4)
+const LANDERS: &str = "40";
+const STEPS: &str = "4000";
 
 fn keys(args: &[&str]) {
     let out = Command::new(bin("hopswarm")).arg("keys").args(args).output().unwrap();
@@ -170,6 +171,7 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
             _ => {
                 assert!(st.success(), "{what}: {log}");
                 assert!(log.contains("heard 0 ticks, sent 0 actions"), "{what}: {log}");
+                assert!(log.contains("discovered 0 writer(s) of /lander_005/tick"), "{what}: {log}");
             }
         }
     }
@@ -178,6 +180,7 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
     assert!(st.success(), "observer: {log}");
     let heard: u64 = log.split("heard ").nth(1).and_then(|r| r.split(' ').next()).and_then(|n| n.parse().ok()).unwrap();
     assert!(heard > 0 && log.contains("sent 0 actions"), "the observer heard ticks: {log}");
+    assert!(log.contains("discovered 1 writer(s) of /lander_005/tick"), "{log}");
     let st = wait_with_limit(&mut peer, Duration::from_secs(60));
     let peer_log = std::fs::read_to_string(tmp.path().join("peer.log")).unwrap();
     let p: serde_json::Value = serde_json::from_slice(&std::fs::read(&peer_json).unwrap()).unwrap();

@@ -3,7 +3,8 @@
 //! sideways push, the right step and lander id), as a rogue process on the same network would.
 //! The world must reject its answers (the topic is bound to its first writer) and count them.
 //! Runs until killed, until the world's shutdown tick or for `--for S` seconds, then prints
-//! `hopswarm_impostor: heard N ticks, sent M actions as lander K`. Not part of the product.
+//! `hopswarm_impostor: heard N ticks, sent M actions as lander K; discovered W writer(s) of
+//! /lander_K/tick`. Not part of the product.
 //!
 //! With `--enclave DIR` it joins with DDS Security using that enrolled identity directory
 //! (for instance lander 3's, while claiming lander 5): if DDS refuses it a topic it prints
@@ -83,7 +84,13 @@ fn main() -> anyhow::Result<()> {
                 }
             }
         }
-        eprintln!("hopswarm_impostor: heard {heard} ticks, sent {sent} actions as lander {id}");
+        // what DDS let it discover of the world's side of lander K's lockstep
+        let writers = node.publisher_count(&names::tick(id));
+        eprintln!(
+            "hopswarm_impostor: heard {heard} ticks, sent {sent} actions as lander {id}; discovered {writers} \
+             writer(s) of {}",
+            names::tick(id)
+        );
         anyhow::Ok(())
     })
 }
