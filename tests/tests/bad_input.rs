@@ -151,27 +151,19 @@ fn bad_keystore_commands_exit_2_with_one_line() {
     let ks = tmp.path().join("keys");
     let ks = ks.to_str().unwrap();
     let keys = |args: &[&str]| Command::new(bin("hopswarm")).arg("keys").args(args).output().unwrap();
-    for (args, says) in [
-        (vec!["enrol", ks, "--lander", "1"], "not a keystore"),
-        (vec!["init", ks, "--days", "0"], "--days 0 is out of range (allowed: 1..=36500)"),
-        (vec!["init", ks, "--start", "2026-02-30"], "--start \"2026-02-30\": expected a date YYYY-MM-DD"),
-    ] {
-        let out = keys(&args);
+    let refused = |args: &[&str], says: &str| {
+        let out = keys(args);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(says) && err.trim().lines().count() == 1, "{args:?}: {err}");
-    }
+    };
+    refused(&["enrol", ks, "--lander", "1"], "not a keystore");
+    refused(&["init", ks, "--days", "0"], "--days 0 is out of range (allowed: 1..=36500)");
+    refused(&["init", ks, "--start", "2026-02-30"], "--start \"2026-02-30\": expected a date YYYY-MM-DD");
     assert!(keys(&["init", ks]).status.success());
-    for (args, says) in [
-        (vec!["init", ks], "already a keystore"),
-        (vec!["enrol", ks, "--landers", "5-2"], "expected a range A-B of lander ids"),
-        (vec!["enrol", ks, "--observer", "a/b"], "a name of letters, digits and _"),
-    ] {
-        let out = keys(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(says) && err.trim().lines().count() == 1, "{args:?}: {err}");
-    }
+    refused(&["init", ks], "already a keystore");
+    refused(&["enrol", ks, "--landers", "5-2"], "expected a range A-B of lander ids");
+    refused(&["enrol", ks, "--observer", "a/b"], "a name of letters, digits and _");
     // a world started with a keystore that lacks its enclave says which and how to enrol it
     std::fs::remove_dir_all(tmp.path().join("keys/enclaves/hopswarm/world")).unwrap();
     let out = Command::new(bin("world_node"))
