@@ -110,8 +110,10 @@ here=$((last_id - first_id + 1))
 if [ -z "$per_process" ]; then
   if [ -n "$keystore" ]; then
     # secure: every pair of participants authenticates (a handshake each), which on 2 cores
-    # gets through about 12 participants, not 42: at most 10 lander processes
-    per_process=$(( (here + 9) / 10 ))
+    # gets through about 12 participants, not 42: at most 10 lander processes for the whole
+    # swarm, ceil(landers/10) each (the ranges `hopswarm keys init` enrols; a host's --ids
+    # should start at a multiple of it)
+    per_process=$(( (landers + 9) / 10 ))
   elif [ "$here" -gt 64 ]; then per_process=$(( (here + 3) / 4 )); else per_process=1; fi
 fi
 lander_procs=$(( (here + per_process - 1) / per_process ))
@@ -134,8 +136,10 @@ if [ -n "$keystore" ]; then
     if [ $a -eq $b ]; then need+=("$(printf 'lander_%03d' $a):--lander $a"); else need+=("$(printf 'landers_%03d-%03d' $a $b):--landers $a-$b"); fi
   done
   for n in "${need[@]}"; do
-    [ -f "$keystore/enclaves/hopswarm/${n%%:*}/key.pem" ] || {
-      echo "swarm.sh: --keystore $keystore: ${n%%:*} is not enrolled (run hopswarm keys enrol $keystore ${n#*:})" >&2; exit 2; }
+    for f in identity_ca.cert.pem cert.pem key.pem permissions_ca.cert.pem governance.p7s permissions.p7s; do
+      [ -f "$keystore/enclaves/hopswarm/${n%%:*}/$f" ] || {
+        echo "swarm.sh: --keystore $keystore: ${n%%:*} is not enrolled ($f is missing; run hopswarm keys enrol $keystore ${n#*:})" >&2; exit 2; }
+    done
   done
 fi
 record="${record:-$run_dir/run.mcap}"

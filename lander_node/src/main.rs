@@ -138,8 +138,8 @@ struct Hooks {
     rejoin: bool,
 }
 
-/// How long a secure lander waits for the world's tick writers before it starts a fresh
-/// participant (a 10-lander secure swarm is ready in about 8 s on 2 cores).
+/// How long a secure lander first waits for the world's tick writers before it starts a fresh
+/// participant (a 10-lander secure swarm is ready in about 8 s on 2 cores); doubled each time.
 const SECURE_RETRY: Duration = Duration::from_secs(20);
 
 /// A participant on `domain` and the hosted landers' nodes and endpoints.
@@ -168,6 +168,9 @@ async fn run(
     enclave: Option<&std::path::Path>,
 ) -> anyhow::Result<()> {
     let domain = hopswarm_ros::domain_id(args.domain)?;
+    let started = std::time::Instant::now();
+    let limit = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
+    let mut retry = SECURE_RETRY;
     let (ctx, endpoints) = loop {
         let (ctx, endpoints) = connect(domain, enclave, ids)?;
         if enclave.is_none() {
@@ -176,21 +179,30 @@ async fn run(
         // Secure mode: RustDDS 0.15.1's authentication handshake can stall for good between
         // two participants (each side ignores the other's message as "not related to the
         // message that we have sent"). Until the world's tick writers are discovered (which
-        // needs a completed handshake), start a fresh participant every SECURE_RETRY.
+        // needs a completed handshake), start a fresh participant after SECURE_RETRY, then
+        // twice as long each time, for as long as an open lander waits for its first tick.
         let t0 = std::time::Instant::now();
         let seen =
             |eps: &[Endpoints]| ids.iter().zip(eps).all(|(&id, ep)| ep.node.publisher_count(&names::tick(id)) > 0);
-        while !seen(&endpoints) && t0.elapsed() < SECURE_RETRY {
+        while !seen(&endpoints) && t0.elapsed() < retry && started.elapsed() < limit {
             tokio::time::sleep(Duration::from_millis(100)).await;
         }
         if seen(&endpoints) {
             break (ctx, endpoints);
         }
+        let who = Enclave::for_landers(ids).expect("ids");
+        if started.elapsed() >= limit {
+            anyhow::bail!(
+                "{who}: no authenticated world within {} s on domain {domain} (is it running, enrolled in the same \
+                 keystore?)",
+                limit.as_secs()
+            );
+        }
         eprintln!(
-            "lander_node: {}: no authenticated world after {} s; starting a fresh DDS participant",
-            Enclave::for_landers(ids).expect("ids"),
-            SECURE_RETRY.as_secs()
+            "lander_node: {who}: no authenticated world after {} s; starting a fresh DDS participant",
+            retry.as_secs()
         );
+        retry *= 2;
         drop(endpoints);
         drop(ctx);
     };

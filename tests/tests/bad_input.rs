@@ -160,6 +160,8 @@ fn bad_keystore_commands_exit_2_with_one_line() {
     refused(&["enrol", ks, "--lander", "1"], "not a keystore");
     refused(&["init", ks, "--days", "0"], "--days 0 is out of range (allowed: 1..=36500)");
     refused(&["init", ks, "--start", "2026-02-30"], "--start \"2026-02-30\": expected a date YYYY-MM-DD");
+    refused(&["init", ks, "--start", "+262140-01-01"], "(years 1970..=9899)");
+    refused(&["init", ks, "--landers", "60000"], "--landers 60000 is out of range (allowed: 0..=999)");
     assert!(keys(&["init", ks]).status.success());
     refused(&["init", ks], "already a keystore");
     refused(&["enrol", ks, "--landers", "5-2"], "expected a range A-B of lander ids");

@@ -122,7 +122,7 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
         .arg(root().join("tests/python/cyclone_peer.py"))
         .arg(domain.to_string())
         .arg(&peer_json)
-        .args(["--timeout", "25"])
+        .args(["--timeout", "50"])
         .stdout(Stdio::null())
         .stderr(std::fs::File::create(tmp.path().join("peer.log")).unwrap())
         .spawn()
@@ -135,18 +135,18 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
     wait_for_world_log(&run, "stepping", Duration::from_secs(120));
     let logs = tmp.path();
     let mut intruders = [
-        ("unenrolled ros2-client", intruder(domain, None, 10, &logs.join("open.log"))),
-        ("lander 3's identity", intruder(domain, Some(&enclave(&ks, "lander_003")), 10, &logs.join("l3.log"))),
-        ("forged permissions", intruder(domain, Some(&forged), 10, &logs.join("forged.log"))),
+        ("unenrolled ros2-client", intruder(domain, None, 15, &logs.join("open.log"))),
+        ("lander 3's identity", intruder(domain, Some(&enclave(&ks, "lander_003")), 15, &logs.join("l3.log"))),
+        ("forged permissions", intruder(domain, Some(&forged), 15, &logs.join("forged.log"))),
         (
             "foreign identity CA",
-            intruder(domain, Some(&enclave(&foreign, "lander_005")), 10, &logs.join("foreign.log")),
+            intruder(domain, Some(&enclave(&foreign, "lander_005")), 15, &logs.join("foreign.log")),
         ),
-        ("expired enrolment", intruder(domain, Some(&enclave(&stale, "lander_005")), 10, &logs.join("stale.log"))),
+        ("expired enrolment", intruder(domain, Some(&enclave(&stale, "lander_005")), 15, &logs.join("stale.log"))),
     ];
     // an enrolled observer may read lander 5's ticks (and publishes nothing)
     let mut observer =
-        node_as_lander_5(domain, Some(&enclave(&ks, "observer_lab")), 6, &logs.join("observer.log"), &["--listen"]);
+        node_as_lander_5(domain, Some(&enclave(&ks, "observer_lab")), 120, &logs.join("observer.log"), &["--listen"]);
     let status = wait_with_limit(&mut launcher, Duration::from_secs(300));
     let launcher_log = std::fs::read_to_string(tmp.path().join("launcher.log")).unwrap();
     assert!(status.success(), "{launcher_log}");
@@ -160,7 +160,8 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
             // lander 3's own DDS refuses it lander 5's topics
             "lander 3's identity" => {
                 assert_eq!(st.code(), Some(3), "{what}: {log}");
-                assert!(log.contains("refused"), "{what}: {log}");
+                assert!(log.contains("refused: cannot") && log.contains("/lander_005/action"), "{what}: {log}");
+                assert!(log.contains("not allowed by security"), "{what}: {log}");
             }
             // its own permissions are out of date: no participant at all
             "expired enrolment" => {
@@ -175,12 +176,13 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
             }
         }
     }
+    // it stops at the world's shutdown tick
     let st = wait_with_limit(&mut observer, Duration::from_secs(30));
     let log = log_of("observer.log");
     assert!(st.success(), "observer: {log}");
     let heard: u64 = log.split("heard ").nth(1).and_then(|r| r.split(' ').next()).and_then(|n| n.parse().ok()).unwrap();
     assert!(heard > 0 && log.contains("sent 0 actions"), "the observer heard ticks: {log}");
-    assert!(log.contains("discovered 1 writer(s) of /lander_005/tick"), "{log}");
+    assert!(heard >= 500, "the observer heard much of the run: {log}");
     let st = wait_with_limit(&mut peer, Duration::from_secs(60));
     let peer_log = std::fs::read_to_string(tmp.path().join("peer.log")).unwrap();
     let p: serde_json::Value = serde_json::from_slice(&std::fs::read(&peer_json).unwrap()).unwrap();
@@ -195,7 +197,9 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
             "the Cyclone peer discovered swarm endpoints: {kind} {seen:?}\n{peer_log}"
         );
     }
-    assert!(matches!(st.code(), Some(1) | Some(3)), "the Cyclone peer received samples: {peer_log}");
+    // it was listening while the swarm stepped: it saw the open intruder, who came then
+    assert!(p["dds_topics"].get("rt/lander_005/action").is_some(), "the Cyclone peer missed the intruder: {p}");
+    assert_eq!(st.code(), Some(3), "the Cyclone peer received no sample: {peer_log}");
     assert_eq!(p["clock_ns"], serde_json::json!([]), "{p}");
     assert_eq!(p["odom"], serde_json::json!([]), "{p}");
 
@@ -215,14 +219,24 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
         assert!(world_log.contains(said), "{said:?} not in the world's log:\n{world_log}");
     }
     assert_eq!(world_log.matches("DDS Security refused a participant:").count() as u64, refused, "{world_log}");
-    // no private key in the logs or the recording
-    let secret = std::fs::read_to_string(enclave(&ks, "world").join("key.pem")).unwrap();
-    let body: String = secret.lines().filter(|l| !l.starts_with("-----")).collect();
+    // no private key (the CAs', any node's) in the logs or the recording
+    let mut secrets = vec![ks.join("private/identity_ca.key.pem"), ks.join("private/permissions_ca.key.pem")];
+    for e in std::fs::read_dir(ks.join("enclaves/hopswarm")).unwrap() {
+        secrets.push(e.unwrap().path().join("key.pem"));
+    }
     let rec = std::fs::read(run.join("run.mcap")).unwrap();
-    assert!(!rec.windows(body.len().min(40)).any(|w| w == &body.as_bytes()[..body.len().min(40)]));
+    let mut logs_text = Vec::new();
     for f in std::fs::read_dir(run.join("logs")).unwrap() {
-        let text = std::fs::read_to_string(f.unwrap().path()).unwrap();
-        assert!(!text.contains(&body[..40]));
+        logs_text.extend(std::fs::read(f.unwrap().path()).unwrap());
+    }
+    logs_text.extend(launcher_log.as_bytes());
+    for key in &secrets {
+        let pem = std::fs::read_to_string(key).unwrap();
+        let body: String = pem.lines().filter(|l| !l.starts_with("-----")).collect();
+        let needle = &body.as_bytes()[..32];
+        for (what, hay) in [("recording", &rec), ("logs", &logs_text)] {
+            assert!(!hay.windows(needle.len()).any(|w| w == needle), "{} in the {what}", key.display());
+        }
     }
 
     // the same scenario in open mode records the same bytes
@@ -251,7 +265,10 @@ fn a_node_that_is_not_enrolled_is_refused_with_the_command_that_enrols_it() {
     );
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("lander_002 is not enrolled (run hopswarm keys enrol"), "{err}");
+    assert!(
+        err.contains("lander_002 is not enrolled (identity_ca.cert.pem is missing; run hopswarm keys enrol"),
+        "{err}"
+    );
     assert!(err.contains("--lander 2)"), "{err}");
     // and so does a node started by hand
     let out = Command::new(bin("lander_node"))
@@ -261,6 +278,16 @@ fn a_node_that_is_not_enrolled_is_refused_with_the_command_that_enrols_it() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("lander_002 is not enrolled") && err.contains("--lander 2`"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    // an enrolment out of its validity is bad input too
+    keys(&["enrol", ks.to_str().unwrap(), "--lander", "1", "--start", "2020-01-01", "--days", "30"]);
+    let out = Command::new(bin("lander_node"))
+        .args(["--scenario", scenario.to_str().unwrap(), "--id", "1", "--keystore", ks.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("the enrolment of lander_001 is valid from 2020-01-01") && err.contains("not now"), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
 }
 

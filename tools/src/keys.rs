@@ -111,6 +111,9 @@ fn write(path: &Path, data: &[u8], secret: bool) -> anyhow::Result<()> {
     let mut opts = std::fs::OpenOptions::new();
     opts.write(true).create(true).truncate(true).mode(if secret { 0o600 } else { 0o644 });
     let mut f = opts.open(path).with_context(|| format!("cannot write {}", path.display()))?;
+    // the mode applies only to a new file: set it on a replaced one too, before writing
+    f.set_permissions(std::fs::Permissions::from_mode(if secret { 0o600 } else { 0o644 }))
+        .with_context(|| format!("cannot set the mode of {}", path.display()))?;
     f.write_all(data).with_context(|| format!("cannot write {}", path.display()))
 }
 
@@ -124,10 +127,16 @@ fn read_key(path: &Path) -> anyhow::Result<PKey<Private>> {
     PKey::private_key_from_pem(&pem).with_context(|| format!("{}: not a PEM private key", path.display()))
 }
 
+/// Create `path` with `mode`; an existing directory keeps its mode, unless it is a private one
+/// (`mode` 0700), which is made private.
 fn mkdir(path: &Path, mode: u32) -> anyhow::Result<()> {
+    let existed = path.is_dir();
     std::fs::create_dir_all(path).with_context(|| format!("cannot create {}", path.display()))?;
-    std::fs::set_permissions(path, std::fs::Permissions::from_mode(mode))
-        .with_context(|| format!("cannot set the mode of {}", path.display()))
+    if !existed || mode == 0o700 {
+        std::fs::set_permissions(path, std::fs::Permissions::from_mode(mode))
+            .with_context(|| format!("cannot set the mode of {}", path.display()))?;
+    }
+    Ok(())
 }
 
 /// Create the keystore `dir` (refusing one that already has CAs) and enrol `enclaves`.
@@ -227,11 +236,16 @@ pub fn parse_range(spec: &str) -> Result<std::ops::RangeInclusive<LanderId>, Str
     Ok(a..=b)
 }
 
-/// Parse `--start YYYY-MM-DD` (midnight UTC).
+/// Parse `--start YYYY-MM-DD` (midnight UTC, years 1970..=9899 so that the end of any
+/// allowed `--days` is a valid X.509 and XSD date).
 pub fn parse_start(spec: &str) -> Result<DateTime<Utc>, String> {
-    chrono::NaiveDate::parse_from_str(spec, "%Y-%m-%d")
-        .map(|d| d.and_hms_opt(0, 0, 0).expect("midnight").and_utc())
-        .map_err(|_| format!("--start {spec:?}: expected a date YYYY-MM-DD"))
+    use chrono::Datelike as _;
+    let bad = || format!("--start {spec:?}: expected a date YYYY-MM-DD (years 1970..=9899)");
+    let d = chrono::NaiveDate::parse_from_str(spec, "%Y-%m-%d").map_err(|_| bad())?;
+    if !(1970..=9899).contains(&d.year()) {
+        return Err(bad());
+    }
+    Ok(d.and_hms_opt(0, 0, 0).expect("midnight").and_utc())
 }
 
 #[cfg(test)]

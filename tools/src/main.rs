@@ -743,6 +743,9 @@ fn main() -> anyhow::Result<()> {
             }
         }
         Command::Keys(KeysCmd::Init { dir, landers, period }) => {
+            if landers > 999 {
+                bad_input(format!("--landers {landers} is out of range (allowed: 0..=999)"));
+            }
             let enclaves = keys::swarm_enclaves(landers);
             keys::init(&dir, period.get(), &enclaves).unwrap_or_else(|e| bad_input(format!("{e:#}")));
             out(&format!(

@@ -108,8 +108,9 @@ pub struct Validity {
 
 /// The signed-to-be governance document: no unauthenticated participant; discovery and
 /// liveliness encrypted; every topic read- and write-access controlled, and its submessages
-/// (DATA with its payload, HEARTBEAT, ACKNACK...) AES-GCM encrypted per receiver
-/// (`metadata_protection_kind` ENCRYPT).
+/// (DATA with its payload, HEARTBEAT, ACKNACK...) AES-GCM encrypted with a MAC per receiver
+/// (`metadata_protection_kind` ENCRYPT_WITH_ORIGIN_AUTHENTICATION: a reader holds the
+/// writer's key, but cannot forge the writer's samples to another reader).
 ///
 /// `data_protection_kind` (a second, end-to-end encryption of the payload alone) is NONE:
 /// RustDDS 0.15.1 cannot decode an encrypted payload whose length is not a multiple of 4 (it
@@ -138,7 +139,7 @@ pub fn governance_xml() -> String {
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>ENCRYPT_WITH_ORIGIN_AUTHENTICATION</metadata_protection_kind>
           <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
@@ -244,6 +245,31 @@ impl Keystore {
                     self.root.display(),
                     enclave.enrol_args()
                 );
+            }
+        }
+        // An enrolment out of its validity cannot start a participant (RustDDS refuses its own
+        // permissions); say so here, as bad input, rather than as a DDS failure.
+        let perms = dir.join("permissions.xml");
+        if let Ok(xml) = std::fs::read_to_string(&perms) {
+            let field = |tag: &str| {
+                let open = format!("<{tag}>");
+                let start = xml.find(&open)? + open.len();
+                let end = start + xml[start..].find(&format!("</{tag}>"))?;
+                chrono::DateTime::parse_from_rfc3339(xml[start..end].trim()).ok()
+            };
+            if let (Some(nb), Some(na)) = (field("not_before"), field("not_after")) {
+                let now = chrono::Utc::now();
+                if now < nb || now > na {
+                    anyhow::bail!(
+                        "keystore {}: the enrolment of {} is valid from {} to {}, not now (run `hopswarm keys enrol {} {}`)",
+                        self.root.display(),
+                        enclave,
+                        nb.to_rfc3339(),
+                        na.to_rfc3339(),
+                        self.root.display(),
+                        enclave.enrol_args()
+                    );
+                }
             }
         }
         Ok(dir)
@@ -375,7 +401,7 @@ mod tests {
         let g = governance_xml();
         assert!(g.contains("<allow_unauthenticated_participants>false</allow_unauthenticated_participants>"));
         assert!(g.contains("<discovery_protection_kind>ENCRYPT</discovery_protection_kind>"));
-        assert!(g.contains("<metadata_protection_kind>ENCRYPT</metadata_protection_kind>"));
+        assert!(g.contains("<metadata_protection_kind>ENCRYPT_WITH_ORIGIN_AUTHENTICATION</metadata_protection_kind>"));
         assert!(g.contains("<enable_write_access_control>true</enable_write_access_control>"));
         assert!(g.contains("<min>0</min><max>232</max>"));
     }

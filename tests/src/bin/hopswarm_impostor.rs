@@ -43,8 +43,7 @@ fn main() -> anyhow::Result<()> {
             eprintln!("hopswarm_impostor: refused: {e:#}");
             std::process::exit(3);
         };
-        let ticks = hopswarm_ros::subscription::<LanderTick>(&mut node, &names::tick(id), qos::LOCKSTEP)
-            .unwrap_or_else(|e| refused(e));
+        // the publisher first: claiming lander K is publishing its actions
         let actions = if listen {
             None
         } else {
@@ -53,6 +52,8 @@ fn main() -> anyhow::Result<()> {
                     .unwrap_or_else(|e| refused(e)),
             )
         };
+        let ticks = hopswarm_ros::subscription::<LanderTick>(&mut node, &names::tick(id), qos::LOCKSTEP)
+            .unwrap_or_else(|e| refused(e));
         let mut stream = Box::pin(ticks.async_stream());
         let (mut heard, mut sent) = (0u64, 0u64);
         let deadline = tokio::time::sleep(std::time::Duration::from_secs_f64(for_s.unwrap_or(1e9)));
