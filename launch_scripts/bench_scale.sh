@@ -10,23 +10,9 @@
 # usage: launch_scripts/bench_scale.sh [--steps K] [--repeats R] [--domain ID] [--out FILE.md]
 # Needs a quiet machine: close other work.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-steps=1000 repeats=3 domain=${ROS_DOMAIN_ID:-61} out=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --steps) steps="$2"; shift 2 ;;
-    --repeats) repeats="$2"; shift 2 ;;
-    --domain) domain="$2"; shift 2 ;;
-    --out) out="$2"; shift 2 ;;
-    *) echo "bench_scale.sh: unknown option $1" >&2; exit 2 ;;
-  esac
-done
-(cd "$root" && cargo build --release --quiet --bins)
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-scenario="$root/scenarios/coverage.toml"
-
-median() { python3 -c "import statistics,sys; print(statistics.median(float(x) for x in sys.argv[1:]))" "$@"; }
+bench_name=bench_scale.sh bench_domain=61
+# shellcheck source=launch_scripts/bench_common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh" "$@"
 
 # one run: prints "ready_s steps_per_s lost" (or "- - failed" if the run failed)
 run() {
