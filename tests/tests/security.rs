@@ -296,6 +296,14 @@ fn a_node_that_is_not_enrolled_is_refused_with_the_command_that_enrols_it() {
 fn capture(domain: u16, dir: &Path, run: impl FnOnce()) -> Vec<u8> {
     let base = 7400 + 250 * u32::from(domain);
     let pcap = dir.join(format!("d{domain}.pcap"));
+    /// Stops tcpdump also when an assertion fails on the way.
+    struct Capture(Child);
+    impl Drop for Capture {
+        fn drop(&mut self) {
+            let _ = Command::new("kill").arg("-INT").arg(self.0.id().to_string()).status();
+            let _ = self.0.wait();
+        }
+    }
     let mut tcpdump = Command::new("tcpdump")
         .args(["-i", "any", "-U", "-s", "0", "-w"])
         .arg(&pcap)
@@ -304,8 +312,10 @@ fn capture(domain: u16, dir: &Path, run: impl FnOnce()) -> Vec<u8> {
         .stderr(Stdio::piped())
         .spawn()
         .expect("tcpdump (tests/run.sh installs it)");
+    let err = tcpdump.stderr.take().unwrap();
+    let tcpdump = Capture(tcpdump);
     // tcpdump says "listening on ..." once it captures
-    let mut err = std::io::BufReader::new(tcpdump.stderr.take().unwrap());
+    let mut err = std::io::BufReader::new(err);
     let mut said = String::new();
     while !said.contains("listening") {
         let mut line = String::new();
@@ -314,8 +324,7 @@ fn capture(domain: u16, dir: &Path, run: impl FnOnce()) -> Vec<u8> {
     }
     run();
     std::thread::sleep(Duration::from_millis(500));
-    let _ = Command::new("kill").arg("-INT").arg(tcpdump.id().to_string()).status();
-    tcpdump.wait().unwrap();
+    drop(tcpdump);
     std::fs::read(&pcap).unwrap()
 }
 
