@@ -140,9 +140,8 @@ pub async fn shutdown_signal() {
 }
 
 /// Log to stderr with `HOPSWARM_LOG` (an `EnvFilter` spec), default [`DEFAULT_LOG_FILTER`]
-/// ([`SECURE_LOG_FILTER`] with `--keystore`);
-/// and, whatever the filter, pick DDS Security's refusals out of RustDDS's log
-/// ([`security::refusals`]), each said once.
+/// ([`SECURE_LOG_FILTER`] with `--keystore`); with `--keystore`, whatever the filter, pick DDS
+/// Security's refusals out of RustDDS's log ([`security::refusals`]), each said once.
 pub fn init_logging() {
     use tracing_subscriber::layer::SubscriberExt as _;
     use tracing_subscriber::util::SubscriberInitExt as _;
@@ -154,11 +153,20 @@ pub fn init_logging() {
     let secure = std::env::args().any(|a| a == "--keystore" || a.starts_with("--keystore="));
     let default = if secure { SECURE_LOG_FILTER } else { DEFAULT_LOG_FILTER };
     let filter = tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG").unwrap_or_else(|_| default.into());
-    let refusals = tracing_subscriber::filter::Targets::new()
-        .with_target("rustdds::discovery::secure_discovery", tracing::Level::INFO);
+    // Only a secure node has refusals to count. The layer lowers the `log` crate's global
+    // level to info, so that every RustDDS info! record is built and filtered; an open node
+    // keeps warn (RustDDS's threads log on their hot paths, and slowing them made a RustDDS
+    // start-up deadlock, its discovery thread blocked on a full channel while holding the
+    // discovery database, more likely).
+    let refusals = secure.then(|| {
+        security::RefusalLog { program: Box::leak(program.into_boxed_str()) }.with_filter(
+            tracing_subscriber::filter::Targets::new()
+                .with_target("rustdds::discovery::secure_discovery", tracing::Level::INFO),
+        )
+    });
     tracing_subscriber::registry()
         .with(tracing_subscriber::fmt::layer().with_writer(std::io::stderr).with_filter(filter))
-        .with(security::RefusalLog { program: Box::leak(program.into_boxed_str()) }.with_filter(refusals))
+        .with(refusals)
         .init();
 }
 
