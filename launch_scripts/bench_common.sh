@@ -1,10 +1,10 @@
 # The shared start of bench.sh, bench_scale.sh and bench_secure.sh (sourced, with the script's
 # arguments): `bench_name` and `bench_domain` (the default ROS domain) are set by the caller.
-# Parses --steps K (default 1000), --repeats R (3), --domain ID ($ROS_DOMAIN_ID, else
+# Parses --steps K (default $bench_steps, else 1000), --repeats R (3), --domain ID ($ROS_DOMAIN_ID, else
 # bench_domain), --out FILE.md; builds the binaries; sets root, bin, tmp (removed on exit),
 # scenario (coverage) and median().
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-steps=1000 repeats=3 domain=${ROS_DOMAIN_ID:-$bench_domain} out=""
+steps=${bench_steps:-1000} repeats=3 domain=${ROS_DOMAIN_ID:-$bench_domain} out=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps="$2"; shift 2 ;;

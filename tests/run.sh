@@ -10,10 +10,11 @@ step() { echo "== $*" >&2; }
 step "python test peers (.venv)"
 tests/python/setup_venv.sh
 # The multi-host tests (tests/tests/multihost.rs) make network namespaces (root, iproute2) and
-# drop packets with nftables; the security tests capture packets with tcpdump and forge a
+# drop packets with nftables, or link them through VDE switches and wirefilters (vde2) to add
+# delay where the kernel has no netem; the security tests capture packets with tcpdump and forge a
 # permissions document with openssl: install what is missing, if we may.
 missing=()
-for tool in nft:nftables tcpdump:tcpdump openssl:openssl; do
+for tool in nft:nftables wirefilter:vde2 tcpdump:tcpdump openssl:openssl; do
   command -v "${tool%%:*}" >/dev/null 2>&1 || missing+=("${tool#*:}")
 done
 if [ ${#missing[@]} -gt 0 ] && [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null 2>&1; then

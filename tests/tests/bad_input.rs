@@ -91,6 +91,10 @@ fn a_lander_id_the_scenario_lacks_exits_2() {
         (vec!["up", "0"], "N = 0 must be 1..=200"),
         (vec!["link", "1", "sideways"], "link state sideways must be up or down"),
         (vec!["loss", "1", "150"], "loss 150 must be a whole percentage 0..=100"),
+        (vec!["delay", "1", "5ms"], "delay 5ms must be MS or MS+JITTER in whole milliseconds"),
+        (vec!["delay", "1", "5+9"], "jitter 9 ms must not exceed the delay 5 ms"),
+        (vec!["delay", "1", "20000"], "delay 20000 ms must be 0..=10000"),
+        (vec!["down", "--emulated"], "--emulated goes with up"),
     ] {
         let out = Command::new(root().join("launch_scripts/testnet.sh")).args(&args).output().unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");
@@ -100,6 +104,34 @@ fn a_lander_id_the_scenario_lacks_exits_2() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
+}
+
+#[test]
+fn netfaults_without_faults_is_bad_input_and_without_a_world_names_what_never_started() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out =
+        Command::new(bin("hopswarm")).arg("netfaults").arg(root().join("scenarios/coverage.toml")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no [[faults.network]] to apply"));
+    // no world on the domain: after lockstep.idle_timeout_s the tool gives up, exit 1, and
+    // names the fault that never started (it never touched a link: no test network is needed)
+    let f = write(
+        tmp.path(),
+        "nf.toml",
+        "name = \"nf\"\n[lockstep]\nidle_timeout_s = 1\n\
+         [[faults.network]]\nkind = \"loss\"\nhost = 2\nstep = 0\npercent = 5\n",
+    );
+    let domain = domain_for("bad_input_netfaults").to_string();
+    let out = Command::new(bin("hopswarm"))
+        .arg("netfaults")
+        .arg(&f)
+        .args(["--net", "nonet", "--domain", &domain])
+        .env("HOPSWARM_LOG", "error")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("never started step 0: host 2 loses 5 % of what it receives"), "{err}");
 }
 
 #[test]

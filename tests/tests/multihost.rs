@@ -1,5 +1,6 @@
-//! The swarm across hosts (issue 8): test hosts are network namespaces joined by a bridge
-//! (`launch_scripts/testnet.sh`), each with its own address, multicast and port space, and each
+//! The swarm across hosts (issue 8): test hosts are network namespaces joined by a bridge, or by
+//! emulated links with loss and delay (`launch_scripts/testnet.sh`), each with its own address,
+//! multicast and port space, and each
 //! part of the swarm is started on its host with `swarm.sh --role`. Needs root (CI runs as
 //! root). The namespaces are removed when a test ends, pass or fail.
 
@@ -14,6 +15,15 @@ struct Net {
 
 impl Net {
     fn up(name: &str, hosts: usize, subnet: u8) -> Net {
+        Net::make(name, hosts, subnet, false)
+    }
+
+    /// Hosts on emulated links (VDE wirefilters), whose loss and delay `set` changes.
+    fn emulated(name: &str, hosts: usize, subnet: u8) -> Net {
+        Net::make(name, hosts, subnet, true)
+    }
+
+    fn make(name: &str, hosts: usize, subnet: u8, emulated: bool) -> Net {
         assert_eq!(
             String::from_utf8_lossy(&Command::new("id").arg("-u").output().unwrap().stdout).trim(),
             "0",
@@ -22,10 +32,20 @@ impl Net {
         let net = Net { name: name.to_string() };
         let out = Command::new(root().join("launch_scripts/testnet.sh"))
             .args(["up", &hosts.to_string(), "--name", name, "--subnet", &subnet.to_string()])
+            .args(emulated.then_some("--emulated"))
             .output()
             .unwrap();
         assert!(out.status.success(), "testnet.sh up: {}", String::from_utf8_lossy(&out.stderr));
         net
+    }
+
+    /// `testnet.sh WHAT I VALUE` (link, loss, delay) on host `i`; it must succeed.
+    fn set(&self, what: &str, i: usize, value: &str) {
+        let out = Command::new(root().join("launch_scripts/testnet.sh"))
+            .args([what, &i.to_string(), value, "--name", &self.name])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "testnet.sh {what} {i} {value}: {}", String::from_utf8_lossy(&out.stderr));
     }
 
     /// Start `swarm.sh SCENARIO ARGS` on host `i`, logging to `log`.
@@ -143,12 +163,34 @@ fn world_mothership_and_40_landers_on_five_hosts_record_the_single_host_bytes() 
 }
 
 #[test]
-fn a_lander_host_cut_off_for_10_s_is_lost_then_rejoins_and_the_run_completes() {
+fn a_lander_host_cut_off_for_10_s_by_the_fault_schedule_is_lost_then_rejoins_and_the_run_completes() {
     let tmp = tempfile::tempdir().unwrap();
-    let scenario = root().join("scenarios/coverage.toml");
+    // the scenario's fault schedule cuts host 3 (landers 6-11) off for 10 s at step 3000;
+    // `hopswarm netfaults` on the world's host applies it when /clock gets there
+    let text = std::fs::read_to_string(root().join("scenarios/coverage.toml")).unwrap();
+    assert!(text.contains("\nsteps = 200\n"));
+    let text = text.replace("\nsteps = 200\n", "\nsteps = 30000\n");
+    let scenario = tmp.path().join("s.toml");
+    std::fs::write(
+        &scenario,
+        format!("{text}\n[[faults.network]]\nkind = \"partition\"\nhost = 3\nstep = 3000\nseconds = 10\n"),
+    )
+    .unwrap();
     let net = Net::up("hsmhpart", 4, 12);
     let domain = domain_for("multihost_partition").to_string();
     let common = ["--landers", "12", "--steps", "30000", "--domain", &domain];
+    let faults = Command::new(root().join("launch_scripts/testnet.sh"))
+        .args(["exec", "0", "--name", "hsmhpart", "--"])
+        .arg(hopswarm_tests::bin("hopswarm"))
+        .arg("netfaults")
+        .arg(&scenario)
+        .args(common)
+        .args(["--net", "hsmhpart"])
+        .env("HOPSWARM_LOG", "error")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
     let mut parts = Parts::start(
         &net,
         &scenario,
@@ -162,23 +204,14 @@ fn a_lander_host_cut_off_for_10_s_is_lost_then_rejoins_and_the_run_completes() {
         ],
     );
     let run = |role: &str| tmp.path().join(role);
-    // cut host 3 (landers 6-11) off for 10 s, early in the run
     let world_log = run("world").join("logs/world.log");
-    let t0 = std::time::Instant::now();
-    while !std::fs::read_to_string(&world_log).unwrap_or_default().contains("step 3000/30000 ") {
-        assert!(t0.elapsed() < std::time::Duration::from_secs(180), "the run never reached step 3000");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    let link = |state: &str| {
-        let st = Command::new(root().join("launch_scripts/testnet.sh"))
-            .args(["link", "3", state, "--name", "hsmhpart"])
-            .status()
-            .unwrap();
-        assert!(st.success(), "testnet.sh link 3 {state}");
-    };
-    link("down");
-    std::thread::sleep(std::time::Duration::from_secs(10));
-    link("up");
+    let faults = faults.wait_with_output().unwrap();
+    let flog = String::from_utf8_lossy(&faults.stderr);
+    assert!(faults.status.success(), "hopswarm netfaults: {flog}");
+    let cut = flog.lines().find(|l| l.contains("host 3 cut off for 10 s")).unwrap_or_else(|| panic!("{flog}"));
+    let at: u64 = cut.split("step ").nth(1).and_then(|r| r.split(' ').next()).unwrap().parse().unwrap();
+    assert!((3000..3300).contains(&at), "cut at the world's step 3000, as soon as /clock said so: {cut}");
+    assert!(flog.contains("host 3 partition healed"), "{flog}");
     parts.wait();
     let s = summary(&run("world"));
     let wlog = std::fs::read_to_string(&world_log).unwrap();
@@ -207,7 +240,7 @@ fn a_lander_host_cut_off_for_10_s_is_lost_then_rejoins_and_the_run_completes() {
 }
 
 #[test]
-fn five_percent_loss_on_every_host_still_gives_the_single_host_bytes() {
+fn five_percent_loss_and_5_ms_delay_between_hosts_still_give_the_single_host_bytes() {
     let tmp = tempfile::tempdir().unwrap();
     // every message eventually arrives (reliable DDS repairs the losses); the step timeout is
     // long enough that no repair outlasts it, so the lockstep result cannot change
@@ -218,13 +251,12 @@ fn five_percent_loss_on_every_host_still_gives_the_single_host_bytes() {
     let out = launch(&scenario, domain_for("multihost_loss_single"), &single, &["--landers", "12", "--steps", "60"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 
-    let net = Net::up("hsmhloss", 4, 13);
+    // emulated links (this kernel has no netem): every packet a host sends waits 5 ms (4-6 ms,
+    // order kept), and each host loses 5 % of what it receives
+    let net = Net::emulated("hsmhloss", 4, 13);
     for host in 0..4 {
-        let st = Command::new(root().join("launch_scripts/testnet.sh"))
-            .args(["loss", &host.to_string(), "5", "--name", "hsmhloss"])
-            .status()
-            .unwrap();
-        assert!(st.success(), "testnet.sh loss {host} 5 (needs nft: tests/run.sh installs nftables)");
+        net.set("delay", host, "5+1");
+        net.set("loss", host, "5");
     }
     let domain = domain_for("multihost_loss").to_string();
     let common = ["--landers", "12", "--steps", "60", "--domain", &domain];
@@ -244,13 +276,17 @@ fn five_percent_loss_on_every_host_still_gives_the_single_host_bytes() {
     let run = |role: &str| parts.run(role);
     let s = summary(&run("world"));
     assert_eq!(s["unresponsive_answers"], 0, "{s}");
-    eprintln!("5 % loss: {} steps/s", s["steps_per_s"]);
+    eprintln!("5 % loss, 5 ms delay: {} steps/s", s["steps_per_s"]);
     assert_eq!(
         std::fs::read(single.join("run.mcap")).unwrap(),
         std::fs::read(run("world").join("run.mcap")).unwrap(),
-        "with 5 % loss the recording equals the single-host one, byte for byte"
+        "with 5 % loss and 5 ms delay the recording equals the single-host one, byte for byte"
     );
     drop(net);
+    assert!(
+        !Path::new("/run/hopswarm-testnet/hsmhloss").exists(),
+        "testnet.sh down removes the emulated links' switches and sockets"
+    );
 }
 
 #[test]

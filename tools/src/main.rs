@@ -30,6 +30,7 @@ mod evolve;
 mod gravity;
 mod info;
 mod keys;
+mod netfaults;
 mod nsga2;
 mod plot;
 mod plot_impact;
@@ -238,6 +239,22 @@ enum Command {
         /// Seeds, e.g. 1001-1010 or 1,2,3.
         #[arg(long, default_value = "1001-1010")]
         seeds: String,
+    },
+    /// Apply a scenario's [[faults.network]] to test hosts (launch_scripts/testnet.sh) as the
+    /// world's /clock reaches their steps. Run it on the world's host, beside the run.
+    Netfaults {
+        file: PathBuf,
+        #[command(flatten)]
+        overrides: OverrideArgs,
+        /// The test network (testnet.sh --name).
+        #[arg(long, default_value = "hsnet")]
+        net: String,
+        /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
+        #[arg(long)]
+        domain: Option<u16>,
+        /// testnet.sh (default: $HOPSWARM_TESTNET, else this workspace's launch_scripts/testnet.sh).
+        #[arg(long)]
+        testnet: Option<PathBuf>,
     },
     /// Run a scenario with the in-process twin (same cores as the distributed run).
     Sim {
@@ -940,6 +957,28 @@ fn main() -> anyhow::Result<()> {
             let table = with_threads(search.threads, || evolve::compare(&base, &human, &named, &seeds, &cfg, &terrain))
                 .unwrap_or_else(|e| bad_input(format!("{e:#}")));
             out(&table);
+        }
+        Command::Netfaults { file, overrides, net, domain, testnet } => {
+            let s = load(&file, &overrides);
+            if s.faults.network.is_empty() {
+                bad_input(format!("{}: no [[faults.network]] to apply", file.display()));
+            }
+            let domain = hopswarm_ros::domain_id(domain).unwrap_or_else(|e| bad_input(format!("{e:#}")));
+            let testnet = netfaults::find_testnet(testnet)
+                .unwrap_or_else(|| bad_input("no testnet.sh: give --testnet PATH or set HOPSWARM_TESTNET"));
+            let o = netfaults::Options { testnet, net, domain };
+            match netfaults::run(&s, &o) {
+                Ok(r) => out(&format!(
+                    "netfaults: {} fault(s) applied with {} link change(s); the world was at step {}\n",
+                    s.faults.network.len(),
+                    r.changes,
+                    r.last_step
+                )),
+                Err(e) => {
+                    eprintln!("hopswarm netfaults: {e:#}");
+                    std::process::exit(1);
+                }
+            }
         }
         Command::Sim { file, overrides, metrics_csv, repeat } => {
             let s = load(&file, &overrides);

@@ -669,6 +669,60 @@ pub struct Faults {
     /// or by the lander itself (`kill`), identically in the twin and the distributed run.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub events: Vec<FaultEvent>,
+    /// Faults of the network between hosts (`[[faults.network]]`), for a swarm spread over test
+    /// hosts: `hopswarm netfaults` applies them to `launch_scripts/testnet.sh` hosts when the
+    /// world's `/clock` reaches their step. They act on the DDS traffic between processes, not on
+    /// the simulated radio, so the in-process twin and the outcome of a run whose messages all
+    /// arrive within `lockstep.timeout_ms` do not depend on them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub network: Vec<NetworkFault>,
+}
+
+/// One fault of a test host's network link, from `step` on, for `seconds` of wall-clock time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NetworkFault {
+    pub kind: NetworkFaultKind,
+    /// The test host whose link fails (`testnet.sh` host number, 0..=199).
+    pub host: u8,
+    /// The world's step at which it starts.
+    pub step: u64,
+    /// How long it lasts, s of wall-clock time (a network fault is not in simulated time: the
+    /// lockstep slows down while it lasts); 0 (the default) for the rest of the run.
+    #[serde(default)]
+    pub seconds: f64,
+    /// `loss` only: the share of the packets the host receives that are dropped, 1..=100 %.
+    #[serde(default)]
+    pub percent: u8,
+    /// `delay` only: how long each packet the host sends waits, 1..=10000 ms.
+    #[serde(default)]
+    pub ms: u32,
+    /// `delay` only: the wait is uniform in `ms` +- `jitter_ms` (0..=`ms`), order kept.
+    #[serde(default)]
+    pub jitter_ms: u32,
+}
+
+/// What fails on a host's link.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NetworkFaultKind {
+    /// The link is down: the host is cut off (a partition).
+    Partition,
+    /// Random loss of the packets the host receives.
+    Loss,
+    /// Added delay (and jitter) of the packets the host sends; needs emulated links
+    /// (`testnet.sh up N --emulated`) on kernels without netem.
+    Delay,
+}
+
+impl NetworkFaultKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NetworkFaultKind::Partition => "partition",
+            NetworkFaultKind::Loss => "loss",
+            NetworkFaultKind::Delay => "delay",
+        }
+    }
 }
 
 /// One lander's fault from `step` on.

@@ -190,6 +190,32 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
             return Err(c.err(&key("steps"), e.steps, "0 (a killed lander does not come back)"));
         }
     }
+    for (k, e) in s.faults.network.iter().enumerate() {
+        let key = |f: &str| format!("faults.network[{k}].{f}");
+        c.i(&key("host"), e.host.into(), 0, 199)?;
+        if e.step >= s.steps {
+            return Err(c.err(&key("step"), e.step, &format!("0..{} (before the last step)", s.steps)));
+        }
+        c.f(&key("seconds"), e.seconds, 0.0, 86_400.0, true)?;
+        let kind = e.kind.as_str();
+        let only = |f: &str, v: u64, of: &str| {
+            if v != 0 && kind != of {
+                return Err(c.err(&key(f), v, &format!("0 (only kind = \"{of}\" has {f})")));
+            }
+            Ok(())
+        };
+        only("percent", e.percent.into(), "loss")?;
+        only("ms", e.ms.into(), "delay")?;
+        only("jitter_ms", e.jitter_ms.into(), "delay")?;
+        match e.kind {
+            crate::NetworkFaultKind::Partition => {}
+            crate::NetworkFaultKind::Loss => c.i(&key("percent"), e.percent.into(), 1, 100)?,
+            crate::NetworkFaultKind::Delay => {
+                c.i(&key("ms"), e.ms.into(), 1, 10_000)?;
+                c.i(&key("jitter_ms"), e.jitter_ms.into(), 0, e.ms.into())?;
+            }
+        }
+    }
     let ms = &s.mothership;
     c.f("mothership.station_range_m", ms.station_range_m, 0.0, 1e9, false)?;
     c.f("mothership.inclination_deg", ms.inclination_deg, -180.0, 180.0, true)?;
