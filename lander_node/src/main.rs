@@ -138,10 +138,6 @@ struct Hooks {
     rejoin: bool,
 }
 
-/// How long a secure lander first waits for the world's tick writers before it starts a fresh
-/// participant (a 10-lander secure swarm is ready in about 8 s on 2 cores); doubled each time.
-const SECURE_RETRY: Duration = Duration::from_secs(20);
-
 /// A participant on `domain` and the hosted landers' nodes and endpoints.
 fn connect(
     domain: u16,
@@ -168,44 +164,20 @@ async fn run(
     enclave: Option<&std::path::Path>,
 ) -> anyhow::Result<()> {
     let domain = hopswarm_ros::domain_id(args.domain)?;
-    let started = std::time::Instant::now();
     let limit = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
-    let mut retry = SECURE_RETRY;
-    let (ctx, endpoints) = loop {
-        let (ctx, endpoints) = connect(domain, enclave, ids)?;
-        if enclave.is_none() {
-            break (ctx, endpoints);
-        }
-        // Secure mode: RustDDS 0.15.1's authentication handshake can stall for good between
-        // two participants (each side ignores the other's message as "not related to the
-        // message that we have sent"). Until the world's tick writers are discovered (which
-        // needs a completed handshake), start a fresh participant after SECURE_RETRY, then
-        // twice as long each time, for as long as an open lander waits for its first tick.
-        let t0 = std::time::Instant::now();
-        let seen =
-            |eps: &[Endpoints]| ids.iter().zip(eps).all(|(&id, ep)| ep.node.publisher_count(&names::tick(id)) > 0);
-        while !seen(&endpoints) && t0.elapsed() < retry && started.elapsed() < limit {
-            tokio::time::sleep(Duration::from_millis(100)).await;
-        }
-        if seen(&endpoints) {
-            break (ctx, endpoints);
-        }
-        let who = Enclave::for_landers(ids).expect("ids");
-        if started.elapsed() >= limit {
-            anyhow::bail!(
-                "{who}: no authenticated world within {} s on domain {domain} (is it running, enrolled in the same \
-                 keystore?)",
-                limit.as_secs()
-            );
-        }
-        eprintln!(
-            "lander_node: {who}: no authenticated world after {} s; starting a fresh DDS participant",
-            retry.as_secs()
-        );
-        retry *= 2;
-        drop(endpoints);
-        drop(ctx);
+    let who = format!("{} on domain {domain}", Enclave::for_landers(ids).expect("ids"));
+    let seen = |(_, eps): &(_, Vec<Endpoints>)| {
+        ids.iter().zip(eps).all(|(&id, ep)| ep.node.publisher_count(&names::tick(id)) > 0)
     };
+    let (ctx, endpoints) = hopswarm_ros::connect_follower(
+        "lander_node",
+        &who,
+        enclave.is_some(),
+        limit,
+        || connect(domain, enclave, ids),
+        seen,
+    )
+    .await?;
     if ids.len() > 1 {
         eprintln!(
             "lander_node: hosting {} landers ({}..={}) on one participant",

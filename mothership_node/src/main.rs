@@ -47,10 +47,6 @@ fn main() {
     }
 }
 
-/// How long the secure mothership first waits for the world's tick writer before it starts a
-/// fresh participant; doubled each time.
-const SECURE_RETRY: Duration = Duration::from_secs(20);
-
 async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<PathBuf>) -> anyhow::Result<()> {
     let domain = hopswarm_ros::domain_id(args.domain)?;
     let connect = || -> anyhow::Result<_> {
@@ -60,36 +56,16 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
         let actions = hopswarm_ros::publisher::<MothershipAction>(&mut node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
         Ok((ctx, node, ticks, actions))
     };
-    let started = std::time::Instant::now();
     let limit = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
-    let mut retry = SECURE_RETRY;
-    let (_ctx, _node, ticks, actions) = loop {
-        let parts = connect()?;
-        if enclave.is_none() {
-            break parts;
-        }
-        // Secure mode: a stalled DDS Security handshake with the world (RustDDS 0.15.1) is
-        // left behind with the participant; see lander_node's SECURE_RETRY.
-        let t0 = std::time::Instant::now();
-        while parts.1.publisher_count(names::MOTHERSHIP_TICK) == 0 && t0.elapsed() < retry && started.elapsed() < limit
-        {
-            tokio::time::sleep(Duration::from_millis(100)).await;
-        }
-        if parts.1.publisher_count(names::MOTHERSHIP_TICK) > 0 {
-            break parts;
-        }
-        if started.elapsed() >= limit {
-            anyhow::bail!(
-                "no authenticated world within {} s on domain {domain} (is it running, enrolled in the same keystore?)",
-                limit.as_secs()
-            );
-        }
-        eprintln!(
-            "mothership_node: no authenticated world after {} s; starting a fresh DDS participant",
-            retry.as_secs()
-        );
-        retry *= 2;
-    };
+    let (_ctx, _node, ticks, actions) = hopswarm_ros::connect_follower(
+        "mothership_node",
+        &format!("the mothership on domain {domain}"),
+        enclave.is_some(),
+        limit,
+        connect,
+        |parts| parts.1.publisher_count(names::MOTHERSHIP_TICK) > 0,
+    )
+    .await?;
     // No spinner: it would add ros2-client's own /clock reader; the node needs no graph events.
 
     let (lead, observe) = hopswarm_world::observation_steps(&scenario);

@@ -201,3 +201,52 @@ where
         _ = stop => Next::Signal,
     }
 }
+
+/// How long a secure follower first waits for the world's tick writers before it starts a fresh
+/// participant (a 10-lander secure swarm is ready in about 8 s on 2 cores); doubled each time.
+pub const SECURE_RETRY: std::time::Duration = std::time::Duration::from_secs(20);
+
+/// A follower's (lander, mothership) participant and endpoints from `connect`, once.
+///
+/// Secure mode (`secure`): RustDDS 0.15.1's authentication handshake can stall for good
+/// between two participants (each side ignores the other's message as "not related to the
+/// message that we have sent"). Until `seen` says the world's tick writers are discovered
+/// (which needs a completed handshake), a fresh participant is started after
+/// [`SECURE_RETRY`], then twice as long each time, for `limit` in all (as long as an open
+/// follower waits for its first tick); then an error naming `who`. `program` prefixes the
+/// notice of each new participant.
+pub async fn connect_follower<T>(
+    program: &str,
+    who: &str,
+    secure: bool,
+    limit: std::time::Duration,
+    mut connect: impl FnMut() -> anyhow::Result<T>,
+    seen: impl Fn(&T) -> bool,
+) -> anyhow::Result<T> {
+    let started = std::time::Instant::now();
+    let mut retry = SECURE_RETRY;
+    loop {
+        let parts = connect()?;
+        if !secure {
+            return Ok(parts);
+        }
+        let t0 = std::time::Instant::now();
+        while !seen(&parts) && t0.elapsed() < retry && started.elapsed() < limit {
+            tokio::time::sleep(std::time::Duration::from_millis(100)).await;
+        }
+        if seen(&parts) {
+            return Ok(parts);
+        }
+        if started.elapsed() >= limit {
+            anyhow::bail!(
+                "{who}: no authenticated world within {} s (is it running, enrolled in the same keystore?)",
+                limit.as_secs()
+            );
+        }
+        eprintln!(
+            "{program}: {who}: no authenticated world after {} s; starting a fresh DDS participant",
+            retry.as_secs()
+        );
+        retry *= 2;
+    }
+}
