@@ -14,7 +14,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh"
 net=hsbench
 testnet() { "$root/launch_scripts/testnet.sh" "$@"; }
 trap 'testnet down --name $net; rm -rf "$tmp"' EXIT
-rate() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps_per_s'])" "$1"; }
+rate() { python3 -c "import json,sys; print(round(json.load(open(sys.argv[1]))['steps_per_s'], 1))" "$1"; }
 ratio() { python3 -c "import sys; print(f'{float(sys.argv[1])/float(sys.argv[2]):.2f}')" "$1" "$2"; }
 ms_per_step() { python3 -c "import sys; print(f'{1000/float(sys.argv[1]):.1f}')" "$1"; }
 

@@ -20,7 +20,8 @@
 #        launch_scripts/testnet.sh delay I MS[+JITTER] [--name NAME]   (emulated only: every packet
 #                                  host I sends waits MS ms, or uniformly MS-JITTER..MS+JITTER;
 #                                  order is kept; 0 ends it)
-#        launch_scripts/testnet.sh list [--name NAME]
+#        launch_scripts/testnet.sh list [--name NAME]          (each host: address, link up or
+#                                  down, and on emulated links its delay and loss)
 #
 #   --name NAME   prefix of every namespace and link (default hsnet; at most 8 characters, so
 #                 interface names stay within Linux's 15): namespaces NAME-0 .. NAME-(N-1),
@@ -36,7 +37,7 @@
 # Exit codes: 0 done, 1 failed, 2 bad use.
 set -euo pipefail
 
-usage() { sed -n '2,35p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}" >&2; exit 2; }
 die() { echo "testnet.sh: $*" >&2; exit 1; }
 bad() { echo "testnet.sh: $*" >&2; exit 2; }
 
@@ -93,7 +94,7 @@ fi
 command -v ip >/dev/null || die "needs iproute2 (ip)"
 
 state_dir="/run/hopswarm-testnet/$name"
-namespaces() { ip netns list | awk '{print $1}' | grep -E "^$name-[0-9]+$" || true; }
+namespaces() { ip netns list | awk '{print $1}' | grep -E "^$name-[0-9]+$" | sort -t- -k2 -n || true; }
 have_host() { ip netns list | awk '{print $1}' | grep -qx "$name-$host" || die "no host $name-$host (testnet.sh up first)"; }
 is_emulated() { [ -e "$state_dir/emulated" ]; }
 
@@ -117,8 +118,19 @@ down() {
   done
   ip link del "$name-br" 2>/dev/null || true
   if [ -d "$state_dir" ]; then
+    local pids=() pid alive _
     for pidfile in "$state_dir"/*.pid; do
-      [ -e "$pidfile" ] && kill -KILL "$(cat "$pidfile")" 2>/dev/null || true
+      [ -e "$pidfile" ] && pids+=("$(cat "$pidfile")")
+    done
+    [ ${#pids[@]} -eq 0 ] || kill -KILL "${pids[@]}" 2>/dev/null || true
+    # gone, not just signalled (a zombie's command line is empty), for at most 5 s
+    for _ in $(seq 1 50); do
+      alive=0
+      for pid in "${pids[@]}"; do
+        [ -n "$(tr -d '\000' < "/proc/$pid/cmdline" 2>/dev/null)" ] && alive=1
+      done
+      [ "$alive" -eq 0 ] && break
+      sleep 0.1
     done
     rm -rf "$state_dir"
   fi
@@ -230,7 +242,16 @@ NFT
     ;;
   list)
     for ns in $(namespaces); do
-      echo "$ns $(ip -n "$ns" -4 -o addr show dev eth0 | awk '{print $4}')"
+      line="$ns $(ip -n "$ns" -4 -o addr show dev eth0 | awk '{print $4}')"
+      line+=" $(ip -n "$ns" -o link show dev eth0 | grep -q 'state DOWN' && echo down || echo up)"
+      if is_emulated; then
+        # what the host's wirefilter does: delay of what it sends, loss of what it receives
+        host="${ns##*-}"
+        info="$(unixcmd -f /etc/vde2/vdecmd -s "$state_dir/wf$host.mgmt" showinfo 2>/dev/null | tr -d '\000' || true)"
+        d=$(awk '$1 == "Delay" {print $3}' <<<"$info") l=$(awk '$1 == "Loss" {print $5}' <<<"$info")
+        line+=" delay ${d%U} ms, loss ${l%+0U} %"
+      fi
+      echo "$line"
     done
     ;;
 esac

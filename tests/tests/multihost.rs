@@ -244,22 +244,38 @@ fn five_percent_loss_and_5_ms_delay_between_hosts_still_give_the_single_host_byt
     let tmp = tempfile::tempdir().unwrap();
     // every message eventually arrives (reliable DDS repairs the losses); the step timeout is
     // long enough that no repair outlasts it, so the lockstep result cannot change
+    // Emulated links (this kernel has no netem). The loss comes from the test: each host
+    // loses 5 % of what it receives. The delay comes from the scenario's fault schedule, from
+    // step 0 for the rest of the run: every packet a host sends waits 5 ms (4-6 ms, order kept).
+    // The single-host run of the same scenario has no test network: its faults are not applied.
     let text = std::fs::read_to_string(root().join("scenarios/coverage.toml")).unwrap();
+    let delays: String = (0..4)
+        .map(|h| format!("[[faults.network]]\nkind = \"delay\"\nhost = {h}\nstep = 0\nms = 5\njitter_ms = 1\n"))
+        .collect();
     let scenario = tmp.path().join("s.toml");
-    std::fs::write(&scenario, format!("{text}\n[lockstep]\ntimeout_ms = 20000\n")).unwrap();
+    std::fs::write(&scenario, format!("{text}\n[lockstep]\ntimeout_ms = 20000\n{delays}")).unwrap();
     let single = tmp.path().join("single");
     let out = launch(&scenario, domain_for("multihost_loss_single"), &single, &["--landers", "12", "--steps", "60"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 
-    // emulated links (this kernel has no netem): every packet a host sends waits 5 ms (4-6 ms,
-    // order kept), and each host loses 5 % of what it receives
     let net = Net::emulated("hsmhloss", 4, 13);
     for host in 0..4 {
-        net.set("delay", host, "5+1");
         net.set("loss", host, "5");
     }
     let domain = domain_for("multihost_loss").to_string();
     let common = ["--landers", "12", "--steps", "60", "--domain", &domain];
+    let faults = Command::new(root().join("launch_scripts/testnet.sh"))
+        .args(["exec", "0", "--name", "hsmhloss", "--"])
+        .arg(hopswarm_tests::bin("hopswarm"))
+        .arg("netfaults")
+        .arg(&scenario)
+        .args(common)
+        .args(["--net", "hsmhloss"])
+        .env("HOPSWARM_LOG", "error")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
     let mut parts = Parts::start(
         &net,
         &scenario,
@@ -272,14 +288,24 @@ fn five_percent_loss_and_5_ms_delay_between_hosts_still_give_the_single_host_byt
             (3, "landers-b", &["--role", "landers", "--ids", "6-11"]),
         ],
     );
+    let faults = faults.wait_with_output().unwrap();
+    let flog = String::from_utf8_lossy(&faults.stderr);
+    assert!(faults.status.success(), "hopswarm netfaults: {flog}");
+    let list =
+        Command::new(root().join("launch_scripts/testnet.sh")).args(["list", "--name", "hsmhloss"]).output().unwrap();
+    let list = String::from_utf8_lossy(&list.stdout);
+    for h in 0..4 {
+        assert!(flog.contains(&format!("host {h} sends 5+-1 ms late for the rest of the run")), "{flog}");
+        let line = list.lines().find(|l| l.starts_with(&format!("hsmhloss-{h} "))).unwrap_or_else(|| panic!("{list}"));
+        assert!(line.ends_with(" up delay 5+1 ms, loss 5 %"), "host {h}: {line}");
+    }
     parts.wait();
     let run = |role: &str| parts.run(role);
     let s = summary(&run("world"));
     assert_eq!(s["unresponsive_answers"], 0, "{s}");
     eprintln!("5 % loss, 5 ms delay: {} steps/s", s["steps_per_s"]);
-    assert_eq!(
-        std::fs::read(single.join("run.mcap")).unwrap(),
-        std::fs::read(run("world").join("run.mcap")).unwrap(),
+    assert!(
+        std::fs::read(single.join("run.mcap")).unwrap() == std::fs::read(run("world").join("run.mcap")).unwrap(),
         "with 5 % loss and 5 ms delay the recording equals the single-host one, byte for byte"
     );
     drop(net);
@@ -287,6 +313,8 @@ fn five_percent_loss_and_5_ms_delay_between_hosts_still_give_the_single_host_byt
         !Path::new("/run/hopswarm-testnet/hsmhloss").exists(),
         "testnet.sh down removes the emulated links' switches and sockets"
     );
+    let left = Command::new("pgrep").args(["-f", "/run/hopswarm-testnet/hsmhloss/"]).output().unwrap();
+    assert!(left.stdout.is_empty(), "VDE processes left: {}", String::from_utf8_lossy(&left.stdout));
 }
 
 #[test]
