@@ -48,6 +48,23 @@ impl Net {
         assert!(out.status.success(), "testnet.sh {what} {i} {value}: {}", String::from_utf8_lossy(&out.stderr));
     }
 
+    /// Start `hopswarm netfaults SCENARIO ARGS` for this network on host 0 (the world's),
+    /// its output captured.
+    fn netfaults(&self, scenario: &Path, args: &[&str]) -> Child {
+        Command::new(root().join("launch_scripts/testnet.sh"))
+            .args(["exec", "0", "--name", &self.name, "--"])
+            .arg(hopswarm_tests::bin("hopswarm"))
+            .arg("netfaults")
+            .arg(scenario)
+            .args(args)
+            .args(["--net", &self.name])
+            .env("HOPSWARM_LOG", "error")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    }
+
     /// Start `swarm.sh SCENARIO ARGS` on host `i`, logging to `log`.
     fn swarm(&self, i: usize, scenario: &Path, args: &[&str], log: &Path) -> Child {
         Command::new(root().join("launch_scripts/testnet.sh"))
@@ -179,18 +196,7 @@ fn a_lander_host_cut_off_for_10_s_by_the_fault_schedule_is_lost_then_rejoins_and
     let net = Net::up("hsmhpart", 4, 12);
     let domain = domain_for("multihost_partition").to_string();
     let common = ["--landers", "12", "--steps", "30000", "--domain", &domain];
-    let faults = Command::new(root().join("launch_scripts/testnet.sh"))
-        .args(["exec", "0", "--name", "hsmhpart", "--"])
-        .arg(hopswarm_tests::bin("hopswarm"))
-        .arg("netfaults")
-        .arg(&scenario)
-        .args(common)
-        .args(["--net", "hsmhpart"])
-        .env("HOPSWARM_LOG", "error")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let faults = net.netfaults(&scenario, &common);
     let mut parts = Parts::start(
         &net,
         &scenario,
@@ -264,18 +270,7 @@ fn five_percent_loss_and_5_ms_delay_between_hosts_still_give_the_single_host_byt
     }
     let domain = domain_for("multihost_loss").to_string();
     let common = ["--landers", "12", "--steps", "60", "--domain", &domain];
-    let faults = Command::new(root().join("launch_scripts/testnet.sh"))
-        .args(["exec", "0", "--name", "hsmhloss", "--"])
-        .arg(hopswarm_tests::bin("hopswarm"))
-        .arg("netfaults")
-        .arg(&scenario)
-        .args(common)
-        .args(["--net", "hsmhloss"])
-        .env("HOPSWARM_LOG", "error")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let faults = net.netfaults(&scenario, &common);
     let mut parts = Parts::start(
         &net,
         &scenario,
