@@ -11,7 +11,12 @@ use std::process::{Child, Command, Stdio};
 /// A test network of `hosts` namespaces; removed on drop (also when the test panics).
 struct Net {
     name: String,
+    /// One test network at a time in this test binary: each is a whole swarm over four or five
+    /// hosts on the machine's 2 cores, and two at once starved answers past the step timeout.
+    _turn: std::sync::MutexGuard<'static, ()>,
 }
+
+static ONE_NET: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 impl Net {
     fn up(name: &str, hosts: usize, subnet: u8) -> Net {
@@ -29,7 +34,8 @@ impl Net {
             "0",
             "the multi-host tests need root (network namespaces); CI runs as root"
         );
-        let net = Net { name: name.to_string() };
+        let turn = ONE_NET.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let net = Net { name: name.to_string(), _turn: turn };
         let out = Command::new(root().join("launch_scripts/testnet.sh"))
             .args(["up", &hosts.to_string(), "--name", name, "--subnet", &subnet.to_string()])
             .args(emulated.then_some("--emulated"))
@@ -80,16 +86,17 @@ impl Net {
             .spawn()
             .unwrap()
     }
+}
 
-    fn namespaces(&self) -> Vec<String> {
-        let out = Command::new("ip").args(["netns", "list"]).output().unwrap();
-        String::from_utf8_lossy(&out.stdout)
-            .lines()
-            .filter_map(|l| l.split_whitespace().next())
-            .filter(|ns| ns.starts_with(&format!("{}-", self.name)))
-            .map(str::to_string)
-            .collect()
-    }
+/// The namespaces of test network `name`.
+fn namespaces_of(name: &str) -> Vec<String> {
+    let out = Command::new("ip").args(["netns", "list"]).output().unwrap();
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|ns| ns.starts_with(&format!("{}-", name)))
+        .map(str::to_string)
+        .collect()
 }
 
 impl Drop for Net {
@@ -140,7 +147,11 @@ impl Parts {
 #[test]
 fn world_mothership_and_40_landers_on_five_hosts_record_the_single_host_bytes() {
     let tmp = tempfile::tempdir().unwrap();
-    let scenario = root().join("scenarios/coverage.toml");
+    // the coverage scenario with a step timeout no late answer outlasts on a loaded machine
+    // (the bytes are equal where every answer arrives in time)
+    let text = std::fs::read_to_string(root().join("scenarios/coverage.toml")).unwrap();
+    let scenario = tmp.path().join("s.toml");
+    std::fs::write(&scenario, format!("{text}\n[lockstep]\ntimeout_ms = 20000\n")).unwrap();
     // the single-host run of the same seed
     let single = tmp.path().join("single");
     let out = launch(&scenario, domain_for("multihost_single"), &single, &["--landers", "40"]);
@@ -176,7 +187,7 @@ fn world_mothership_and_40_landers_on_five_hosts_record_the_single_host_bytes() 
     assert!(part("landers-b").join("logs/lander_020.log").exists());
     assert!(!part("landers-b").join("logs/lander_000.log").exists());
     drop(net);
-    assert!(Net { name: "hsmh5".into() }.namespaces().is_empty(), "namespaces left behind");
+    assert!(namespaces_of("hsmh5").is_empty(), "namespaces left behind");
 }
 
 #[test]
