@@ -8,15 +8,18 @@ use hopswarm_tests::{cache_dir, domain_for, launch, root, summary};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
+/// One test of this binary at a time, baseline runs included: each runs whole swarms on the
+/// machine's 2 cores. Two networks at once starved answers past the step timeout, and so did a
+/// 40-lander single-host baseline run beside the loss test's swarm (a CI run saw it).
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    static TURN: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    TURN.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
 /// A test network of `hosts` namespaces; removed on drop (also when the test panics).
 struct Net {
     name: String,
-    /// One test network at a time in this test binary: each is a whole swarm over four or five
-    /// hosts on the machine's 2 cores, and two at once starved answers past the step timeout.
-    _turn: std::sync::MutexGuard<'static, ()>,
 }
-
-static ONE_NET: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 impl Net {
     fn up(name: &str, hosts: usize, subnet: u8) -> Net {
@@ -34,8 +37,7 @@ impl Net {
             "0",
             "the multi-host tests need root (network namespaces); CI runs as root"
         );
-        let turn = ONE_NET.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        let net = Net { name: name.to_string(), _turn: turn };
+        let net = Net { name: name.to_string() };
         let out = Command::new(root().join("launch_scripts/testnet.sh"))
             .args(["up", &hosts.to_string(), "--name", name, "--subnet", &subnet.to_string()])
             .args(emulated.then_some("--emulated"))
@@ -146,6 +148,7 @@ impl Parts {
 
 #[test]
 fn world_mothership_and_40_landers_on_five_hosts_record_the_single_host_bytes() {
+    let _turn = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     // the coverage scenario with a step timeout no late answer outlasts on a loaded machine
     // (the bytes are equal where every answer arrives in time)
@@ -192,6 +195,7 @@ fn world_mothership_and_40_landers_on_five_hosts_record_the_single_host_bytes() 
 
 #[test]
 fn a_lander_host_cut_off_for_10_s_by_the_fault_schedule_is_lost_then_rejoins_and_the_run_completes() {
+    let _turn = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     // the scenario's fault schedule cuts host 3 (landers 6-11) off for 10 s at step 3000;
     // `hopswarm netfaults` on the world's host applies it when /clock gets there
@@ -258,6 +262,7 @@ fn a_lander_host_cut_off_for_10_s_by_the_fault_schedule_is_lost_then_rejoins_and
 
 #[test]
 fn five_percent_loss_and_5_ms_delay_between_hosts_still_give_the_single_host_bytes() {
+    let _turn = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     // every message eventually arrives (reliable DDS repairs the losses); the step timeout is
     // long enough that no repair outlasts it, so the lockstep result cannot change
@@ -325,6 +330,7 @@ fn five_percent_loss_and_5_ms_delay_between_hosts_still_give_the_single_host_byt
 
 #[test]
 fn a_160_lander_swarm_over_two_lander_hosts_runs_to_completion() {
+    let _turn = one_at_a_time();
     // More landers than one host's participant limit would allow one process each; each
     // lander host shares processes (the launcher's default beyond 64 landers per host).
     let tmp = tempfile::tempdir().unwrap();
