@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Benchmarks of issue 7 (scale), run as benchmarks, not tests: launch-to-step-0 time and steps/s
 # of the coverage scenario, distributed,
-#   - one process per lander for 10, 40, 65 and 100 landers (the baseline), and
+#   - one process per lander for 10, 40, 65 and 100 landers, with plain all-to-all DDS
+#     discovery (HOPSWARM_DISCOVERY=all, the baseline) and with the default scoped discovery
+#     (lander participants ignore each other), and 110 landers scoped;
 #   - shared processes (4 lander_node processes, one DDS participant each, one ROS 2 node per
 #     lander) for 40, 65, 100 and 127 landers,
-# each the median of REPEATS runs (one run for 100 one-each: its discovery takes minutes).
+# each the median of REPEATS runs (one run for 100 one-each all-to-all: its discovery takes
+# minutes).
 # "Ready" is the world's time from its start to step 0 (the launcher starts it first and every
 # lander process right after). A run that loses landers says how many.
 # usage: launch_scripts/bench_scale.sh [--steps K] [--repeats R] [--domain ID] [--out FILE.md]
@@ -14,10 +17,11 @@ bench_name=bench_scale.sh bench_domain=61
 # shellcheck source=launch_scripts/bench_common.sh
 source "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh" "$@"
 
-# one run: prints "ready_s steps_per_s lost" (or "- - failed" if the run failed)
+# one run of N landers, PER per process, with discovery DISC: prints "ready_s steps_per_s lost"
+# (or "- - failed" if the run failed)
 run() {
-  local n=$1 per=$2 dir="$tmp/run-$1-$2-$RANDOM"
-  if "$root/launch_scripts/swarm.sh" "$scenario" --landers "$n" --steps "$steps" --per-process "$per" \
+  local n=$1 per=$2 disc=$3 dir="$tmp/run-$1-$2-$RANDOM"
+  if HOPSWARM_DISCOVERY="$disc" "$root/launch_scripts/swarm.sh" "$scenario" --landers "$n" --steps "$steps" --per-process "$per" \
       --domain "$domain" --run-dir "$dir" --no-build --no-record >/dev/null 2>&1; then
     python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"{s['ready_s']:.2f} {s['steps_per_s']:.1f} {len(s['lost'])}\")" \
       "$dir/summary.json"
@@ -27,24 +31,29 @@ run() {
 }
 
 echo "bench_scale.sh: $(nproc) cores, $steps steps per run, $repeats repeats; this takes several minutes" >&2
-table="| landers | hosting | lander processes | ready (s) | steps/s | lost | target |\n|---|---|---|---|---|---|---|\n"
+table="| landers | hosting | discovery | lander processes | ready (s) | steps/s | lost | target |\n|---|---|---|---|---|---|---|---|\n"
 measure() {
-  local n=$1 per=$2 label=$3 reps=$4 target=$5 r=() s=() lost=0 failed=0
+  local n=$1 per=$2 label=$3 reps=$4 target=$5 disc=${6:-scoped} r=() s=() lost=0 failed=0
   for _ in $(seq 1 "$reps"); do
-    read -r a b c < <(run "$n" "$per")
+    read -r a b c < <(run "$n" "$per" "$disc")
     if [ "$c" = failed ]; then failed=$((failed + 1)); continue; fi
     r+=("$a"); s+=("$b"); lost=$((lost > c ? lost : c))
   done
   local procs=$(( (n + per - 1) / per ))
   if [ ${#r[@]} -eq 0 ]; then
-    table+="| $n | $label | $procs | failed ($failed of $reps) | - | - | $target |\n"
+    table+="| $n | $label | $disc | $procs | failed ($failed of $reps) | - | - | $target |\n"
   else
-    table+="| $n | $label | $procs | $(median "${r[@]}") | $(median "${s[@]}") | $lost | $target |\n"
+    table+="| $n | $label | $disc | $procs | $(median "${r[@]}") | $(median "${s[@]}") | $lost | $target |\n"
   fi
-  echo "bench_scale.sh: $n landers, $label: done" >&2
+  echo "bench_scale.sh: $n landers, $label, $disc discovery: done" >&2
 }
-for n in 10 40 65; do measure "$n" 1 "one process each" "$repeats" "-"; done
-measure 100 1 "one process each" 1 "ready <= 30 s, >= 100 steps/s"
+for n in 10 40 65; do
+  measure "$n" 1 "one process each" "$repeats" "-" all
+  measure "$n" 1 "one process each" "$repeats" "-" scoped
+done
+measure 100 1 "one process each" 1 "ready <= 30 s, >= 100 steps/s" all
+measure 100 1 "one process each" "$repeats" "ready <= 30 s, >= 100 steps/s" scoped
+measure 110 1 "one process each" "$repeats" "-" scoped
 for n in 40 65 100; do measure "$n" $(( (n + 3) / 4 )) "shared" "$repeats" "-"; done
 measure 127 32 "shared" "$repeats" ">= 100 steps/s"
 printf "%b" "$table"

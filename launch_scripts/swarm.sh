@@ -17,8 +17,8 @@
 #   --per-process K host K landers in each lander_node process (one DDS participant, one
 #                   ROS 2 node per lander). Default 1 up to 64 landers; beyond that the
 #                   landers are split over 4 processes: one host allows about 120 DDS
-#                   participants per domain, and on 2 cores 100 one-lander processes do not
-#                   finish discovery. The run's results do not depend on it.
+#                   participants per domain, and on 2 cores 100 one-lander processes step
+#                   at a third of the shared rate. The run's results do not depend on it.
 #   --role R        start only one part of the swarm on this host (default all): the world
 #                   (it records and waits for every lander wherever it runs), the
 #                   mothership, or landers (--ids A-B, default all); every part finds the

@@ -89,6 +89,7 @@ fn parse_ids(spec: &str, landers: u16) -> Result<Vec<LanderId>, String> {
 fn main() {
     hopswarm_ros::init_logging();
     let args = Args::parse();
+    hopswarm_ros::Discovery::from_env_or_exit("lander_node");
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "lander_node");
     let ids = match (&args.ids, args.id) {
         (Some(spec), _) => parse_ids(spec, scenario.landers),
@@ -144,7 +145,7 @@ fn connect(
     enclave: Option<&std::path::Path>,
     ids: &[LanderId],
 ) -> anyhow::Result<(ros2_client::Context, Vec<Endpoints>)> {
-    let ctx = hopswarm_ros::secure_context(domain, enclave)?;
+    let ctx = hopswarm_ros::secure_context(domain, enclave, hopswarm_ros::Role::Landers)?;
     let mut endpoints = Vec::with_capacity(ids.len());
     for &id in ids {
         let mut node = hopswarm_ros::node(&ctx, &names::lander_ns(id), "lander")?;
@@ -237,8 +238,20 @@ async fn fly(
     });
     let mut last_step: Option<u64> = None;
     let mut rejected = 0u64;
-    // joining a run in progress (--rejoin): how long we have asked, and when we give up
+    // Before the first tick: how long we have waited, and when we last asked to join. The
+    // request is reliable, so it is repeated only rarely, for the case where it was written
+    // just before the writer matched the world's reader (a volatile writer skips what it wrote
+    // before a match); repeating it often would load the world at the start of a large swarm.
     let mut asked = Duration::ZERO;
+    let mut last_join: Option<Duration> = None;
+    let join_every = Duration::from_secs(5);
+    // the world's tick writer and answer reader both discovered: a tick is taken, an answer
+    // reaches the world
+    let world_known = || node.publisher_count(&names::tick(id)) > 0 && node.subscription_count(&names::action(id)) > 0;
+    if world_known() {
+        ask_to_join(&actions, id).await;
+        last_join = Some(asked);
+    }
     let ask_every = Duration::from_millis(500);
     // Silence after the first tick: once it is longer than the world takes to count a lander
     // lost (a cut link, a stalled host), ask to rejoin, every half second, until ticked again
@@ -248,20 +261,25 @@ async fn fly(
         Duration::from_millis(lockstep.timeout_ms * u64::from(lockstep.lost_after_missed)) + Duration::from_secs(1);
     let mut silent = Duration::ZERO;
     let outcome = loop {
-        let joining = hooks.rejoin && last_step.is_none();
-        let wait = if joining || last_step.is_some() { ask_every } else { first_wait };
-        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, wait).await {
+        // Until the first tick, ask to join once the world's endpoints are discovered: the
+        // world starts when every lander has asked (a tick or an answer sent before that
+        // would wait for a repair, or be lost), and a lander started with --rejoin is taken back.
+        let joining = last_step.is_none();
+        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, ask_every).await {
             Next::Tick(m) => {
                 silent = Duration::ZERO;
                 m
             }
             Next::Signal => break Ok(()),
             Next::Idle(_) if joining && asked < first_wait => {
-                ask_to_join(&actions, id).await;
-                if asked.is_zero() {
+                asked += ask_every;
+                if last_join.is_none_or(|t| asked >= t + join_every) && world_known() {
+                    ask_to_join(&actions, id).await;
+                    last_join = Some(asked);
+                }
+                if asked == ask_every && hooks.rejoin {
                     eprintln!("lander_node: lander {id}: asking the world to rejoin the run");
                 }
-                asked += ask_every;
                 continue;
             }
             Next::Idle(_) if last_step.is_some() => {
@@ -363,7 +381,7 @@ async fn fly(
     outcome
 }
 
-/// Ask the world to take this lander back ([`JOIN_STEP`]).
+/// Ask the world to take this lander in, or back ([`JOIN_STEP`]).
 async fn ask_to_join(actions: &Publisher<LanderAction>, id: LanderId) {
     let join = LanderAction { step: JOIN_STEP, lander_id: id, ..LanderAction::default() };
     if let Err(e) = actions.async_publish(join).await {

@@ -9,6 +9,7 @@
 use clap::Parser;
 use hopswarm_mission::Mothership;
 use hopswarm_msgs::lander_msgs::{MothershipAction, MothershipTick};
+use hopswarm_proto::JOIN_STEP;
 use hopswarm_ros::security::Enclave;
 use hopswarm_ros::{convert, names, qos, Next};
 use std::path::PathBuf;
@@ -32,6 +33,7 @@ struct Args {
 fn main() {
     hopswarm_ros::init_logging();
     let args = Args::parse();
+    hopswarm_ros::Discovery::from_env_or_exit("mothership_node");
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "mothership_node");
     let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::Mothership) {
         Ok(dir) => dir,
@@ -50,14 +52,14 @@ fn main() {
 async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<PathBuf>) -> anyhow::Result<()> {
     let domain = hopswarm_ros::domain_id(args.domain)?;
     let connect = || -> anyhow::Result<_> {
-        let ctx = hopswarm_ros::secure_context(domain, enclave.as_deref())?;
+        let ctx = hopswarm_ros::secure_context(domain, enclave.as_deref(), hopswarm_ros::Role::Mothership)?;
         let mut node = hopswarm_ros::node(&ctx, names::MOTHERSHIP_NS, "mothership")?;
         let ticks = hopswarm_ros::subscription::<MothershipTick>(&mut node, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
         let actions = hopswarm_ros::publisher::<MothershipAction>(&mut node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
         Ok((ctx, node, ticks, actions))
     };
     let limit = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
-    let (_ctx, _node, ticks, actions) = hopswarm_ros::connect_follower(
+    let (_ctx, node, ticks, actions) = hopswarm_ros::connect_follower(
         "mothership_node",
         &format!("the mothership on domain {domain}"),
         enclave.is_some(),
@@ -82,21 +84,43 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
     let end_wait =
         Duration::from_millis(lockstep.timeout_ms * u64::from(lockstep.lost_after_missed)) + Duration::from_secs(1);
     let last = scenario.steps.saturating_sub(1);
+    // before the first tick: how long we have waited, and when we last asked to join (rarely
+    // repeated, as a lander does)
+    let (ask_every, join_every) = (Duration::from_millis(500), Duration::from_secs(5));
+    let (mut asked, mut last_join) = (Duration::ZERO, None::<Duration>);
+    let world_known =
+        || node.publisher_count(names::MOTHERSHIP_TICK) > 0 && node.subscription_count(names::MOTHERSHIP_ACTION) > 0;
+    if world_known() {
+        ask_to_join(&actions).await;
+        last_join = Some(asked);
+    }
     let outcome = loop {
         let wait = match last_step {
             Some(s) if s == last => end_wait.min(idle),
             Some(_) => idle,
             None => first_wait,
         };
+        // Until the first tick, ask to join once the world's endpoints are discovered: the
+        // world starts when the mothership has asked.
+        let wait = if last_step.is_none() { ask_every.min(wait) } else { wait };
         let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, wait).await {
             Next::Tick(m) => m,
             Next::Signal => break Ok(()),
+            Next::Idle(_) if last_step.is_none() && asked < first_wait => {
+                asked += ask_every;
+                if last_join.is_none_or(|t| asked >= t + join_every) && world_known() {
+                    ask_to_join(&actions).await;
+                    last_join = Some(asked);
+                }
+                continue;
+            }
             Next::Idle(_) if last_step == Some(last) => {
                 eprintln!("mothership_node: answered the run's last step; no shutdown tick came; done");
                 break Ok(());
             }
             Next::Idle(w) => {
-                break Err(anyhow::anyhow!("no tick from the world for {} s (last step {last_step:?})", w.as_secs()))
+                let w = if last_step.is_none() { first_wait } else { w };
+                break Err(anyhow::anyhow!("no tick from the world for {} s (last step {last_step:?})", w.as_secs()));
             }
             Next::Closed => break Err(anyhow::anyhow!("tick stream closed")),
             Next::Unreadable(e) => {
@@ -168,4 +192,12 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
     drop(stream);
     tokio::time::sleep(Duration::from_millis(50)).await;
     outcome
+}
+
+/// Ask the world to take the mothership in ([`JOIN_STEP`]).
+async fn ask_to_join(actions: &ros2_client::Publisher<MothershipAction>) {
+    let join = MothershipAction { step: JOIN_STEP, ..MothershipAction::default() };
+    if let Err(e) = actions.async_publish(join).await {
+        tracing::warn!("cannot ask to join: {e:?}");
+    }
 }

@@ -39,6 +39,24 @@ fn an_out_of_range_value_exits_2_with_key_value_and_range() {
 }
 
 #[test]
+fn an_unknown_discovery_mode_exits_2_naming_the_variable_and_the_modes() {
+    for program in ["world_node", "lander_node", "mothership_node"] {
+        let out = Command::new(bin(program))
+            .arg("--scenario")
+            .arg(root().join("scenarios/coverage.toml"))
+            .args(["--id", "0"].iter().take(if program == "lander_node" { 2 } else { 0 }))
+            .env("HOPSWARM_DISCOVERY", "hub")
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{program}");
+        assert_eq!(
+            String::from_utf8_lossy(&out.stderr).trim(),
+            format!("{program}: HOPSWARM_DISCOVERY = \"hub\" is not a discovery mode (allowed: scoped, all)")
+        );
+    }
+}
+
+#[test]
 fn a_lander_id_the_scenario_lacks_exits_2() {
     let out = Command::new(bin("lander_node"))
         .arg("--scenario")

@@ -53,3 +53,47 @@ fn the_genotypes_largest_swarm_of_127_landers_runs_to_completion_on_one_host() {
     assert_eq!(counts["/lander_126/action"], 150);
     assert_matches_twin(&dir);
 }
+
+/// Lander participants ignore each other (they share no topic: the world is the radio
+/// channel), which keeps discovery linear in the number of lander processes; the world, and
+/// with `HOPSWARM_DISCOVERY=all` every participant, still matches them all.
+#[test]
+fn lander_participants_ignore_each_other_unless_discovery_is_all() {
+    use hopswarm_ros::{participant, Discovery, Role};
+    use ros2_client::dds::rustdds::RTPSEntity;
+    let prefix = |c: &ros2_client::Context| c.domain_participant().guid().prefix;
+    // the participants whose writers `c` has discovered
+    let known = |c: &ros2_client::Context| {
+        let writers = c.domain_participant().discovered_writers();
+        writers.iter().map(|w| w.writer_proxy.remote_writer_guid.prefix).collect::<std::collections::BTreeSet<_>>()
+    };
+    let wait_for = |what: &str, ok: &dyn Fn() -> bool| {
+        let t0 = std::time::Instant::now();
+        while !ok() {
+            assert!(t0.elapsed() < std::time::Duration::from_secs(30), "not within 30 s: {what}");
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+    };
+    for (mode, test) in [(Discovery::Scoped, "scale_discovery_scoped"), (Discovery::All, "scale_discovery_all")] {
+        let domain = domain_for(test);
+        let world = participant(domain, None, Role::World, mode).unwrap();
+        let a = participant(domain, None, Role::Landers, mode).unwrap();
+        let b = participant(domain, None, Role::Landers, mode).unwrap();
+        let (pw, pa, pb) = (prefix(&world), prefix(&a), prefix(&b));
+        wait_for("the world and the landers know each other", &|| {
+            let w = known(&world);
+            w.contains(&pa) && w.contains(&pb) && known(&a).contains(&pw) && known(&b).contains(&pw)
+        });
+        match mode {
+            Discovery::Scoped => {
+                // the landers announced themselves to each other as they did to the world,
+                // which took them up; give them time to have matched each other too
+                std::thread::sleep(std::time::Duration::from_secs(3));
+                assert!(!known(&a).contains(&pb) && !known(&b).contains(&pa), "lander participants matched");
+            }
+            Discovery::All => {
+                wait_for("the landers know each other", &|| known(&a).contains(&pb) && known(&b).contains(&pa))
+            }
+        }
+    }
+}

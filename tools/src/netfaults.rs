@@ -98,7 +98,7 @@ pub fn run(s: &Scenario, o: &Options) -> anyhow::Result<Outcome> {
 fn drive(s: &Scenario, o: &Options, applied: &mut LinkStates, out: &mut Outcome) -> anyhow::Result<()> {
     let faults = &s.faults.network;
     let mut sched = NetworkSchedule::new(faults);
-    let ctx = hopswarm_ros::context(o.domain)?;
+    let ctx = hopswarm_ros::context(o.domain, hopswarm_ros::Role::Tool)?;
     let mut node = hopswarm_ros::node(&ctx, "/", "hopswarm_netfaults")?;
     let clock = hopswarm_ros::subscription::<Clock>(&mut node, hopswarm_ros::names::CLOCK, hopswarm_ros::qos::CLOCK)?;
     let dt_ns = s.dt_ns().max(1);

@@ -141,7 +141,7 @@ pub fn run(rec: &Recording, opts: &Options, stop: Arc<AtomicBool>) -> anyhow::Re
     }
     entries.sort_by_key(|e| e.log_time); // stable: file order within a time
 
-    let ctx = hopswarm_ros::context(opts.domain)?;
+    let ctx = hopswarm_ros::context(opts.domain, hopswarm_ros::Role::Tool)?;
     let mut node = hopswarm_ros::node(&ctx, "/", "hopswarm_replay")?;
     let mut pubs: Vec<Box<dyn Republish>> = Vec::with_capacity(channels.len());
     for (topic, ros_type, qos) in &channels {

@@ -88,7 +88,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
         None => None,
     });
 
-    let ctx = hopswarm_ros::secure_context(domain, enclave.as_deref())?;
+    let ctx = hopswarm_ros::secure_context(domain, enclave.as_deref(), hopswarm_ros::Role::World)?;
     let mut node = hopswarm_ros::node(&ctx, "/", "world")?;
     // Spin from the start: the spinner drains the participant's status events (the matches the
     // discovery wait counts), and RustDDS drops them once 2048 are queued, which a swarm of
@@ -146,60 +146,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
 
     rec.start();
 
-    // Discovery: every lander's tick reader and action writer, and the mothership's, matched.
-    let started = Instant::now();
-    let deadline = started + Duration::from_secs(scenario.lockstep.discovery_timeout_s);
-    let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
-    let mut last_reported = usize::MAX;
-    loop {
-        let missing: Vec<usize> = (0..n)
-            .filter(|&i| {
-                ticks[i].publisher.get_subscription_count(&node) == 0 || action_subs[i].get_publisher_count(&node) == 0
-            })
-            .collect();
-        let ms_ok = ms_tick.publisher.get_subscription_count(&node) > 0 && ms_sub.get_publisher_count(&node) > 0;
-        let found = n - missing.len();
-        if found != last_reported {
-            eprintln!("world_node: discovered {found}/{n} landers{}", if ms_ok { ", mothership" } else { "" });
-            last_reported = found;
-        }
-        if missing.is_empty() && ms_ok {
-            break;
-        }
-        if Instant::now() > deadline {
-            let list: Vec<String> = missing.iter().take(20).map(|i| i.to_string()).collect();
-            anyhow::bail!(
-                "only {found}/{n} landers{} appeared within lockstep.discovery_timeout_s = {} s on domain {domain}; missing: {}{}",
-                if ms_ok { " and the mothership" } else { " (and no mothership)" },
-                scenario.lockstep.discovery_timeout_s,
-                list.join(", "),
-                if missing.len() > 20 { ", ..." } else { "" }
-            );
-        }
-        tokio::select! {
-            _ = tokio::time::sleep(Duration::from_millis(100)) => {}
-            _ = &mut stop => return Ok(End::Signalled),
-        }
-    }
-    let discovery_s = started.elapsed().as_secs_f64();
-    let ready_s = launched.elapsed().as_secs_f64();
-    eprintln!(
-        "world_node: all {n} landers and the mothership matched in {discovery_s:.1} s ({ready_s:.1} s after the \
-         world started); stepping"
-    );
-    let scene = match scene {
-        Some((tf_static, mesh, marker)) => {
-            let t0 = world.time_ns();
-            if let Some(m) = views::tf_static(&world, t0) {
-                tf_static.send(&mut rec, t0, m)?;
-            }
-            mesh.send(&mut rec, t0, marker)?;
-            Some((tf_static, mesh))
-        }
-        None => None,
-    };
-
-    // Forward every answer into one queue; the first writer of a lander's action topic owns it.
+    // Forwarded from the start: each lander says it is ready with a JOIN_STEP answer.
+    // Every answer goes into one queue; the first writer of a lander's action topic owns it.
     let mut forwarders = Vec::new();
     for (i, sub) in action_subs.into_iter().enumerate() {
         let tx = tx.clone();
@@ -233,6 +181,79 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
 
     let mut counters = Counters::default();
     let mut owners: BTreeMap<LanderId, Gid> = BTreeMap::new();
+
+    // Discovery: every lander and the mothership matched both ways. The world's side is its
+    // tick writer's matched reader; the far side says so itself: a follower asks to join
+    // (a JOIN_STEP answer) once it has discovered the world's answer reader, and repeats it
+    // until ticked. The far side can learn the world's endpoints long after the world learnt
+    // its own (the world announces several endpoints per lander to every participant), and an
+    // answer written before that would be lost.
+    let started = Instant::now();
+    let deadline = started + Duration::from_secs(scenario.lockstep.discovery_timeout_s);
+    let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
+    let mut last_reported = (usize::MAX, false);
+    let mut ready = vec![false; n];
+    let mut ms_ready = false;
+    loop {
+        let missing: Vec<usize> =
+            (0..n).filter(|&i| !ready[i] || ticks[i].publisher.get_subscription_count(&node) == 0).collect();
+        let ms_ok = ms_ready && ms_tick.publisher.get_subscription_count(&node) > 0;
+        let found = n - missing.len();
+        if (found, ms_ok) != last_reported {
+            eprintln!("world_node: discovered {found}/{n} landers{}", if ms_ok { ", mothership" } else { "" });
+            last_reported = (found, ms_ok);
+        }
+        if missing.is_empty() && ms_ok {
+            break;
+        }
+        if Instant::now() > deadline {
+            let list: Vec<String> = missing.iter().take(20).map(|i| i.to_string()).collect();
+            anyhow::bail!(
+                "only {found}/{n} landers{} appeared within lockstep.discovery_timeout_s = {} s on domain {domain}; missing: {}{}",
+                if ms_ok { " and the mothership" } else { " (and no mothership)" },
+                scenario.lockstep.discovery_timeout_s,
+                list.join(", "),
+                if missing.len() > 20 { ", ..." } else { "" }
+            );
+        }
+        let msg = tokio::select! {
+            m = rx.recv() => m,
+            _ = tokio::time::sleep(Duration::from_millis(100)) => continue,
+            _ = &mut stop => return Ok(End::Signalled),
+        };
+        match msg {
+            None => anyhow::bail!("all subscriptions closed"),
+            Some(Inbound::Lander { id, msg, writer }) if msg.step == JOIN_STEP && msg.lander_id == id => {
+                // the first writer owns the topic; a second process's request is refused (it
+                // is named when it answers)
+                if *owners.entry(id).or_insert(writer) == writer {
+                    ready[usize::from(id)] = true;
+                } else {
+                    counters.rejected_impostor += 1;
+                }
+            }
+            Some(Inbound::Mothership { msg }) if msg.step == JOIN_STEP => ms_ready = true,
+            Some(_) => {} // nothing else is answered before the first tick
+        }
+    }
+    let discovery_s = started.elapsed().as_secs_f64();
+    let ready_s = launched.elapsed().as_secs_f64();
+    eprintln!(
+        "world_node: all {n} landers and the mothership matched in {discovery_s:.1} s ({ready_s:.1} s after the \
+         world started); stepping"
+    );
+    let scene = match scene {
+        Some((tf_static, mesh, marker)) => {
+            let t0 = world.time_ns();
+            if let Some(m) = views::tf_static(&world, t0) {
+                tf_static.send(&mut rec, t0, m)?;
+            }
+            mesh.send(&mut rec, t0, marker)?;
+            Some((tf_static, mesh))
+        }
+        None => None,
+    };
+
     let mut impostors_reported = std::collections::BTreeSet::new();
     let mut joins: BTreeMap<LanderId, Gid> = BTreeMap::new();
     let mut ms_missed = 0u32;
@@ -278,6 +299,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                     counters.rejected_malformed += 1;
                     tracing::warn!("lander {id}: unreadable action rejected");
                 }
+                // asked to join before its first tick (repeated until it came)
+                Inbound::Mothership { msg } if msg.step == JOIN_STEP => {}
                 Inbound::Mothership { msg } => match convert::ms_action_from_wire(&msg) {
                     Ok(a) if a.step == k => ms_answer = Some((a, msg)),
                     Ok(a) => tracing::debug!("mothership answer for step {} ignored at step {k}", a.step),

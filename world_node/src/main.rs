@@ -43,6 +43,7 @@ pub struct Args {
 fn main() {
     hopswarm_ros::init_logging();
     let args = Args::parse();
+    hopswarm_ros::Discovery::from_env_or_exit("world_node");
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "world_node");
     let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::World) {
         Ok(dir) => dir,

@@ -10,9 +10,7 @@ pub mod security;
 use anyhow::Context as _;
 use hopswarm_msgs::RosMessage;
 pub use qos::QosDesc;
-use ros2_client::{
-    Context, ContextOptions, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, Subscription,
-};
+use ros2_client::{Context, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, Subscription};
 
 /// The default `HOPSWARM_LOG` filter: warnings, without ros2-client's ROS_DISTRO notice and
 /// without its node module, which logs an error for every endpoint not matched yet each time
@@ -53,27 +51,119 @@ fn check_domain(d: u16) -> anyhow::Result<u16> {
     Ok(d)
 }
 
+/// What a participant is in the swarm. It is announced as the participant's entity name in
+/// its SPDP data (`PID_ENTITY_NAME`), and a lander participant ignores the other lander
+/// participants ([`Discovery::Scoped`]): they share no topic (each lander subscribes only to
+/// its own tick; the world is the radio channel), so matching them would only cost discovery
+/// traffic, which grows with the square of the number of participants (RustDDS matches every
+/// pair's builtin endpoints, and answers every new participant's announcement with its own).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    World,
+    Mothership,
+    /// A process running one or more landers.
+    Landers,
+    /// Recorder, replayer, fault injector and other tools.
+    Tool,
+}
+
+impl Role {
+    /// The entity name announced in SPDP.
+    pub fn entity_name(self) -> &'static str {
+        match self {
+            Role::World => "hopswarm_world",
+            Role::Mothership => "hopswarm_mothership",
+            Role::Landers => "hopswarm_landers",
+            Role::Tool => "hopswarm_tool",
+        }
+    }
+
+    /// The roles whose participants this one ignores under `discovery`.
+    pub fn ignores(self, discovery: Discovery) -> &'static [Role] {
+        match (self, discovery) {
+            (Role::Landers, Discovery::Scoped) => &[Role::Landers],
+            _ => &[],
+        }
+    }
+}
+
+/// Which participants discover each other: `HOPSWARM_DISCOVERY`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Discovery {
+    /// Lander participants ignore each other (the default).
+    Scoped,
+    /// Every participant matches every other, as plain DDS does.
+    All,
+}
+
+impl Discovery {
+    /// `HOPSWARM_DISCOVERY`: `scoped` (default) or `all`.
+    pub fn from_env() -> anyhow::Result<Discovery> {
+        match std::env::var("HOPSWARM_DISCOVERY") {
+            Err(_) => Ok(Discovery::Scoped),
+            Ok(v) => Discovery::parse(&v),
+        }
+    }
+
+    /// [`Discovery::from_env`], or the error on one line and exit code 2 (bad input), for a
+    /// node's start.
+    pub fn from_env_or_exit(program: &str) -> Discovery {
+        Discovery::from_env().unwrap_or_else(|e| {
+            eprintln!("{program}: {e}");
+            std::process::exit(2)
+        })
+    }
+
+    fn parse(v: &str) -> anyhow::Result<Discovery> {
+        match v.trim() {
+            "" | "scoped" => Ok(Discovery::Scoped),
+            "all" => Ok(Discovery::All),
+            _ => anyhow::bail!("HOPSWARM_DISCOVERY = {v:?} is not a discovery mode (allowed: scoped, all)"),
+        }
+    }
+}
+
 /// One DDS participant on `domain`.
-pub fn context(domain: u16) -> anyhow::Result<Context> {
-    secure_context(domain, None)
+pub fn context(domain: u16, role: Role) -> anyhow::Result<Context> {
+    secure_context(domain, None, role)
 }
 
 /// One DDS participant on `domain`; with `enclave` (an enrolled identity's directory, see
 /// [`security`]) it authenticates, checks access and encrypts with DDS Security.
-pub fn secure_context(domain: u16, enclave: Option<&std::path::Path>) -> anyhow::Result<Context> {
-    let mut opts = ContextOptions::new().domain_id(domain);
+/// The participant discovers as `HOPSWARM_DISCOVERY` says.
+pub fn secure_context(domain: u16, enclave: Option<&std::path::Path>, role: Role) -> anyhow::Result<Context> {
+    participant(domain, enclave, role, Discovery::from_env()?)
+}
+
+/// [`secure_context`] with the discovery mode given.
+pub fn participant(
+    domain: u16,
+    enclave: Option<&std::path::Path>,
+    role: Role,
+    discovery: Discovery,
+) -> anyhow::Result<Context> {
+    use ros2_client::dds::rustdds;
+    let mut builder = rustdds::DomainParticipantBuilder::new(domain).entity_name(role.entity_name());
+    for ignored in role.ignores(discovery) {
+        builder = builder.ignore_participants_named(ignored.entity_name());
+    }
     if let Some(dir) = enclave {
         // The keys `hopswarm keys` writes are not password-protected (RustDDS reads only those).
-        opts = opts.enable_security(dir, String::new());
+        builder = builder.builtin_security(rustdds::DomainParticipantSecurityConfigFiles::with_ros_default_names(
+            dir,
+            String::new(),
+        ));
     }
-    Context::with_options(opts).with_context(|| match enclave {
-        None => format!("cannot create a DDS participant on domain {domain} (too many on this host?)"),
-        Some(dir) => format!(
-            "cannot create a secure DDS participant on domain {domain} with {} (expired, foreign or \
-             damaged enrolment?)",
-            dir.display()
-        ),
-    })
+    builder.build().map_err(anyhow::Error::from).and_then(|dp| Ok(Context::from_domain_participant(dp)?)).with_context(
+        || match enclave {
+            None => format!("cannot create a DDS participant on domain {domain} (too many on this host?)"),
+            Some(dir) => format!(
+                "cannot create a secure DDS participant on domain {domain} with {} (expired, foreign or \
+                 damaged enrolment?)",
+                dir.display()
+            ),
+        },
+    )
 }
 
 /// A node with rosout and parameter services off (they multiply discovery traffic).
@@ -248,5 +338,27 @@ pub async fn connect_follower<T>(
             retry.as_secs()
         );
         retry *= 2;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_lander_participants_ignore_each_other_and_only_when_scoped() {
+        assert_eq!(Discovery::parse("").unwrap(), Discovery::Scoped);
+        assert_eq!(Discovery::parse("scoped").unwrap(), Discovery::Scoped);
+        assert_eq!(Discovery::parse("all").unwrap(), Discovery::All);
+        let e = Discovery::parse("hub").unwrap_err().to_string();
+        assert_eq!(e, "HOPSWARM_DISCOVERY = \"hub\" is not a discovery mode (allowed: scoped, all)");
+        assert_eq!(Role::Landers.ignores(Discovery::Scoped), &[Role::Landers]);
+        assert!(Role::Landers.ignores(Discovery::All).is_empty());
+        for role in [Role::World, Role::Mothership, Role::Tool] {
+            assert!(role.ignores(Discovery::Scoped).is_empty(), "{role:?}");
+        }
+        let names: std::collections::BTreeSet<_> =
+            [Role::World, Role::Mothership, Role::Landers, Role::Tool].map(Role::entity_name).into();
+        assert_eq!(names.len(), 4, "distinct entity names");
     }
 }

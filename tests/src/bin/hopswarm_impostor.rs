@@ -37,7 +37,11 @@ fn main() -> anyhow::Result<()> {
     let id = lander.ok_or_else(|| anyhow::anyhow!("hopswarm_impostor: --lander is required"))?;
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
     rt.block_on(async move {
-        let ctx = hopswarm_ros::secure_context(hopswarm_ros::domain_id(domain)?, enclave.as_deref())?;
+        let ctx = hopswarm_ros::secure_context(
+            hopswarm_ros::domain_id(domain)?,
+            enclave.as_deref(),
+            hopswarm_ros::Role::Landers,
+        )?;
         let mut node = hopswarm_ros::node(&ctx, &names::lander_ns(id), "impostor")?;
         let refused = |e: anyhow::Error| -> ! {
             eprintln!("hopswarm_impostor: refused: {e:#}");
