@@ -254,7 +254,9 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
         None => None,
     };
 
+    // a second process is named once for its answers and once for its requests to join
     let mut impostors_reported = std::collections::BTreeSet::new();
+    let mut join_refusals_reported = std::collections::BTreeSet::new();
     let mut joins: BTreeMap<LanderId, Gid> = BTreeMap::new();
     let mut ms_missed = 0u32;
     let mut rejoined: Vec<serde_json::Value> = Vec::new();
@@ -316,7 +318,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                             tracing::debug!("lander {id}: asks to rejoin but is still in the run");
                         } else {
                             counters.rejected_impostor += 1;
-                            if impostors_reported.insert(id) {
+                            if join_refusals_reported.insert(id) {
                                 eprintln!(
                                     "world_node: lander {id}: a second process asks to join as lander {id}, which \
                                      is running; refused"
@@ -438,6 +440,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                 Ok(()) => {
                     owners.insert(id, writer);
                     impostors_reported.remove(&id);
+                    join_refusals_reported.remove(&id);
                     counters.rejoined += 1;
                     rejoined.push(serde_json::json!({"id": id, "step": k + 1}));
                     eprintln!("world_node: lander {id} rejoined at step {} (a restarted process)", k + 1);
