@@ -238,21 +238,14 @@ async fn fly(
     });
     let mut last_step: Option<u64> = None;
     let mut rejected = 0u64;
-    // Before the first tick: how long we have waited, and when we last asked to join. The
-    // request is reliable, so it is repeated only rarely, for the case where it was written
-    // just before the writer matched the world's reader (a volatile writer skips what it wrote
-    // before a match); repeating it often would load the world at the start of a large swarm.
-    let mut asked = Duration::ZERO;
-    let mut last_join: Option<Duration> = None;
-    let join_every = Duration::from_secs(5);
-    // the world's tick writer and answer reader both discovered: a tick is taken, an answer
-    // reaches the world
+    // Before the first tick: when to ask to join. The world's tick writer and answer reader
+    // must both be discovered first: then a tick is taken and an answer reaches the world.
+    let mut join = hopswarm_ros::JoinSchedule::default();
     let world_known = || node.publisher_count(&names::tick(id)) > 0 && node.subscription_count(&names::action(id)) > 0;
-    if world_known() {
+    if join.due(world_known) {
         ask_to_join(&actions, id).await;
-        last_join = Some(asked);
     }
-    let ask_every = Duration::from_millis(500);
+    let ask_every = hopswarm_ros::JoinSchedule::POLL;
     // Silence after the first tick: once it is longer than the world takes to count a lander
     // lost (a cut link, a stalled host), ask to rejoin, every half second, until ticked again
     // or `idle` has passed.
@@ -271,13 +264,12 @@ async fn fly(
                 m
             }
             Next::Signal => break Ok(()),
-            Next::Idle(_) if joining && asked < first_wait => {
-                asked += ask_every;
-                if last_join.is_none_or(|t| asked >= t + join_every) && world_known() {
+            Next::Idle(_) if joining && join.waited() < first_wait => {
+                join.polled();
+                if join.due(world_known) {
                     ask_to_join(&actions, id).await;
-                    last_join = Some(asked);
                 }
-                if asked == ask_every && hooks.rejoin {
+                if join.waited() == ask_every && hooks.rejoin {
                     eprintln!("lander_node: lander {id}: asking the world to rejoin the run");
                 }
                 continue;

@@ -84,15 +84,12 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
     let end_wait =
         Duration::from_millis(lockstep.timeout_ms * u64::from(lockstep.lost_after_missed)) + Duration::from_secs(1);
     let last = scenario.steps.saturating_sub(1);
-    // before the first tick: how long we have waited, and when we last asked to join (rarely
-    // repeated, as a lander does)
-    let (ask_every, join_every) = (Duration::from_millis(500), Duration::from_secs(5));
-    let (mut asked, mut last_join) = (Duration::ZERO, None::<Duration>);
+    // before the first tick: when to ask to join, as a lander does
+    let mut join = hopswarm_ros::JoinSchedule::default();
     let world_known =
         || node.publisher_count(names::MOTHERSHIP_TICK) > 0 && node.subscription_count(names::MOTHERSHIP_ACTION) > 0;
-    if world_known() {
+    if join.due(world_known) {
         ask_to_join(&actions).await;
-        last_join = Some(asked);
     }
     let outcome = loop {
         let wait = match last_step {
@@ -102,15 +99,14 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
         };
         // Until the first tick, ask to join once the world's endpoints are discovered: the
         // world starts when the mothership has asked.
-        let wait = if last_step.is_none() { ask_every.min(wait) } else { wait };
+        let wait = if last_step.is_none() { hopswarm_ros::JoinSchedule::POLL.min(wait) } else { wait };
         let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, wait).await {
             Next::Tick(m) => m,
             Next::Signal => break Ok(()),
-            Next::Idle(_) if last_step.is_none() && asked < first_wait => {
-                asked += ask_every;
-                if last_join.is_none_or(|t| asked >= t + join_every) && world_known() {
+            Next::Idle(_) if last_step.is_none() && join.waited() < first_wait => {
+                join.polled();
+                if join.due(world_known) {
                     ask_to_join(&actions).await;
-                    last_join = Some(asked);
                 }
                 continue;
             }

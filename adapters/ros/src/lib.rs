@@ -341,6 +341,43 @@ pub async fn connect_follower<T>(
     }
 }
 
+/// When a follower asks the world to join before its first tick: as soon as the world's
+/// endpoints are discovered, then again every [`JoinSchedule::REPEAT`] until ticked. The
+/// request is reliable; it is repeated only for the case where it was written just before its
+/// writer matched the world's reader (a volatile writer skips what it wrote before a match).
+/// Repeating it often would load the world at the start of a large swarm.
+#[derive(Debug, Default)]
+pub struct JoinSchedule {
+    waited: std::time::Duration,
+    last: Option<std::time::Duration>,
+}
+
+impl JoinSchedule {
+    /// How long a follower waits for a tick before it looks again.
+    pub const POLL: std::time::Duration = std::time::Duration::from_millis(500);
+    /// How often an unanswered request is repeated.
+    pub const REPEAT: std::time::Duration = std::time::Duration::from_secs(5);
+
+    /// Is a request due now? `world_known` is asked only when one would be.
+    pub fn due(&mut self, world_known: impl FnOnce() -> bool) -> bool {
+        let due = self.last.is_none_or(|t| self.waited >= t + Self::REPEAT) && world_known();
+        if due {
+            self.last = Some(self.waited);
+        }
+        due
+    }
+
+    /// One [`JoinSchedule::POLL`] passed without a tick.
+    pub fn polled(&mut self) {
+        self.waited += Self::POLL;
+    }
+
+    /// How long the follower has waited for its first tick.
+    pub fn waited(&self) -> std::time::Duration {
+        self.waited
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -360,5 +397,27 @@ mod tests {
         let names: std::collections::BTreeSet<_> =
             [Role::World, Role::Mothership, Role::Landers, Role::Tool].map(Role::entity_name).into();
         assert_eq!(names.len(), 4, "distinct entity names");
+    }
+
+    #[test]
+    fn a_join_request_goes_out_once_the_world_is_known_then_every_5_s() {
+        let mut j = JoinSchedule::default();
+        assert!(!j.due(|| false), "not before the world is known");
+        let mut sent = Vec::new();
+        for poll in 1..=30 {
+            j.polled();
+            if j.due(|| poll >= 3) {
+                sent.push(poll);
+            }
+        }
+        // known at the third poll (1.5 s), then every 10 polls (5 s)
+        assert_eq!(sent, vec![3, 13, 23]);
+        assert_eq!(j.waited(), std::time::Duration::from_secs(15));
+        let mut asked = false;
+        assert!(!JoinSchedule { waited: j.waited(), last: Some(j.waited()) }.due(|| {
+            asked = true;
+            true
+        }));
+        assert!(!asked, "the discovery database is not read when no request is due");
     }
 }
