@@ -6,11 +6,11 @@ Usage:
   check_gravity_esa.py --bench N        ESA evaluations per second, one thread, N points 0-100 m
                                         above the surface (potential, acceleration and tensor)
 
-Model: ../shared/data/castalia/castalia.obj (km) scaled to metres, density 2100 kg/m^3,
+Model: data/castalia/castalia.obj (km) scaled to metres, density 2100 kg/m^3,
 polyhedral-gravity 3.3.1 with PolyhedronIntegrity.DISABLE (its orientation check misfires on
-this mesh in metres, see shared/data/castalia/README.md).
+this mesh in metres, see data/castalia/README.md).
 
-Sign convention of the output (the same as shared/data/castalia/reference_points.csv and
+Sign convention of the output (the same as data/castalia/reference_points.csv and
 hopswarm_asteroid): potential > 0, acceleration = +grad(potential), SI units. polyhedral-gravity
 3.3.1 returns exactly this convention (its potential is positive and its acceleration points into
 the body), which main() asserts at the origin before writing anything. Values are written with
@@ -27,7 +27,7 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-OBJ = os.path.join(ROOT, "..", "shared", "data", "castalia", "castalia.obj")
+OBJ = os.path.join(ROOT, "data", "castalia", "castalia.obj")
 DENSITY = 2100.0
 METRES_PER_KM = 1000.0
 
@@ -40,7 +40,7 @@ except ImportError:
 
 def load_castalia():
     if not os.path.exists(OBJ):
-        sys.stderr.write(f"check_gravity_esa.py: {OBJ} missing: ../shared must sit beside the repository\n")
+        sys.stderr.write(f"check_gravity_esa.py: {OBJ} missing (see data/castalia/README.md)\n")
         sys.exit(1)
     vertices, faces = [], []
     with open(OBJ) as f:

@@ -1,4 +1,4 @@
-//! `hopswarm gravity` on Castalia reproduces `shared/data/castalia/reference_points.csv`
+//! `hopswarm gravity` on Castalia reproduces `data/castalia/reference_points.csv`
 //! (ESA polyhedral-gravity 3.3.1, cross-checked to 1.3e-12; see its header) to 1e-10 relative
 //! in the potential and 1e-10 of |a| in each acceleration component, and refuses bad input.
 
@@ -6,9 +6,9 @@ use hopswarm_tests::{bin, root};
 use std::io::Write;
 use std::process::{Command, Stdio};
 
-fn shared(rel: &str) -> std::path::PathBuf {
-    let p = root().join("../shared/data").join(rel);
-    assert!(p.exists(), "{} is missing (shared/ must sit beside the repository)", p.display());
+fn data(rel: &str) -> std::path::PathBuf {
+    let p = root().join("data").join(rel);
+    assert!(p.exists(), "{} is missing (see data/README.md)", p.display());
     p
 }
 
@@ -28,7 +28,7 @@ fn gravity(args: &[&str], stdin: &str) -> std::process::Output {
 
 #[test]
 fn castalia_reference_points_from_stdin() {
-    let reference = std::fs::read_to_string(shared("castalia/reference_points.csv")).unwrap();
+    let reference = std::fs::read_to_string(data("castalia/reference_points.csv")).unwrap();
     let rows: Vec<Vec<f64>> = reference
         .lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("label"))
@@ -38,7 +38,7 @@ fn castalia_reference_points_from_stdin() {
         .chain(rows.iter().map(|r| format!("{:?},{:?},{:?}", r[0], r[1], r[2])))
         .collect::<Vec<_>>()
         .join("\n");
-    let shape = shared("castalia/castalia.obj");
+    let shape = data("castalia/castalia.obj");
     let out = gravity(&["--shape", shape.to_str().unwrap(), "--units", "km", "--density", "2100"], &input);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
@@ -58,7 +58,7 @@ fn castalia_reference_points_from_stdin() {
 #[test]
 fn bad_input_is_one_line_and_exit_2() {
     let tmp = tempfile::tempdir().unwrap();
-    let shape = shared("castalia/castalia.obj");
+    let shape = data("castalia/castalia.obj");
     let cases: Vec<(Vec<String>, &str, &str)> = vec![
         (vec!["--density".into(), "-5".into()], "x_m,y_m,z_m\n1,2,3\n", "--density -5 is out of range"),
         (vec!["--density".into(), "2100".into()], "x,y,z\n1,2,3\n", "expected the header `x_m,y_m,z_m`"),
@@ -102,7 +102,7 @@ fn bad_input_is_one_line_and_exit_2() {
 /// Points above Castalia's faces: each `step`-th face's centroid moved `h` m along its outward
 /// normal, with `h` spread over 0-100 m (0 for every 4th point: on the surface).
 fn castalia_band_points(step: usize) -> Vec<[f64; 3]> {
-    let obj = std::fs::read_to_string(shared("castalia/castalia.obj")).unwrap();
+    let obj = std::fs::read_to_string(data("castalia/castalia.obj")).unwrap();
     let mut v: Vec<[f64; 3]> = Vec::new();
     let mut points = Vec::new();
     let mut face = 0;
@@ -154,7 +154,7 @@ fn fast_field_matches_exact_within_1e_4_and_is_cached() {
         .chain(points.iter().map(|p| format!("{:?},{:?},{:?}", p[0], p[1], p[2])))
         .collect::<Vec<_>>()
         .join("\n");
-    let shape = shared("castalia/castalia.obj");
+    let shape = data("castalia/castalia.obj");
     let args = ["--shape", shape.to_str().unwrap(), "--units", "km", "--density", "2100"];
     let exact = parse_rows(&gravity(&args, &input));
     let cache = tempfile::tempdir().unwrap();

@@ -24,8 +24,8 @@ fn the_impact_scenario_runs_distributed_and_deterministic() {
     let imp = &s["impact"];
     assert_eq!(imp["happened"], true);
     assert_eq!(imp["step"], 300);
-    // SCI on Castalia: a 14.5-15.5 m crater for g of 1.5-1.0e-4 (READING-NOTES s. 3); the site's
-    // effective gravity is 1.54e-4, at the edge of that range
+    // SCI on Castalia: a 14.5-15.5 m crater for g of 1.5-1.0e-4 (Housen & Holsapple 2011 gravity
+    // scaling, sand); the site's effective gravity is 1.54e-4, at the edge of that range
     let d = imp["crater_diameter_m"].as_f64().unwrap();
     assert!((14.0..15.5).contains(&d), "{d}");
     // ringed 48-56 m out, beyond the derived safe radius: nobody lost, hit or lofted
@@ -96,10 +96,10 @@ fn the_impact_scenario_runs_distributed_and_deterministic() {
 #[test]
 fn bad_impact_input_fails_at_start_with_the_key() {
     let tmp = tempfile::tempdir().unwrap();
-    let shape = root().join("scenarios/../../shared/data/castalia/castalia.obj");
+    let shape = root().join("data/castalia/castalia.obj");
     let text = std::fs::read_to_string(root().join("scenarios/impact.toml"))
         .unwrap()
-        .replace("\"../../shared/data/castalia/castalia.obj\"", &format!("{:?}", shape.display().to_string()));
+        .replace("\"../data/castalia/castalia.obj\"", &format!("{:?}", shape.display().to_string()));
     let cases = [
         ("time_s = 30.0\nsite_m = [0.0, 0.0]", "time_s = 30.0\nsite_m = [4000.0, 0.0]", "impact.site_m"),
         ("mass_kg = 2.0", "mass_kg = -2.0", "impact.mass_kg"),

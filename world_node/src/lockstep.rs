@@ -630,6 +630,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
         let _ = f.await; // the subscriptions drop with their tasks, before the participant
     }
     spin.abort();
+    let _ = spin.await; // its readers and writers drop with it, before the participant
     drop((ticks, odoms, imus, statuses, ms_tick, clock, tf, metrics, markers, diagnostics, scene, impact_outs));
     drop(node);
     drop(ctx);

@@ -18,9 +18,9 @@ const POINTS: usize = 10_000;
 const RUNS: usize = 5;
 
 fn main() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/castalia/castalia.obj");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/castalia/castalia.obj");
     let text = std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("cannot read {path} ({e}): shared/ must sit beside the repository"));
+        .unwrap_or_else(|e| panic!("cannot read {path} ({e}): see data/castalia/README.md"));
     let mesh = parse_obj(&text, 1000.0).expect("valid mesh");
     let body = Polyhedron::new(&mesh, 2100.0, GRAVITATIONAL_CONSTANT).unwrap();
     let points = near_surface_points(&mesh, POINTS, 0x5eed);

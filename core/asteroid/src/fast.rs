@@ -1,7 +1,7 @@
 //! A fast approximation of the polyhedron field for the hot path: landers within about a hundred
 //! metres of the surface.
 //!
-//! # Design (the split of `READING-NOTES` section 5)
+//! # Design (this project's own split: smooth far field interpolated, near facets exact)
 //! A uniform grid of cubic cells (edge [`FastFieldParams::cell_m`]) covers the band from
 //! [`depth_m`](FastFieldParams::depth_m) below to [`band_m`](FastFieldParams::band_m) above the
 //! surface. For each cell, the *near faces* are those within `near_m + cell_m sqrt(3) / 2` of its

@@ -7,7 +7,7 @@ use hopswarm_asteroid::{parse_obj, AsteroidError, FaceRef, Mesh, Polyhedron};
 
 /// Castalia's OBJ text with line `line` (1-based) replaced by `with` (`None` deletes it).
 fn castalia_edited(line: usize, with: Option<&str>) -> String {
-    let text = read_shared("castalia/castalia.obj");
+    let text = read_data("castalia/castalia.obj");
     let mut out = String::new();
     for (i, l) in text.lines().enumerate() {
         if i + 1 == line {
@@ -69,7 +69,7 @@ fn flipped_face_is_named_with_its_line() {
 #[test]
 fn duplicate_face_names_both_copies() {
     let [a, b, c] = face17_corners();
-    let mut text = read_shared("castalia/castalia.obj");
+    let mut text = read_data("castalia/castalia.obj");
     text.push_str(&format!("f {} {} {}\n", b + 1, c + 1, a + 1)); // same triangle, rotated
     let err = castalia_err(&text);
     match err {

@@ -59,13 +59,13 @@ fn compare(rows: &[Row]) -> (Worst, Worst, Worst) {
     (wu, wnear, wfar)
 }
 
-/// `shared/data/castalia/reference_points.csv` (ESA polyhedral-gravity 3.3.1; header: cross-checked
+/// `data/castalia/reference_points.csv` (ESA polyhedral-gravity 3.3.1; header: cross-checked
 /// by an independent Werner-Scheeres code). Tolerance 1e-10 relative: potential; each component
 /// inside and near the body; components relative to `|a|` at the two far rows (see module docs).
 #[test]
-fn matches_shared_reference_points_to_1e10() {
+fn matches_reference_points_to_1e10() {
     let rel_path = "castalia/reference_points.csv";
-    let (wu, wnear, wfar) = compare(&rows(rel_path, &read_shared(rel_path)));
+    let (wu, wnear, wfar) = compare(&rows(rel_path, &read_data(rel_path)));
     eprintln!("reference_points.csv: worst potential {:.1e} ({})", wu.err, wu.at);
     eprintln!("reference_points.csv: worst component near {:.1e} ({})", wnear.err, wnear.at);
     eprintln!("reference_points.csv: worst component far, / |a| {:.1e} ({})", wfar.err, wfar.at);
@@ -92,7 +92,7 @@ fn matches_40_digit_reference() {
     assert!(wfar.err <= 1e-12, "far component: {wfar:?}");
 }
 
-/// `shared/data/castalia/README.md` ("Checks done here"): 2048 vertices, 4092 faces, 6138 edges,
+/// `data/castalia/README.md` ("Checks done here"): 2048 vertices, 4092 faces, 6138 edges,
 /// volume 0.667817 km^3, area 4.2557 km^2, centroid (0.038, 0.021, -0.133) m, inertia diagonal to
 /// 1.4e-4 with z the maximum and x the minimum moment; at 2100 kg/m^3 and G = 6.67430e-11 mass
 /// 1.402415e12 kg and GM 93.601409 m^3/s^2 (reference_points.csv header). Tolerance: half a unit

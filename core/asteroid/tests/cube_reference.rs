@@ -13,14 +13,14 @@ fn cube() -> Polyhedron {
     Polyhedron::new(&cube_mesh(), 1.0, GRAVITATIONAL_CONSTANT).unwrap()
 }
 
-/// `shared/data/reference/cube_reference.csv`: the analytic cube solution (ESA polyhedral-gravity
+/// `data/reference/cube_reference.csv`: the analytic cube solution (ESA polyhedral-gravity
 /// v3.3.1 test resources), rows labelled by where the point is. Tolerance 1e-10 relative in the
 /// potential and each component (`max(|ref|, 1e-6 |a|, ZERO_FLOOR)`). Points on a face, edge or vertex must give finite
 /// values, tensor included.
 #[test]
-fn matches_shared_cube_reference_to_1e10() {
+fn matches_cube_reference_to_1e10() {
     let body = cube();
-    let rows = csv_rows(&read_shared("reference/cube_reference.csv"));
+    let rows = csv_rows(&read_data("reference/cube_reference.csv"));
     assert_eq!(rows[0], ["x_m", "y_m", "z_m", "potential", "ax", "ay", "az", "kind"]);
     let (mut wu, mut wa) = (Worst::default(), Worst::default());
     let mut kinds = std::collections::BTreeSet::new();
@@ -81,13 +81,13 @@ fn prism(p: [f64; 3], lo: f64, hi: f64, gr: f64) -> (f64, [f64; 3]) {
 
 /// The full 9261-point grid of ESA's `analytic_cube_solution_density1.txt` ([-5, 5]^3 m, step
 /// 0.5 m: 125 points inside or on the cube, of them 98 on faces, edges or vertices), which the
-/// shared file samples, against the closed form above, evaluated here independently.
-/// Tolerance 1e-10 as above. The closed form is first checked against the shared rows.
+/// reference file samples, against the closed form above, evaluated here independently.
+/// Tolerance 1e-10 as above. The closed form is first checked against the reference rows.
 #[test]
 fn matches_closed_form_on_9261_point_grid() {
     let body = cube();
     let gr = GRAVITATIONAL_CONSTANT;
-    for row in &csv_rows(&read_shared("reference/cube_reference.csv"))[1..] {
+    for row in &csv_rows(&read_data("reference/cube_reference.csv"))[1..] {
         let x: Vec<f64> = row[..7].iter().map(|s| s.parse().unwrap()).collect();
         let (u, a) = prism([x[0], x[1], x[2]], -1.0, 1.0, gr);
         let want = [x[4], x[5], x[6]];

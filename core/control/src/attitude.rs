@@ -1,5 +1,6 @@
-//! PD attitude control over three reaction wheels: eq (1) of the paper with the corrected sign
-//! (READING-NOTES section 2).
+//! PD attitude control over three reaction wheels: eq (1) of the paper (Kalita et al. 2017,
+//! Sec. 5.1) read as the torque on the body with `+Kp` and `+Kd`, since the printed minus signs
+//! would be positive feedback.
 //!
 //! # Contract
 //! Inputs, once per control tick: the attitude `terrain_from_body`, the body rates (body frame,

@@ -26,8 +26,8 @@
 //! - `MinimumSpeed`: the least delta-v for the target (45 deg on level ground; it leans into a
 //!   tilted field).
 //! - `Propellant { propellant_kg, lofted }`: a fixed burn; of the two angles that reach the target
-//!   the lofted (steep) or the flat one. READING-NOTES s. 1: 20 mg and 3.8 m at g = 1e-3 give
-//!   23.5 deg or 66.0 deg from vertical.
+//!   the lofted (steep) or the flat one. The paper's 20 mg and 3.8 m at g = 1e-3 (Sec. 5.1, which
+//!   gives no angle) need 23.5 deg or 66.0 deg from vertical, derived here from the burn above.
 //!
 //! Caps: the delta-v never exceeds `escape_fraction` (default 0.3) times the local escape speed,
 //! nor what the propellant left can give. A capped plan keeps its direction, burns less, says

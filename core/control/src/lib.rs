@@ -5,7 +5,7 @@
 //! control tick with the lander's own sensor data. Every function is deterministic: the same
 //! inputs give the same bits.
 //!
-//! - [`attitude`]: eq (1) of the paper with the corrected sign (READING-NOTES section 2), a
+//! - [`attitude`]: eq (1) of the paper read as the torque on the body (`+Kp`, `+Kd`), a
 //!   quaternion error valid for any angle, torque saturation and a wheel speed guard; a
 //!   rate-damping (detumble) mode.
 //! - [`hop`]: thruster hops in the local uniform field (direction, burn, attitude to hold),

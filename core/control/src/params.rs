@@ -1,6 +1,6 @@
-//! Physical parameters the controller and the planners assume (READING-NOTES section 1 for the
-//! defaults). They are the lander's own model of itself, kept separate from the dynamics crate's
-//! parameters so the onboard code depends on no simulator.
+//! Physical parameters the controller and the planners assume (defaults from Kalita et al. 2017,
+//! Secs. 4, 5.1, 5.2). They are the lander's own model of itself, kept separate from the dynamics
+//! crate's parameters so the onboard code depends on no simulator.
 
 /// Standard gravity used to turn Isp into exhaust speed, m/s^2.
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
@@ -15,7 +15,8 @@ pub struct BodyParams {
     pub mass_kg: f64,
     /// Moment of inertia about the centre, kg m^2 (`I_s`; 1 kg, 10 cm cube: 1.667e-3).
     pub inertia_kg_m2: f64,
-    /// Pivot-to-centre distance `l`, m (the paper's "length of spike", 0.1 m; READING-NOTES s. 2).
+    /// Pivot-to-centre distance `l`, m (the paper's "length of spike", 0.1 m, Sec. 5.2, read as the
+    /// pivot-to-centre distance of eqs (2)-(7)).
     pub pivot_m: f64,
     /// Half-angle `alpha` between adjacent spikes seen from the centre, rad (45 deg).
     pub alpha_rad: f64,
@@ -35,7 +36,7 @@ impl BodyParams {
 
     /// Moment transfer efficiency of a wheel brake, `eta = I_r / (I_s + m l^2 + I_r)`: angular
     /// momentum about the pivot spike is conserved while the brake locks the wheel to the body
-    /// (READING-NOTES section 1; 7.86e-3 for the defaults).
+    /// (derived from paper eqs (4)-(7), which leave eta undefined; 7.86e-3 for the defaults).
     pub fn eta(&self, wheel: &WheelParams) -> f64 {
         wheel.inertia_kg_m2 / (self.pivot_inertia_kg_m2() + wheel.inertia_kg_m2)
     }

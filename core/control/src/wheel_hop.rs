@@ -1,4 +1,4 @@
-//! Reaction-wheel hops and tumbles (paper Sec. 5.2, eqs (3)-(7), READING-NOTES sections 1, 2).
+//! Reaction-wheel hops and tumbles (Kalita et al. 2017, Sec. 5.2, eqs (3)-(7)).
 //!
 //! # Model
 //! The lander rests on a spike and pivots about it (the paper's 2D model, Fig. 11): `l` is the
@@ -14,11 +14,12 @@
 //! - its maximum over `w_r`, with `x = eta I_r w_r^2 / tau` solving `tan(2(alpha + beta) - x) = x`
 //!   (`x = 0.8603`, `x cos x = 0.5611` on level ground): `tau_min(d) = d g I_r / (K eta l^2)`,
 //!   `K = x sin(2(alpha + beta) - x)`. With `eta` expanded this is `d g (I_s + m l^2 + I_r) / (0.5611 l^2)`;
-//!   READING-NOTES writes it without the small `I_r` (0.8 % less), its table includes it.
+//!   dropping the small `I_r` gives `d g (I_s + m l^2) / (0.5611 l^2)`, 0.8 % less.
 //!
-//! `beta` enters both (5) and (7) as `2(alpha + beta)` (READING-NOTES section 2). On slopes and
-//! in a tilted field the planners use the gravity component in the plane of the move; the
-//! formulas stay a flat-ground approximation there.
+//! `beta` enters both (5) and (7) as `2(alpha + beta)` (the paper prints it in (5) only; the launch
+//! geometry is the same in both, see docs/model.md). On slopes and in a tilted field the planners
+//! use the gravity component in the plane of the move; the formulas stay a flat-ground
+//! approximation there.
 //!
 //! # Contract
 //! [`plan_wheel_hop`] and [`plan_tumble`] take the local effective gravity, the local up, the

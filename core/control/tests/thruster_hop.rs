@@ -1,4 +1,5 @@
-//! The thruster hop planner against READING-NOTES section 1 ("Rocket hop", paper Sec. 5.1) and an
+//! The thruster hop planner against figures derived from Kalita et al. 2017, Sec. 5.1 (0.0445 N,
+//! Isp 370 s, 1 kg, 20 mg, a 3.8 m hop at g = 1e-3 m/s^2, peak speed 0.07 m/s) and an
 //! independent ballistic check: an RK4 integration of the burn (constant thrust, falling mass,
 //! gravity on) and of the flight in the same uniform field, landing on the tangent plane.
 
@@ -67,8 +68,9 @@ fn fly(
 
 #[test]
 fn twenty_milligrams_burn_1_631_s_for_0_0726_m_s() {
-    // READING-NOTES s. 1: mass flow 1.226e-5 kg/s, burn 1.631 s, delta-v 0.0726 m/s, peak speed
-    // 0.0718-0.0722 m/s. Tolerance: the printed digits (half a unit of the last); peak in the range.
+    // Derived from paper Sec. 5.1: mass flow F / (Isp g0) = 1.226e-5 kg/s, burn 20 mg / mdot =
+    // 1.631 s, delta-v Isp g0 ln(m0 / m1) = 0.0726 m/s, peak speed 0.0718-0.0722 m/s (paper: 0.07).
+    // Tolerance: the printed digits (half a unit of the last); peak in the range.
     let t = ThrusterParams::default();
     assert!((t.mass_flow_kg_s() - 1.226e-5).abs() <= 0.0005e-5);
     let req = ThrusterHopRequest {
@@ -86,8 +88,9 @@ fn twenty_milligrams_burn_1_631_s_for_0_0726_m_s() {
 
 #[test]
 fn a_3_8_m_hop_on_20_mg_tilts_23_5_or_66_0_deg_from_vertical() {
-    // READING-NOTES s. 1: 23.5 deg (apex 2.16 m, flight 132 s) or 66.0 deg (apex 0.41 m, 58 s)
-    // from vertical at g = 1e-3. Tolerance: half a unit of the printed digit; the RK4 flight of
+    // Derived from paper Sec. 5.1 (3.8 m on 20 mg; the paper gives no angle): the two ballistic
+    // solutions, 23.5 deg (apex 2.16 m, flight 132 s) or 66.0 deg (apex 0.41 m, 58 s) from vertical
+    // at g = 1e-3. Tolerance: half a unit of the printed digit; the RK4 flight of
     // the plan lands on the target to 1 mm.
     let t = ThrusterParams::default();
     let site = flat(1e-3);
@@ -114,7 +117,8 @@ fn a_3_8_m_hop_on_20_mg_tilts_23_5_or_66_0_deg_from_vertical() {
 
 #[test]
 fn the_longest_20_mg_hop_is_5_18_m_at_45_deg() {
-    // READING-NOTES s. 1: 5.18 m at 45 deg. Tolerance: half a unit of the printed digit.
+    // Derived from paper Sec. 5.1: the range of its 20 mg burn (0.0726 m/s) at 45 deg with gravity
+    // acting during the burn, 5.18 m. Tolerance: half a unit of the printed digit.
     let t = ThrusterParams::default();
     let site = flat(1e-3);
     let mut req = ThrusterHopRequest::new(Vector3::new(-8.0, 0.0, 0.0), 1.0, 20.0 * MG);

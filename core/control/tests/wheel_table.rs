@@ -1,7 +1,9 @@
-//! Reaction-wheel hops and tumbles against the READING-NOTES section 1 table ("Reaction wheels
-//! and mobility", l = 0.1 m, alpha = 45 deg, beta = 0, 100 g disc wheel of r = 4.3 cm, I_s =
-//! 1.667e-3 kg m^2, m = 1 kg). Tolerance: the digits the table prints, i.e. within half a unit of
-//! the last printed digit ([`printed`]).
+//! Reaction-wheel hops and tumbles against a table computed from Kalita et al. 2017, eqs (3)-(7)
+//! (Sec. 5.2, whose Figs 12-13 plot the torques), with the paper's l = 0.1 m, m = 1 kg, a 100 g
+//! disc wheel of r = 4.3 cm (Sec. 5.1), I_s = m a^2 / 6 = 1.667e-3 kg m^2 for its 1U cube (Sec. 4),
+//! alpha = 45 deg, beta = 0 and eta = I_r / (I_s + m l^2 + I_r), derived from angular momentum
+//! about the spike tip (see docs/model.md). Tolerance: the digits the table prints, i.e. within
+//! half a unit of the last printed digit ([`printed`]).
 
 use hopswarm_control::wheel_hop::{
     hop_distance_m, hop_wheel_speed_rad_s, longest_hop_m, min_brake_torque_n_m, tumble_min_torque_n_m,
@@ -33,8 +35,10 @@ fn rpm(rad_s: f64) -> f64 {
 }
 
 #[test]
-fn eta_is_the_reading_notes_value() {
-    // READING-NOTES s. 1: eta = I_r / (I_s + m l^2 + I_r) = 7.86e-3, I_r = 9.25e-5 kg m^2
+fn eta_is_i_r_over_the_pivot_inertia_plus_i_r() {
+    // Derived from paper eqs (4)-(7) (eta is undefined there): conserving angular momentum about
+    // the spike tip while the brake locks the wheel, eta = I_r / (I_s + m l^2 + I_r) = 7.86e-3;
+    // I_r = m r^2 / 2 = 9.25e-5 kg m^2 for the paper's 100 g, 4.3 cm wheel (solid disc)
     let (body, wheel) = paper();
     printed(wheel.inertia_kg_m2, "9.25e-5");
     printed(body.eta(&wheel), "7.86e-3");
@@ -84,13 +88,13 @@ fn longest_hop_at_10_mnm_braking() {
 
 #[test]
 fn the_closed_form_tau_min_matches_eq7_maximised() {
-    // READING-NOTES: tau_min(d) = d g (I_s + m l^2) / (0.5611 l^2). That form leaves out I_r
-    // (eta's denominator has it), so it is 0.79 % below the exact maximum of (7): tolerance 1 %.
+    // Maximising eq (7) over w_r with the small I_r dropped from eta's denominator: tau_min(d) =
+    // d g (I_s + m l^2) / (0.5611 l^2), 0.79 % below the exact maximum of (7): tolerance 1 %.
     let (body, wheel) = paper();
     for (g, d) in [(1e-3, 1.0), (1e-4, 5.0), (1e-3, 10.0)] {
-        let notes = d * g * body.pivot_inertia_kg_m2() / (0.5611 * body.pivot_m * body.pivot_m);
+        let closed_form = d * g * body.pivot_inertia_kg_m2() / (0.5611 * body.pivot_m * body.pivot_m);
         let exact = min_brake_torque_n_m(&body, &wheel, g, 0.0, d);
-        assert!(((exact - notes) / exact).abs() < 1e-2, "{exact} vs {notes}");
+        assert!(((exact - closed_form) / exact).abs() < 1e-2, "{exact} vs {closed_form}");
         // ...and exactly the form with I_r kept (0.5611 to its 4 printed digits: 1e-4)
         let with_ir =
             d * g * (body.pivot_inertia_kg_m2() + wheel.inertia_kg_m2) / (0.5611 * body.pivot_m * body.pivot_m);

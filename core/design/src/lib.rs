@@ -1,4 +1,6 @@
-//! The paper's swarm design problem (Sec. 7) with the reading of READING-NOTES sections 1-2.
+//! The paper's swarm design problem (Kalita et al. 2017, Sec. 7, Table 2, eqs (13)-(18)), with
+//! eq (13) replaced by the disc-union coverage and eqs (15)-(17) clipped to [0, 1] (as printed,
+//! D_n can exceed 1 and T_n = E_n = 2 - t / t40 is unbounded; see docs/model.md).
 //!
 //! - [`Design`]: the 19-bit genotype (N 7 bits, D 3 bits, C_cov 4 bits, C_com 5 bits;
 //!   C_obs = C_cov) and its value ranges ([`Design::decode`]);

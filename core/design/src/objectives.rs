@@ -1,5 +1,6 @@
-//! One evaluation: run a scenario on the twin, measure, normalise (paper eqs 14-18 as
-//! READING-NOTES section 2 reads them).
+//! One evaluation: run a scenario on the twin, measure, normalise (paper eqs 14-18, with the
+//! area of eq 13 taken as the disc union and eqs 15-17 clipped to [0, 1]: as printed, D_n can
+//! exceed 1 and (t40 - (t - t40)) / t40 = 2 - t / t40 is unbounded).
 
 use hopswarm_metrics::{CoverageGrid, CoverageScratch, Disc, Rect};
 use hopswarm_sim::Sim;
@@ -198,7 +199,7 @@ mod tests {
     }
 
     #[test]
-    fn normalisation_clips_as_the_reading_notes_say() {
+    fn normalisation_clips_eqs_15_to_17_to_0_1() {
         let r = Reference { t40_steps: 100.0, e40_j: 2.0, energy: EnergyMeasure::PerLander };
         let f = Fitness::of(&m(0.6, 4.5, 150, 1.0), &r, 3.0);
         assert_eq!(f, Fitness { area: 0.6, degree: 1.0, time: 0.5, energy: 1.0 });

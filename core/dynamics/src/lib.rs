@@ -9,7 +9,7 @@
 //! to inertial space) and the body frame (origin at the centre of mass, axes along the cube's
 //! edges); `terrain_from_body` maps body vectors into the terrain frame.
 //!
-//! - [`params`]: [`LanderParams`] and its defaults (READING-NOTES section 1), geometry, validation.
+//! - [`params`]: [`LanderParams`] and its defaults (Kalita et al. 2017, Secs. 4-5), geometry, validation.
 //! - [`state`]: [`LanderState`] (pose, rates, wheel speeds, propellant, friction memory, sleep) and
 //!   [`Actuation`].
 //! - [`contact`]: spring-damper normal force, stick-slip Coulomb friction at each contact point.

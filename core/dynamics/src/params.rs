@@ -1,5 +1,7 @@
 //! Lander parameters: mass, geometry, wheels, thruster, contact and sleeping, with the defaults
-//! of READING-NOTES section 1 and a [`LanderParams::validate`] that names the offending field.
+//! of Kalita et al. 2017 (Sec. 4: 1 kg, 1U, a spike per corner; Sec. 5.1: wheels of 100 g and
+//! 4.3 cm, 10 mN m, 0.0445 N at Isp 370 s) and a [`LanderParams::validate`] that names the
+//! offending field.
 //!
 //! Body frame: origin at the centre of mass (the cube's centre), axes along the cube's edges. Spike
 //! `i` sits on the corner with signs `(x, y, z) = (bit 0, bit 1, bit 2 of i ? +1 : -1)` and points
@@ -11,7 +13,8 @@
 //! tanks) plus a full 0.05 kg propellant budget, 1 kg in all as in the paper. Inertia: the cube
 //! about its centre is `I_s = m a^2 / 6` with m = 1 kg (1.667e-3 kg m^2, isotropic) and each wheel
 //! rotor adds its axial inertia `I_r = m_w r^2 / 2` about its own axis, so the total inertia is
-//! `(I_s + I_r)` about every body axis (the reading of the paper's `eta = I_r / (I_s + m l^2 + I_r)`).
+//! `(I_s + I_r)` about every body axis (as in `eta = I_r / (I_s + m l^2 + I_r)`, derived from angular
+//! momentum about the spike tip; the paper's eqs (4)-(7) leave eta undefined).
 //! The inertia is held constant as propellant burns (the tanks sit near the centre: the full 0.05 kg
 //! budget at 2 cm changes it by about 1 %), the mass is not.
 
@@ -269,9 +272,10 @@ impl LanderParams {
         -self.spike_tip_body_m(0).z
     }
 
-    /// The tumbling pivot of this geometry (READING-NOTES section 1, "l"): distance from the
+    /// The tumbling pivot of this geometry (the `l` of paper eqs (2)-(7)): distance from the
     /// centre of mass to the edge through two adjacent bottom spike tips, m (0.1523 with the
-    /// defaults; the paper's tables use 0.1). Its half-angle from the vertical is 45 deg.
+    /// defaults; the paper's simulations use 0.1, Sec. 5.2). Its half-angle from the vertical is
+    /// 45 deg.
     pub fn pivot_distance_m(&self) -> f64 {
         let t = self.spike_tip_body_m(0);
         (t.x * t.x + t.z * t.z).sqrt()
@@ -313,7 +317,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_match_the_reading_notes() {
+    fn defaults_match_the_paper_lander() {
         let p = LanderParams::default();
         p.validate().unwrap();
         assert!((p.body_inertia_kg_m2 - 1.667e-3).abs() < 1e-6);

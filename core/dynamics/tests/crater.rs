@@ -1,8 +1,8 @@
 //! Landers rest inside a crater bowl (`hopswarm_terrain::Cratered`, the SCI crater's size: R =
-//! 7.25 m, d/D = 0.2, READING-NOTES s. 3) on the flat plate at Ryugu-like gravity and on Castalia
-//! (shared/data/castalia, exact gravity, spinning): `rest_on` from just above the bowl's surface
-//! settles them upright on the bowl's wall or floor, below the original surface, with spikes in
-//! contact, and they stay put. (Here rather than in the terrain crate: terrain cannot depend on
+//! 7.25 m from Arakawa et al. 2020's D = 14.5 m, d/D = 0.2 after Melosh 1989) on the flat plate at
+//! Ryugu-like gravity and on Castalia (data/castalia, exact gravity, spinning): `rest_on` from just
+//! above the bowl's surface settles them upright on the bowl's wall or floor, below the original
+//! surface, with spikes in contact, and they stay put. (Here rather than in the terrain crate: terrain cannot depend on
 //! dynamics.)
 
 use std::sync::Arc;
@@ -63,7 +63,7 @@ fn landers_rest_in_the_bowl_on_the_plate() {
 
 #[test]
 fn landers_rest_in_the_bowl_on_castalia() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/castalia/castalia.obj");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/castalia/castalia.obj");
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path} ({e}): {CASTALIA_SOURCE}"));
     let mesh = load_castalia_text(&text, 1000.0).unwrap();
     let g = Arc::new(Polyhedron::new(&mesh, CASTALIA_DENSITY_KG_M3, GRAVITATIONAL_CONSTANT).unwrap());

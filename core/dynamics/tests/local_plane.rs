@@ -1,7 +1,7 @@
 //! The local-plane fast path (`Terrain::local_plane`) changes nothing beyond rounding: from the
 //! same state, a step on a terrain equals (1e-12 relative in position) the same step on a wrapper
 //! that forwards everything but `local_plane` (so the step probes the terrain every time), on
-//! Castalia (shared/data/castalia, exact gravity, spinning) and on a flat plate with a boulder.
+//! Castalia (data/castalia, exact gravity, spinning) and on a flat plate with a boulder.
 //! The trajectory mixes resting, wheel spin-up, braking (tumbles and hops), a thruster pulse and
 //! bounces, so steps run on the plane, leave its ball, and fall back.
 
@@ -128,7 +128,7 @@ fn compare(
 
 #[test]
 fn castalia_steps_with_and_without_the_plane_agree() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/castalia/castalia.obj");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/castalia/castalia.obj");
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path} ({e}): {CASTALIA_SOURCE}"));
     let mesh = load_castalia_text(&text, 1000.0).unwrap();
     let g = Arc::new(Polyhedron::new(&mesh, CASTALIA_DENSITY_KG_M3, GRAVITATIONAL_CONSTANT).unwrap());

@@ -1,6 +1,6 @@
 //! Propellant (issue 3, "Lander body"): the burn stops when the tank is empty, the mass drops by
 //! exactly the propellant used, the velocity gained follows the rocket equation
-//! `dv = Isp g0 ln(m0 / m1)` (READING-NOTES section 1: Isp 370 s, g0 = 9.80665), and an empty tank
+//! `dv = Isp g0 ln(m0 / m1)` (Isp 370 s, paper Sec. 5.1; g0 = 9.80665), and an empty tank
 //! with the thruster commanded on counts as idle (a resting lander stays asleep).
 //!
 //! Tolerances: propellant and mass bookkeeping exact to 1e-18 kg; burn time within one 1 ms

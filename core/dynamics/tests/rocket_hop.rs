@@ -1,4 +1,4 @@
-//! Rocket hops on the paper's test plate (READING-NOTES section 1, "Rocket hop"; paper Sec. 5.1):
+//! Rocket hops on the paper's test plate (Kalita et al. 2017, Sec. 5.1, Figs 7-8):
 //! thrust 0.0445 N, Isp 370 s, a 1 kg lander carrying 20 mg of propellant, g = 1e-3 m/s^2.
 //!
 //! The lander starts still with its thrust axis tilted from the vertical and its lowest point just
@@ -78,7 +78,8 @@ fn hop(tilt_deg: f64) -> Hop {
 }
 
 /// Burn 1.631 s (20 mg at F / (Isp g0) = 1.226e-5 kg/s: resolution one 10 ms step), peak speed
-/// 0.072 m/s +-2 %, a 23.5 deg tilt hops 3.8 m +-2 % (READING-NOTES section 1: apex 2.16 m, flight 132 s).
+/// 0.072 m/s +-2 % (paper Sec. 5.1: 0.07 m/s), a 23.5 deg tilt hops 3.8 m +-2 % (the paper's 3.8 m;
+/// the angle, apex 2.16 m and flight 132 s derived here from that burn, the paper gives no angle).
 #[test]
 fn twenty_mg_at_23_5_deg_hops_3_8_m() {
     let h = hop(23.5);
@@ -94,7 +95,8 @@ fn twenty_mg_at_23_5_deg_hops_3_8_m() {
     assert!((h.final_mass_kg - (1.0 - PROPELLANT_KG)).abs() < 1e-15, "mass {}", h.final_mass_kg);
 }
 
-/// The longest 20 mg hop is 5.18 m +-2 % near 45 deg (READING-NOTES section 1): scanned in 1 deg steps.
+/// The longest 20 mg hop is 5.18 m +-2 % near 45 deg (derived from paper Sec. 5.1's 20 mg burn,
+/// 0.0726 m/s, gravity acting during the burn): scanned in 1 deg steps.
 #[test]
 fn best_tilt_is_near_45_deg_and_hops_5_18_m() {
     let mut best = (0.0, 0.0);

@@ -1,5 +1,5 @@
 //! Ground shaking (`Actuation::ground_accel_m_s2`, the world's seismic input): a lander resting
-//! on the plate at Ryugu-like gravity (g = 1.3e-4 m/s^2, READING-NOTES s. 3) wakes up when the
+//! on the plate at Ryugu-like gravity (g = 1.3e-4 m/s^2, Watanabe et al. 2019) wakes up when the
 //! ground shakes; a shake whose downward ground acceleration exceeds g (the lander feels more
 //! than g upward) for one period lofts it (no contact for a while), a shake below g leaves it in
 //! contact throughout; the accelerometer reads the contact forces, which carry the shaking.

@@ -1,6 +1,7 @@
-//! Tumbling threshold, paper eq (3): tau_min = m g l sin(alpha + beta), READING-NOTES section 1.
+//! Tumbling threshold, paper eq (3) (Kalita et al. 2017, Sec. 5.2): tau_min = m g l sin(alpha + beta).
 //!
-//! Geometry: the paper's tables use l = 0.1 m (tau_min 7.07e-5 N m at g = 1e-3, 7.07e-6 at 1e-4).
+//! Geometry: the paper's simulations use l = 0.1 m (Sec. 5.2), for which eq (3) gives tau_min
+//! 7.07e-5 N m at g = 1e-3 and 7.07e-6 at 1e-4.
 //! Our lander pivots about the edge through two adjacent bottom spike tips; the centre of mass
 //! is `l = LanderParams::pivot_distance_m()` = 0.1523 m from that edge at alpha = 45 deg from the
 //! vertical (beta = 0 on the plate), so eq (3) evaluated with the model's own l gives

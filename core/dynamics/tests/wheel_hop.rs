@@ -1,11 +1,12 @@
-//! Reaction-wheel hops, paper eqs (5) and (7) (READING-NOTES section 1, "Reaction wheels and
-//! mobility"): spin a wheel up slowly, then brake it; the braking torque on the body rotates the
-//! lander about its pinned front spikes and throws it.
+//! Reaction-wheel hops, paper eqs (5) and (7) (Kalita et al. 2017, Sec. 5.2): spin a wheel up
+//! slowly, then brake it; the braking torque on the body rotates the lander about its pinned
+//! front spikes and throws it.
 //!
 //! Equation with the model's geometry: eq (7) `d = sin(2 alpha - eta I_r w^2 / tau) (eta l w)^2 / g`
 //! with eta = I_r / (I_s + m l^2 + I_r), alpha = 45 deg, and l the distance from the centre of mass
 //! to the pivot edge through two bottom spike tips, `LanderParams::pivot_distance_m()` = 0.1523 m
-//! (not the paper's 0.1 m), so eta = 3.706e-3 (the notes' 7.86e-3 is for l = 0.1).
+//! (not the paper's 0.1 m), so eta = 3.706e-3 (7.86e-3 for l = 0.1; eta is derived from angular
+//! momentum about the spike tip, the paper leaves it undefined).
 //!
 //! Protocol: lander placed upright at rest on the plate (g = 1e-3, and one case at 1e-4); the y wheel spins up at half the
 //! tumbling torque (so the lander stays put) to the wheel speed eq (5) gives for the target hop, then
@@ -166,9 +167,10 @@ fn on_stiff_regolith_brakes_from_30_to_300_mnm_match_eq7() {
     assert!(d < 0.9 * e, "mu = 0.5, 100 mN m: {d} vs {e}");
 }
 
-/// Spikes of 0.03586 m put the pivot at the paper's l = 0.1 m: then eta = 7.86e-3 and eq (5) gives
-/// the paper's 384 / 859 / 1215 rpm for 1 / 5 / 10 m (READING-NOTES table); the 10 m hop at
-/// 1215 rpm and 30 mN m matches eq (7) (9.24 m) within 5 %.
+/// Spikes of 0.03586 m put the pivot at the paper's l = 0.1 m: then eta = 7.86e-3 and paper eq (5)
+/// gives 384 / 859 / 1215 rpm for 1 / 5 / 10 m (computed from eq (5), as in `hopswarm-control`'s
+/// `tests/wheel_table.rs`); the 10 m hop at 1215 rpm and 30 mN m matches eq (7) (9.24 m) within
+/// 5 %.
 #[test]
 fn paper_geometry_reproduces_the_table_wheel_speeds_and_a_10_m_hop() {
     let params = LanderParams { spike_length_m: (0.1 / 2f64.sqrt() - 0.05) * 3f64.sqrt(), ..LanderParams::default() };

@@ -11,7 +11,7 @@
 //! the floor of a step: one gravity evaluation and one surface probe at the same kind of points
 //! (the tracers' own positions), one thread; the ratio says what the stepping itself costs.
 //!
-//! Run: `cargo bench -p hopswarm-impact --bench tracers` (needs ../shared/data/castalia).
+//! Run: `cargo bench -p hopswarm-impact --bench tracers` (needs data/castalia).
 
 use std::hint::black_box;
 use std::sync::Arc;
@@ -95,7 +95,7 @@ fn main() {
     let config = TracerConfig { count: 20_000, max_range_m: 10.0 * e.crater.radius_m, ..TracerConfig::default() };
     report("flat", &plate, &site, &e, &config, 1e6);
 
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/castalia/castalia.obj");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/castalia/castalia.obj");
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path} ({e})"));
     let mesh = load_castalia_text(&text, 1000.0).unwrap();
     let exact = Arc::new(Polyhedron::new(&mesh, CASTALIA_DENSITY_KG_M3, GRAVITATIONAL_CONSTANT).unwrap());

@@ -120,8 +120,8 @@ pub fn crater(
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ejecta {
     pub crater: Crater,
-    /// Launch speeds are capped at this fraction of the impact speed (READING-NOTES s. 3:
-    /// about 0.1 U, where the point-source law stops holding near the impactor).
+    /// Launch speeds are capped at this fraction of the impact speed (0.1 U, this project's choice:
+    /// Housen & Holsapple 2011's eq 14 is a point-source law and stops holding near the impactor).
     pub cap_fraction: f64,
 }
 
@@ -174,17 +174,19 @@ mod tests {
     use super::*;
     use crate::material;
 
-    /// Hayabusa2's Small Carry-on Impactor on Ryugu (READING-NOTES s. 3): 2 kg copper at
-    /// 2 km/s into regolith of 1190 kg/m^3.
+    /// Hayabusa2's Small Carry-on Impactor on Ryugu (Arakawa et al. 2020, Science 368, 67-71):
+    /// 2 kg copper at 2 km/s into regolith of 1190 kg/m^3 (Ryugu's bulk density, Watanabe et al.
+    /// 2019, Science 364, 268-272).
     fn sci(g: f64) -> Crater {
         let imp = Impactor { mass_kg: 2.0, speed_m_s: 2000.0, density_kg_m3: 8960.0 };
         crater(imp, 1190.0, g, material("sand").unwrap()).unwrap()
     }
 
     #[test]
-    fn sci_crater_matches_the_reading_notes_and_the_observation() {
-        // READING-NOTES s. 3: D = 14.5-15.5 m for g = 1.5e-4 .. 1.0e-4 (sand constants); the
-        // observed crater was 14.5 +- 0.8 m (Arakawa et al. 2020). Tolerance: 0.2 m on each end.
+    fn sci_crater_is_14_5_to_15_5_m_as_observed() {
+        // Derived from Housen & Holsapple 2011's gravity-regime scaling with their Table 3 sand
+        // constants: D = 14.5-15.5 m for g = 1.5e-4 .. 1.0e-4; the observed crater was
+        // 14.5 +- 0.8 m (Arakawa et al. 2020). Tolerance: 0.2 m on each end.
         let (d_hi_g, d_lo_g) = (2.0 * sci(1.5e-4).radius_m, 2.0 * sci(1.0e-4).radius_m);
         assert!((d_hi_g - 14.5).abs() < 0.2, "{d_hi_g}");
         assert!((d_lo_g - 15.5).abs() < 0.2, "{d_lo_g}");
@@ -194,7 +196,8 @@ mod tests {
 
     #[test]
     fn sci_ejecta_speeds_and_masses() {
-        // READING-NOTES s. 3 (SCI): v(R/4) = 0.55 m/s, v(R/2) = 0.093 m/s, rim 0.013 m/s.
+        // Derived from Housen & Holsapple 2011 eq (14), sand constants, for SCI at g = 1.3e-4:
+        // v(R/4) = 0.55 m/s, v(R/2) = 0.093 m/s, rim 0.013 m/s.
         let e = Ejecta::of(sci(1.3e-4));
         let r = e.crater.radius_m;
         let rel = |got: f64, want: f64| (got - want).abs() / want;
@@ -213,12 +216,12 @@ mod tests {
 
     #[test]
     fn a_minority_of_the_sci_ejecta_lands_beyond_five_radii() {
-        // READING-NOTES s. 3 says "about 16 % of the excavated mass lands beyond 5R". With the
-        // launch radius plus the flat-ground 45 deg range v^2 / g, over all launched mass, these
-        // constants give 8.5 % at any g of 1.0-1.5e-4; the other readings tried give 7.9 %
+        // Derived from Housen & Holsapple 2011 eqs (4) and (14), sand constants: with the launch
+        // radius plus the flat-ground 45 deg range v^2 / g, over all launched mass, 8.5 % of the
+        // ejecta lands beyond 5R at any g of 1.0-1.5e-4; the other readings tried give 7.9 %
         // (range counted from the impact point) and 18.6 % (over the mass launched inside R
-        // only), so the 16 % is not reproduced exactly. Pinned: the 8.5 % of this reading to
-        // 1 point, and the notes' order of magnitude (5-20 %).
+        // only). Pinned: the 8.5 % of this reading to 1 point, and its order of magnitude
+        // (5-20 %).
         let g = 1.3e-4;
         let e = Ejecta::of(sci(g));
         let (lo, hi) = e.launch_range_m();

@@ -1,11 +1,12 @@
-//! Impact physics for the artificial impact the swarm watches (READING-NOTES s. 3).
+//! Impact physics for the artificial impact the swarm watches (not modelled in Kalita et al. 2017;
+//! the reference case is Hayabusa2's SCI on Ryugu, Arakawa et al. 2020, Science 368, 67-71).
 //!
 //! - [`MATERIALS`]: the target materials of Housen & Holsapple (2011, Icarus 211, 856-875),
 //!   Table 3, as data;
 //! - [`crater`]: the point-source crater radius in the gravity regime and the strength regime
 //!   (the smaller one wins where a material has both), with the regime that set it;
 //! - [`Ejecta`]: the launch speed at launch radius x (their eq 14) and the mass launched inside
-//!   x (eq 4), with the speed capped as the reading notes say;
+//!   x (eq 4), with the speed capped at 0.1 U (this project's choice, see [`Ejecta`]);
 //! - [`TracerCloud`]: that ejecta as equal-mass tracer particles launched from a site on a
 //!   [`hopswarm_terrain::Terrain`] and integrated in its field and rotating frame until they land,
 //!   escape or hit a target (the contract: [`tracers`]);

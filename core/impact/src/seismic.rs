@@ -1,5 +1,6 @@
-//! Seismic shaking from the impact (READING-NOTES s. 3): how hard the ground shakes at range r
-//! and when, and where resting landers are lofted.
+//! Seismic shaking from the impact (not modelled in Kalita et al. 2017; the paper only names the
+//! "resultant seismic activity" as a target): how hard the ground shakes at range r and when, and
+//! where resting landers are lofted.
 //!
 //! Model: the impact puts `E_s = eta_s E_k` into seismic waves, which leave the site as a
 //! hemispherical shell one period thick (`v_p / f`), attenuated by `exp(-2 pi f r / (Q v_p))` in
@@ -51,13 +52,15 @@ pub struct Seismic {
 }
 
 impl Seismic {
-    /// The default, calibrated on Hayabusa2's SCI impact on Ryugu (READING-NOTES s. 3):
-    /// - `eta_s = 1e-10`: "an apparent efficiency of about 1e-10 matches no lofting beyond
-    ///   30-40 m" (READING-NOTES); with the values below it lofts a resting lander within 28.8 m
-    ///   of the SCI impact (4 MJ into 1190 kg/m^3 under 1.3e-4 m/s^2). Arakawa et al. (Kobe
-    ///   University press release for DPS 2020) report that the area where boulders were shaken by
-    ///   centimetres reached about 30 m from the crater centre;
-    /// - `v_p = 150 m/s`: the middle of READING-NOTES' "of order 100-200 m/s";
+    /// The default, calibrated on Hayabusa2's SCI impact on Ryugu (Arakawa et al. 2020):
+    /// - `eta_s = 1e-10`: an apparent efficiency calibrated here to Arakawa et al. 2020's
+    ///   observation that nothing moved beyond about 30-40 m of the SCI crater (no regolith
+    ///   hopping was seen just outside it); with the values below it lofts a resting lander
+    ///   within 28.8 m of the SCI impact (4 MJ into 1190 kg/m^3 under 1.3e-4 m/s^2). Arakawa et
+    ///   al. (Kobe University press release for DPS 2020) report that the area where boulders were
+    ///   shaken by centimetres reached about 30 m from the crater centre;
+    /// - `v_p = 150 m/s`: this project's choice of a regolith P-wave speed of order 100-200 m/s
+    ///   (not measured on Ryugu or Castalia);
     /// - `f = 10 Hz`: the wavelength `v_p / f` = 15 m, about the crater's diameter (14.5 m), the
     ///   source's own size; within the 1-200 Hz band of impact seismograms (Richardson, Melosh &
     ///   Greenberg, LPSC abstract, "The seismic effect of impacts on asteroid surface morphology");
@@ -70,9 +73,10 @@ impl Seismic {
         Seismic { efficiency: 1e-10, q: 2000.0, p_wave_speed_m_s: 150.0, frequency_hz: 10.0, cycles: 3 };
 
     /// The textbook efficiency `eta_s = 1e-4` (from explosions and impacts in competent rock;
-    /// READING-NOTES s. 3: it "predicts lofting everywhere for SCI, which contradicts the
-    /// observation"), everything else as [`Seismic::CALIBRATED`], so the two differ only in
-    /// efficiency: lofting reaches about 10 km for SCI, beyond any point of Castalia (1.6 km).
+    /// Schultz & Gault 1975, Richardson et al. 2005, Icarus 179, 325-349), which lofts landers
+    /// everywhere for SCI, against Arakawa et al. 2020's observation; everything else as
+    /// [`Seismic::CALIBRATED`], so the two differ only in efficiency: lofting reaches about 10 km
+    /// for SCI, beyond any point of Castalia (1.6 km).
     pub const STIFF_ROCK: Seismic = Seismic { efficiency: 1e-4, ..Seismic::CALIBRATED };
 
     /// Checks the parameters (finite, in range).
@@ -234,8 +238,8 @@ mod tests {
     use super::*;
     use crate::Impactor;
 
-    /// READING-NOTES s. 3: Hayabusa2's SCI, 2 kg at 2 km/s (4 MJ), into regolith of 1190 kg/m^3
-    /// under g = 1.3e-4 m/s^2.
+    /// Hayabusa2's SCI, 2 kg at 2 km/s (4 MJ; Arakawa et al. 2020), into regolith of 1190 kg/m^3
+    /// under g = 1.3e-4 m/s^2 (Ryugu, Watanabe et al. 2019).
     const SCI_J: f64 = 4e6;
     const RHO: f64 = 1190.0;
     const G: f64 = 1.3e-4;
@@ -248,8 +252,8 @@ mod tests {
 
     #[test]
     fn calibrated_lofts_within_metres_and_not_beyond_40_m() {
-        // READING-NOTES s. 3: "an apparent efficiency of about 1e-10 matches no lofting beyond
-        // 30-40 m"; landers a few metres out are lofted.
+        // The 1e-10 calibration (this project's) to Arakawa et al. 2020's observation that
+        // nothing moved beyond about 30-40 m; landers a few metres out are lofted.
         let s = Seismic::CALIBRATED;
         assert!(s.peak_accel_m_s2(SCI_J, RHO, 3.0).unwrap() > 5.0 * G);
         for r in [40.0, 60.0, 200.0, 1000.0] {
@@ -268,7 +272,7 @@ mod tests {
 
     #[test]
     fn stiff_rock_lofts_everywhere_on_castalia() {
-        // READING-NOTES s. 3: the textbook 1e-4 "predicts lofting everywhere for SCI".
+        // The textbook 1e-4 (Richardson et al. 2005) lofts landers everywhere for SCI.
         let stiff = Seismic::STIFF_ROCK.lofting_radius_m(SCI_J, RHO, G).unwrap();
         let cal = Seismic::CALIBRATED.lofting_radius_m(SCI_J, RHO, G).unwrap();
         println!("stiff-rock lofting radius {stiff:.1} m (calibrated {cal:.3} m)");

@@ -13,7 +13,7 @@ use hopswarm_terrain::{
 use nalgebra::{Point3, Vector3};
 
 fn castalia() -> MeshTerrain {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/castalia/castalia.obj");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/castalia/castalia.obj");
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path} ({e}): {CASTALIA_SOURCE}"));
     let mesh = load_castalia_text(&text, 1000.0).unwrap();
     let g = Arc::new(Polyhedron::new(&mesh, CASTALIA_DENSITY_KG_M3, GRAVITATIONAL_CONSTANT).unwrap());

@@ -7,7 +7,8 @@ use nalgebra::{Point3, Vector3};
 
 const G: f64 = 1.3e-4;
 
-/// Hayabusa2's SCI (READING-NOTES s. 3): 2 kg copper at 2 km/s into 1190 kg/m^3 sand, g 1.3e-4.
+/// Hayabusa2's SCI (Arakawa et al. 2020): 2 kg copper at 2 km/s into 1190 kg/m^3 sand, g 1.3e-4
+/// (Watanabe et al. 2019).
 fn sci() -> Ejecta {
     let imp = Impactor { mass_kg: 2.0, speed_m_s: 2000.0, density_kg_m3: 8960.0 };
     Ejecta::of(crater(imp, 1190.0, G, material("sand").unwrap()).unwrap())

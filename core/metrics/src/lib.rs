@@ -5,7 +5,8 @@
 //! caller's length unit (the paper's 30 x 30 target area uses abstract "units"; areas are in
 //! units squared).
 //!
-//! - [`CoverageGrid`]: the coverage objective as the reading notes redefine the paper's eq (13):
+//! - [`CoverageGrid`]: the coverage objective this project uses in place of the paper's eq (13)
+//!   (whose shoelace area depends on the vertex order and ignores R_s; see docs/model.md):
 //!   area of (union of sensing discs ∩ target rectangle ∖ obstacle discs) divided by the free area
 //!   (rectangle ∖ obstacle discs), computed by horizontal scanlines that are exact in x and use the
 //!   midpoint rule in y, with an error bound reported next to every value

@@ -10,9 +10,9 @@ use hopswarm_metrics::{Coverage, CoverageGrid, CoverageScratch, Disc, Rect, DEFA
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
-/// The paper's 30 x 30 target area (Sec. 6; READING-NOTES "Coverage").
+/// The paper's 30 x 30 target area (Kalita et al. 2017, Sec. 7, eq (14)).
 const AREA: Rect = Rect { min: [0.0, 0.0], max: [30.0, 30.0] };
-/// Paper's sensing radius R_s (READING-NOTES "Coverage").
+/// Paper's sensing radius R_s (Kalita et al. 2017, Sec. 6).
 const RS: f64 = 2.5;
 
 fn assert_within(c: &Coverage, exact_fraction: f64, what: &str) {
@@ -304,8 +304,8 @@ fn timing_report() {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
 
-    /// READING-NOTES "Coverage": 40 discs of radius 2.5 cover at most 40 π 2.5² = 785.4 of the
-    /// 900-unit² area, 0.8727. Tolerance: error_bound.
+    /// Elementary bound: 40 discs of radius 2.5 (paper Sec. 6) cover at most 40 π 2.5² = 785.4 of
+    /// the 900-unit² area, 0.8727. Tolerance: error_bound.
     #[test]
     fn forty_discs_never_exceed_upper_bound(
         pts in proptest::collection::vec((-3.0f64..33.0, -3.0f64..33.0), 40),

@@ -40,7 +40,8 @@ fn unit_square_in_any_order_is_one() {
 
 #[test]
 fn paper_corner_landers_give_900() {
-    // READING-NOTES eq (13) row: four corner landers of the 30 x 30 area give 900.
+    // Paper eqs (13)-(14): four corner landers of the 30 x 30 area give A = 900, A_n = 1 whatever
+    // R_s (one reason the disc-union coverage replaces eq (13)).
     let pts = [[0.0, 30.0], [30.0, 0.0], [0.0, 0.0], [30.0, 30.0], [15.0, 15.0]];
     assert_eq!(convex_hull_area(&pts), 900.0);
 }

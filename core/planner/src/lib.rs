@@ -1,5 +1,7 @@
-//! The lander's local virtual-force planner: paper eqs (8)-(11) with the reading of
-//! READING-NOTES section 2.
+//! The lander's local virtual-force planner: paper eqs (8)-(11) (Kalita et al. 2017, Sec. 6),
+//! range-limited to the neighbours a lander hears within R_c, with eq (9)'s attraction restricted
+//! to critical neighbours after Poduri, S. & Sukhatme, G. S. 2004, "Constrained coverage for
+//! mobile sensor networks", ICRA.
 //!
 //! A lander knows only what its tick tells it: its own state, the beacons it heard (neighbours
 //! within R_c, as the world's radio delivered them), its rangefinder returns (obstacles and walls

@@ -168,7 +168,7 @@ impl Default for TerrainSpec {
     }
 }
 
-/// The 1U rigid-body lander (READING-NOTES section 1 for the defaults).
+/// The 1U rigid-body lander (defaults from Kalita et al. 2017, Secs. 4, 5.1 and 5.2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LanderSpec {
@@ -311,7 +311,8 @@ impl Default for Sensing {
     }
 }
 
-/// The virtual-force planner (eqs 8-11, with the reading in READING-NOTES section 2).
+/// The virtual-force planner (paper eqs 8-11, range-limited to R_c; eq 9 attracts critical
+/// neighbours only, after Poduri & Sukhatme 2004, ICRA).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Planner {
@@ -510,8 +511,8 @@ impl Default for Instruments {
     }
 }
 
-/// The artificial impact (READING-NOTES s. 3). Defaults: Hayabusa2's Small Carry-on Impactor
-/// (2 kg of copper at 2 km/s into regolith of 1190 kg/m^3, Arakawa et al. 2020).
+/// The artificial impact (not modelled in Kalita et al. 2017). Defaults: Hayabusa2's Small
+/// Carry-on Impactor (2 kg of copper at 2 km/s into regolith of 1190 kg/m^3, Arakawa et al. 2020).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ImpactSpec {

@@ -127,7 +127,7 @@ fn rigid_body_keys_are_range_checked_with_one_line_errors() {
         (
             "[terrain]\nkind = \"castalia\"\n",
             "bad.toml: key `terrain.shape_file` = \"\" is out of range (allowed: the path of the Castalia OBJ model \
-             (e.g. ../shared/data/castalia/castalia.obj))",
+             (e.g. data/castalia/castalia.obj))",
         ),
         (
             "[terrain]\nshape_units = \"miles\"\n",

@@ -296,7 +296,7 @@ fn validate_rigid_body(c: &Checker, s: &Scenario) -> Result<(), ScenarioError> {
         return Err(c.err(
             "terrain.shape_file",
             "\"\"",
-            "the path of the Castalia OBJ model (e.g. ../shared/data/castalia/castalia.obj)",
+            "the path of the Castalia OBJ model, relative to the scenario file (e.g. ../data/castalia/castalia.obj)",
         ));
     }
     if t.shape_units != "km" && t.shape_units != "m" {

@@ -1,7 +1,7 @@
 //! The impact in the in-process twin: seismic lofting against distance (calibrated and stiff
 //! rock), landers in the crater, the ejecta's mass, determinism and bad input.
 //!
-//! Flat ground with Ryugu's gravity 1.3e-4 m/s^2 (READING-NOTES s. 3) so the distances are
+//! Flat ground with Ryugu's gravity 1.3e-4 m/s^2 (Watanabe et al. 2019) so the distances are
 //! exact; the landers hold still (the mission is issued only at the last step) and rest on the
 //! plate (at rest for more than the dynamics' 1 s rest time) when the impactor strikes at t = 3 s.
 
@@ -36,9 +36,10 @@ fn lofted(sim: &Sim) -> usize {
 
 #[test]
 fn calibrated_shaking_lofts_near_landers_only_and_stiff_rock_lofts_far_ones() {
-    // READING-NOTES s. 3: with the calibrated efficiency (1e-10) no lander beyond about 40 m of
-    // an SCI-sized impact is lofted; the lofting radius is 28.8 m on this plate
-    // (hopswarm_impact's seismic tests). Within a few metres of the rim they are.
+    // With the efficiency calibrated here (1e-10) to Arakawa et al. 2020's observation that
+    // nothing moved beyond about 30-40 m, no lander beyond about 40 m of an SCI-sized impact is
+    // lofted; the lofting radius is 28.8 m on this plate (hopswarm_impact's seismic tests).
+    // Within a few metres of the rim they are.
     let far = run(&scenario(6, 42.0, 46.0, ""));
     let imp = far.world().impact().unwrap();
     assert!((25.0..35.0).contains(&imp.lofting_radius_m), "{}", imp.lofting_radius_m);
@@ -58,7 +59,8 @@ fn calibrated_shaking_lofts_near_landers_only_and_stiff_rock_lofts_far_ones() {
 fn landers_inside_the_rim_are_lost_and_the_ejecta_mass_is_conserved() {
     let sim = run(&scenario(8, 0.5, 5.0, ""));
     let imp = sim.world().impact().unwrap();
-    // SCI on a plate at 1.3e-4: D = 14.5-15.5 m over 1.5-1.0e-4 (READING-NOTES s. 3)
+    // SCI on a plate at 1.3e-4: D = 14.5-15.5 m over 1.5-1.0e-4 (Housen & Holsapple 2011 gravity
+    // scaling, sand; observed 14.5 +- 0.8 m, Arakawa et al. 2020)
     assert!((7.2..7.8).contains(&imp.crater.radius_m), "{}", imp.crater.radius_m);
     for (i, f) in imp.fates.iter().enumerate() {
         assert_eq!(f.lost, Some((LossCause::Crater, 30)), "lander {i}");
@@ -101,8 +103,8 @@ fn an_impact_site_off_the_surface_fails_with_the_key() {
 
 #[test]
 fn the_mothership_station_keeps_or_flies_a_keplerian_circle() {
-    // the built-in two-lobed body: Castalia's volume (0.667817 km^3) at 2100 kg/m^3, GM = 93.6
-    // m^3/s^2 (READING-NOTES s. 4)
+    // the built-in two-lobed body: Castalia's volume (0.667817 km^3, from the Hudson & Ostro 1994
+    // shape, data/castalia/README.md) at the paper's 2100 kg/m^3 (Sec. 3), GM = 93.6 m^3/s^2
     let base = "name = \"ms\"\nsteps = 20\nlanders = 2\n[dynamics]\nmodel = \"rigid_body\"\n\
                 [terrain]\nkind = \"two_lobed\"\nfast_gravity = false\n[obstacles]\ncount = 0\n\
                 [impact]\ntime_s = 1.0\ntracers = 10\n[mothership]\nstation_range_m = 5000.0\n";

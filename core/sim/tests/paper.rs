@@ -1,6 +1,6 @@
 //! The paper's qualitative coverage results (Sec. 6, Figs 15-17), on the in-process twin,
-//! over several seeds. Sources: the paper's text for Figs 15-17, and READING-NOTES section 1
-//! (Coverage) for the disc-area bound 785.4 / 900 = 87.3 %.
+//! over several seeds. Sources: the paper's text for Figs 15-17, and the elementary disc-area
+//! bound 40 pi 2.5^2 / 900 = 785.4 / 900 = 87.3 % (40 landers, R_s = 2.5, 30 x 30; Sec. 6).
 
 use hopswarm_scenario::Scenario;
 use hopswarm_sim::Sim;
@@ -77,9 +77,9 @@ fn final_coverage_falls_as_the_required_degree_rises() {
 
 #[test]
 fn coverage_never_exceeds_the_disc_area_bound() {
-    // 40 discs of radius 2.5 cover at most 785.4 / 900 of the area (READING-NOTES, Coverage);
+    // 40 discs of radius 2.5 cover at most 785.4 / 900 of the area (elementary bound);
     // obstacles only lower the free area, so the bound on the free-area fraction is
-    // 785.4 / (900 - obstacle area) at most; we check the paper's 87.3 % plus the error bound
+    // 785.4 / (900 - obstacle area) at most; we check the 87.3 % plus the error bound
     // against the free area, which is the stricter of the two claims made in the issue.
     for seed in SEEDS {
         let s = scenario("coverage.toml", seed, 2);

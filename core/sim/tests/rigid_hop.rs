@@ -38,8 +38,8 @@ fn the_papers_hop_through_the_lockstep() {
     let r = sim.world().rigid().unwrap();
     let (launch, touchdown) = (launch.expect("the lander launched"), touchdown.expect("and landed"));
     assert_eq!(last.unwrap().hops, 1);
-    // READING-NOTES section 1: a 3.8 m hop at 23.5 deg from vertical burns 20 mg; the onboard
-    // hop planner's burn (1.630 s) is fired exactly by the valve timer (+-1 %).
+    // Paper Sec. 5.1: a 3.8 m hop burns 20 mg (23.5 deg from vertical, derived from that burn);
+    // the onboard hop planner's burn (1.630 s) is fired exactly by the valve timer (+-1 %).
     let used = r.logs[0].propellant_used_kg;
     assert!((used - 20e-6).abs() < 0.01 * 20e-6, "propellant used {used} kg");
     // First touchdown (centre of mass, from where the lander stood) 3.8 m away within 10 %, apex

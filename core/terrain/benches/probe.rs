@@ -1,7 +1,7 @@
 //! Surface-query throughput of `MeshTerrain` on Castalia (4092 faces) and the two-lobed body
 //! (4096 faces), one thread, against brute force over every face measured in the same run.
 //!
-//! Run: `cargo bench -p hopswarm-terrain --bench probe` (needs ../shared/data/castalia for
+//! Run: `cargo bench -p hopswarm-terrain --bench probe` (needs data/castalia for
 //! Castalia; the two-lobed body is built in).
 
 use std::hint::black_box;
@@ -16,7 +16,7 @@ use hopswarm_terrain::{
 use nalgebra::{Point3, Unit, Vector3};
 
 fn main() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/castalia/castalia.obj");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/castalia/castalia.obj");
     match std::fs::read_to_string(path) {
         Ok(text) => run("castalia", load_castalia_text(&text, 1000.0).unwrap()),
         Err(e) => eprintln!("skipping Castalia: cannot read {path} ({e}): {CASTALIA_SOURCE}"),

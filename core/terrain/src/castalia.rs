@@ -9,18 +9,18 @@ use hopswarm_asteroid::{parse_obj, Mesh};
 use crate::TerrainError;
 
 /// Where the Castalia model comes from (for "file not found" messages), from
-/// `shared/data/castalia/README.md` and the PDS3 label `4769castalia.lbl` beside it.
+/// `data/castalia/README.md` and the PDS3 label `4769castalia.lbl` beside it.
 /// Written as a noun phrase, so it reads after "the Castalia model is ".
 pub const CASTALIA_SOURCE: &str =
     "the Hudson & Ostro (1994) radar shape model of 4769 Castalia (Science 263, 940-943) \
      from the NASA PDS Small Bodies Node, data set EAR-A-5-DDR-RADARSHAPE-MODELS-V2.0, product \
      RSHAPES-4769CASTALIA-200405 (4769CASTALIA.TAB: 2048 vertices, 4092 faces, km), expected as Wavefront OBJ at \
-     ../shared/data/castalia/castalia.obj relative to the repository root (see shared/data/castalia/README.md)";
+     data/castalia/castalia.obj relative to the repository root (see data/castalia/README.md)";
 
-/// Castalia's rotation period, s: 4.07 h (READING-NOTES section 4: "about 4.07-4.09 h").
+/// Castalia's rotation period, s: 4.07 h (Hudson & Ostro 1994, Science 263, 940-943).
 pub const CASTALIA_SPIN_PERIOD_S: f64 = 4.07 * 3600.0;
 
-/// Castalia's bulk density assumed by the paper, kg/m^3 (READING-NOTES section 4).
+/// Castalia's bulk density assumed by the paper, kg/m^3 (2.1 g/cm^3, Kalita et al. 2017, Sec. 3).
 pub const CASTALIA_DENSITY_KG_M3: f64 = 2100.0;
 
 /// Parses Castalia's OBJ text with `metres_per_unit` metres per file unit (1000 for the PDS

@@ -1,5 +1,5 @@
 //! `Cratered`: a terrain with a bowl-shaped crater cut out of it (the crater the swarm's
-//! artificial impact leaves, READING-NOTES s. 3).
+//! artificial impact leaves; its size from `hopswarm-impact`'s Housen & Holsapple 2011 scaling).
 //!
 //! The bowl ([`Bowl`]) is a spherical cap removed from the solid: with the crater centre `c` (a
 //! point of the original surface), the outward unit normal `n` there, the crater radius `R` and

@@ -1,5 +1,6 @@
 //! The spin of a body: about its principal axis of maximum moment (the stable rotation of a
-//! relaxed body; Castalia spins about its z axis, READING-NOTES section 4).
+//! relaxed body; the z axis of Castalia's Hudson & Ostro 1994 model is its axis of maximum
+//! moment, data/castalia/README.md).
 
 use hopswarm_asteroid::Mesh;
 use nalgebra::{Matrix3, SymmetricEigen, Unit, Vector3};

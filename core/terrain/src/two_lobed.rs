@@ -22,10 +22,11 @@
 use hopswarm_asteroid::Mesh;
 
 /// Bounding-box extents of the two-lobed body along x, y, z, m: those of Castalia's model
-/// (1.626 x 0.998 x 0.843 km, shared/data/castalia/README.md).
+/// (1.626 x 0.998 x 0.843 km, data/castalia/README.md).
 pub const TWO_LOBED_EXTENTS_M: [f64; 3] = [1626.0, 998.0, 843.0];
 
-/// Volume of the two-lobed body, m^3: Castalia's, 0.667817 km^3 (READING-NOTES section 4).
+/// Volume of the two-lobed body, m^3: Castalia's, 0.667817 km^3 (the Hudson & Ostro 1994 model,
+/// data/castalia/README.md).
 pub const TWO_LOBED_VOLUME_M3: f64 = 0.667817e9;
 
 const RINGS: usize = 32;

@@ -1,4 +1,4 @@
-//! Surface queries on Castalia (shared/data/castalia/castalia.obj, km -> m) against brute force:
+//! Surface queries on Castalia (data/castalia/castalia.obj, km -> m) against brute force:
 //! unsigned distance over every face (Ericson's closest point on a triangle) and the sign from
 //! the generalised winding number. Tolerances: distance to 1e-9 m + 1e-12 relative (both are
 //! exact closest-point computations in f64 on coordinates of ~1e3 m).

@@ -1,6 +1,8 @@
-//! Castalia's spin and effective gravity. READING-NOTES section 4: spin about the z
-//! (maximum-moment) axis with period about 4.07 h; surface gravity 2.6-3.1e-4 m/s^2, 1.0-3.05e-4
-//! with spin, pointing into the surface everywhere.
+//! Castalia's spin and effective gravity: spin about the z (maximum-moment) axis of the Hudson &
+//! Ostro 1994 model (data/castalia/README.md) with their period of about 4.07 h; surface gravity
+//! of that shape at the paper's 2.1 g/cm^3 (Kalita et al. 2017, Sec. 3 and Fig. 2) from the
+//! Werner & Scheeres 1997 polyhedron field: 2.6-3.1e-4 m/s^2, 1.0-3.05e-4 with spin, pointing into
+//! the surface everywhere.
 
 mod common;
 
@@ -59,8 +61,9 @@ fn effective_gravity_points_into_the_surface_at_every_face_centroid() {
         "Castalia at face centroids: |g| {lo0:.3e}..{hi0:.3e}, |g_eff| (4.07 h) {lo:.3e}..{hi:.3e} m/s^2, \
          largest cos(g_eff, normal) {worst_cos:.3}"
     );
-    // READING-NOTES section 4: 2.6-3.1e-4 without spin, 1.0-3.05e-4 with; within 10 % (face
-    // centroids are a sample of the surface, not its extremes).
+    // Polyhedron field (Werner & Scheeres 1997) of the Hudson & Ostro 1994 shape at 2.1 g/cm^3:
+    // 2.6-3.1e-4 without spin, 1.0-3.05e-4 with; within 10 % (face centroids are a sample of the
+    // surface, not its extremes).
     assert!((lo0 / 2.6e-4 - 1.0).abs() < 0.1 && (hi0 / 3.1e-4 - 1.0).abs() < 0.1, "{lo0} {hi0}");
     assert!((lo / 1.0e-4 - 1.0).abs() < 0.1 && (hi / 3.05e-4 - 1.0).abs() < 0.1, "{lo} {hi}");
 }

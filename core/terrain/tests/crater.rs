@@ -1,6 +1,6 @@
 //! The crater bowl (`Cratered`, a spherical cap removed from the solid) on the flat plate and on
-//! Castalia (shared/data/castalia), with the SCI crater's size (READING-NOTES s. 3: D = 14.5 m)
-//! and the simple-crater depth d/D = 0.2 (d = 2.9 m):
+//! Castalia (data/castalia), with the SCI crater's size (D = 14.5 m, Arakawa et al. 2020)
+//! and the simple-crater depth d/D = 0.2 (d = 2.9 m; Melosh 1989):
 //! - the floor is d below the original surface at the centre, the rim is at the original surface;
 //! - far from the bowl the probe (and the local plane) are the base's, bit for bit;
 //! - the probe is continuous (1-Lipschitz) across the rim, right in sign everywhere, exact inside
@@ -21,7 +21,7 @@ use hopswarm_terrain::{
 };
 use nalgebra::{Point3, Unit, Vector3};
 
-/// The SCI crater's radius, m (READING-NOTES s. 3: D = 14.5 m).
+/// The SCI crater's radius, m (D = 14.5 m, Arakawa et al. 2020, Science 368, 67-71).
 const R_M: f64 = 7.25;
 /// Its depth with d/D = 0.2, m.
 const D_M: f64 = 2.9;

@@ -1,4 +1,4 @@
-//! `Terrain::local_plane` against `Terrain::probe` on Castalia (shared/data/castalia): whenever a
+//! `Terrain::local_plane` against `Terrain::probe` on Castalia (data/castalia): whenever a
 //! plane is returned for a ball, the probe of every sampled point of the ball (inside and outside
 //! the solid, several limits) agrees with the plane to 1e-12 m in distance and projected point
 //! and 1e-12 in normal; and balls a few metres above typical faces mostly get a plane.

@@ -1,5 +1,5 @@
-//! The built-in two-lobed body: Castalia's extents and volume (READING-NOTES section 4,
-//! shared/data/castalia/README.md), a valid mesh, gravity into the surface everywhere, spin
+//! The built-in two-lobed body: Castalia's extents and volume (the Hudson & Ostro 1994 model,
+//! data/castalia/README.md), a valid mesh, gravity into the surface everywhere, spin
 //! axis z.
 
 mod common;

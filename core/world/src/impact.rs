@@ -1,5 +1,6 @@
-//! The artificial impact inside the world (READING-NOTES s. 3): what the `[impact]` table
-//! describes, resolved on the run's terrain, and what it does once it strikes.
+//! The artificial impact inside the world (not modelled in Kalita et al. 2017; defaults after
+//! Hayabusa2's SCI, Arakawa et al. 2020): what the `[impact]` table describes, resolved on the
+//! run's terrain, and what it does once it strikes.
 //!
 //! - **Before**: [`Impact::new`] finds the site on the surface (below the map point), the local
 //!   effective gravity there, the crater (Housen & Holsapple 2011 point-source scaling with the

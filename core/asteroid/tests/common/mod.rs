@@ -1,4 +1,4 @@
-//! Shared helpers for the behaviour tests: locating the shared data, building meshes, and the
+//! Shared helpers for the behaviour tests: locating the repository's data, building meshes, and the
 //! relative-error measure every validation test uses.
 #![allow(dead_code)]
 
@@ -7,24 +7,24 @@ use hopswarm_asteroid::{parse_obj, Mesh, Polyhedron, GRAVITATIONAL_CONSTANT};
 /// Castalia density assumed by the paper and the reference files, kg/m^3.
 pub const CASTALIA_DENSITY: f64 = 2100.0;
 
-/// `<repo>/../shared/data/<rel>`; the shared folder sits beside the repository (also in CI).
-pub fn shared_data(rel: &str) -> std::path::PathBuf {
-    std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data")).join(rel)
+/// `<repo>/data/<rel>` (see `data/README.md` for what is there and where it comes from).
+pub fn repo_data(rel: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data")).join(rel)
 }
 
-pub fn read_shared(rel: &str) -> String {
-    let path = shared_data(rel);
+pub fn read_data(rel: &str) -> String {
+    let path = repo_data(rel);
     std::fs::read_to_string(&path).unwrap_or_else(|e| {
         panic!(
-            "cannot read {} ({e}): the shared data folder must sit beside the repository as ../shared \
-             (castalia.obj is the Hudson & Ostro 1994 radar model from NASA PDS, see shared/data/castalia/README.md)",
+            "cannot read {} ({e}) \
+             (castalia.obj is the Hudson & Ostro 1994 radar model from NASA PDS, see data/castalia/README.md)",
             path.display()
         )
     })
 }
 
 pub fn castalia_mesh() -> Mesh {
-    parse_obj(&read_shared("castalia/castalia.obj"), 1000.0).expect("castalia.obj is a valid mesh")
+    parse_obj(&read_data("castalia/castalia.obj"), 1000.0).expect("castalia.obj is a valid mesh")
 }
 
 pub fn castalia() -> Polyhedron {

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Regenerates castalia_40digit.csv: Werner & Scheeres (1997) gravity of Castalia evaluated with
 40 significant digits (mpmath), to measure the float64 rounding of hopswarm_asteroid and of ESA's
-polyhedral-gravity (whose values fill shared/data/castalia/reference_points.csv).
+polyhedral-gravity (whose values fill data/castalia/reference_points.csv).
 
 Inputs are the float64 numbers the Rust code sees (OBJ km value * 1000.0 in float64, the CSV
 points), converted exactly; G = 6.67430e-11 and density 2100 as float64. Only the arithmetic is
@@ -16,10 +16,10 @@ import mpmath as mp
 
 mp.mp.dps = 40
 HERE = os.path.dirname(os.path.abspath(__file__))
-OBJ = os.path.join(HERE, "..", "..", "..", "..", "..", "shared", "data", "castalia", "castalia.obj")
+OBJ = os.path.join(HERE, "..", "..", "..", "..", "data", "castalia", "castalia.obj")
 
 POINTS = [
-    # the seven rows of shared/data/castalia/reference_points.csv
+    # the seven rows of data/castalia/reference_points.csv
     ("origin", 0.0, 0.0, 0.0),
     ("interior +x 400 m", 400.0, 0.0, 0.0),
     ("+x vertex +1 m", 735.214, 0.0, 0.0),

@@ -56,7 +56,7 @@ pub struct TracerConfig {
     /// Number of tracers (1 to 10,000,000).
     pub count: usize,
     /// Mean launch elevation above the site's horizontal plane, deg (0 < angle < 90). Default 45
-    /// (READING-NOTES s. 3).
+    /// (the usual ejecta-curtain angle, Melosh 1989, Impact Cratering: A Geologic Process).
     pub angle_deg: f64,
     /// Half-width of the uniform seeded scatter of the elevation, deg (>= 0, keeping the
     /// elevation inside (0, 90)). Default 5.

@@ -4,7 +4,7 @@ use hopswarm_terrain::FlatTerrain;
 
 const G: f64 = 1.3e-4;
 
-/// The SCI crater (READING-NOTES s. 3) at g = 1.3e-4.
+/// The SCI crater (2 kg copper at 2 km/s into 1190 kg/m^3, Arakawa et al. 2020) at g = 1.3e-4.
 fn sci() -> Ejecta {
     let imp = Impactor { mass_kg: 2.0, speed_m_s: 2000.0, density_kg_m3: 8960.0 };
     Ejecta::of(crater(imp, 1190.0, G, material("sand").unwrap()).unwrap())

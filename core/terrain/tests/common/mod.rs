@@ -1,4 +1,4 @@
-//! Shared helpers for the behaviour tests: Castalia from the shared data folder, terrains,
+//! Shared helpers for the behaviour tests: Castalia from the repository's data folder, terrains,
 //! brute-force geometry to check the fast queries against.
 #![allow(dead_code)]
 
@@ -10,9 +10,9 @@ use nalgebra::{Point3, Vector3};
 
 pub use hopswarm_terrain::SplitMix64;
 
-/// Castalia's OBJ text from `<repo>/../shared/data/castalia/castalia.obj`.
+/// Castalia's OBJ text from `<repo>/data/castalia/castalia.obj`.
 pub fn castalia_text() -> String {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/castalia/castalia.obj");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/castalia/castalia.obj");
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path} ({e}): {CASTALIA_SOURCE}"))
 }
 
