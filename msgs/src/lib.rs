@@ -26,6 +26,7 @@ pub mod sensor_msgs;
 pub mod std_msgs;
 pub mod tf2_msgs;
 pub mod visualization_msgs;
+pub mod yaml;
 
 #[cfg(test)]
 mod shape;

@@ -108,9 +108,21 @@ pub fn summary(run_dir: &Path) -> serde_json::Value {
 
 /// Copy a recording, letting `edit(topic, index_within_topic, payload)` change payloads.
 /// Schemas, channels (with their metadata) and the `hopswarm` metadata record are kept.
-pub fn rewrite_mcap(src: &Path, dst: &Path, mut edit: impl FnMut(&str, usize, &mut Vec<u8>)) {
+pub fn rewrite_mcap(src: &Path, dst: &Path, edit: impl FnMut(&str, usize, &mut Vec<u8>)) {
+    rewrite_mcap_with(src, dst, |_| {}, edit)
+}
+
+/// [`rewrite_mcap`], also letting `meta` change the `hopswarm` metadata record.
+pub fn rewrite_mcap_with(
+    src: &Path,
+    dst: &Path,
+    meta: impl FnOnce(&mut BTreeMap<String, String>),
+    mut edit: impl FnMut(&str, usize, &mut Vec<u8>),
+) {
     let bytes = std::fs::read(src).expect("recording readable");
-    let meta = run_metadata(src);
+    let mut metadata = run_metadata(src);
+    meta(&mut metadata);
+    let meta = metadata;
     let mut w = mcap::WriteOptions::new()
         .profile("ros2")
         .create(std::io::BufWriter::new(std::fs::File::create(dst).unwrap()))

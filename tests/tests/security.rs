@@ -147,6 +147,16 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
     // an enrolled observer may read lander 5's ticks (and publishes nothing)
     let mut observer =
         node_as_lander_5(domain, Some(&enclave(&ks, "observer_lab")), 120, &logs.join("observer.log"), &["--listen"]);
+    // `hopswarm topic echo` joins with the observer enclave; without it, it sees no swarm topic
+    let echo = |secure: bool, spin: &str| {
+        let mut c = Command::new(bin("hopswarm"));
+        c.args(["topic", "echo", "/lander_005/odom", "--once", "--domain", &domain.to_string(), "--spin-time", spin]);
+        if secure {
+            c.args(["--keystore", &ks_arg, "--observer", "lab"]);
+        }
+        c.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
+    };
+    let (echo_observer, echo_open) = (echo(true, "90"), echo(false, "10"));
     let status = wait_with_limit(&mut launcher, Duration::from_secs(300));
     let launcher_log = std::fs::read_to_string(tmp.path().join("launcher.log")).unwrap();
     assert!(status.success(), "{launcher_log}");
@@ -176,6 +186,13 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
             }
         }
     }
+    let o = echo_observer.wait_with_output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "topic echo with the observer enclave: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(text.contains("child_frame_id: lander_005/base_link") && text.ends_with("---\n"), "{text}");
+    let o = echo_open.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "an open topic echo: {}", String::from_utf8_lossy(&o.stdout));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is not published"), "{}", String::from_utf8_lossy(&o.stderr));
     // it stops at the world's shutdown tick
     let st = wait_with_limit(&mut observer, Duration::from_secs(30));
     let log = log_of("observer.log");

@@ -132,6 +132,9 @@ fn info_of(path: &Path, bytes: &[u8]) -> anyhow::Result<Info> {
         }
     }
     info.steps = info.topics.get("/clock").map(|t| t.count).unwrap_or(0);
+    if !info.metadata.is_empty() {
+        hopswarm_record::format_version(&info.metadata).with_context(|| path.display().to_string())?;
+    }
     Ok(info)
 }
 
@@ -159,7 +162,8 @@ pub fn render(path: &Path, info: &Info) -> String {
         );
     }
     if let Some(v) = info.metadata.get("hopswarm_version") {
-        let _ = writeln!(o, "Recorded by:       hopswarm {v}");
+        let format = hopswarm_record::format_version(&info.metadata).map_or("?".to_string(), |f| f.to_string());
+        let _ = writeln!(o, "Recorded by:       hopswarm {v} (recording format {format})");
     }
     let _ = writeln!(o, "Duration:          {:.3} s (sim time)", secs(info.end_ns.saturating_sub(info.start_ns)));
     let _ = writeln!(o, "Start:             {:.3} s", secs(info.start_ns));

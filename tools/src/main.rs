@@ -10,6 +10,8 @@
 //!   draws it;
 //! - `hopswarm replay RUN.mcap [--rate R] [--loop] [--topics ...] [--from T] [--to T]`
 //!   republishes a recording on ROS 2 with its /clock;
+//! - `hopswarm topic list | info TOPIC | echo TOPIC | hz TOPIC [--domain D]` looks at a running
+//!   swarm's topics like `ros2 topic` (YAML for echo, `--once`, `--field`);
 //! - `hopswarm report RUN_DIR` writes an HTML page of a run (the launcher does it after each run).
 //!
 //! - `hopswarm keys init DIR [--landers N]` and `hopswarm keys enrol DIR --lander K` (or
@@ -39,6 +41,7 @@ mod replay;
 mod report;
 mod resim;
 mod resim_lander;
+mod topic;
 
 use clap::{Args, Parser, Subcommand};
 use hopswarm_scenario::{Overrides, Scenario};
@@ -256,6 +259,9 @@ enum Command {
         #[arg(long)]
         testnet: Option<PathBuf>,
     },
+    /// A running swarm's topics without ROS 2, like `ros2 topic`: list, info, echo (YAML), hz.
+    #[command(subcommand)]
+    Topic(TopicCmd),
     /// Run a scenario with the in-process twin (same cores as the distributed run).
     Sim {
         file: PathBuf,
@@ -408,6 +414,121 @@ impl WhoArgs {
                 bad_input(format!("--observer {name:?}: a name of letters, digits and _"));
             }
             Enclave::Observer(name)
+        }
+    }
+}
+
+#[derive(Subcommand)]
+enum TopicCmd {
+    /// The topics published or subscribed on the domain.
+    List {
+        /// Show each topic's type.
+        #[arg(short = 't', long)]
+        show_types: bool,
+        /// Only the number of topics.
+        #[arg(short = 'c', long)]
+        count_topics: bool,
+        #[command(flatten)]
+        conn: TopicConn,
+    },
+    /// A topic's type and its publisher and subscription counts.
+    Info {
+        topic: String,
+        /// Each endpoint with its GID and QoS.
+        #[arg(short, long)]
+        verbose: bool,
+        #[command(flatten)]
+        conn: TopicConn,
+    },
+    /// Print a topic's messages as YAML, each followed by `---`.
+    Echo {
+        topic: String,
+        /// The message type (default: the one its publishers announce).
+        message_type: Option<String>,
+        /// Print the first message and exit.
+        #[arg(long)]
+        once: bool,
+        /// Print only this field, `.` between sub-fields (e.g. pose.pose.position).
+        #[arg(long)]
+        field: Option<String>,
+        /// Cut sequences and strings after this many elements.
+        #[arg(short = 'l', long, default_value_t = 128)]
+        truncate_length: usize,
+        /// Do not cut sequences and strings.
+        #[arg(short = 'f', long)]
+        full_length: bool,
+        /// Show strings as their length only.
+        #[arg(long)]
+        no_str: bool,
+        /// Stop after this many seconds (exit 1 if nothing arrived).
+        #[arg(long)]
+        timeout: Option<f64>,
+        #[command(flatten)]
+        conn: TopicConn,
+    },
+    /// Print a topic's average rate (wall clock) every second, until Ctrl-C.
+    Hz {
+        topic: String,
+        /// Intervals the statistics are taken over.
+        #[arg(short, long, default_value_t = 10_000)]
+        window: usize,
+        #[command(flatten)]
+        conn: TopicConn,
+    },
+}
+
+#[derive(Args, Clone, Debug)]
+struct TopicConn {
+    /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
+    #[arg(long)]
+    domain: Option<u16>,
+    /// Secure swarm: the keystore (with --observer: its observer enclave).
+    #[arg(long, requires = "observer")]
+    keystore: Option<PathBuf>,
+    /// The observer enclave to join a secure swarm with (`hopswarm keys enrol DIR --observer NAME`).
+    #[arg(long, requires = "keystore")]
+    observer: Option<String>,
+    /// The longest wait for the topics to be discovered, s.
+    #[arg(long, default_value_t = 5.0)]
+    spin_time: f64,
+}
+
+impl TopicConn {
+    fn get(&self) -> topic::Connection {
+        if !(self.spin_time.is_finite() && (0.0..=600.0).contains(&self.spin_time)) {
+            bad_input(format!("--spin-time {} is out of range (allowed: 0 <= x <= 600 s)", self.spin_time));
+        }
+        topic::Connection {
+            domain: hopswarm_ros::domain_id(self.domain).unwrap_or_else(|e| bad_input(format!("{e:#}"))),
+            keystore: self.keystore.clone(),
+            observer: self.observer.clone(),
+            spin_time_s: self.spin_time,
+        }
+    }
+}
+
+fn topic_verb(cmd: TopicCmd) -> (topic::Connection, topic::Verb) {
+    match cmd {
+        TopicCmd::List { show_types, count_topics, conn } => {
+            (conn.get(), topic::Verb::List { show_types, count_topics })
+        }
+        TopicCmd::Info { topic, verbose, conn } => (conn.get(), topic::Verb::Info { topic, verbose }),
+        TopicCmd::Echo { topic, message_type, once, field, truncate_length, full_length, no_str, timeout, conn } => {
+            if let Some(t) = timeout {
+                if !(t.is_finite() && t > 0.0 && t <= 86_400.0) {
+                    bad_input(format!("--timeout {t} is out of range (allowed: 0 < x <= 86400 s)"));
+                }
+            }
+            let options =
+                hopswarm_msgs::yaml::EchoOptions { truncate_length: (!full_length).then_some(truncate_length), no_str };
+            let args = topic::EchoArgs { topic, msg_type: message_type, once, field, options, timeout_s: timeout };
+            (conn.get(), topic::Verb::Echo(args))
+        }
+        TopicCmd::Hz { topic, window, conn } => {
+            if window == 0 {
+                bad_input("--window 0: at least one interval is needed");
+            }
+            (conn.get(), topic::Verb::Hz { topic, window })
         }
     }
 }
@@ -978,6 +1099,13 @@ fn main() -> anyhow::Result<()> {
                     eprintln!("hopswarm netfaults: {e:#}");
                     std::process::exit(1);
                 }
+            }
+        }
+        Command::Topic(cmd) => {
+            let (conn, verb) = topic_verb(cmd);
+            if let Err(e) = topic::run(&conn, verb) {
+                eprintln!("hopswarm: {e:#}");
+                std::process::exit(1);
             }
         }
         Command::Sim { file, overrides, metrics_csv, repeat } => {

@@ -1,7 +1,9 @@
 //! MCAP recording with the `ros2` profile, exactly as `ROS2.md` lays out: `cdr` messages
 //! (4-byte encapsulation header + CDR, the bytes that go on the wire), `ros2msg` schemas with
 //! every dependency, `offered_qos_profiles` channel metadata, log time = publish time = sim time.
-//! Run metadata (scenario text, seed, version) goes in a metadata record named `hopswarm`.
+//! Run metadata (scenario text, seed, version) goes in a metadata record named `hopswarm`,
+//! with the recording's format version ([`FORMAT_VERSION`], key [`FORMAT_KEY`]): readers accept
+//! every version up to theirs and refuse a newer one, naming it ([`format_version`]).
 //! [`Recorder::flush`] closes the open chunk, so a crash loses at most what came after it.
 
 use hopswarm_msgs::RosMessage;
@@ -16,6 +18,24 @@ use thiserror::Error;
 /// The name of the run-metadata record.
 pub const METADATA_NAME: &str = "hopswarm";
 
+/// The metadata key holding the recording's format version.
+pub const FORMAT_KEY: &str = "format_version";
+
+/// The format this build writes and the newest it reads. History (`docs/recording.md`):
+/// - 0: no `format_version` key (hopswarm 0.1.0 up to 2026-12-20);
+/// - 1: the same topics, types, QoS metadata and run metadata as 0, plus `format_version`.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// The format version of a recording with this `hopswarm` metadata record: 0 without the key,
+/// an error for a version newer than [`FORMAT_VERSION`] or one that is not a number.
+pub fn format_version(metadata: &BTreeMap<String, String>) -> Result<u32, RecordError> {
+    let Some(text) = metadata.get(FORMAT_KEY) else { return Ok(0) };
+    match text.trim().parse::<u32>() {
+        Ok(v) if v <= FORMAT_VERSION => Ok(v),
+        _ => Err(RecordError::Format { found: text.clone() }),
+    }
+}
+
 #[derive(Debug, Error)]
 pub enum RecordError {
     #[error("cannot create recording {path}: {source}")]
@@ -24,6 +44,12 @@ pub enum RecordError {
     Mcap(#[from] mcap::McapError),
     #[error("recording: topic {0} written before it was declared")]
     UnknownTopic(String),
+    #[error(
+        "recording format version {found:?} is not one this hopswarm reads (formats 0..={FORMAT_VERSION}; \
+         hopswarm {}): use the hopswarm that made it, or a newer one",
+        env!("CARGO_PKG_VERSION")
+    )]
+    Format { found: String },
 }
 
 /// The QoS a channel was offered with (for `offered_qos_profiles`).
@@ -81,7 +107,9 @@ impl<W: Write + Seek> Recorder<W> {
             .compression_level(1)
             .chunk_size(Some(4 << 20));
         let mut writer = opts.create(w)?;
-        writer.write_metadata(&Metadata { name: METADATA_NAME.to_string(), metadata: metadata.clone() })?;
+        let mut metadata = metadata.clone();
+        metadata.insert(FORMAT_KEY.to_string(), FORMAT_VERSION.to_string());
+        writer.write_metadata(&Metadata { name: METADATA_NAME.to_string(), metadata })?;
         Ok(Recorder {
             writer,
             schemas: BTreeMap::new(),
@@ -148,5 +176,43 @@ impl<W: Write + Seek> Recorder<W> {
     pub fn finish(mut self) -> Result<u64, RecordError> {
         self.writer.finish()?;
         Ok(self.messages)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn readers_take_every_format_up_to_theirs_and_refuse_a_newer_one() {
+        let meta = |v: Option<&str>| -> BTreeMap<String, String> {
+            v.map(|v| (FORMAT_KEY.to_string(), v.to_string())).into_iter().collect()
+        };
+        assert_eq!(format_version(&meta(None)).unwrap(), 0, "before versioning");
+        assert_eq!(format_version(&meta(Some("1"))).unwrap(), 1);
+        for bad in ["2", "99", "one", "-1"] {
+            let e = format_version(&meta(Some(bad))).unwrap_err().to_string();
+            assert!(e.contains(&format!("recording format version \"{bad}\"")) && e.contains("formats 0..=1"), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_recording_says_its_format() {
+        let mut rec = Recorder::new(std::io::Cursor::new(Vec::new()), &BTreeMap::new()).unwrap();
+        let ch = rec
+            .channel::<hopswarm_msgs::rosgraph_msgs::Clock>(
+                "/clock",
+                QosDesc { reliable: false, transient_local: false, depth: 1 },
+            )
+            .unwrap();
+        rec.write(ch, 1, &hopswarm_msgs::rosgraph_msgs::Clock::default()).unwrap();
+        let bytes = {
+            rec.writer.finish().unwrap();
+            rec.writer.into_inner().into_inner()
+        };
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let meta = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).unwrap();
+        assert_eq!(meta.name, METADATA_NAME);
+        assert_eq!(format_version(&meta.metadata).unwrap(), FORMAT_VERSION);
     }
 }
