@@ -10,13 +10,13 @@ bench_name=bench.sh bench_domain=60
 # shellcheck source=launch_scripts/bench_common.sh
 source "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh" "$@"
 
-# one distributed run; prints "launch_to_step0_s steps_per_s". Launch to step 0 is the world's
-# time from its start (the launcher starts it first) to all nodes matched and step 0 sent.
+# one distributed run; prints "ready_s steps_per_s". Ready is the time from the launch (the
+# world's start: the launcher starts it first) to step 0, every node matched.
 run() {
   local n=$1 k=$2 rec=$3 dir="$tmp/run-$n-$RANDOM"
   "$root/launch_scripts/swarm.sh" "$scenario" --landers "$n" --steps "$k" --domain "$domain" --run-dir "$dir" \
     --no-build $rec >/dev/null 2>&1
-  python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"{s['discovery_s']:.2f} {s['steps_per_s']:.1f}\")" \
+  python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"{s['ready_s']:.2f} {s['steps_per_s']:.1f}\")" \
     "$dir/summary.json"
 }
 
@@ -51,13 +51,14 @@ for n in 10 40 65; do
   tgt="-"; [ "$n" = 40 ] && tgt=">= 200 steps/s"
   table+="| $n landers, process per lander: steps/s | ${rate[$n]} | - | - | $tgt |\n"
   tgt="-"; [ "$n" = 65 ] && tgt="<= 15 s"
-  table+="| $n landers: launch to step 0 (s) | ${ready[$n]} | - | - | $tgt |\n"
+  table+="| $n landers: ready, launch to step 0 (s) | ${ready[$n]} | - | - | $tgt |\n"
 done
 table+="| in-process twin, 40 landers, fast path: steps/s | $twin | - | - | >= 20000 |\n"
 table+="| in-process twin, 40 landers, per-step metrics: steps/s | $twin_full | - | - | - |\n"
 table+="| distributed / in-process speed (40) | ${rate[40]} | $twin | $(ratio "${rate[40]}" "$twin") | - |\n"
 overhead=$(python3 -c "import sys; print(f'{(1-float(sys.argv[1])/float(sys.argv[2]))*100:.1f} %')" "$rate_on" "$rate_off")
 table+="| recording on vs off (40): steps/s | $rate_on | $rate_off | $(ratio "$rate_on" "$rate_off") (overhead $overhead) | overhead <= 5 % |\n"
-printf "%b" "$table"
-[ -n "$out" ] && printf "%b" "$table" > "$out"
+publish_table "The distributed swarm and the twin (bench.sh)" \
+  "Steps per second and ready time (launch to step 0) of \`scenarios/coverage.toml\` with one process per lander, the in-process twin on the same scenario, and recording on against off; $steps steps per run, medians of $repeats runs, the twin the best of 5." \
+  "$table"
 exit 0

@@ -2,8 +2,9 @@
 # arguments): `bench_name` and `bench_domain` (the default ROS domain) are set by the caller.
 # Parses --steps K (default $bench_steps, else 1000), --repeats R (3), --domain ID ($ROS_DOMAIN_ID, else
 # bench_domain), --out FILE.md; builds the binaries; sets root, bin, tmp (removed on exit),
-# scenario (coverage) and median().
+# scenario (coverage), median() and publish_table().
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bench_args="$*"
 steps=${bench_steps:-1000} repeats=3 domain=${ROS_DOMAIN_ID:-$bench_domain} out=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -14,10 +15,46 @@ while [ $# -gt 0 ]; do
     *) echo "$bench_name: unknown option $1" >&2; exit 2 ;;
   esac
 done
-(cd "$root" && cargo build --release --quiet --bins)
+# shellcheck source=cargo_features.sh
+. "$root/launch_scripts/cargo_features.sh"
+(cd "$root" && cargo build --release --quiet --bins "${cargo_features[@]}")
 bin="${CARGO_TARGET_DIR:-$root/target}/release"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 scenario="$root/scenarios/coverage.toml"
 
 median() { python3 -c "import statistics,sys; print(statistics.median(float(x) for x in sys.argv[1:]))" "$@"; }
+
+# publish_table TITLE NOTE TABLE: print the markdown TABLE (escapes as printf %b), write it to
+# --out FILE if given, and put it into docs/benchmarks.md between this script's markers (the
+# section is replaced, or appended the first time) under the heading TITLE, with NOTE (what is
+# measured against what), the date, the machine and the command that measured it. Nothing in that
+# file's tables is typed by hand.
+publish_table() {
+  local title="$1" note="$2" table
+  table="$(printf "%b" "$3")"
+  printf "%s\n" "$table"
+  [ -n "$out" ] && printf "%s\n" "$table" > "$out"
+  local cpu commit
+  cpu="$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -1)"
+  commit="$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  python3 - "$root/docs/benchmarks.md" "$bench_name" "$title" "$note" "$table" \
+    "$(date -u +%Y-%m-%d)" "$(nproc)" "${cpu:-unknown CPU}" "$commit" "launch_scripts/$bench_name $bench_args" <<'PY'
+import sys
+path, name, title, note, table, date, cores, cpu, commit, command = sys.argv[1:]
+begin, end = f"<!-- {name}: begin -->", f"<!-- {name}: end -->"
+section = (f"{begin}\n## {title}\n\n{note}\n\nMeasured {date} on {cores} cores ({cpu}), commit {commit}, "
+           f"by `{command.strip()}`.\n\n{table}\n{end}")
+try:
+    text = open(path).read()
+except FileNotFoundError:
+    text = "# Benchmarks\n"
+if begin in text and end in text:
+    head, rest = text.split(begin, 1)
+    text = head + section + rest.split(end, 1)[1]
+else:
+    text = text.rstrip("\n") + "\n\n" + section + "\n"
+open(path, "w").write(text)
+PY
+  echo "$bench_name: table written to docs/benchmarks.md" >&2
+}

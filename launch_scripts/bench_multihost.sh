@@ -10,7 +10,7 @@
 set -euo pipefail
 bench_name=bench_multihost.sh bench_domain=62 bench_steps=500
 # shellcheck source=bench_common.sh
-source "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh" "$@"
 net=hsbench
 testnet() { "$root/launch_scripts/testnet.sh" "$@"; }
 trap 'testnet down --name $net; rm -rf "$tmp"' EXIT
@@ -75,6 +75,7 @@ for n in 40 4; do
     fi
   done
 done
-printf "%b" "$table"
-[ -n "$out" ] && printf "%b" "$table" > "$out"
+publish_table "Several hosts (bench_multihost.sh)" \
+  "Steps per second of \`scenarios/coverage.toml\` on one host against five network-namespace hosts on this machine (kernel bridge, emulated VDE links with added delay, packet loss), each against its baseline in the same run; $steps steps per run, unrecorded, medians of $repeats runs." \
+  "$table"
 exit 0

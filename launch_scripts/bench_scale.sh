@@ -56,6 +56,7 @@ measure 100 1 "one process each" "$repeats" "ready <= 30 s, >= 100 steps/s" scop
 measure 110 1 "one process each" "$repeats" "-" scoped
 for n in 40 65 100; do measure "$n" $(( (n + 3) / 4 )) "shared" "$repeats" "-"; done
 measure 127 32 "shared" "$repeats" ">= 100 steps/s"
-printf "%b" "$table"
-[ -n "$out" ] && printf "%b" "$table" > "$out"
+publish_table "Scale on one host (bench_scale.sh)" \
+  "Ready time (launch to step 0) and steps per second of \`scenarios/coverage.toml\` for 10 to 127 landers, one process per lander or shared (4 lander processes), with scoped discovery against plain all-to-all DDS discovery (\`HOPSWARM_DISCOVERY=all\`, the baseline, in the same run); $steps steps per run, unrecorded, medians of $repeats runs." \
+  "$table"
 exit 0

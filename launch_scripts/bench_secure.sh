@@ -62,8 +62,6 @@ for cfg in "10 1" "40 4" "40 1"; do
     ratios+="- $n landers, $(( (n + per - 1) / per )) processes: secure/open ready $(python3 -c "print(f'{$rs/$ro:.1f}x')"), steps/s $(python3 -c "print(f'{$ss/$so:.2f}x')")\n"
   fi
 done
-report="$(printf '%b' "$table")
-
-$(printf '%b' "$ratios")"
-echo "$report"
-if [ -n "$out" ]; then echo "$report" >"$out"; fi
+publish_table "DDS Security (bench_secure.sh)" \
+  "Ready time (launch to step 0) and steps per second of \`scenarios/coverage.toml\`, open against secure (\`swarm.sh --keystore\`) in the same run; $steps steps per run, unrecorded, medians of $repeats runs (one secure run of 40 one-lander processes)." \
+  "$table\n$ratios"

@@ -23,7 +23,7 @@
 #                   (it records and waits for every lander wherever it runs), the
 #                   mothership, or landers (--ids A-B, default all); every part finds the
 #                   others by DDS discovery on --domain. Give every part the same scenario
-#                   and overrides. The multi-host recipe is in the README.
+#                   and overrides. The multi-host recipe is in docs/multihost.md.
 #   --keystore DIR  secure mode: every node joins with its identity enrolled in the DDS
 #                   Security keystore DIR (`hopswarm keys init DIR --landers N`); traffic is
 #                   authenticated, access-controlled and encrypted. The default hosting is then
@@ -78,11 +78,19 @@ case "$role" in all|world|mothership|landers) ;; *) echo "swarm.sh: --role $role
 if [ -n "$ids" ] && [ "$role" != landers ]; then echo "swarm.sh: --ids needs --role landers" >&2; exit 2; fi
 
 if [ $build -eq 1 ]; then
-  (cd "$root" && cargo build --release --quiet --bins) || { echo "swarm.sh: build failed" >&2; exit 1; }
+  # shellcheck source=cargo_features.sh
+  . "$root/launch_scripts/cargo_features.sh"
+  quiet=(--quiet)
+  if [ ! -x "${CARGO_TARGET_DIR:-$root/target}/release/world_node" ]; then
+    echo "swarm.sh: building the release binaries (the first build takes about 8 min on 2 cores)" >&2
+    [ -t 2 ] && quiet=()   # cargo's own progress bar on a terminal
+  fi
+  (cd "$root" && cargo build --release "${quiet[@]}" --bins "${cargo_features[@]}") \
+    || { echo "swarm.sh: build failed" >&2; exit 1; }
 fi
 bin="${CARGO_TARGET_DIR:-$root/target}/release"
 for b in world_node lander_node mothership_node hopswarm; do
-  [ -x "$bin/$b" ] || { echo "swarm.sh: $bin/$b is missing (build with cargo build --release)" >&2; exit 1; }
+  [ -x "$bin/$b" ] || { echo "swarm.sh: $bin/$b is missing (run without --no-build to build it)" >&2; exit 1; }
 done
 
 name="$(basename "$scenario" .toml)"
@@ -184,7 +192,7 @@ case "$role" in
 esac
 if [ "$role" = all ] || [ "$role" = world ]; then
   "$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" "${sec[@]}" \
-    --summary "$run_dir/summary.json" 2> >(tee "$run_dir/logs/world.log" >&2) &
+    --summary "$run_dir/summary.json" --log "$run_dir/logs/world.log" &
   world_pid=$!; pids+=("$world_pid")
 fi
 if [ "$role" = all ] || [ "$role" = mothership ]; then

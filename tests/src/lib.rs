@@ -69,6 +69,18 @@ pub fn messages(mcap_path: &Path, topic: &str) -> Vec<(u64, Vec<u8>)> {
     out
 }
 
+/// Every message of a recording by topic, as (log time, raw CDR payload) in file order: one
+/// pass over the file (where [`messages`] makes one per topic).
+pub fn by_topic(mcap_path: &Path) -> BTreeMap<String, Vec<(u64, Vec<u8>)>> {
+    let bytes = std::fs::read(mcap_path).expect("recording readable");
+    let mut out: BTreeMap<String, Vec<(u64, Vec<u8>)>> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).expect("valid MCAP") {
+        let m = m.expect("valid message");
+        out.entry(m.channel.topic.clone()).or_default().push((m.log_time, m.data.into_owned()));
+    }
+    out
+}
+
 /// Topic -> message count of a recording.
 pub fn topic_counts(mcap_path: &Path) -> BTreeMap<String, u64> {
     let bytes = std::fs::read(mcap_path).expect("recording readable");
@@ -202,4 +214,43 @@ pub fn wait_for_world_log(run: &Path, needle: &str, limit: Duration) {
         assert!(t0.elapsed() < limit, "the world's log never said {needle:?}");
         std::thread::sleep(Duration::from_millis(20));
     }
+}
+
+/// The tracked files (`git ls-files`), relative to the repository root.
+pub fn tracked() -> Vec<String> {
+    let out = Command::new("git").arg("-C").arg(root()).args(["ls-files", "-z"]).output().expect("git runs");
+    assert!(out.status.success(), "git ls-files: {}", String::from_utf8_lossy(&out.stderr));
+    let files: Vec<String> =
+        out.stdout.split(|b| *b == 0).filter(|f| !f.is_empty()).map(|f| String::from_utf8_lossy(f).into()).collect();
+    assert!(files.len() > 100, "only {} tracked files: not a hopswarm checkout?", files.len());
+    files
+}
+
+/// Copy the tracked files into `<tmp>/hopswarm` (nothing else in `<tmp>`).
+pub fn copy_tracked(tmp: &Path) -> PathBuf {
+    let dst = tmp.join("hopswarm");
+    for f in tracked() {
+        let from = root().join(&f);
+        if !from.is_file() {
+            continue; // a file deleted in the work tree but still in the index
+        }
+        let to = dst.join(&f);
+        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+        std::fs::copy(&from, &to).unwrap_or_else(|e| panic!("{f}: {e}"));
+    }
+    assert_eq!(std::fs::read_dir(tmp).unwrap().count(), 1, "the copy has nothing beside it");
+    dst
+}
+
+/// A few steps of `scenario` (at least 20, at most its own), but past its scripted hops, its
+/// impact, its kills and its fault events, which the scenario checks refuse to schedule after
+/// the last step.
+pub fn few_steps(scenario: &Path) -> u64 {
+    let text = std::fs::read_to_string(scenario).unwrap_or_else(|e| panic!("{}: {e}", scenario.display()));
+    let s = hopswarm_scenario::Scenario::from_toml(&text, &scenario.display().to_string()).unwrap();
+    let impact = s.impact.as_ref().map_or(0, |i| (i.time_s / s.dynamics.dt_s).round() as u64);
+    let script = s.control.script.iter().map(|h| h.step).max().unwrap_or(0);
+    let kills = if s.faults.kill_fraction > 0.0 { s.faults.kill_step } else { 0 };
+    let events = s.faults.events.iter().map(|e| e.step).max().unwrap_or(0);
+    (impact.max(script).max(kills).max(events) + 10).max(20).min(s.steps)
 }

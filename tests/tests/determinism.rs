@@ -5,7 +5,7 @@
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_scenario::Scenario;
 use hopswarm_sim::Sim;
-use hopswarm_tests::{bin, domain_for, launch, messages, rewrite_mcap, root, run_metadata, topic_counts};
+use hopswarm_tests::{bin, by_topic, domain_for, launch, messages, rewrite_mcap, root, run_metadata, topic_counts};
 use std::path::Path;
 use std::process::Command;
 
@@ -42,9 +42,10 @@ fn distributed_run_matches_the_in_process_twin_bit_for_bit_and_recordings_repeat
     // Two runs: every topic, every message, same bytes at the same sim times.
     let (ca, cb) = (topic_counts(&a.join("run.mcap")), topic_counts(&b.join("run.mcap")));
     assert_eq!(ca, cb);
+    let (all_a, all_b) = (by_topic(&a.join("run.mcap")), by_topic(&b.join("run.mcap")));
     for topic in ca.keys() {
-        let (ma, mb) = (messages(&a.join("run.mcap"), topic), messages(&b.join("run.mcap"), topic));
-        for (j, (x, y)) in ma.iter().zip(&mb).enumerate() {
+        let (ma, mb) = (&all_a[topic], &all_b[topic]);
+        for (j, (x, y)) in ma.iter().zip(mb).enumerate() {
             assert!(x == y, "{topic}: message {j} differs between two runs (log times {} / {})", x.0, y.0);
         }
     }

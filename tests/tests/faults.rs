@@ -237,7 +237,7 @@ fn a_killed_lander_restarted_mid_run_rejoins_with_its_state_from_the_world() {
     let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "8", "--steps", "6000"]);
     let run = tmp.path().join("run");
     let resolved = run.join("scenario.toml");
-    wait_for_world_log(&run, &format!("step 600/{steps} "), Duration::from_secs(120));
+    wait_for_world_log(&run, &format!("stepping 600/{steps} steps"), Duration::from_secs(120));
     let pids = pids_matching(&format!("lander_node --scenario {} --id 3 --domain", resolved.display()));
     assert_eq!(pids.len(), 1, "{pids:?}");
     kill9(pids[0]);
@@ -298,7 +298,7 @@ fn a_killed_mothership_is_waited_for_three_steps_then_the_run_goes_on() {
     let scenario = coverage_with(tmp.path(), "s.toml", "[lockstep]\ntimeout_ms = 1000\n");
     let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "6", "--steps", "3000"]);
     let run = tmp.path().join("run");
-    wait_for_world_log(&run, &format!("step 600/{steps} "), Duration::from_secs(120));
+    wait_for_world_log(&run, &format!("stepping 600/{steps} steps"), Duration::from_secs(120));
     let ms = pids_matching(&format!("mothership_node --scenario {}", run.join("scenario.toml").display()));
     assert_eq!(ms.len(), 1, "{ms:?}");
     kill9(ms[0]);

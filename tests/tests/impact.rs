@@ -7,7 +7,7 @@
 
 use hopswarm_msgs::lander_msgs::{ImpactEvent, ImpactStatus, MothershipAction};
 use hopswarm_msgs::visualization_msgs::Marker;
-use hopswarm_tests::{bin, domain_for, launch, messages, root, summary, topic_counts};
+use hopswarm_tests::{bin, by_topic, cache_dir, domain_for, launch, messages, root, summary, topic_counts};
 use std::process::Command;
 
 #[test]
@@ -85,8 +85,9 @@ fn the_impact_scenario_runs_distributed_and_deterministic() {
     // deterministic: two runs, same bytes on every topic; resim identical
     let counts_b = topic_counts(&b.join("run.mcap"));
     assert_eq!(counts, counts_b);
+    let (all_a, all_b) = (by_topic(&mcap), by_topic(&b.join("run.mcap")));
     for topic in counts.keys() {
-        assert!(messages(&mcap, topic) == messages(&b.join("run.mcap"), topic), "{topic} differs between two runs");
+        assert!(all_a[topic] == all_b[topic], "{topic} differs between two runs");
     }
     let ok = Command::new(bin("hopswarm")).arg("resim").arg(&mcap).output().unwrap();
     assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
@@ -109,9 +110,16 @@ fn bad_impact_input_fails_at_start_with_the_key() {
     for (i, (from, to, key)) in cases.iter().enumerate() {
         let file = tmp.path().join(format!("bad_{i}.toml"));
         std::fs::write(&file, text.replace(from, to)).unwrap();
-        let out = Command::new(bin("hopswarm")).arg("sim").arg(&file).output().unwrap();
+        let out = Command::new(bin("hopswarm"))
+            .arg("sim")
+            .arg(&file)
+            .env("HOPSWARM_CACHE_DIR", cache_dir())
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{to}: {err}");
-        assert!(err.contains(key) && err.lines().count() == 1, "{to}: {err}");
+        // one line (after the fast field's build progress, if this test built the field)
+        let said: Vec<&str> = err.lines().filter(|l| !l.contains("building the fast gravity field")).collect();
+        assert!(err.contains(key) && said.len() == 1, "{to}: {err}");
     }
 }

@@ -87,6 +87,15 @@ fn every_scenario_resims_and_the_rigid_body_pictures_draw() {
     for img in images {
         assert!(hop.parent().unwrap().join(img).exists(), "report.html shows {img}, which is missing");
     }
+    // its result table gives numbers to 3 significant digits, with units (no raw floats)
+    let table = page.split("<h2>Result</h2>").nth(1).and_then(|t| t.split("</table>").next()).unwrap();
+    for cell in table.split("<td>").skip(1).map(|c| c.split("</td>").next().unwrap()) {
+        for number in cell.split(|c: char| !(c.is_ascii_digit() || c == '.')).filter(|n| n.contains('.')) {
+            let digits = number.trim_start_matches(['0', '.']).chars().filter(char::is_ascii_digit).count();
+            assert!(digits <= 3, "report.html: {number} in {cell:?} has more than 3 significant digits");
+        }
+    }
+    assert!(table.contains(" s</td>") && table.contains(" steps/s</td>"), "{table}");
 
     // bad input
     let junk = tmp.path().join("x.png");

@@ -84,7 +84,7 @@ fn landers_that_never_appear_give_a_clear_error() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("discovered 0/3 landers"), "{err}");
+    assert!(err.contains("discovery 0/3 landers matched"), "{err}");
     assert!(
         err.contains("only 0/3 landers (and no mothership) appeared within lockstep.discovery_timeout_s = 2 s")
             && err.contains("missing: 0, 1, 2"),

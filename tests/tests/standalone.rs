@@ -3,20 +3,10 @@
 //! tracked files in a directory with nothing beside it (with the binaries already built: no
 //! second build).
 
-use hopswarm_tests::{bin, bin_dir, cache_dir, root};
+use hopswarm_tests::{bin, bin_dir, cache_dir, copy_tracked, few_steps, root, tracked};
 use sha2::{Digest, Sha256};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
-
-/// The tracked files (`git ls-files`), relative to the repository root.
-fn tracked() -> Vec<String> {
-    let out = Command::new("git").arg("-C").arg(root()).args(["ls-files", "-z"]).output().expect("git runs");
-    assert!(out.status.success(), "git ls-files: {}", String::from_utf8_lossy(&out.stderr));
-    let files: Vec<String> =
-        out.stdout.split(|b| *b == 0).filter(|f| !f.is_empty()).map(|f| String::from_utf8_lossy(f).into()).collect();
-    assert!(files.len() > 100, "only {} tracked files: not a hopswarm checkout?", files.len());
-    files
-}
 
 #[test]
 fn no_tracked_file_refers_to_a_folder_beside_the_repository() {
@@ -69,32 +59,6 @@ fn the_castalia_model_is_the_one_its_readme_documents() {
     assert_eq!(edges.len(), 3 * faces.len(), "a directed edge appears twice");
     assert!(edges.keys().all(|(a, b)| edges.get(&(*b, *a)) == Some(&1)), "an edge has no reverse");
     assert_eq!(edges.len() / 2, 6138, "data/castalia/README.md: 6138 edges");
-}
-
-/// Copy the tracked files into `<tmp>/hopswarm` (nothing else in `<tmp>`).
-fn copy_tracked(tmp: &Path) -> PathBuf {
-    let dst = tmp.join("hopswarm");
-    for f in tracked() {
-        let from = root().join(&f);
-        if !from.is_file() {
-            continue; // a file deleted in the work tree but still in the index
-        }
-        let to = dst.join(&f);
-        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
-        std::fs::copy(&from, &to).unwrap_or_else(|e| panic!("{f}: {e}"));
-    }
-    assert_eq!(std::fs::read_dir(tmp).unwrap().count(), 1, "the copy has nothing beside it");
-    dst
-}
-
-/// A few steps of `scenario`, but past its scripted hops and its impact, which the scenario
-/// checks refuse to schedule after the last step.
-fn few_steps(scenario: &Path) -> u64 {
-    let text = std::fs::read_to_string(scenario).unwrap();
-    let s = hopswarm_scenario::Scenario::from_toml(&text, &scenario.display().to_string()).unwrap();
-    let impact = s.impact.as_ref().map_or(0, |i| (i.time_s / s.dynamics.dt_s).round() as u64);
-    let script = s.control.script.iter().map(|h| h.step).max().unwrap_or(0);
-    impact.max(script) + 10
 }
 
 #[test]

@@ -164,12 +164,15 @@ pub fn run(
     human: &Design,
     cfg: &EvolveConfig,
     terrain: &TerrainSource,
-    bar: Option<&indicatif::ProgressBar>,
+    bar: Option<&std::sync::Mutex<hopswarm_ros::console::Progress>>,
 ) -> anyhow::Result<EvolveOutcome> {
     let factory = |s: &Scenario| terrain.world(s, "the evolution's base scenario");
+    let done = std::sync::atomic::AtomicU64::new(0);
     let tick = || {
-        if let Some(b) = bar {
-            b.inc(1);
+        let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        // evaluations run on every worker thread: whoever gets the bar moves it
+        if let Some(Ok(mut b)) = bar.map(|b| b.try_lock()) {
+            b.set(n, "");
         }
     };
     Ok(evolve(base, human, cfg, &factory, &tick)?)

@@ -45,7 +45,6 @@ mod topic;
 
 use clap::{Args, Parser, Subcommand};
 use hopswarm_scenario::{Overrides, Scenario};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -686,15 +685,9 @@ fn utc_stamp() -> String {
     format!("{y:04}{m:02}{d:02}-{:02}{:02}{:02}", rem / 3600, rem % 3600 / 60, rem % 60)
 }
 
-/// A progress bar on stderr (hidden when stderr is not a terminal) with `template`.
-fn progress_bar(len: u64, template: &str) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(len);
-    if std::io::stderr().is_terminal() {
-        bar.set_style(indicatif::ProgressStyle::with_template(template).expect("a valid template"));
-    } else {
-        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
-    bar
+/// Progress of a long task: a bar on a terminal, otherwise a line per tenth once it ran a second.
+fn progress(label: &str, unit: &str, total: u64) -> hopswarm_ros::console::Progress {
+    hopswarm_ros::console::Progress::new(label, unit, total, hopswarm_ros::console::Cadence::LongTenths, true)
 }
 
 /// Run `f` on a rayon pool of `threads` workers (default: the global pool, one per core).
@@ -712,6 +705,7 @@ fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -
 
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
+    hopswarm_ros::console::init(None)?;
     match cli.command {
         Command::Gravity { shape, units, density, points, fast } => {
             if !(density.is_finite() && density > 0.0 && density <= 1e5) {
@@ -1011,7 +1005,7 @@ fn main() -> anyhow::Result<()> {
                 .unwrap_or_else(|e| bad_input(format!("{}: cannot create the output folder: {e}", dir.display())));
             let human = hopswarm_design::Design::of(&base);
             let total = (runs * population * (generations + 1)) as u64;
-            let bar = progress_bar(total, "evolve {bar:40} {pos}/{len} evaluations, {per_sec}, eta {eta}");
+            let bar = std::sync::Mutex::new(progress("evolve", "evaluations", total));
             eprintln!(
                 "hopswarm evolve: {runs} runs x population {population} x {generations} generations \
                  ({total} evaluations, {} model, {} threads) into {}",
@@ -1023,7 +1017,7 @@ fn main() -> anyhow::Result<()> {
             let outcome = with_threads(search.threads, || evolve::run(&base, &human, &cfg, &terrain, Some(&bar)))
                 .unwrap_or_else(|e| bad_input(format!("{e:#}")));
             let wall = t0.elapsed().as_secs_f64();
-            bar.finish_and_clear();
+            bar.into_inner().unwrap_or_else(|p| p.into_inner()).finish("");
             evolve::write_outputs(&dir, &base, &cfg, &outcome)?;
             plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
             let best = outcome.best().clone();
@@ -1139,7 +1133,7 @@ fn main() -> anyhow::Result<()> {
                 return Ok(());
             }
             let mut sim = twin(&s, &file);
-            let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(s.steps));
+            let mut bar = progress("sim", "steps", s.steps);
             let mut csv = String::from("step,coverage,mean_degree,min_degree,components,settled,hops\n");
             let t0 = Instant::now();
             let last = sim.run(|_, o| {
@@ -1150,14 +1144,10 @@ fn main() -> anyhow::Result<()> {
                         m.step, m.coverage, m.mean_degree, m.min_degree, m.components, m.landers_settled, m.hops
                     ));
                 }
-                if let Some(b) = &bar {
-                    b.set_position(m.step + 1);
-                }
+                bar.set(m.step + 1, "");
             });
             let dt = t0.elapsed().as_secs_f64();
-            if let Some(b) = bar {
-                b.finish_and_clear();
-            }
+            bar.finish("");
             if let Some(p) = metrics_csv {
                 std::fs::write(&p, csv).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", p.display()))?;
             }

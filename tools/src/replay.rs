@@ -154,11 +154,10 @@ pub fn run(rec: &Recording, opts: &Options, stop: Arc<AtomicBool>) -> anyhow::Re
     }
     std::thread::sleep(Duration::from_secs_f64(opts.delay_s));
 
-    let bar = crate::progress_bar(entries.len() as u64, "replay {bar:40} {pos}/{len} messages, sim {msg}");
+    let mut bar = crate::progress("replay", "messages", entries.len() as u64);
     let t_first = entries[0].log_time;
     let (mut messages, mut passes, mut max_lag, mut achieved) = (0u64, 0u64, 0.0f64, 0.0f64);
     'outer: loop {
-        bar.reset();
         let t0 = Instant::now();
         for e in &entries {
             if stop.load(Ordering::Relaxed) {
@@ -173,8 +172,10 @@ pub fn run(rec: &Recording, opts: &Options, stop: Arc<AtomicBool>) -> anyhow::Re
             }
             pubs[e.channel].republish(&e.data).with_context(|| format!("{path}: {}", channels[e.channel].0))?;
             messages += 1;
-            bar.inc(1);
-            bar.set_message(format!("{:.1} s", (e.log_time - start_ns) as f64 * 1e-9));
+            bar.set(
+                messages % entries.len().max(1) as u64 + 1,
+                format_args!(", sim {:.1} s", (e.log_time - start_ns) as f64 * 1e-9),
+            );
         }
         passes += 1;
         let span = (entries.last().map_or(t_first, |e| e.log_time) - t_first) as f64 * 1e-9;
@@ -183,7 +184,7 @@ pub fn run(rec: &Recording, opts: &Options, stop: Arc<AtomicBool>) -> anyhow::Re
             break;
         }
     }
-    bar.finish_and_clear();
+    bar.finish("");
     // let reliable writers deliver the tail before the participant leaves
     std::thread::sleep(Duration::from_millis(500));
     drop(pubs);

@@ -12,6 +12,23 @@ fn esc(s: &str) -> String {
 /// Write `RUN_DIR/report.html`, `positions.png` and `coverage.png` from `RUN_DIR/run.mcap`
 /// (or `recording`), `lander.png` for a rigid-body run, `impact.png` for a run with an impact,
 /// and `summary.json` if present. Returns the page's path.
+/// `x` to 3 significant digits (`0.634`, `87.3`, `1810`), in scientific notation beyond
+/// 1e6 or below 1e-3 (`2.50e-5`).
+pub fn sig3(x: f64) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let a = x.abs();
+    if !(1e-3..1e6).contains(&a) {
+        return format!("{x:.2e}");
+    }
+    let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
+    format!("{x:.decimals$}")
+}
+
 pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::PathBuf> {
     let run = crate::plot::load(recording)?;
     let info = &run.info;
@@ -54,9 +71,9 @@ pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::Path
     row("landers / steps / seed", format!("{} / {} / {}", s.landers, info.steps, s.seed));
     row("recording", format!("{} ({} messages on {} topics)", recording.display(), info.messages, info.topics.len()));
     if let Some(m) = run.metrics.last() {
-        row("final coverage", format!("{:.4} (± {:.1e})", m.coverage, m.coverage_error));
-        row("paper's eq (13) area (convex hull)", format!("{:.1} m²", m.eq13_area_m2));
-        row("mean / min degree", format!("{:.2} / {}", m.mean_degree, m.min_degree));
+        row("final coverage", format!("{} (± {:.1e})", sig3(m.coverage), m.coverage_error));
+        row("paper's eq (13) area (convex hull)", format!("{} m²", sig3(m.eq13_area_m2)));
+        row("mean / min degree", format!("{} / {}", sig3(m.mean_degree), m.min_degree));
         row("connected components", m.components.to_string());
         row(
             "landers live / settled / unresponsive",
@@ -64,20 +81,26 @@ pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::Path
         );
         row(
             "cumulative displacement / energy",
-            format!("{:.1} m / {:.2} J", m.cumulative_displacement_m, m.cumulative_energy_j),
+            format!("{} m / {} J", sig3(m.cumulative_displacement_m), sig3(m.cumulative_energy_j)),
         );
         row("hops", m.hops.to_string());
     }
     if let Some(v) = &summary {
-        for (k, label) in [
-            ("discovery_s", "discovery (s)"),
-            ("steps_per_s", "steps per second (wall)"),
-            ("lost", "landers lost"),
-            ("rejected_total", "rejected messages"),
-        ] {
-            if let Some(x) = v.get(k) {
-                row(label, x.to_string());
-            }
+        let num = |k: &str| v.get(k).and_then(serde_json::Value::as_f64);
+        if let Some(x) = num("ready_s") {
+            row("ready (launch to step 0)", format!("{} s", sig3(x)));
+        }
+        if let Some(x) = num("discovery_s") {
+            row("discovery (the world's start to every node matched)", format!("{} s", sig3(x)));
+        }
+        if let Some(x) = num("steps_per_s") {
+            row("steps per second (wall clock)", format!("{} steps/s", sig3(x)));
+        }
+        if let Some(lost) = v.get("lost").and_then(serde_json::Value::as_array) {
+            row("landers lost", if lost.is_empty() { "none".into() } else { format!("{} ({lost:?})", lost.len()) });
+        }
+        if let Some(x) = v.get("rejected_total").and_then(serde_json::Value::as_u64) {
+            row("rejected messages", x.to_string());
         }
     }
     h.push_str("</table>\n");
@@ -105,4 +128,27 @@ pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::Path
     let page = run_dir.join("report.html");
     std::fs::write(&page, h).with_context(|| format!("cannot write {}", page.display()))?;
     Ok(page)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sig3;
+
+    #[test]
+    fn numbers_have_three_significant_digits() {
+        let cases = [
+            (2.695240176, "2.70"),
+            (57.9341509253498, "57.9"),
+            (0.6339411367594189, "0.634"),
+            (1809.6281414518485, "1810"),
+            (100.0, "100"),
+            (-0.0123456, "-0.0123"),
+            (2.5e-5, "2.50e-5"),
+            (3.2e7, "3.20e7"),
+            (0.0, "0"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(sig3(x), want, "{x}");
+        }
+    }
 }

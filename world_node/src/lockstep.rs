@@ -17,12 +17,17 @@ use hopswarm_msgs::visualization_msgs::{Marker, MarkerArray};
 use hopswarm_msgs::RosMessage;
 use hopswarm_proto::{LanderId, MothershipAction as DomainMsAction, JOIN_STEP};
 use hopswarm_record::{Channel, Recorder};
+use hopswarm_ros::console::{Cadence, Progress};
 use hopswarm_ros::{convert, names, qos, QosDesc};
 use hopswarm_scenario::Scenario;
 use hopswarm_world::{Reject, Standing};
 use ros2_client::{Gid, Node, Publisher};
 use std::collections::BTreeMap;
-use std::io::IsTerminal;
+
+/// Say a line on stderr and in the log file (`--log`).
+macro_rules! say {
+    ($($t:tt)*) => { hopswarm_ros::console::say(format_args!($($t)*)) };
+}
 use std::time::{Duration, Instant};
 use tokio::sync::mpsc;
 
@@ -77,7 +82,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
     let mut world = match hopswarm_terrain_io::load_world(&scenario, &args.scenario) {
         Ok(w) => w,
         Err(e) => {
-            eprintln!("world_node: {e:#}");
+            say!("{e:#}");
             std::process::exit(2);
         }
     };
@@ -191,7 +196,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
     let started = Instant::now();
     let deadline = started + Duration::from_secs(scenario.lockstep.discovery_timeout_s);
     let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
-    let mut last_reported = (usize::MAX, false);
+    let mut discovery = Progress::new("discovery", "landers matched", n as u64, Cadence::Every5s, false);
     let mut ready = vec![false; n];
     let mut ms_ready = false;
     loop {
@@ -199,10 +204,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
             (0..n).filter(|&i| !ready[i] || ticks[i].publisher.get_subscription_count(&node) == 0).collect();
         let ms_ok = ms_ready && ms_tick.publisher.get_subscription_count(&node) > 0;
         let found = n - missing.len();
-        if (found, ms_ok) != last_reported {
-            eprintln!("world_node: discovered {found}/{n} landers{}", if ms_ok { ", mothership" } else { "" });
-            last_reported = (found, ms_ok);
-        }
+        discovery.set(found as u64, if ms_ok { ", the mothership" } else { "" });
         if missing.is_empty() && ms_ok {
             break;
         }
@@ -238,10 +240,10 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
     }
     let discovery_s = started.elapsed().as_secs_f64();
     let ready_s = launched.elapsed().as_secs_f64();
-    eprintln!(
-        "world_node: all {n} landers and the mothership matched in {discovery_s:.1} s ({ready_s:.1} s after the \
-         world started); stepping"
-    );
+    discovery.finish(format_args!(
+        "all {n} landers and the mothership matched in {discovery_s:.1} s ({ready_s:.1} s after the world started); \
+         stepping"
+    ));
     let scene = match scene {
         Some((tf_static, mesh, marker)) => {
             let t0 = world.time_ns();
@@ -263,7 +265,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
     let timeout = Duration::from_millis(scenario.lockstep.timeout_ms);
     let t = &scenario.telemetry;
     let flush_every = 50u64;
-    let progress = Progress::new(scenario.steps);
+    let mut progress = Progress::new("stepping", "steps", scenario.steps, Cadence::Tenths, true);
     let loop_started = Instant::now();
     let mut signalled = false;
     let mut last_metrics = None;
@@ -319,8 +321,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                         } else {
                             counters.rejected_impostor += 1;
                             if join_refusals_reported.insert(id) {
-                                eprintln!(
-                                    "world_node: lander {id}: a second process asks to join as lander {id}, which \
+                                say!(
+                                    "lander {id}: a second process asks to join as lander {id}, which \
                                      is running; refused"
                                 );
                             }
@@ -331,8 +333,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                     if owner != writer {
                         counters.rejected_impostor += 1;
                         if impostors_reported.insert(id) {
-                            eprintln!(
-                                "world_node: lander {id}: a second process publishes {}; its answers are rejected \
+                            say!(
+                                "lander {id}: a second process publishes {}; its answers are rejected \
                                  (the topic is bound to its first writer)",
                                 names::action(id)
                             );
@@ -367,9 +369,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                         }
                         Err(r) => {
                             if r == Reject::NonFinite && counters.rejected_non_finite == 0 {
-                                eprintln!(
-                                    "world_node: lander {id}: action with non-finite values rejected at step {k}"
-                                );
+                                say!("lander {id}: action with non-finite values rejected at step {k}");
                             }
                             match r {
                                 Reject::NonFinite => counters.rejected_non_finite += 1,
@@ -405,16 +405,15 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
             let cause = world.impact().and_then(|imp| imp.fates[usize::from(*id)].lost);
             match cause {
                 Some((c, _)) => {
-                    eprintln!("world_node: lander {id} lost at step {k} to the impact ({})", c.as_str());
+                    say!("lander {id} lost at step {k} to the impact ({})", c.as_str());
                     // it is no longer ticked: tell its process the run is over for it
                     let mut tick = world.lander_tick(*id);
                     tick.shutdown = true;
                     let _ = ticks[usize::from(*id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
                 }
-                None => eprintln!(
-                    "world_node: lander {id} lost at step {k} (no answer for {} steps)",
-                    scenario.lockstep.lost_after_missed
-                ),
+                None => {
+                    say!("lander {id} lost at step {k} (no answer for {} steps)", scenario.lockstep.lost_after_missed)
+                }
             }
         }
         // A silent mothership is waited for until it missed `lost_after_missed` steps in a row;
@@ -423,14 +422,14 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
             tracing::warn!("step {k}: no answer from the mothership");
             ms_missed += 1;
             if ms_missed == scenario.lockstep.lost_after_missed {
-                eprintln!(
-                    "world_node: the mothership gave no answer for {ms_missed} steps (step {k}); no longer waited \
+                say!(
+                    "the mothership gave no answer for {ms_missed} steps (step {k}); no longer waited \
                      for, the run goes on with its last mission"
                 );
             }
         } else {
             if ms_missed >= scenario.lockstep.lost_after_missed {
-                eprintln!("world_node: the mothership answers again at step {k}");
+                say!("the mothership answers again at step {k}");
             }
             ms_missed = 0;
         }
@@ -443,11 +442,11 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                     join_refusals_reported.remove(&id);
                     counters.rejoined += 1;
                     rejoined.push(serde_json::json!({"id": id, "step": k + 1}));
-                    eprintln!("world_node: lander {id} rejoined at step {} (a restarted process)", k + 1);
+                    say!("lander {id} rejoined at step {} (a restarted process)", k + 1);
                 }
                 Err(why) => {
                     counters.rejected_not_expected += 1;
-                    eprintln!("world_node: lander {id}: rejoin refused at step {k}: {why}");
+                    say!("lander {id}: rejoin refused at step {k}: {why}");
                 }
             }
         }
@@ -480,8 +479,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                     if let Some(m) = views::impact_event(&world, after_ns) {
                         event.send(&mut rec, after_ns, m)?;
                         let (hit, _, _) = imp.fate_lists();
-                        eprintln!(
-                            "world_node: impact at step {}: crater {:.2} m across ({} regime), {} tracers, \
+                        say!(
+                            "impact at step {}: crater {:.2} m across ({} regime), {} tracers, \
                              lofting radius {:.1} m, safe radius {:.1} m, {} lander(s) in the crater",
                             imp.step,
                             2.0 * imp.crater.radius_m,
@@ -512,10 +511,14 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
             rec.flush()?;
         }
         last_metrics = Some(outcome.metrics);
-        progress.step(k + 1, &outcome.metrics);
+        let m = &outcome.metrics;
+        progress.set(
+            k + 1,
+            format_args!(", coverage {:.3}, degree {:.2} (min {})", m.coverage, m.mean_degree, m.min_degree),
+        );
     }
     let loop_s = loop_started.elapsed().as_secs_f64();
-    progress.finish();
+    progress.finish("");
 
     // Tell every node the run is over (also after a signal, so they exit at once).
     for id in world.expected_landers() {
@@ -530,8 +533,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
     let messages = rec.finish()?;
     let steps_done = world.step();
     let rate = steps_done as f64 / loop_s.max(1e-9);
-    eprintln!(
-        "world_node: {steps_done}/{} steps in {loop_s:.2} s ({rate:.0} steps/s) after {discovery_s:.1} s discovery{}",
+    say!(
+        "{steps_done}/{} steps in {loop_s:.2} s ({rate:.0} steps/s) after {discovery_s:.1} s discovery{}",
         scenario.steps,
         match (&args.record, messages) {
             (Some(p), Some(m)) => format!("; recorded {m} messages to {}", p.display()),
@@ -539,8 +542,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
         }
     );
     if let Some(m) = &last_metrics {
-        eprintln!(
-            "world_node: final coverage {:.3} (±{:.1e}), mean degree {:.2}, min degree {}, {} component(s), {} lost, {} rejected",
+        say!(
+            "final coverage {:.3} (±{:.1e}), mean degree {:.2}, min degree {}, {} component(s), {} lost, {} rejected",
             m.coverage,
             m.coverage_error,
             m.mean_degree,
@@ -551,8 +554,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
         );
     }
     if enclave.is_some() {
-        eprintln!(
-            "world_node: secure run; DDS Security refused {} participant(s) or attempt(s)",
+        say!(
+            "secure run; DDS Security refused {} participant(s) or attempt(s)",
             hopswarm_ros::security::refusals::count()
         );
     }
@@ -644,51 +647,4 @@ fn terrain_marker(world: &hopswarm_world::World, scenario: &Scenario, args: &Arg
         Some(mesh) => views::asteroid_mesh(mesh.vertices(), mesh.faces(), world.time_ns()),
         None => views::flat_plate(world, world.time_ns()),
     })
-}
-
-/// Progress on stderr: a bar on a terminal, a line every 10 % otherwise.
-struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    total: u64,
-}
-
-impl Progress {
-    fn new(total: u64) -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let b = indicatif::ProgressBar::new(total);
-            b.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{elapsed_precise} [{bar:40}] {pos}/{len} steps {per_sec} {msg}",
-                )
-                .expect("template")
-                .progress_chars("=> "),
-            );
-            b
-        });
-        Progress { bar, total }
-    }
-    fn step(&self, done: u64, m: &hopswarm_world::SwarmMetrics) {
-        match &self.bar {
-            Some(b) => {
-                b.set_position(done);
-                if done.is_multiple_of(10) {
-                    b.set_message(format!("coverage {:.3} min degree {}", m.coverage, m.min_degree));
-                }
-            }
-            None => {
-                let tenth = (self.total / 10).max(1);
-                if done.is_multiple_of(tenth) || done == self.total {
-                    eprintln!(
-                        "world_node: step {done}/{} coverage {:.3} mean degree {:.2} min degree {}",
-                        self.total, m.coverage, m.mean_degree, m.min_degree
-                    );
-                }
-            }
-        }
-    }
-    fn finish(&self) {
-        if let Some(b) = &self.bar {
-            b.finish_and_clear();
-        }
-    }
 }

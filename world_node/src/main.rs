@@ -38,17 +38,24 @@ pub struct Args {
     /// Write a JSON summary of the run (timings, final metrics, counters) to this file.
     #[arg(long)]
     summary: Option<PathBuf>,
+    /// Also write every line and log record to this file (plain text; stderr keeps the
+    /// progress bars when it is a terminal).
+    #[arg(long)]
+    log: Option<PathBuf>,
 }
 
 fn main() {
-    hopswarm_ros::init_logging();
     let args = Args::parse();
+    if let Err(e) = hopswarm_ros::console::init(args.log.as_deref()) {
+        eprintln!("world_node: {e:#}");
+        std::process::exit(2);
+    }
     hopswarm_ros::Discovery::from_env_or_exit("world_node");
     let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "world_node");
     let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::World) {
         Ok(dir) => dir,
         Err(e) => {
-            eprintln!("world_node: {e}");
+            hopswarm_ros::console::say(&e);
             std::process::exit(2);
         }
     };
@@ -57,7 +64,7 @@ fn main() {
         Ok(lockstep::End::Complete) => {}
         Ok(lockstep::End::Signalled) => std::process::exit(130),
         Err(e) => {
-            eprintln!("world_node: {e:#}");
+            hopswarm_ros::console::say(format_args!("{e:#}"));
             std::process::exit(1);
         }
     }

@@ -19,6 +19,10 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// The tracing target of progress events: `tracing::info!(target: PROGRESS_TARGET, done, total,
+/// unit = "things", "task")`; `hopswarm_ros::console` draws them as progress bars or lines.
+pub const PROGRESS_TARGET: &str = "hopswarm_progress";
+
 use hopswarm_asteroid::{
     AsteroidError, FastField, FastFieldKey, FastFieldParams, Mesh, Polyhedron, FAST_FIELD_FORMAT_VERSION,
 };
@@ -125,7 +129,11 @@ fn build(
     path: Option<&Path>,
 ) -> Result<FastField, CacheError> {
     let start = Instant::now();
-    let field = FastField::build(poly, mesh, params)?;
+    // progress events for whoever draws them (hopswarm_ros::console): the build takes 10-30 s
+    let report = |done: u64, total: u64| {
+        tracing::info!(target: PROGRESS_TARGET, done, total, unit = "exact samples", "building the fast gravity field");
+    };
+    let field = FastField::build_with_progress(poly, mesh, params, &report)?;
     let stats = field.stats();
     tracing::info!(
         seconds = start.elapsed().as_secs_f64(),

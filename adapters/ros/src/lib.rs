@@ -2,6 +2,7 @@
 //! profiles, the topic names, and the conversions between the cores' domain types and the
 //! `lander_msgs` wire types (which reject malformed values instead of panicking).
 
+pub mod console;
 pub mod convert;
 pub mod names;
 pub mod qos;
@@ -229,35 +230,12 @@ pub async fn shutdown_signal() {
     }
 }
 
-/// Log to stderr with `HOPSWARM_LOG` (an `EnvFilter` spec), default [`DEFAULT_LOG_FILTER`]
-/// ([`SECURE_LOG_FILTER`] with `--keystore`); with `--keystore`, whatever the filter, pick DDS
-/// Security's refusals out of RustDDS's log ([`security::refusals`]), each said once.
+/// Install the console ([`console::init`]) with no log file, exiting with code 1 if that fails.
 pub fn init_logging() {
-    use tracing_subscriber::layer::SubscriberExt as _;
-    use tracing_subscriber::util::SubscriberInitExt as _;
-    use tracing_subscriber::Layer as _;
-    let program = std::env::args()
-        .next()
-        .and_then(|a| std::path::Path::new(&a).file_name().map(|f| f.to_string_lossy().into_owned()))
-        .unwrap_or_else(|| "hopswarm".into());
-    let secure = std::env::args().any(|a| a == "--keystore" || a.starts_with("--keystore="));
-    let default = if secure { SECURE_LOG_FILTER } else { DEFAULT_LOG_FILTER };
-    let filter = tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG").unwrap_or_else(|_| default.into());
-    // Only a secure node has refusals to count. The layer lowers the `log` crate's global
-    // level to info, so that every RustDDS info! record is built and filtered; an open node
-    // keeps warn (RustDDS's threads log on their hot paths, and slowing them made a RustDDS
-    // start-up deadlock, its discovery thread blocked on a full channel while holding the
-    // discovery database, more likely).
-    let refusals = secure.then(|| {
-        security::RefusalLog { program: Box::leak(program.into_boxed_str()) }.with_filter(
-            tracing_subscriber::filter::Targets::new()
-                .with_target("rustdds::discovery::secure_discovery", tracing::Level::INFO),
-        )
-    });
-    tracing_subscriber::registry()
-        .with(tracing_subscriber::fmt::layer().with_writer(std::io::stderr).with_filter(filter))
-        .with(refusals)
-        .init();
+    if let Err(e) = console::init(None) {
+        eprintln!("{e:#}");
+        std::process::exit(1);
+    }
 }
 
 /// What a follower node (lander, mothership) got when it waited for its next tick.

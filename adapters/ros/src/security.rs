@@ -335,10 +335,8 @@ pub mod refusals {
 }
 
 /// The tracing layer that feeds [`refusals`] from RustDDS's security log (info level and up)
-/// and says each new refusal once on stderr.
-pub struct RefusalLog {
-    pub program: &'static str,
-}
+/// and says each new refusal once ([`crate::console::say`]: stderr and the log file).
+pub struct RefusalLog;
 
 impl<S: tracing::Subscriber> tracing_subscriber::Layer<S> for RefusalLog {
     fn on_event(&self, event: &tracing::Event<'_>, _ctx: tracing_subscriber::layer::Context<'_, S>) {
@@ -358,7 +356,7 @@ impl<S: tracing::Subscriber> tracing_subscriber::Layer<S> for RefusalLog {
         let mut m = Message(String::new());
         event.record(&mut m);
         if refusals::is_refusal(&m.0) && refusals::note(&m.0) {
-            eprintln!("{}: DDS Security refused a participant: {}", self.program, m.0);
+            crate::console::say(format_args!("DDS Security refused a participant: {}", m.0));
         }
     }
 }

@@ -211,6 +211,18 @@ impl FastField {
     /// field with its tensor at every corner of every covered cell, in parallel (rayon); the
     /// result does not depend on the thread count.
     pub fn build(poly: &Polyhedron, mesh: &Mesh, params: &FastFieldParams) -> Result<FastField, AsteroidError> {
+        FastField::build_with_progress(poly, mesh, params, &|_, _| {})
+    }
+
+    /// [`FastField::build`], calling `progress(done, total)` from the worker threads as the
+    /// exact field is sampled at the grid's nodes (most of the build's time), about once per
+    /// thousandth and at the end. The field does not depend on it.
+    pub fn build_with_progress(
+        poly: &Polyhedron,
+        mesh: &Mesh,
+        params: &FastFieldParams,
+        progress: &(dyn Fn(u64, u64) + Sync),
+    ) -> Result<FastField, AsteroidError> {
         params.validate()?;
         if poly.mesh_hash() != mesh.content_hash() {
             return Err(AsteroidError::MeshMismatch { expected: poly.mesh_hash(), found: mesh.content_hash() });
@@ -228,7 +240,7 @@ impl FastField {
             });
         }
         field.cells = cells;
-        let coef = field.fit(&grid, &near);
+        let coef = field.fit(&grid, &near, progress);
         let cells = std::mem::take(&mut field.cells);
         field.set_cells(cells, &near, &coef);
         Ok(field)
@@ -457,14 +469,26 @@ impl FastField {
     }
 
     /// Exact samples at the nodes, then each cell's interpolant of the far part.
-    fn fit(&self, grid: &Grid, near_lists: &[Vec<u32>]) -> Vec<f32> {
+    fn fit(&self, grid: &Grid, near_lists: &[Vec<u32>], progress: &(dyn Fn(u64, u64) + Sync)) -> Vec<f32> {
         let [_, ny, nz] = self.dims.map(|d| d as usize + 1);
         let nodes = self.node_list();
         let node_pos = |n: u32| {
             let n = n as usize;
             grid.node([n / (ny * nz), (n / nz) % ny, n % nz])
         };
-        let samples: Vec<crate::GravitySample> = nodes.par_iter().map(|&n| self.exact.eval(node_pos(n))).collect();
+        let (total, done) = (nodes.len() as u64, std::sync::atomic::AtomicU64::new(0));
+        let every = (total / 1000).max(1);
+        let samples: Vec<crate::GravitySample> = nodes
+            .par_iter()
+            .map(|&n| {
+                let sample = self.exact.eval(node_pos(n));
+                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                if d % every == 0 || d == total {
+                    progress(d, total);
+                }
+                sample
+            })
+            .collect();
         let inverse = hermite::inverse();
         let gr = self.key.gravitational_constant * self.key.density_kg_m3;
         let h = self.key.params.cell_m;

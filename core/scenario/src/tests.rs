@@ -126,8 +126,8 @@ fn rigid_body_keys_are_range_checked_with_one_line_errors() {
         ),
         (
             "[terrain]\nkind = \"castalia\"\n",
-            "bad.toml: key `terrain.shape_file` = \"\" is out of range (allowed: the path of the Castalia OBJ model \
-             (e.g. data/castalia/castalia.obj))",
+            "bad.toml: key `terrain.shape_file` = \"\" is out of range (allowed: the path of the Castalia OBJ model, \
+             relative to the scenario file (e.g. ../data/castalia/castalia.obj))",
         ),
         (
             "[terrain]\nshape_units = \"miles\"\n",

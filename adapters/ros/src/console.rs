@@ -1,0 +1,386 @@
+//! A process's console: the lines it says, its log and its progress.
+//!
+//! - [`init`] installs the process's tracing subscriber: log records to stderr (filtered by
+//!   `HOPSWARM_LOG`, default [`crate::DEFAULT_LOG_FILTER`]) and, with `log`, to that file too
+//!   (plain text, no colours); progress events (target [`PROGRESS_TARGET`], from any crate, e.g.
+//!   the fast gravity field's build) become a [`Progress`] each.
+//! - [`say`] writes one `program: message` line to stderr and to the log file.
+//! - [`Progress`] is a progress bar (`indicatif`) when stderr is a terminal, and otherwise a few
+//!   plain lines (one per tenth, or one every few seconds for counts that grow slowly); the log
+//!   file always gets the plain lines. Lines said while a bar is drawn go above it.
+
+use std::fmt::Display;
+use std::io::Write as _;
+use std::path::Path;
+use std::sync::{Mutex, OnceLock};
+use std::time::{Duration, Instant};
+
+/// The tracing target of progress events: `tracing::info!(target: PROGRESS_TARGET, done, total,
+/// unit = "samples", "what")` reports `done` of `total` for the task named by the message (defined by the
+/// fast-field cache, the first crate to report progress this way).
+pub use hopswarm_fieldcache::PROGRESS_TARGET;
+
+struct State {
+    program: String,
+    log: Option<Mutex<std::fs::File>>,
+    /// Bars are drawn (stderr is a terminal).
+    multi: Option<indicatif::MultiProgress>,
+}
+
+static STATE: OnceLock<State> = OnceLock::new();
+
+fn state() -> &'static State {
+    STATE.get_or_init(|| State {
+        program: program_name(),
+        log: None,
+        multi: std::io::IsTerminal::is_terminal(&std::io::stderr()).then(indicatif::MultiProgress::new),
+    })
+}
+
+fn program_name() -> String {
+    std::env::args()
+        .next()
+        .and_then(|a| Path::new(&a).file_name().map(|f| f.to_string_lossy().into_owned()))
+        .unwrap_or_else(|| "hopswarm".into())
+}
+
+/// Write `text` (whole lines) to stderr, above any bar.
+fn to_stderr(text: &str) {
+    let write = || {
+        let _ = std::io::stderr().lock().write_all(text.as_bytes());
+    };
+    match &state().multi {
+        Some(m) => m.suspend(write),
+        None => write(),
+    }
+}
+
+fn to_log(text: &str) {
+    if let Some(f) = &state().log {
+        let mut f = f.lock().unwrap_or_else(|p| p.into_inner());
+        let _ = f.write_all(text.as_bytes()).and_then(|()| f.flush());
+    }
+}
+
+/// Say `msg` as one line (`program: msg`) on stderr and in the log file.
+pub fn say(msg: impl Display) {
+    let line = format!("{}: {msg}\n", state().program);
+    to_stderr(&line);
+    to_log(&line);
+}
+
+/// Say `msg` in the log file only (what stderr shows as a bar).
+fn log_only(msg: impl Display) {
+    to_log(&format!("{}: {msg}\n", state().program));
+}
+
+/// A writer for tracing's fmt layer: stderr above the bars.
+struct StderrAboveBars;
+
+impl std::io::Write for StderrAboveBars {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        to_stderr(&String::from_utf8_lossy(buf));
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// A writer for tracing's fmt layer: the log file.
+struct LogFile;
+
+impl std::io::Write for LogFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        to_log(&String::from_utf8_lossy(buf));
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Install the process's tracing subscriber (see the module docs) and, with `log`, write every
+/// line and log record to that file too (created, or truncated). With `--keystore` among the
+/// arguments, DDS Security's refusals are picked out of RustDDS's log
+/// ([`crate::security::refusals`]).
+pub fn init(log: Option<&Path>) -> anyhow::Result<()> {
+    use anyhow::Context as _;
+    use tracing_subscriber::layer::SubscriberExt as _;
+    use tracing_subscriber::util::SubscriberInitExt as _;
+    use tracing_subscriber::Layer as _;
+    let file = match log {
+        Some(p) => Some(Mutex::new(
+            std::fs::File::create(p).with_context(|| format!("cannot create the log file {}", p.display()))?,
+        )),
+        None => None,
+    };
+    let multi = std::io::IsTerminal::is_terminal(&std::io::stderr()).then(indicatif::MultiProgress::new);
+    let _ = STATE.set(State { program: program_name(), log: file, multi });
+    let secure = std::env::args().any(|a| a == "--keystore" || a.starts_with("--keystore="));
+    let default = if secure { crate::SECURE_LOG_FILTER } else { crate::DEFAULT_LOG_FILTER };
+    let filter = || tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG").unwrap_or_else(|_| default.into());
+    // Only a secure node has refusals to count. The layer lowers the `log` crate's global
+    // level to info, so that every RustDDS info! record is built and filtered; an open node
+    // keeps warn (RustDDS's threads log on their hot paths).
+    let refusals = secure.then(|| {
+        crate::security::RefusalLog.with_filter(
+            tracing_subscriber::filter::Targets::new()
+                .with_target("rustdds::discovery::secure_discovery", tracing::Level::INFO),
+        )
+    });
+    let to_file = state()
+        .log
+        .is_some()
+        .then(|| tracing_subscriber::fmt::layer().with_ansi(false).with_writer(|| LogFile).with_filter(filter()));
+    tracing_subscriber::registry()
+        .with(tracing_subscriber::fmt::layer().with_writer(|| StderrAboveBars).with_filter(filter()))
+        .with(to_file)
+        .with(refusals)
+        .with(
+            ProgressLayer::default().with_filter(
+                tracing_subscriber::filter::Targets::new().with_target(PROGRESS_TARGET, tracing::Level::INFO),
+            ),
+        )
+        .try_init()
+        .map_err(|e| anyhow::anyhow!("cannot install the log subscriber: {e}"))
+}
+
+/// How a [`Progress`] without a bar says how far it is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cadence {
+    /// A line at each tenth of the total (a node's steps: its log should show them all).
+    Tenths,
+    /// A line at each tenth once the task has run for a second (a tool's evaluations or
+    /// messages: a quick task says nothing but its result).
+    LongTenths,
+    /// A line when the count changed and 5 s passed since the last one (discovery).
+    Every5s,
+}
+
+/// Progress of one task towards `total` (see the module docs).
+pub struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    label: String,
+    unit: String,
+    total: u64,
+    cadence: Cadence,
+    done: u64,
+    message: String,
+    last_line: Option<(Instant, u64)>,
+    next_tenth: u64,
+    started: Instant,
+}
+
+impl Progress {
+    /// `label` names the task (`discovery`), `unit` what is counted (`landers matched`,
+    /// `steps`); `per_sec` adds the rate and the time left to the bar.
+    pub fn new(label: &str, unit: &str, total: u64, cadence: Cadence, per_sec: bool) -> Progress {
+        let bar = state().multi.as_ref().map(|m| {
+            let template = if per_sec {
+                "{prefix} [{bar:20}] {pos}/{len} {unit}, {rate}, ETA {eta}{wide_msg}"
+            } else {
+                "{prefix} [{bar:20}] {pos}/{len} {unit}, {elapsed}{wide_msg}"
+            };
+            let unit_text = unit.to_string();
+            let style = indicatif::ProgressStyle::with_template(template)
+                .expect("a valid template")
+                .with_key("rate", |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = write!(w, "{:.0}/s", s.per_sec());
+                })
+                .with_key("unit", move |_: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = w.write_str(&unit_text);
+                })
+                .progress_chars("=> ");
+            let b = m.add(indicatif::ProgressBar::new(total));
+            b.set_style(style);
+            b.set_prefix(label.to_string());
+            b.enable_steady_tick(Duration::from_millis(200));
+            b
+        });
+        Progress::with_bar(label, unit, total, cadence, bar)
+    }
+
+    fn with_bar(
+        label: &str,
+        unit: &str,
+        total: u64,
+        cadence: Cadence,
+        bar: Option<indicatif::ProgressBar>,
+    ) -> Progress {
+        Progress {
+            bar,
+            label: label.to_string(),
+            unit: unit.to_string(),
+            total,
+            cadence,
+            done: 0,
+            message: String::new(),
+            last_line: None,
+            next_tenth: (total / 10).max(1),
+            started: Instant::now(),
+        }
+    }
+
+    /// `done` of the total, with `message` (e.g. `, coverage 0.61`) after the unit.
+    pub fn set(&mut self, done: u64, message: impl Display) {
+        self.done = done;
+        self.message = message.to_string();
+        if let Some(b) = &self.bar {
+            b.set_position(done);
+            b.set_message(self.message.clone());
+        }
+        if self.plain_line_due() {
+            self.plain_line();
+        }
+    }
+
+    fn plain_line_due(&mut self) -> bool {
+        match self.cadence {
+            Cadence::Tenths | Cadence::LongTenths => {
+                let crossed = self.done >= self.next_tenth;
+                while self.next_tenth <= self.done {
+                    self.next_tenth += (self.total / 10).max(1);
+                }
+                let long = self.started.elapsed() >= Duration::from_secs(1) || self.last_line.is_some();
+                crossed && (self.cadence == Cadence::Tenths || long)
+            }
+            Cadence::Every5s => match self.last_line {
+                None => true,
+                Some((t, n)) => n != self.done && t.elapsed() >= Duration::from_secs(5),
+            },
+        }
+    }
+
+    fn plain_line(&mut self) {
+        let text = format!("{} {}/{} {}{}", self.label, self.done, self.total, self.unit, self.message);
+        if self.bar.is_some() {
+            log_only(text);
+        } else {
+            say(text);
+        }
+        self.last_line = Some((Instant::now(), self.done));
+    }
+
+    /// Remove the bar, saying `summary` as a line (if not empty).
+    pub fn finish(mut self, summary: impl Display) {
+        if self.cadence == Cadence::Every5s && self.last_line.map(|l| l.1) != Some(self.done) {
+            self.plain_line();
+        }
+        if let Some(b) = self.bar.take() {
+            b.finish_and_clear();
+            if let Some(m) = &state().multi {
+                m.remove(&b);
+            }
+        }
+        let summary = summary.to_string();
+        if !summary.is_empty() {
+            say(summary);
+        }
+    }
+}
+
+/// Turns progress events into [`Progress`] bars or lines, one per task message.
+#[derive(Default)]
+struct ProgressLayer {
+    tasks: Mutex<Vec<(String, Progress)>>,
+}
+
+#[derive(Default)]
+struct ProgressEvent {
+    done: Option<u64>,
+    total: Option<u64>,
+    unit: String,
+    message: String,
+}
+
+impl tracing::field::Visit for ProgressEvent {
+    fn record_u64(&mut self, field: &tracing::field::Field, value: u64) {
+        match field.name() {
+            "done" => self.done = Some(value),
+            "total" => self.total = Some(value),
+            _ => {}
+        }
+    }
+    fn record_i64(&mut self, field: &tracing::field::Field, value: i64) {
+        self.record_u64(field, value.max(0) as u64);
+    }
+    fn record_str(&mut self, field: &tracing::field::Field, value: &str) {
+        if field.name() == "unit" {
+            self.unit = value.to_string();
+        }
+    }
+    fn record_debug(&mut self, field: &tracing::field::Field, value: &dyn std::fmt::Debug) {
+        if field.name() == "message" {
+            self.message = format!("{value:?}");
+        }
+    }
+}
+
+impl<S: tracing::Subscriber> tracing_subscriber::Layer<S> for ProgressLayer {
+    fn on_event(&self, event: &tracing::Event<'_>, _: tracing_subscriber::layer::Context<'_, S>) {
+        let mut e = ProgressEvent::default();
+        event.record(&mut e);
+        let (Some(done), Some(total)) = (e.done, e.total) else { return };
+        let mut tasks = self.tasks.lock().unwrap_or_else(|p| p.into_inner());
+        let i = match tasks.iter().position(|(m, _)| *m == e.message) {
+            Some(i) => i,
+            None => {
+                tasks.push((e.message.clone(), Progress::new(&e.message, &e.unit, total, Cadence::LongTenths, true)));
+                tasks.len() - 1
+            }
+        };
+        tasks[i].1.set(done, "");
+        if done >= total {
+            let (_, p) = tasks.remove(i);
+            p.finish("");
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn without_a_terminal_progress_says_a_line_per_tenth() {
+        let mut p = Progress::with_bar("x", "steps", 100, Cadence::Tenths, None);
+        let mut lines = Vec::new();
+        for k in 1..=100 {
+            p.done = k;
+            if p.plain_line_due() {
+                lines.push(k);
+            }
+        }
+        assert_eq!(lines, (1..=10).map(|t| t * 10).collect::<Vec<_>>());
+        let mut quick = Progress::with_bar("x", "steps", 100, Cadence::LongTenths, None);
+        let said: Vec<u64> = (1..=100)
+            .filter(|&k| {
+                quick.done = k;
+                quick.plain_line_due()
+            })
+            .collect();
+        assert!(said.is_empty(), "a tool's task under a second says nothing: {said:?}");
+        let mut q = Progress::with_bar("x", "steps", 7, Cadence::Tenths, None);
+        let due: Vec<u64> = (1..=7)
+            .filter(|&k| {
+                q.done = k;
+                q.plain_line_due()
+            })
+            .collect();
+        assert_eq!(due, (1..=7).collect::<Vec<_>>(), "a short task says every step");
+    }
+
+    #[test]
+    fn a_slow_count_is_said_at_most_every_five_seconds() {
+        let mut p = Progress::with_bar("discovery", "landers", 40, Cadence::Every5s, None);
+        assert!(p.plain_line_due(), "the first line at once");
+        p.last_line = Some((Instant::now(), 0));
+        p.done = 10;
+        assert!(!p.plain_line_due(), "not within 5 s");
+        p.last_line = Some((Instant::now() - Duration::from_secs(6), 0));
+        assert!(p.plain_line_due());
+        p.last_line = Some((Instant::now() - Duration::from_secs(6), 10));
+        assert!(!p.plain_line_due(), "nothing new to say");
+    }
+}
