@@ -1,17 +1,18 @@
 # The shared start of bench.sh, bench_scale.sh and bench_secure.sh (sourced, with the script's
 # arguments): `bench_name` and `bench_domain` (the default ROS domain) are set by the caller.
 # Parses --steps K (default $bench_steps, else 1000), --repeats R (3), --domain ID ($ROS_DOMAIN_ID, else
-# bench_domain), --out FILE.md; builds the binaries; sets root, bin, tmp (removed on exit),
+# bench_domain), --out FILE.md, --no-publish (leave docs/benchmarks.md alone); builds the binaries; sets root, bin, tmp (removed on exit),
 # scenario (coverage), median() and publish_table().
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bench_args="$*"
-steps=${bench_steps:-1000} repeats=3 domain=${ROS_DOMAIN_ID:-$bench_domain} out=""
+steps=${bench_steps:-1000} repeats=3 domain=${ROS_DOMAIN_ID:-$bench_domain} out="" publish=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps="$2"; shift 2 ;;
     --repeats) repeats="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
+    --no-publish) publish=0; shift ;;
     *) echo "$bench_name: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -35,9 +36,10 @@ publish_table() {
   table="$(printf "%b" "$3")"
   printf "%s\n" "$table"
   [ -n "$out" ] && printf "%s\n" "$table" > "$out"
+  [ "$publish" = 1 ] || return 0
   local cpu commit
   cpu="$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -1)"
-  commit="$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  commit="$(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)"
   python3 - "$root/docs/benchmarks.md" "$bench_name" "$title" "$note" "$table" \
     "$(date -u +%Y-%m-%d)" "$(nproc)" "${cpu:-unknown CPU}" "$commit" "launch_scripts/$bench_name $bench_args" <<'PY'
 import sys

@@ -81,9 +81,9 @@ if [ $build -eq 1 ]; then
   # shellcheck source=cargo_features.sh
   . "$root/launch_scripts/cargo_features.sh"
   quiet=(--quiet)
+  [ -t 2 ] && quiet=()   # cargo's own progress on a terminal
   if [ ! -x "${CARGO_TARGET_DIR:-$root/target}/release/world_node" ]; then
     echo "swarm.sh: building the release binaries (the first build takes about 8 min on 2 cores)" >&2
-    [ -t 2 ] && quiet=()   # cargo's own progress bar on a terminal
   fi
   (cd "$root" && cargo build --release "${quiet[@]}" --bins "${cargo_features[@]}") \
     || { echo "swarm.sh: build failed" >&2; exit 1; }

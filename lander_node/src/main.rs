@@ -89,8 +89,8 @@ fn parse_ids(spec: &str, landers: u16) -> Result<Vec<LanderId>, String> {
 fn main() {
     hopswarm_ros::init_logging();
     let args = Args::parse();
-    hopswarm_ros::Discovery::from_env_or_exit("lander_node");
-    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "lander_node");
+    hopswarm_ros::Discovery::from_env_or_exit();
+    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario);
     let ids = match (&args.ids, args.id) {
         (Some(spec), _) => parse_ids(spec, scenario.landers),
         (None, Some(id)) if id < u32::from(scenario.landers) => Ok(vec![id as LanderId]),
@@ -170,15 +170,8 @@ async fn run(
     let seen = |(_, eps): &(_, Vec<Endpoints>)| {
         ids.iter().zip(eps).all(|(&id, ep)| ep.node.publisher_count(&names::tick(id)) > 0)
     };
-    let (ctx, endpoints) = hopswarm_ros::connect_follower(
-        "lander_node",
-        &who,
-        enclave.is_some(),
-        limit,
-        || connect(domain, enclave, ids),
-        seen,
-    )
-    .await?;
+    let (ctx, endpoints) =
+        hopswarm_ros::connect_follower(&who, enclave.is_some(), limit, || connect(domain, enclave, ids), seen).await?;
     if ids.len() > 1 {
         eprintln!(
             "lander_node: hosting {} landers ({}..={}) on one participant",

@@ -33,8 +33,8 @@ struct Args {
 fn main() {
     hopswarm_ros::init_logging();
     let args = Args::parse();
-    hopswarm_ros::Discovery::from_env_or_exit("mothership_node");
-    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "mothership_node");
+    hopswarm_ros::Discovery::from_env_or_exit();
+    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario);
     let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::Mothership) {
         Ok(dir) => dir,
         Err(e) => {
@@ -60,7 +60,6 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
     };
     let limit = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
     let (_ctx, node, ticks, actions) = hopswarm_ros::connect_follower(
-        "mothership_node",
         &format!("the mothership on domain {domain}"),
         enclave.is_some(),
         limit,

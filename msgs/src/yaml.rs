@@ -137,10 +137,13 @@ impl Value {
             Value::Map(f) if !f.is_empty() => write_map(f, 0, &mut out),
             Value::Seq(s) if !s.is_empty() => write_seq(s, 0, &mut out),
             scalar => {
-                out.push_str(&scalar_or_empty(scalar));
+                let text = scalar_or_empty(scalar);
+                // PyYAML ends a document that is one plain scalar explicitly
+                let open_ended = !matches!(scalar, Value::Seq(_) | Value::Map(_)) && !text.starts_with(['\'', '"']);
+                out.push_str(&text);
                 out.push('\n');
-                if matches!(scalar, Value::Str(_) | Value::Bool(_) | Value::Int(_) | Value::UInt(_) | Value::Float(_)) {
-                    out.push_str("...\n"); // PyYAML ends a lone scalar document explicitly
+                if open_ended {
+                    out.push_str("...\n");
                 }
             }
         }
@@ -255,8 +258,13 @@ pub fn python_float_repr(f: f64) -> String {
     if f == 0.0 {
         return if f.is_sign_negative() { "-0.0".into() } else { "0.0".into() };
     }
-    // Rust's `{:e}` gives the shortest round-trip digits: "-1.2345e-7"
-    let sci = format!("{f:e}");
+    // Rust's `{:e}` gives the shortest round-trip digits ("-1.2345e-7"); where two candidates of
+    // that length are equally near (an exact tie), Python takes the even one, as Rust's exact
+    // formatting at that length does
+    let shortest = format!("{f:e}");
+    let n = shortest.split('e').next().unwrap_or("").chars().filter(char::is_ascii_digit).count();
+    let exact = format!("{f:.*e}", n.saturating_sub(1));
+    let sci = if exact.parse::<f64>() == Ok(f) { exact } else { shortest };
     let (mantissa, exp) = sci.split_once('e').expect("{:e} has an exponent");
     let exp: i32 = exp.parse().expect("an integer exponent");
     let negative = mantissa.starts_with('-');
@@ -295,30 +303,53 @@ fn yaml_float(f: f64) -> String {
     }
 }
 
+/// Printable for PyYAML (`allow_unicode=True`): what its emitter may write as it is.
+fn printable(c: char) -> bool {
+    c == '\n'
+        || ('\x20'..='\x7e').contains(&c)
+        || ((c == '\u{85}'
+            || ('\u{a0}'..='\u{d7ff}').contains(&c)
+            || ('\u{e000}'..='\u{fffd}').contains(&c)
+            || c >= '\u{10000}')
+            && c != '\u{feff}')
+}
+
 /// A string as PyYAML writes it in block context: plain when that reads back as the same
-/// string, else single-quoted (`''` for a quote), or double-quoted when it holds characters
-/// single quotes cannot.
+/// string, else single-quoted (`''` for a quote), or double-quoted with PyYAML's escapes when it
+/// holds characters that are not printable. (A string with line breaks is double-quoted here,
+/// where PyYAML folds it in single quotes; hopswarm's messages carry none.)
 fn plain_or_quoted(s: &str) -> String {
-    let special = s.chars().any(|c| (c.is_control() && c != '\n') || c == '\u{feff}' || c == '\u{85}');
-    if special || s.contains('\n') {
+    let special = s.chars().any(|c| !printable(c));
+    let breaks = s.chars().any(|c| matches!(c, '\n' | '\u{85}' | '\u{2028}' | '\u{2029}'));
+    if special || breaks {
         let mut out = String::from("\"");
         for c in s.chars() {
+            let plain = ('\x20'..='\x7e').contains(&c)
+                || ('\u{a0}'..='\u{d7ff}').contains(&c)
+                || ('\u{e000}'..='\u{fffd}').contains(&c);
+            if plain && !matches!(c, '"' | '\\' | '\u{feff}') {
+                out.push(c);
+                continue;
+            }
             match c {
-                '"' => out.push_str("\\\""),
-                '\\' => out.push_str("\\\\"),
-                '\n' => out.push_str("\\n"),
-                '\t' => out.push_str("\\t"),
-                '\r' => out.push_str("\\r"),
                 '\0' => out.push_str("\\0"),
                 '\x07' => out.push_str("\\a"),
                 '\x08' => out.push_str("\\b"),
+                '\t' => out.push_str("\\t"),
+                '\n' => out.push_str("\\n"),
                 '\x0B' => out.push_str("\\v"),
                 '\x0C' => out.push_str("\\f"),
+                '\r' => out.push_str("\\r"),
                 '\x1B' => out.push_str("\\e"),
+                '"' => out.push_str("\\\""),
+                '\\' => out.push_str("\\\\"),
                 '\u{85}' => out.push_str("\\N"),
-                c if (c as u32) < 0x100 && c.is_control() => out.push_str(&format!("\\x{:02X}", c as u32)),
-                c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
-                c => out.push(c),
+                '\u{a0}' => out.push_str("\\_"),
+                '\u{2028}' => out.push_str("\\L"),
+                '\u{2029}' => out.push_str("\\P"),
+                c if (c as u32) <= 0xff => out.push_str(&format!("\\x{:02X}", c as u32)),
+                c if (c as u32) <= 0xffff => out.push_str(&format!("\\u{:04X}", c as u32)),
+                c => out.push_str(&format!("\\U{:08X}", c as u32)),
             }
         }
         out.push('"');
@@ -408,51 +439,121 @@ fn is_base60_digit_pair(p: &str) -> bool {
     }
 }
 
-/// PyYAML's float resolver:
-/// `[-+]?([0-9][0-9_]*)?\.[0-9_]*([eE][-+][0-9]+)?`, `\.[0-9_]+([eE][-+][0-9]+)?`,
-/// `[-+]?[0-9][0-9_]*(:[0-5]?[0-9])+\.[0-9_]*`, `[-+]?\.(inf|Inf|INF)`, `\.(nan|NaN|NAN)`.
+/// `[0-9][0-9_]*` at the start of `s`: the rest after it, if there is at least one digit.
+fn digits_underscores(s: &str, first_digit: bool) -> Option<&str> {
+    let mut it = s.char_indices();
+    match it.next() {
+        Some((_, c)) if c.is_ascii_digit() || (!first_digit && c == '_') => {}
+        _ => return None,
+    }
+    let end = s.find(|c: char| !(c.is_ascii_digit() || c == '_')).unwrap_or(s.len());
+    Some(&s[end..])
+}
+
+/// `([eE][-+][0-9]+)?` is all of `s`.
+fn optional_exponent(s: &str) -> bool {
+    s.is_empty()
+        || s.strip_prefix(['e', 'E'])
+            .and_then(|t| t.strip_prefix(['-', '+']))
+            .is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()))
+}
+
+/// PyYAML's float resolver, exactly: `[-+]?[0-9][0-9_]*\.[0-9_]*([eE][-+][0-9]+)?`,
+/// `\.[0-9][0-9_]*([eE][-+][0-9]+)?` (no sign), `[-+]?[0-9][0-9_]*(:[0-5]?[0-9])+\.[0-9_]*`,
+/// `[-+]?\.(inf|Inf|INF)`, `\.(nan|NaN|NAN)`.
 fn is_yaml_float(s: &str) -> bool {
     if matches!(s, ".nan" | ".NaN" | ".NAN") {
         return true;
     }
-    let unsigned = s.strip_prefix(['-', '+']).unwrap_or(s);
+    let signed = s.strip_prefix(['-', '+']);
+    let unsigned = signed.unwrap_or(s);
     if matches!(unsigned, ".inf" | ".Inf" | ".INF") {
         return true;
     }
-    let Some((int, rest)) = unsigned.split_once('.') else { return false };
-    let (frac, exp) = match rest.find(['e', 'E']) {
-        Some(i) => (&rest[..i], Some(&rest[i + 1..])),
-        None => (rest, None),
+    let frac_then_exponent = |t: &str| {
+        let end = t.find(|c: char| !(c.is_ascii_digit() || c == '_')).unwrap_or(t.len());
+        optional_exponent(&t[end..])
     };
-    let digits_ = |t: &str| t.chars().all(|c| c.is_ascii_digit() || c == '_');
-    let exp_ok = exp.is_none_or(|e| {
-        e.strip_prefix(['-', '+']).is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()))
-    });
-    if int.contains(':') {
-        let (h, tail) = int.split_once(':').unwrap();
-        return h.starts_with(|c: char| c.is_ascii_digit())
-            && digits_(h)
-            && tail.split(':').all(is_base60_digit_pair)
-            && digits_(frac)
-            && exp.is_none();
+    // [-+]?[0-9][0-9_]* then `.` or sexagesimal
+    if let Some(rest) = digits_underscores(unsigned, true) {
+        if let Some(frac) = rest.strip_prefix('.') {
+            return frac_then_exponent(frac);
+        }
+        if rest.starts_with(':') {
+            let (sexa, frac) = match rest.find('.') {
+                Some(i) => (&rest[..i], &rest[i + 1..]),
+                None => return false,
+            };
+            return sexa[1..].split(':').all(is_base60_digit_pair)
+                && frac.chars().all(|c| c.is_ascii_digit() || c == '_');
+        }
+        return false;
     }
-    let int_ok = int.is_empty() || (int.starts_with(|c: char| c.is_ascii_digit()) && digits_(int));
-    if int.is_empty() && unsigned.len() == s.len() {
-        // `\.[0-9_]+...` (unsigned) needs a digit after the point; the signed form allows none
-        return !frac.is_empty() && digits_(frac) && exp_ok;
-    }
-    int_ok && digits_(frac) && exp_ok
+    // \.[0-9][0-9_]* (unsigned only)
+    signed.is_none()
+        && s.strip_prefix('.').and_then(|t| digits_underscores(t, true)).is_some_and(|_| {
+            let t = &s[1..];
+            frac_then_exponent(t)
+        })
 }
 
-/// `YYYY-MM-DD` and PyYAML's longer timestamp forms (all start with that date).
+/// PyYAML's timestamp resolver: `YYYY-MM-DD`, or `YYYY-M(M)-D(D)` with a time
+/// (`[Tt]` or blanks, `H(H):MM:SS`, an optional fraction and time zone).
 fn is_yaml_timestamp(s: &str) -> bool {
     let b = s.as_bytes();
-    b.len() >= 8
-        && b[..4].iter().all(u8::is_ascii_digit)
-        && b[4] == b'-'
-        && s[5..].split(['-', 'T', 't', ' ']).next().is_some_and(|m| (1..=2).contains(&m.len()))
-        && s[5..].chars().take_while(|c| *c != '-').all(|c| c.is_ascii_digit())
-        && s[5..].contains('-')
+    let digits = |r: std::ops::Range<usize>| r.clone().all(|i| b.get(i).is_some_and(u8::is_ascii_digit));
+    if b.len() == 10 && digits(0..4) && b[4] == b'-' && digits(5..7) && b[7] == b'-' && digits(8..10) {
+        return true;
+    }
+    // the long form: date with 1-2 digit month and day, then a time
+    if !(b.len() > 10 && digits(0..4) && b[4] == b'-') {
+        return false;
+    }
+    let take_digits = |mut i: usize, min: usize, max: usize| -> Option<usize> {
+        let start = i;
+        while i < b.len() && b[i].is_ascii_digit() && i - start < max {
+            i += 1;
+        }
+        (i - start >= min).then_some(i)
+    };
+    let Some(i) = take_digits(5, 1, 2) else { return false };
+    if b.get(i) != Some(&b'-') {
+        return false;
+    }
+    let Some(mut i) = take_digits(i + 1, 1, 2) else { return false };
+    match b.get(i) {
+        Some(b'T' | b't') => i += 1,
+        Some(b' ' | b'\t') => {
+            while matches!(b.get(i), Some(b' ' | b'\t')) {
+                i += 1;
+            }
+        }
+        _ => return false,
+    }
+    let Some(i) = take_digits(i, 1, 2) else { return false };
+    if b.get(i) != Some(&b':') || !digits(i + 1..i + 3) || b.get(i + 3) != Some(&b':') || !digits(i + 4..i + 6) {
+        return false;
+    }
+    let mut i = i + 6;
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        while b.get(i).is_some_and(u8::is_ascii_digit) {
+            i += 1;
+        }
+    }
+    while matches!(b.get(i), Some(b' ' | b'\t')) {
+        i += 1;
+    }
+    let tz = &s[i..];
+    tz.is_empty()
+        || tz == "Z"
+        || tz.strip_prefix(['-', '+']).is_some_and(|z| {
+            let (h, m) = z.split_once(':').unwrap_or((z, "00"));
+            (1..=2).contains(&h.len())
+                && h.chars().all(|c| c.is_ascii_digit())
+                && m.len() == 2
+                && m.chars().all(|c| c.is_ascii_digit())
+        })
 }
 
 struct ValueSerializer;
@@ -725,7 +826,6 @@ mod tests {
         ] {
             assert_eq!(plain_or_quoted(s), quoted, "{s:?}");
         }
-        assert_eq!(plain_or_quoted("a\nb"), "\"a\\nb\"");
         // PyYAML: yaml.dump('\x00') and yaml.dump('\x02')
         assert_eq!(plain_or_quoted("\0"), "\"\\0\"");
         assert_eq!(plain_or_quoted("\u{2}"), "\"\\x02\"");

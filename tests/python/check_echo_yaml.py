@@ -1,6 +1,7 @@
 """Compare hopswarm's `ros2 topic echo` YAML with what ros2cli would print, built independently.
 
 usage: check_echo_yaml.py RUN.mcap RUST.jsonl
+       check_echo_yaml.py scalars HOPSWARM_YAML   (the differential check of strings and floats)
 
 RUST.jsonl holds {"topic", "index", "yaml"} lines (tests/src/bin/hopswarm_yaml.rs: the
 index-th message of the topic as `hopswarm topic echo` prints it). For each, this script
@@ -101,7 +102,45 @@ def convert(value):
     return value
 
 
+def scalars(helper):
+    """Strings that exercise YAML's plain, quoted and escaped forms and its implicit types
+    (fixed ones, then 3000 random ones from a seeded mix of digits, signs, indicators and
+    non-ASCII), and floats across every magnitude: hopswarm's document for each must be
+    PyYAML's. Strings with line breaks are left out (hopswarm double-quotes them where PyYAML
+    folds them; its messages carry none)."""
+    import random
+    import struct
+    import subprocess
+
+    fixed = ["", "map", "true", "No", "~", "null", "0", "12", "-7", "+1", "0x1f", "0o7", "0b101", "1_000",
+             "1:30", "190:20:30", "3.5", "-.5", "+.", ".", "._5", ".5", "1e5", "1.0e+5", "1.0e5", ".inf",
+             "-.Inf", ".NaN", "2026-12-20", "2026-12-2", "2026-12-20_run", "2001-12-14t21:59:43.10-05:00",
+             "2001-12-14 21:59:43.10 -5", "a: b", "a:b", "x #y", "x#y", "#x", "- x", "-x", "? x", ":x", " x",
+             "x ", "it's", "'q'", '"dq"', "...", "---", "--", "*", "&a", "!t", "%p", "@a", "`b", "|", ">",
+             "{a}", "[a]", ",a", "a,b", "=", "<<", "é", "中文", "\u00a0x", "\x07", "\t", "a\tb", "\x7f",
+             "\ufeff", "\ufffe", "\U0001F600", "lander_003/base_link", "world_node: lockstep"]
+    rng = random.Random(20261220)
+    alphabet = list("0123456789.-+_:#eExXTtZ'\" abB/~<=!&*|>%@`,[]{}?") + ["é", "中", "\u00a0", "\t", "\x07", "\ufeff"]
+    corpus = fixed + ["".join(rng.choice(alphabet) for _ in range(rng.randint(1, 8))) for _ in range(3000)]
+    floats = [0.0, -0.0, 1.0, 0.1, 1e-4, 1e-5, 1.5e-7, 1e16, 9999999999999998.0, 123456789.125, 2.5e300, 5e-324]
+    floats += [struct.unpack("<d", struct.pack("<Q", rng.getrandbits(64)))[0] for _ in range(3000)]
+    floats = [f for f in floats if f == f and abs(f) != float("inf")]
+    items = corpus + floats
+    wire = corpus + [{"f64_bits": str(struct.unpack("<Q", struct.pack("<d", f))[0])} for f in floats]
+    out = subprocess.run([helper, "--scalars"], input=json.dumps(wire), capture_output=True, text=True, check=True)
+    got = json.loads(out.stdout)
+    bad = [(i, g, yaml.dump(i, allow_unicode=True, width=sys.maxsize)) for i, g in zip(items, got)
+           if g != yaml.dump(i, allow_unicode=True, width=sys.maxsize)]
+    for item, g, want in bad[:20]:
+        print(f"{item!r}: hopswarm {g!r}, PyYAML {want!r}", file=sys.stderr)
+    if bad:
+        sys.exit(1)
+    print(f"{len(corpus)} strings and {len(floats)} floats: the same YAML as PyYAML's")
+
+
 def main():
+    if sys.argv[1] == "scalars":
+        return scalars(sys.argv[2])
     path, rust_path = sys.argv[1], sys.argv[2]
     want = {}
     for line in open(rust_path):

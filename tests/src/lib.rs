@@ -248,7 +248,7 @@ pub fn copy_tracked(tmp: &Path) -> PathBuf {
 pub fn few_steps(scenario: &Path) -> u64 {
     let text = std::fs::read_to_string(scenario).unwrap_or_else(|e| panic!("{}: {e}", scenario.display()));
     let s = hopswarm_scenario::Scenario::from_toml(&text, &scenario.display().to_string()).unwrap();
-    let impact = s.impact.as_ref().map_or(0, |i| (i.time_s / s.dynamics.dt_s).round() as u64);
+    let impact = s.impact.as_ref().map_or(0, |i| i.step(s.dynamics.dt_s));
     let script = s.control.script.iter().map(|h| h.step).max().unwrap_or(0);
     let kills = if s.faults.kill_fraction > 0.0 { s.faults.kill_step } else { 0 };
     let events = s.faults.events.iter().map(|e| e.step).max().unwrap_or(0);

@@ -73,7 +73,7 @@ fn on_a_terminal_the_quick_start_draws_progress_bars() {
     let run = tmp.path().join("run");
     let transcript = tmp.path().join("typescript");
     let cmd = format!(
-        "stty cols 120; {} {} --steps 200 --no-build --domain {} --run-dir {}",
+        "stty cols 120; {} {} --landers 6 --steps 400 --no-build --domain {} --run-dir {}",
         root().join("launch_scripts/swarm.sh").display(),
         root().join("scenarios/coverage.toml").display(),
         domain_for("console_terminal"),
@@ -90,10 +90,11 @@ fn on_a_terminal_the_quick_start_draws_progress_bars() {
     let drawn = String::from_utf8_lossy(&std::fs::read(&transcript).unwrap()).into_owned();
     assert!(st.status.success(), "{drawn}");
     assert!(alarms(&format!("{drawn}{}", logs(&run))).is_empty(), "{drawn}");
-    assert!(drawn.contains("discovery [") && drawn.contains("landers matched"), "{drawn}");
-    assert!(drawn.contains("stepping [") && drawn.contains("/200 steps") && drawn.contains("ETA"), "{drawn}");
-    assert!(drawn.matches('\r').count() > 5, "bars redraw in place");
+    assert!(drawn.contains("discovery [") && drawn.contains("/6 landers matched"), "{drawn}");
+    assert!(drawn.contains("stepping [") && drawn.contains("/400 steps") && drawn.contains("ETA"), "{drawn}");
+    // indicatif redraws a bar in place: carriage return, then erase the line
+    assert!(drawn.matches("\r\u{1b}[2K").count() > 3, "bars redraw in place: {drawn}");
     // the bars are not in the log file, the plain lines are
     let world = std::fs::read_to_string(run.join("logs/world.log")).unwrap();
-    assert!(!world.contains('[') && world.contains("world_node: stepping 200/200 steps"), "{world}");
+    assert!(!world.contains("stepping [") && world.contains("world_node: stepping 400/400 steps"), "{world}");
 }

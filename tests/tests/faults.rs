@@ -48,7 +48,7 @@ fn four_of_forty_lander_processes_killed_mid_run_are_lost_at_the_right_steps_and
     let resolved = run.join("scenario.toml").display().to_string();
     let victims = [(400u64, [3u16, 17]), (1000, [22, 35])];
     for (at, ids) in victims {
-        wait_for_world_log(&run, &format!("step {at}/{steps} "), Duration::from_secs(180));
+        wait_for_world_log(&run, &format!("stepping {at}/{steps} steps"), Duration::from_secs(180));
         for id in ids {
             let pids = pids_matching(&format!("lander_node --scenario {resolved} --id {id} --domain"));
             assert_eq!(pids.len(), 1, "lander {id}'s process: {pids:?}");
@@ -100,7 +100,7 @@ fn a_killed_world_leaves_a_readable_partial_recording_and_no_process_behind() {
     let run = tmp.path().join("run");
     let marker = run.display().to_string();
     let kill_after = 6000u64;
-    wait_for_world_log(&run, &format!("step {kill_after}/{steps} "), Duration::from_secs(180));
+    wait_for_world_log(&run, &format!("stepping {kill_after}/{steps} steps"), Duration::from_secs(180));
     // No supervisor: the launcher goes first, so the nodes must notice the world's death alone.
     kill9(launcher.id());
     let _ = launcher.wait();

@@ -150,7 +150,8 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
     // `hopswarm topic echo` joins with the observer enclave; without it, it sees no swarm topic
     let echo = |secure: bool, spin: &str| {
         let mut c = Command::new(bin("hopswarm"));
-        c.args(["topic", "echo", "/lander_005/odom", "--once", "--domain", &domain.to_string(), "--spin-time", spin]);
+        c.args(["topic", "echo", "/lander_005/odom", "--once", "--timeout", "150", "--domain", &domain.to_string()]);
+        c.args(["--spin-time", spin]);
         if secure {
             c.args(["--keystore", &ks_arg, "--observer", "lab"]);
         }

@@ -11,8 +11,21 @@ fn topic(domain: u16, args: &[&str]) -> Output {
     Command::new(bin("hopswarm")).arg("topic").args(args).args(["--domain", &domain.to_string()]).output().unwrap()
 }
 
+/// The launcher, stopped (SIGTERM) when the test ends, also when it fails.
+struct Swarm(std::process::Child);
+
+impl Drop for Swarm {
+    fn drop(&mut self) {
+        if matches!(self.0.try_wait(), Ok(None)) {
+            let _ = Command::new("kill").args(["-TERM", &self.0.id().to_string()]).status();
+            let _ = self.0.wait();
+        }
+    }
+}
+
+/// The output of a successful run, which says nothing on stderr (no WARN or ERROR line).
 fn stdout(o: &Output) -> String {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success() && o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
@@ -21,7 +34,7 @@ fn list_info_echo_and_hz_work_during_a_run() {
     let tmp = tempfile::tempdir().unwrap();
     let domain = domain_for("topic_during_a_run");
     let scenario = root().join("scenarios/coverage.toml");
-    let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "6", "--steps", "100000"]);
+    let mut launcher = Swarm(spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "6", "--steps", "100000"]));
     let run = tmp.path().join("run");
     wait_for_world_log(&run, "stepping", Duration::from_secs(60));
 
@@ -46,24 +59,49 @@ fn list_info_echo_and_hz_work_during_a_run() {
     let bad = topic(domain, &["echo", "/lander_003/odom", "--once", "--field", "pose.nope"]);
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("Invalid field 'pose.nope'"));
+    // bad input, named in one line, exit 2
+    for (args, says) in [
+        (&["echo", "/clock", "--field", "."][..], "Invalid field value '.'"),
+        (&["echo", "/clock", "no_pkg/msg/Nothing"], "no_pkg/msg/Nothing is not a message type hopswarm knows"),
+    ] {
+        let o = topic(domain, args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.code() == Some(2) && err.contains(says) && err.lines().count() == 1, "{args:?}: {err}");
+    }
+    // `pkg/Type` names a type as `pkg/msg/Type` does
+    let typed = stdout(&topic(domain, &["echo", "/clock", "rosgraph_msgs/Clock", "--once"]));
+    assert!(typed.starts_with("clock:\n  sec: "), "{typed}");
 
-    // hz until Ctrl-C, as ros2 topic hz
-    let hz = Command::new(bin("hopswarm"))
+    // hz until Ctrl-C, as ros2 topic hz: interrupted once it has said two rates
+    let mut hz = Command::new(bin("hopswarm"))
         .args(["topic", "hz", "/clock", "--domain", &domain.to_string()])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_secs(4));
+    let mut said = String::new();
+    let reader = std::io::BufReader::new(hz.stdout.take().unwrap());
+    let t0 = std::time::Instant::now();
+    for line in std::io::BufRead::lines(reader) {
+        let line = line.unwrap();
+        said.push_str(&line);
+        said.push('\n');
+        if said.matches("average rate: ").count() == 2 {
+            break;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(60), "no rate in 60 s: {said}");
+    }
     let _ = Command::new("kill").args(["-INT", &hz.id().to_string()]).status();
-    let hz = stdout(&hz.wait_with_output().unwrap());
+    let end = hz.wait_with_output().unwrap();
+    assert!(end.status.success(), "hz ends normally on Ctrl-C: {}", String::from_utf8_lossy(&end.stderr));
+    let hz = said;
     let rates: Vec<f64> =
         hz.lines().filter_map(|l| l.strip_prefix("average rate: ")).map(|r| r.parse().unwrap()).collect();
     assert!(!rates.is_empty() && rates.iter().all(|r| *r > 10.0), "{hz}");
     assert!(hz.contains("\tmin: ") && hz.contains("s std dev: ") && hz.contains("s window: "), "{hz}");
 
-    let _ = Command::new("kill").args(["-TERM", &launcher.id().to_string()]).status();
-    let st = launcher.wait().unwrap();
+    let _ = Command::new("kill").args(["-TERM", &launcher.0.id().to_string()]).status();
+    let st = launcher.0.wait().unwrap();
     assert_eq!(st.code(), Some(130), "the launcher stops on SIGTERM");
     // nothing is published on another domain
     let none = topic(domain_for("topic_empty_domain"), &["echo", "/clock", "--once", "--spin-time", "2"]);
@@ -73,6 +111,19 @@ fn list_info_echo_and_hz_work_during_a_run() {
 
 #[test]
 fn echo_prints_what_pyyaml_prints_for_every_recorded_topic() {
+    // first the scalars: 3000 random strings and floats besides the tricky ones
+    let check = Command::new(venv_python())
+        .arg(root().join("tests/python/check_echo_yaml.py"))
+        .arg("scalars")
+        .arg(bin("hopswarm_yaml"))
+        .output()
+        .unwrap();
+    assert!(
+        check.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&check.stdout),
+        String::from_utf8_lossy(&check.stderr)
+    );
     let tmp = tempfile::tempdir().unwrap();
     for rec in ["coverage-format1.mcap", "hop-format1.mcap"] {
         let mcap = root().join("tests/data/recordings").join(rec);

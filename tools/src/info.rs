@@ -112,7 +112,23 @@ fn info_of(path: &Path, bytes: &[u8]) -> anyhow::Result<Info> {
             }
         }
         None => {
-            // no summary: scan what is readable
+            // no summary (a cut recording): the run metadata comes first, before any chunk
+            if let Ok(records) = mcap::read::LinearReader::new(bytes) {
+                for r in records.take(64) {
+                    match r {
+                        Ok(mcap::records::Record::Metadata(m)) if m.name == hopswarm_record::METADATA_NAME => {
+                            info.metadata = m.metadata;
+                            break;
+                        }
+                        Ok(_) => {}
+                        Err(_) => break,
+                    }
+                }
+            }
+            if !info.metadata.is_empty() {
+                hopswarm_record::format_version(&info.metadata).with_context(|| path.display().to_string())?;
+            }
+            // then scan what is readable
             let (mut start, mut end) = (u64::MAX, 0u64);
             let stream = mcap::MessageStream::new(bytes)
                 .with_context(|| format!("{}: not a readable MCAP file", path.display()))?;

@@ -497,10 +497,17 @@ impl TopicConn {
         if !(self.spin_time.is_finite() && (0.0..=600.0).contains(&self.spin_time)) {
             bad_input(format!("--spin-time {} is out of range (allowed: 0 <= x <= 600 s)", self.spin_time));
         }
+        // an observer that is not enrolled (or out of its validity) is bad input, as for a node
+        let enclave = match (&self.keystore, &self.observer) {
+            (Some(k), Some(name)) => {
+                hopswarm_ros::security::enclave_dir(Some(k), &hopswarm_ros::security::Enclave::Observer(name.clone()))
+                    .unwrap_or_else(|e| bad_input(format!("{e:#}")))
+            }
+            _ => None,
+        };
         topic::Connection {
             domain: hopswarm_ros::domain_id(self.domain).unwrap_or_else(|e| bad_input(format!("{e:#}"))),
-            keystore: self.keystore.clone(),
-            observer: self.observer.clone(),
+            enclave,
             spin_time_s: self.spin_time,
         }
     }
@@ -516,6 +523,17 @@ fn topic_verb(cmd: TopicCmd) -> (topic::Connection, topic::Verb) {
             if let Some(t) = timeout {
                 if !(t.is_finite() && t > 0.0 && t <= 86_400.0) {
                     bad_input(format!("--timeout {t} is out of range (allowed: 0 < x <= 86400 s)"));
+                }
+            }
+            if field.as_deref().is_some_and(|f| f.split('.').all(str::is_empty)) {
+                bad_input(format!("Invalid field value '{}'", field.unwrap_or_default()));
+            }
+            let message_type = message_type.map(|t| hopswarm_ros::names::full_type_name(&t));
+            if let Some(t) = &message_type {
+                if hopswarm_msgs::schema::lookup(t).is_none() {
+                    bad_input(format!(
+                        "{t} is not a message type hopswarm knows (`hopswarm topic list -t` shows the types)"
+                    ));
                 }
             }
             let options =
@@ -567,7 +585,7 @@ impl OverrideArgs {
 }
 
 fn bad_input(msg: impl std::fmt::Display) -> ! {
-    eprintln!("hopswarm: {msg}");
+    hopswarm_ros::console::say(msg);
     std::process::exit(2);
 }
 
@@ -1005,7 +1023,6 @@ fn main() -> anyhow::Result<()> {
                 .unwrap_or_else(|e| bad_input(format!("{}: cannot create the output folder: {e}", dir.display())));
             let human = hopswarm_design::Design::of(&base);
             let total = (runs * population * (generations + 1)) as u64;
-            let bar = std::sync::Mutex::new(progress("evolve", "evaluations", total));
             eprintln!(
                 "hopswarm evolve: {runs} runs x population {population} x {generations} generations \
                  ({total} evaluations, {} model, {} threads) into {}",
@@ -1013,6 +1030,7 @@ fn main() -> anyhow::Result<()> {
                 search.threads.unwrap_or_else(rayon::current_num_threads),
                 dir.display()
             );
+            let bar = std::sync::Mutex::new(progress("evolve", "evaluations", total));
             let t0 = Instant::now();
             let outcome = with_threads(search.threads, || evolve::run(&base, &human, &cfg, &terrain, Some(&bar)))
                 .unwrap_or_else(|e| bad_input(format!("{e:#}")));
@@ -1098,7 +1116,7 @@ fn main() -> anyhow::Result<()> {
         Command::Topic(cmd) => {
             let (conn, verb) = topic_verb(cmd);
             if let Err(e) = topic::run(&conn, verb) {
-                eprintln!("hopswarm: {e:#}");
+                hopswarm_ros::console::say(format_args!("{e:#}"));
                 std::process::exit(1);
             }
         }

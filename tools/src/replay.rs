@@ -159,7 +159,8 @@ pub fn run(rec: &Recording, opts: &Options, stop: Arc<AtomicBool>) -> anyhow::Re
     let (mut messages, mut passes, mut max_lag, mut achieved) = (0u64, 0u64, 0.0f64, 0.0f64);
     'outer: loop {
         let t0 = Instant::now();
-        for e in &entries {
+        bar.restart();
+        for (i, e) in entries.iter().enumerate() {
             if stop.load(Ordering::Relaxed) {
                 break 'outer;
             }
@@ -172,10 +173,7 @@ pub fn run(rec: &Recording, opts: &Options, stop: Arc<AtomicBool>) -> anyhow::Re
             }
             pubs[e.channel].republish(&e.data).with_context(|| format!("{path}: {}", channels[e.channel].0))?;
             messages += 1;
-            bar.set(
-                messages % entries.len().max(1) as u64 + 1,
-                format_args!(", sim {:.1} s", (e.log_time - start_ns) as f64 * 1e-9),
-            );
+            bar.set(i as u64 + 1, format_args!(", sim {:.1} s", (e.log_time - start_ns) as f64 * 1e-9));
         }
         passes += 1;
         let span = (entries.last().map_or(t_first, |e| e.log_time) - t_first) as f64 * 1e-9;

@@ -9,9 +9,6 @@ fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
-/// Write `RUN_DIR/report.html`, `positions.png` and `coverage.png` from `RUN_DIR/run.mcap`
-/// (or `recording`), `lander.png` for a rigid-body run, `impact.png` for a run with an impact,
-/// and `summary.json` if present. Returns the page's path.
 /// `x` to 3 significant digits (`0.634`, `87.3`, `1810`), in scientific notation beyond
 /// 1e6 or below 1e-3 (`2.50e-5`).
 pub fn sig3(x: f64) -> String {
@@ -25,10 +22,15 @@ pub fn sig3(x: f64) -> String {
     if !(1e-3..1e6).contains(&a) {
         return format!("{x:.2e}");
     }
-    let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
-    format!("{x:.decimals$}")
+    // round to 3 significant digits first: 9.996 is 10.0, not 10.00
+    let rounded: f64 = format!("{x:.2e}").parse().unwrap_or(x);
+    let decimals = (2 - rounded.abs().log10().floor() as i32).max(0) as usize;
+    format!("{rounded:.decimals$}")
 }
 
+/// Write `RUN_DIR/report.html`, `positions.png` and `coverage.png` from `RUN_DIR/run.mcap`
+/// (or `recording`), `lander.png` for a rigid-body run, `impact.png` for a run with an impact,
+/// and `summary.json` if present. Returns the page's path.
 pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::PathBuf> {
     let run = crate::plot::load(recording)?;
     let info = &run.info;
@@ -97,7 +99,11 @@ pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::Path
             row("steps per second (wall clock)", format!("{} steps/s", sig3(x)));
         }
         if let Some(lost) = v.get("lost").and_then(serde_json::Value::as_array) {
-            row("landers lost", if lost.is_empty() { "none".into() } else { format!("{} ({lost:?})", lost.len()) });
+            let ids: Vec<String> = lost.iter().map(|v| v.to_string()).collect();
+            row(
+                "landers lost",
+                if lost.is_empty() { "none".into() } else { format!("{} ({})", lost.len(), ids.join(", ")) },
+            );
         }
         if let Some(x) = v.get("rejected_total").and_then(serde_json::Value::as_u64) {
             row("rejected messages", x.to_string());
@@ -146,6 +152,9 @@ mod tests {
             (2.5e-5, "2.50e-5"),
             (3.2e7, "3.20e7"),
             (0.0, "0"),
+            (9.996, "10.0"),
+            (0.9996, "1.00"),
+            (99.96, "100"),
         ];
         for (x, want) in cases {
             assert_eq!(sig3(x), want, "{x}");

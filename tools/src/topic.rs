@@ -14,7 +14,6 @@ use hopswarm_msgs::yaml::{EchoOptions, Value};
 use hopswarm_msgs::{RosMessage, TypeVisitor};
 use hopswarm_ros::QosDesc;
 use std::collections::{BTreeMap, BTreeSet};
-use std::io::Write as _;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use tokio::sync::mpsc;
@@ -22,9 +21,8 @@ use tokio::sync::mpsc;
 /// How to reach the swarm.
 pub struct Connection {
     pub domain: u16,
-    /// Secure swarm: the keystore and the observer enclave to join with.
-    pub keystore: Option<PathBuf>,
-    pub observer: Option<String>,
+    /// Secure swarm: the observer's enclave directory (checked as enrolled) to join with.
+    pub enclave: Option<PathBuf>,
     /// The longest wait for discovery, s.
     pub spin_time_s: f64,
 }
@@ -78,20 +76,6 @@ impl TopicGraph {
     }
 }
 
-/// The ROS name of a DDS topic name (`rt/lander_003/odom` -> `/lander_003/odom`); `None` for
-/// DDS-only topics, services and actions' request/reply topics.
-pub fn ros_topic_name(dds: &str) -> Option<String> {
-    dds.strip_prefix("rt/").map(|n| format!("/{n}"))
-}
-
-/// The ROS type of a DDS type name (`nav_msgs::msg::dds_::Odometry_` -> `nav_msgs/msg/Odometry`).
-pub fn ros_type_name(dds: &str) -> String {
-    match dds.split("::").collect::<Vec<_>>().as_slice() {
-        [pkg, kind, "dds_", ty] => format!("{pkg}/{kind}/{}", ty.strip_suffix('_').unwrap_or(ty)),
-        _ => dds.to_string(),
-    }
-}
-
 /// A GID as `ros2 topic info -v` prints it: hex bytes joined by dots.
 fn gid_text(gid: ros2_client::Gid) -> String {
     gid.to_bytes16().iter().map(|b| format!("{b:02x}")).collect::<Vec<_>>().join(".")
@@ -104,24 +88,31 @@ fn graph(ctx: &ros2_client::Context) -> BTreeMap<String, TopicGraph> {
     let dp = ctx.domain_participant();
     let own = dp.guid().prefix;
     let mut out: BTreeMap<String, TopicGraph> = BTreeMap::new();
-    let endpoint =
-        |guid: ros2_client::dds::rustdds::GUID, ty: &str, qos: ros2_client::dds::rustdds::QosPolicies| Endpoint {
-            gid: gid_text(ros2_client::Gid::from(guid)),
-            ros_type: ros_type_name(ty),
-            reliable: matches!(qos.reliability(), Some(Reliability::Reliable { .. })),
-            transient_local: matches!(qos.durability(), Some(Durability::TransientLocal)),
-            depth: match qos.history() {
-                Some(History::KeepLast { depth }) => Some(depth),
-                _ => None,
-            },
-        };
+    // a reliability left out of an announcement is the DDS default: reliable for a writer,
+    // best effort for a reader
+    let endpoint = |guid: ros2_client::dds::rustdds::GUID,
+                    ty: &str,
+                    qos: ros2_client::dds::rustdds::QosPolicies,
+                    writer: bool| Endpoint {
+        gid: gid_text(ros2_client::Gid::from(guid)),
+        ros_type: hopswarm_ros::names::ros_type_of_dds(ty),
+        reliable: match qos.reliability() {
+            Some(r) => matches!(r, Reliability::Reliable { .. }),
+            None => writer,
+        },
+        transient_local: matches!(qos.durability(), Some(Durability::TransientLocal)),
+        depth: match qos.history() {
+            Some(History::KeepLast { depth }) => Some(depth),
+            _ => None,
+        },
+    };
     for w in dp.discovered_writers() {
         let p = &w.publication_topic_data;
         if p.key.prefix == own {
             continue;
         }
-        if let Some(name) = ros_topic_name(&p.topic_name) {
-            out.entry(name).or_default().publishers.push(endpoint(p.key, &p.type_name, w.publication_topic_data.qos()));
+        if let Some(name) = hopswarm_ros::names::ros_topic_of_dds(&p.topic_name) {
+            out.entry(name).or_default().publishers.push(endpoint(p.key, &p.type_name, p.qos(), true));
         }
     }
     for r in dp.discovered_readers() {
@@ -129,8 +120,8 @@ fn graph(ctx: &ros2_client::Context) -> BTreeMap<String, TopicGraph> {
         if s.key().prefix == own {
             continue;
         }
-        if let Some(name) = ros_topic_name(s.topic_name()) {
-            out.entry(name).or_default().subscriptions.push(endpoint(s.key(), s.type_name(), s.qos()));
+        if let Some(name) = hopswarm_ros::names::ros_topic_of_dds(s.topic_name()) {
+            out.entry(name).or_default().subscriptions.push(endpoint(s.key(), s.type_name(), s.qos(), false));
         }
     }
     out
@@ -152,46 +143,31 @@ async fn discover(
     }
 }
 
-/// Write to stdout; a closed pipe (`| head`) ends the program quietly.
-fn print(text: &str) {
-    let mut stdout = std::io::stdout().lock();
-    if let Err(e) = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
-        if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(0);
-        }
-        eprintln!("hopswarm: cannot write to stdout: {e}");
-        std::process::exit(1);
-    }
-}
-
-/// Runs the verb; `Err` is a runtime failure (exit 1).
+/// Runs the verb; `Err` is a runtime failure (exit 1). Ctrl-C (or SIGTERM) ends it normally,
+/// as it ends `ros2 topic echo` and `hz`.
 pub fn run(conn: &Connection, verb: Verb) -> anyhow::Result<()> {
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
-    rt.block_on(run_async(conn, verb))
-}
-
-async fn run_async(conn: &Connection, verb: Verb) -> anyhow::Result<()> {
-    let enclave = match (&conn.keystore, &conn.observer) {
-        (Some(k), Some(name)) => {
-            hopswarm_ros::security::enclave_dir(Some(k), &hopswarm_ros::security::Enclave::Observer(name.clone()))?
+    rt.block_on(async {
+        let ctx = hopswarm_ros::participant(
+            conn.domain,
+            conn.enclave.as_deref(),
+            hopswarm_ros::Role::Tool,
+            hopswarm_ros::Discovery::Scoped,
+        )?;
+        let limit = Duration::from_secs_f64(conn.spin_time_s);
+        let work = async {
+            match verb {
+                Verb::List { show_types, count_topics } => list(&ctx, limit, show_types, count_topics).await,
+                Verb::Info { topic, verbose } => info(&ctx, limit, &topic, verbose).await,
+                Verb::Echo(args) => echo(&ctx, limit, conn.domain, args).await,
+                Verb::Hz { topic, window } => hz(&ctx, limit, conn.domain, &topic, window).await,
+            }
+        };
+        tokio::select! {
+            r = work => r,
+            _ = hopswarm_ros::shutdown_signal() => Ok(()),
         }
-        _ => None,
-    };
-    let ctx = hopswarm_ros::participant(
-        conn.domain,
-        enclave.as_deref(),
-        hopswarm_ros::Role::Tool,
-        hopswarm_ros::Discovery::Scoped,
-    )?;
-    let limit = Duration::from_secs_f64(conn.spin_time_s);
-    let result = match verb {
-        Verb::List { show_types, count_topics } => list(&ctx, limit, show_types, count_topics).await,
-        Verb::Info { topic, verbose } => info(&ctx, limit, &topic, verbose).await,
-        Verb::Echo(args) => echo(&ctx, limit, conn.domain, args).await,
-        Verb::Hz { topic, window } => hz(&ctx, limit, conn.domain, &topic, window).await,
-    };
-    drop(ctx);
-    result
+    })
 }
 
 /// Discovery is done once something was found and nothing new appeared for a second.
@@ -209,7 +185,7 @@ fn settled() -> impl FnMut(&BTreeMap<String, TopicGraph>, Duration) -> bool {
 async fn list(ctx: &ros2_client::Context, limit: Duration, show_types: bool, count: bool) -> anyhow::Result<()> {
     let g = discover(ctx, limit, settled()).await;
     if count {
-        print(&format!("{}\n", g.len()));
+        crate::out(&format!("{}\n", g.len()));
         return Ok(());
     }
     let mut text = String::new();
@@ -220,7 +196,7 @@ async fn list(ctx: &ros2_client::Context, limit: Duration, show_types: bool, cou
         }
         text.push('\n');
     }
-    print(&text);
+    crate::out(&text);
     Ok(())
 }
 
@@ -257,7 +233,7 @@ async fn info(ctx: &ros2_client::Context, limit: Duration, topic: &str, verbose:
     };
     block("Publisher", &t.publishers, &mut text);
     block("Subscription", &t.subscriptions, &mut text);
-    print(&text);
+    crate::out(&text);
     Ok(())
 }
 
@@ -310,7 +286,15 @@ async fn subscribe(
     msg_type: Option<&str>,
     values: bool,
 ) -> anyhow::Result<mpsc::UnboundedReceiver<Arrival>> {
-    let g = discover(ctx, limit, |g, _| g.get(topic).is_some_and(|t| !t.publishers.is_empty())).await;
+    // once a publisher is there, half a second for the others (the QoS must suit them all)
+    let mut seen = None;
+    let g = discover(ctx, limit, |g, t| {
+        if g.get(topic).is_some_and(|t| !t.publishers.is_empty()) {
+            seen.get_or_insert(t);
+        }
+        seen.is_some_and(|s| t - s >= Duration::from_millis(500))
+    })
+    .await;
     let found = g.get(topic).cloned().unwrap_or_default();
     let ros_type = match msg_type {
         Some(t) => t.to_string(),
@@ -338,9 +322,6 @@ async fn subscribe(
 async fn echo(ctx: &ros2_client::Context, limit: Duration, domain: u16, a: EchoArgs) -> anyhow::Result<()> {
     let field: Vec<&str> =
         a.field.as_deref().map(|f| f.split('.').filter(|s| !s.is_empty()).collect()).unwrap_or_default();
-    if a.field.is_some() && field.is_empty() {
-        anyhow::bail!("Invalid field value '{}'", a.field.unwrap_or_default());
-    }
     let mut node = hopswarm_ros::node(ctx, "/", "hopswarm_topic_echo")?;
     let local = tokio::task::LocalSet::new();
     local
@@ -355,10 +336,7 @@ async fn echo(ctx: &ros2_client::Context, limit: Duration, domain: u16, a: EchoA
                         Err(_) if printed > 0 => return Ok(()),
                         Err(_) => anyhow::bail!("no message on {} within {} s", a.topic, a.timeout_s.unwrap_or(0.0)),
                     },
-                    None => tokio::select! {
-                        n = rx.recv() => n,
-                        _ = tokio::signal::ctrl_c() => return Ok(()),
-                    },
+                    None => rx.recv().await,
                 };
                 let Some((_, value)) = next else { anyhow::bail!("the subscription to {} closed", a.topic) };
                 let value = value.map_err(|e| anyhow::anyhow!("a message on {} could not be read: {e}", a.topic))?;
@@ -369,7 +347,7 @@ async fn echo(ctx: &ros2_client::Context, limit: Duration, domain: u16, a: EchoA
                         anyhow::anyhow!("Invalid field '{}': the message has no such field", field.join("."))
                     })?
                 };
-                print(&match selected {
+                crate::out(&match selected {
                     Value::Map(_) => format!("{}---\n", selected.truncated(&a.options).to_yaml()),
                     other => format!("{}\n---\n", other.truncated(&a.options).to_python_str()),
                 });
@@ -428,13 +406,12 @@ async fn hz(
                     }
                     _ = report.tick() => {
                         if let (true, Some((rate, min, max, std, n))) = (fresh, hz_stats(&intervals)) {
-                            print(&format!(
+                            crate::out(&format!(
                                 "average rate: {rate:.3}\n\tmin: {min:.3}s max: {max:.3}s std dev: {std:.5}s window: {n}\n"
                             ));
                             fresh = false;
                         }
                     }
-                    _ = tokio::signal::ctrl_c() => return Ok(()),
                 }
             }
         })
@@ -444,17 +421,6 @@ async fn hz(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn dds_names_become_ros_names() {
-        assert_eq!(ros_topic_name("rt/lander_003/odom").as_deref(), Some("/lander_003/odom"));
-        assert_eq!(ros_topic_name("rt/clock").as_deref(), Some("/clock"));
-        assert_eq!(ros_topic_name("ros_discovery_info"), None);
-        assert_eq!(ros_topic_name("rq/world/get_parametersRequest"), None);
-        assert_eq!(ros_type_name("nav_msgs::msg::dds_::Odometry_"), "nav_msgs/msg/Odometry");
-        assert_eq!(ros_type_name("lander_msgs::msg::dds_::LanderTick_"), "lander_msgs/msg/LanderTick");
-        assert_eq!(ros_type_name("odd"), "odd");
-    }
 
     #[test]
     fn hz_statistics_are_ros2_topic_hz_s() {

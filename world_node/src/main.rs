@@ -47,11 +47,12 @@ pub struct Args {
 fn main() {
     let args = Args::parse();
     if let Err(e) = hopswarm_ros::console::init(args.log.as_deref()) {
-        eprintln!("world_node: {e:#}");
-        std::process::exit(2);
+        let code = if matches!(e, hopswarm_ros::console::ConsoleError::LogFile { .. }) { 2 } else { 1 };
+        hopswarm_ros::console::say(e);
+        std::process::exit(code);
     }
-    hopswarm_ros::Discovery::from_env_or_exit("world_node");
-    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario, "world_node");
+    hopswarm_ros::Discovery::from_env_or_exit();
+    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario);
     let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::World) {
         Ok(dir) => dir,
         Err(e) => {

@@ -1,13 +1,16 @@
 //! A process's console: the lines it says, its log and its progress.
 //!
 //! - [`init`] installs the process's tracing subscriber: log records to stderr (filtered by
-//!   `HOPSWARM_LOG`, default [`crate::DEFAULT_LOG_FILTER`]) and, with `log`, to that file too
-//!   (plain text, no colours); progress events (target [`PROGRESS_TARGET`], from any crate, e.g.
-//!   the fast gravity field's build) become a [`Progress`] each.
+//!   `HOPSWARM_LOG`, default [`crate::DEFAULT_LOG_FILTER`]; colours only on a terminal) and, with
+//!   `log`, to that file too (plain text), with panics; progress events (target
+//!   [`PROGRESS_TARGET`], from any crate, e.g. the fast gravity field's build) become a
+//!   [`Progress`] each.
 //! - [`say`] writes one `program: message` line to stderr and to the log file.
 //! - [`Progress`] is a progress bar (`indicatif`) when stderr is a terminal, and otherwise a few
 //!   plain lines (one per tenth, or one every few seconds for counts that grow slowly); the log
 //!   file always gets the plain lines. Lines said while a bar is drawn go above it.
+//!
+//! Before [`init`] (or without it) lines go to stderr only and progress is plain lines.
 
 use std::fmt::Display;
 use std::io::Write as _;
@@ -16,8 +19,9 @@ use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
 /// The tracing target of progress events: `tracing::info!(target: PROGRESS_TARGET, done, total,
-/// unit = "samples", "what")` reports `done` of `total` for the task named by the message (defined by the
-/// fast-field cache, the first crate to report progress this way).
+/// unit = "samples", "what")` reports `done` of `total` for the task named by the message
+/// (defined by the fast-field cache, the first crate to report progress this way, which does
+/// not depend on this one).
 pub use hopswarm_fieldcache::PROGRESS_TARGET;
 
 struct State {
@@ -29,12 +33,15 @@ struct State {
 
 static STATE: OnceLock<State> = OnceLock::new();
 
-fn state() -> &'static State {
-    STATE.get_or_init(|| State {
-        program: program_name(),
-        log: None,
-        multi: std::io::IsTerminal::is_terminal(&std::io::stderr()).then(indicatif::MultiProgress::new),
-    })
+/// Why the console could not be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum ConsoleError {
+    /// The `--log` file cannot be created (bad input).
+    #[error("cannot create the log file {path}: {source}")]
+    LogFile { path: String, source: std::io::Error },
+    /// The tracing subscriber could not be installed (a runtime failure).
+    #[error("cannot install the log subscriber: {0}")]
+    Subscriber(String),
 }
 
 fn program_name() -> String {
@@ -44,34 +51,38 @@ fn program_name() -> String {
         .unwrap_or_else(|| "hopswarm".into())
 }
 
+fn multi() -> Option<&'static indicatif::MultiProgress> {
+    STATE.get().and_then(|s| s.multi.as_ref())
+}
+
 /// Write `text` (whole lines) to stderr, above any bar.
 fn to_stderr(text: &str) {
     let write = || {
         let _ = std::io::stderr().lock().write_all(text.as_bytes());
     };
-    match &state().multi {
+    match multi() {
         Some(m) => m.suspend(write),
         None => write(),
     }
 }
 
 fn to_log(text: &str) {
-    if let Some(f) = &state().log {
+    if let Some(f) = STATE.get().and_then(|s| s.log.as_ref()) {
         let mut f = f.lock().unwrap_or_else(|p| p.into_inner());
         let _ = f.write_all(text.as_bytes()).and_then(|()| f.flush());
     }
 }
 
-/// Say `msg` as one line (`program: msg`) on stderr and in the log file.
-pub fn say(msg: impl Display) {
-    let line = format!("{}: {msg}\n", state().program);
-    to_stderr(&line);
-    to_log(&line);
+fn line(msg: impl Display) -> String {
+    let program = STATE.get().map_or_else(program_name, |s| s.program.clone());
+    format!("{program}: {msg}\n")
 }
 
-/// Say `msg` in the log file only (what stderr shows as a bar).
-fn log_only(msg: impl Display) {
-    to_log(&format!("{}: {msg}\n", state().program));
+/// Say `msg` as one line (`program: msg`) on stderr and in the log file.
+pub fn say(msg: impl Display) {
+    let line = line(msg);
+    to_stderr(&line);
+    to_log(&line);
 }
 
 /// A writer for tracing's fmt layer: stderr above the bars.
@@ -100,41 +111,55 @@ impl std::io::Write for LogFile {
     }
 }
 
-/// Install the process's tracing subscriber (see the module docs) and, with `log`, write every
-/// line and log record to that file too (created, or truncated). With `--keystore` among the
-/// arguments, DDS Security's refusals are picked out of RustDDS's log
-/// ([`crate::security::refusals`]).
-pub fn init(log: Option<&Path>) -> anyhow::Result<()> {
-    use anyhow::Context as _;
+/// Install the process's console (see the module docs), once, first thing in `main`: with
+/// `log`, every line, log record and panic also goes to that file (created, or truncated).
+/// With `--keystore` among the arguments, DDS Security's refusals are picked out of RustDDS's
+/// log ([`crate::security::refusals`]).
+pub fn init(log: Option<&Path>) -> Result<(), ConsoleError> {
     use tracing_subscriber::layer::SubscriberExt as _;
     use tracing_subscriber::util::SubscriberInitExt as _;
     use tracing_subscriber::Layer as _;
     let file = match log {
         Some(p) => Some(Mutex::new(
-            std::fs::File::create(p).with_context(|| format!("cannot create the log file {}", p.display()))?,
+            std::fs::File::create(p)
+                .map_err(|source| ConsoleError::LogFile { path: p.display().to_string(), source })?,
         )),
         None => None,
     };
-    let multi = std::io::IsTerminal::is_terminal(&std::io::stderr()).then(indicatif::MultiProgress::new);
-    let _ = STATE.set(State { program: program_name(), log: file, multi });
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let state = State { program: program_name(), log: file, multi: terminal.then(indicatif::MultiProgress::new) };
+    if STATE.set(state).is_err() {
+        return Err(ConsoleError::Subscriber("the console is set up twice".into()));
+    }
+    // a panic is said in the log file too (the default hook prints it on stderr)
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        default_hook(info);
+        to_log(&line(info));
+    }));
     let secure = std::env::args().any(|a| a == "--keystore" || a.starts_with("--keystore="));
     let default = if secure { crate::SECURE_LOG_FILTER } else { crate::DEFAULT_LOG_FILTER };
-    let filter = || tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG").unwrap_or_else(|_| default.into());
-    // Only a secure node has refusals to count. The layer lowers the `log` crate's global
-    // level to info, so that every RustDDS info! record is built and filtered; an open node
-    // keeps warn (RustDDS's threads log on their hot paths).
+    let filter = || {
+        let f = tracing_subscriber::EnvFilter::try_from_env("HOPSWARM_LOG").unwrap_or_else(|_| default.into());
+        // progress events are drawn, not logged
+        f.add_directive(format!("{PROGRESS_TARGET}=off").parse().expect("a valid directive"))
+    };
+    let log_level = filter().max_level_hint();
+    // Only a secure node has refusals to count: that layer needs RustDDS's info! records.
     let refusals = secure.then(|| {
         crate::security::RefusalLog.with_filter(
             tracing_subscriber::filter::Targets::new()
                 .with_target("rustdds::discovery::secure_discovery", tracing::Level::INFO),
         )
     });
-    let to_file = state()
-        .log
-        .is_some()
-        .then(|| tracing_subscriber::fmt::layer().with_ansi(false).with_writer(|| LogFile).with_filter(filter()));
+    let to_file = STATE
+        .get()
+        .and_then(|s| s.log.as_ref())
+        .map(|_| tracing_subscriber::fmt::layer().with_ansi(false).with_writer(|| LogFile).with_filter(filter()));
     tracing_subscriber::registry()
-        .with(tracing_subscriber::fmt::layer().with_writer(|| StderrAboveBars).with_filter(filter()))
+        .with(
+            tracing_subscriber::fmt::layer().with_ansi(terminal).with_writer(|| StderrAboveBars).with_filter(filter()),
+        )
         .with(to_file)
         .with(refusals)
         .with(
@@ -143,7 +168,24 @@ pub fn init(log: Option<&Path>) -> anyhow::Result<()> {
             ),
         )
         .try_init()
-        .map_err(|e| anyhow::anyhow!("cannot install the log subscriber: {e}"))
+        .map_err(|e| ConsoleError::Subscriber(e.to_string()))?;
+    // The progress layer's info-level interest would let every `log` record of RustDDS up to
+    // info be built and dispatched (RustDDS logs on its hot paths): the `log` crate keeps the
+    // level the filters ask for, info only where the refusals need it.
+    let log_max = if secure {
+        log::LevelFilter::Info
+    } else {
+        match log_level.and_then(|l| l.into_level()) {
+            None => log::LevelFilter::Off,
+            Some(tracing::Level::ERROR) => log::LevelFilter::Error,
+            Some(tracing::Level::WARN) => log::LevelFilter::Warn,
+            Some(tracing::Level::INFO) => log::LevelFilter::Info,
+            Some(tracing::Level::DEBUG) => log::LevelFilter::Debug,
+            Some(tracing::Level::TRACE) => log::LevelFilter::Trace,
+        }
+    };
+    log::set_max_level(log_max);
+    Ok(())
 }
 
 /// How a [`Progress`] without a bar says how far it is.
@@ -158,7 +200,8 @@ pub enum Cadence {
     Every5s,
 }
 
-/// Progress of one task towards `total` (see the module docs).
+/// Progress of one task towards `total` (see the module docs). It only moves forwards
+/// ([`Progress::restart`] starts it again); dropped unfinished, its bar is removed.
 pub struct Progress {
     bar: Option<indicatif::ProgressBar>,
     label: String,
@@ -176,7 +219,7 @@ impl Progress {
     /// `label` names the task (`discovery`), `unit` what is counted (`landers matched`,
     /// `steps`); `per_sec` adds the rate and the time left to the bar.
     pub fn new(label: &str, unit: &str, total: u64, cadence: Cadence, per_sec: bool) -> Progress {
-        let bar = state().multi.as_ref().map(|m| {
+        let bar = multi().map(|m| {
             let template = if per_sec {
                 "{prefix} [{bar:20}] {pos}/{len} {unit}, {rate}, ETA {eta}{wide_msg}"
             } else {
@@ -222,8 +265,12 @@ impl Progress {
         }
     }
 
-    /// `done` of the total, with `message` (e.g. `, coverage 0.61`) after the unit.
+    /// `done` of the total, with `message` (e.g. `, coverage 0.61`) after the unit; a count
+    /// below the last one (a report that arrived late from another thread) is ignored.
     pub fn set(&mut self, done: u64, message: impl Display) {
+        if done < self.done {
+            return;
+        }
         self.done = done;
         self.message = message.to_string();
         if let Some(b) = &self.bar {
@@ -232,6 +279,16 @@ impl Progress {
         }
         if self.plain_line_due() {
             self.plain_line();
+        }
+    }
+
+    /// Start counting again from 0 (the next pass of a looped replay).
+    pub fn restart(&mut self) {
+        self.done = 0;
+        self.next_tenth = (self.total / 10).max(1);
+        self.started = Instant::now();
+        if let Some(b) = &self.bar {
+            b.reset();
         }
     }
 
@@ -255,11 +312,20 @@ impl Progress {
     fn plain_line(&mut self) {
         let text = format!("{} {}/{} {}{}", self.label, self.done, self.total, self.unit, self.message);
         if self.bar.is_some() {
-            log_only(text);
+            to_log(&line(text)); // stderr shows the bar
         } else {
             say(text);
         }
         self.last_line = Some((Instant::now(), self.done));
+    }
+
+    fn clear_bar(&mut self) {
+        if let Some(b) = self.bar.take() {
+            b.finish_and_clear();
+            if let Some(m) = multi() {
+                m.remove(&b);
+            }
+        }
     }
 
     /// Remove the bar, saying `summary` as a line (if not empty).
@@ -267,16 +333,17 @@ impl Progress {
         if self.cadence == Cadence::Every5s && self.last_line.map(|l| l.1) != Some(self.done) {
             self.plain_line();
         }
-        if let Some(b) = self.bar.take() {
-            b.finish_and_clear();
-            if let Some(m) = &state().multi {
-                m.remove(&b);
-            }
-        }
+        self.clear_bar();
         let summary = summary.to_string();
         if !summary.is_empty() {
             say(summary);
         }
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        self.clear_bar();
     }
 }
 
@@ -322,7 +389,8 @@ impl<S: tracing::Subscriber> tracing_subscriber::Layer<S> for ProgressLayer {
         let mut e = ProgressEvent::default();
         event.record(&mut e);
         let (Some(done), Some(total)) = (e.done, e.total) else { return };
-        let mut tasks = self.tasks.lock().unwrap_or_else(|p| p.into_inner());
+        // not re-entrant: an event from inside (none today) is dropped rather than deadlock
+        let Ok(mut tasks) = self.tasks.try_lock() else { return };
         let i = match tasks.iter().position(|(m, _)| *m == e.message) {
             Some(i) => i,
             None => {
@@ -382,5 +450,16 @@ mod tests {
         assert!(p.plain_line_due());
         p.last_line = Some((Instant::now() - Duration::from_secs(6), 10));
         assert!(!p.plain_line_due(), "nothing new to say");
+    }
+
+    #[test]
+    fn progress_only_moves_forwards_until_restarted() {
+        let mut p = Progress::with_bar("x", "things", 10, Cadence::LongTenths, None);
+        p.set(7, "");
+        p.set(5, "late");
+        assert_eq!((p.done, p.message.as_str()), (7, ""), "a late report is ignored");
+        p.restart();
+        p.set(1, "");
+        assert_eq!(p.done, 1);
     }
 }

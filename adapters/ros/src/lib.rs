@@ -108,9 +108,9 @@ impl Discovery {
 
     /// [`Discovery::from_env`], or the error on one line and exit code 2 (bad input), for a
     /// node's start.
-    pub fn from_env_or_exit(program: &str) -> Discovery {
+    pub fn from_env_or_exit() -> Discovery {
         Discovery::from_env().unwrap_or_else(|e| {
-            eprintln!("{program}: {e}");
+            console::say(e);
             std::process::exit(2)
         })
     }
@@ -203,19 +203,19 @@ pub fn subscription<M: RosMessage>(node: &mut Node, full: &str, q: QosDesc) -> a
 
 /// Read and parse a scenario file, exiting with code 2 and a one-line message on any error
 /// (the documented exit code for bad input).
-pub fn load_scenario_or_exit(path: &std::path::Path, program: &str) -> hopswarm_scenario::Scenario {
+pub fn load_scenario_or_exit(path: &std::path::Path) -> hopswarm_scenario::Scenario {
     let file = path.display().to_string();
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("{program}: {file}: cannot read scenario: {e}");
+            console::say(format_args!("{file}: cannot read scenario: {e}"));
             std::process::exit(2);
         }
     };
     match hopswarm_scenario::Scenario::from_toml(&text, &file) {
         Ok(s) => s,
         Err(e) => {
-            eprintln!("{program}: {e}");
+            console::say(e);
             std::process::exit(2);
         }
     }
@@ -233,7 +233,7 @@ pub async fn shutdown_signal() {
 /// Install the console ([`console::init`]) with no log file, exiting with code 1 if that fails.
 pub fn init_logging() {
     if let Err(e) = console::init(None) {
-        eprintln!("{e:#}");
+        console::say(e);
         std::process::exit(1);
     }
 }
@@ -281,10 +281,9 @@ pub const SECURE_RETRY: std::time::Duration = std::time::Duration::from_secs(20)
 /// message that we have sent"). Until `seen` says the world's tick writers are discovered
 /// (which needs a completed handshake), a fresh participant is started after
 /// [`SECURE_RETRY`], then twice as long each time, for `limit` in all (as long as an open
-/// follower waits for its first tick); then an error naming `who`. `program` prefixes the
-/// notice of each new participant.
+/// follower waits for its first tick); then an error naming `who`. Each new participant is
+/// said ([`console::say`]).
 pub async fn connect_follower<T>(
-    program: &str,
     who: &str,
     secure: bool,
     limit: std::time::Duration,
@@ -311,10 +310,10 @@ pub async fn connect_follower<T>(
                 limit.as_secs()
             );
         }
-        eprintln!(
-            "{program}: {who}: no authenticated world after {} s; starting a fresh DDS participant",
+        console::say(format_args!(
+            "{who}: no authenticated world after {} s; starting a fresh DDS participant",
             retry.as_secs()
-        );
+        ));
         retry *= 2;
     }
 }

@@ -478,13 +478,21 @@ impl FastField {
         };
         let (total, done) = (nodes.len() as u64, std::sync::atomic::AtomicU64::new(0));
         let every = (total / 1000).max(1);
+        // the last count reported: reports go out one at a time and only forwards, so that
+        // whoever draws them sees `total` last
+        let reported = std::sync::Mutex::new(0u64);
         let samples: Vec<crate::GravitySample> = nodes
             .par_iter()
             .map(|&n| {
                 let sample = self.exact.eval(node_pos(n));
                 let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 if d % every == 0 || d == total {
-                    progress(d, total);
+                    let mut last = reported.lock().unwrap_or_else(|p| p.into_inner());
+                    let now = done.load(std::sync::atomic::Ordering::Relaxed).max(d);
+                    if now > *last {
+                        *last = now;
+                        progress(now, total);
+                    }
                 }
                 sample
             })

@@ -290,7 +290,7 @@ impl LanderParams {
     /// of the period of the stiffest contact mode (one spike tip carrying the tip's effective
     /// mass), and at most `0.5 m_eff / c` (an explicit damper `c` on a mass `m_eff` overshoots,
     /// and then pumps energy into a bounce, as `c h / m_eff` approaches 2). About 1.9 ms with the
-    /// defaults (1.3 ms with the scenario's 20 N s/m); the validation tests use 1 ms.
+    /// defaults (1.14 ms with the scenario's 20 N s/m); the validation tests use 1 ms.
     pub fn suggested_substep_s(&self) -> f64 {
         let m = self.dry_mass_kg;
         let r = self.reach_m();

@@ -5,7 +5,7 @@
 //! Equation with the model's geometry: eq (7) `d = sin(2 alpha - eta I_r w^2 / tau) (eta l w)^2 / g`
 //! with eta = I_r / (I_s + m l^2 + I_r), alpha = 45 deg, and l the distance from the centre of mass
 //! to the pivot edge through two bottom spike tips, `LanderParams::pivot_distance_m()` = 0.1523 m
-//! (not the paper's 0.1 m), so eta = 3.706e-3 (7.86e-3 for l = 0.1; eta is derived from angular
+//! (not the paper's 0.1 m), so eta = 3.70e-3 (7.86e-3 for l = 0.1; eta is derived from angular
 //! momentum about the spike tip, the paper leaves it undefined).
 //!
 //! Protocol: lander placed upright at rest on the plate (g = 1e-3, and one case at 1e-4); the y wheel spins up at half the

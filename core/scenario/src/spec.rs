@@ -144,9 +144,12 @@ pub struct TerrainSpec {
     pub site_direction: [f64; 3],
     /// Use the fast gravity field (built once, cached on disk) instead of the exact one.
     pub fast_gravity: bool,
-    /// Boulders scattered in the target area (obstacles on the surface).
+    /// Reserved, not used yet: the terrain's boulders are the layout's obstacle discs. Kept
+    /// (and range-checked) so that scenario files and recordings that set them stay valid.
     pub boulders: u32,
+    /// Reserved with [`TerrainSpec::boulders`].
     pub boulder_radius_min_m: f64,
+    /// Reserved with [`TerrainSpec::boulders`].
     pub boulder_radius_max_m: f64,
 }
 
@@ -324,8 +327,8 @@ pub struct Planner {
     pub c_com: f64,
     /// C_obs in eq (10): repulsion from obstacles and walls seen by the rangefinder, N m.
     pub c_obs: f64,
-    /// Repulsion from the impact site in a ring mission, N (a constant push while inside
-    /// the keep-out margin, growing as 1/distance beyond the safe radius).
+    /// Repulsion from the impact site in a ring mission, N: a constant push away from the site
+    /// while the lander is within the safe radius plus `site_margin_m`, none beyond.
     pub c_site: f64,
     /// Margin beyond the safe radius within which the site still repels, m.
     pub site_margin_m: f64,
@@ -534,7 +537,8 @@ pub struct ImpactSpec {
     pub depth_to_diameter: f64,
     /// Ejecta tracer particles (each carries an equal share of the launched mass).
     pub tracers: u32,
-    /// Ejecta launch elevation above the local horizontal, deg, and its seeded scatter (1 sigma).
+    /// Ejecta launch elevation above the local horizontal, deg, and its seeded scatter: each
+    /// tracer's elevation is drawn uniformly within +- the scatter.
     pub ejecta_angle_deg: f64,
     pub ejecta_angle_scatter_deg: f64,
     /// Seismic shaking: the apparent seismic efficiency eta_s (fraction of the kinetic energy
@@ -546,6 +550,13 @@ pub struct ImpactSpec {
     pub seismic_frequency_hz: f64,
     /// `/impact/ejecta` (the in-flight tracers as a point cloud) every this many steps.
     pub ejecta_every: u64,
+}
+
+impl ImpactSpec {
+    /// The step the impact happens at the start of: `round(time_s / dt_s)`.
+    pub fn step(&self, dt_s: f64) -> u64 {
+        (self.time_s / dt_s).round() as u64
+    }
 }
 
 impl Default for ImpactSpec {

@@ -250,7 +250,7 @@ fn validate_impact(c: &Checker, s: &Scenario, imp: &ImpactSpec) -> Result<(), Sc
     }
     let last_s = s.steps as f64 * s.dynamics.dt_s;
     c.f("impact.time_s", imp.time_s, 0.0, 1e9, true)?;
-    let step = (imp.time_s / s.dynamics.dt_s).round() as u64;
+    let step = imp.step(s.dynamics.dt_s);
     if step >= s.steps {
         return Err(c.err("impact.time_s", imp.time_s, &format!("0 <= x < {last_s} (before the last step)")));
     }

@@ -167,7 +167,7 @@ impl Impact {
         } else {
             (1.0 + SAFE_RADIUS_MARGIN) * lofting_radius_m.max(SAFE_RADIUS_CRATER_RADII * crater.radius_m)
         };
-        let step = (spec.time_s / s.dynamics.dt_s).round() as u64;
+        let step = spec.step(s.dynamics.dt_s);
         let n = rigid.states.len();
         Ok(Impact {
             depth_m: spec.depth_to_diameter * 2.0 * crater.radius_m,

@@ -3,8 +3,11 @@
 //! for `tests/python/check_echo_yaml.py` to compare with PyYAML. Not part of the product.
 //!
 //! usage: hopswarm_yaml RUN.mcap [PER_TOPIC]
+//!        hopswarm_yaml --scalars < JSON  (a JSON array of strings and `{"f64_bits": "N"}` floats in, the YAML
+//!        document of each as a JSON array of strings out: for the differential check of
+//!        `check_echo_yaml.py scalars`)
 
-use hopswarm_msgs::yaml::{message_value, EchoOptions};
+use hopswarm_msgs::yaml::{message_value, EchoOptions, Value};
 use hopswarm_msgs::{RosMessage, TypeVisitor};
 use std::collections::BTreeMap;
 
@@ -25,9 +28,31 @@ impl TypeVisitor for Render<'_> {
     }
 }
 
+fn scalars() -> anyhow::Result<()> {
+    let input: Vec<serde_json::Value> = serde_json::from_reader(std::io::stdin())?;
+    let out: Vec<String> = input
+        .iter()
+        .map(|v| match v {
+            serde_json::Value::String(s) => Ok(Value::Str(s.clone()).to_yaml()),
+            // a float as its bits, exactly (a JSON number may not parse back to the same f64)
+            serde_json::Value::Object(o) => {
+                let bits = o.get("f64_bits").and_then(|b| b.as_str()).and_then(|b| b.parse::<u64>().ok());
+                let bits = bits.ok_or_else(|| anyhow::anyhow!("expected {{\"f64_bits\": \"N\"}}"))?;
+                Ok(Value::Float(f64::from_bits(bits)).to_yaml())
+            }
+            other => Err(anyhow::anyhow!("not a scalar: {other}")),
+        })
+        .collect::<anyhow::Result<_>>()?;
+    println!("{}", serde_json::to_string(&out)?);
+    Ok(())
+}
+
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
     let path = args.next().ok_or_else(|| anyhow::anyhow!("usage: hopswarm_yaml RUN.mcap [PER_TOPIC]"))?;
+    if path == "--scalars" {
+        return scalars();
+    }
     let per_topic: usize = args.next().map_or(Ok(3), |n| n.parse())?;
     let bytes = std::fs::read(&path)?;
     let mut seen: BTreeMap<String, usize> = BTreeMap::new();
