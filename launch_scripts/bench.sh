@@ -14,8 +14,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh" "$@"
 # world's start: the launcher starts it first) to step 0, every node matched.
 run() {
   local n=$1 k=$2 rec=$3 dir="$tmp/run-$n-$RANDOM"
-  "$root/launch_scripts/swarm.sh" "$scenario" --landers "$n" --steps "$k" --domain "$domain" --run-dir "$dir" \
-    --no-build $rec >/dev/null 2>&1
+  "$root/launch_scripts/swarm.sh" "$scenario" --landers "$n" --steps "$k" --per-process 1 --domain "$domain" \
+    --run-dir "$dir" --no-build $rec >/dev/null 2>&1
   python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"{s['ready_s']:.2f} {s['steps_per_s']:.1f}\")" \
     "$dir/summary.json"
 }

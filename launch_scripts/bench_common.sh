@@ -24,7 +24,7 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 scenario="$root/scenarios/coverage.toml"
 
-median() { python3 -c "import statistics,sys; print(statistics.median(float(x) for x in sys.argv[1:]))" "$@"; }
+median() { python3 -c "import statistics,sys; print(round(statistics.median(float(x) for x in sys.argv[1:]), 2))" "$@"; }
 
 # publish_table TITLE NOTE TABLE: print the markdown TABLE (escapes as printf %b), write it to
 # --out FILE if given, and put it into docs/benchmarks.md between this script's markers (the
