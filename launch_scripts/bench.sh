@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmarks of issue 2, run as benchmarks (not tests), each against its baseline in the same run:
+# Benchmarks of the distributed swarm and the twin, run as benchmarks (not tests), each against its baseline in the same run:
 #   1. launch-to-step-0 and steps/s, one process per lander, for 10, 40 and 65 landers;
 #   2. the in-process twin on the same 40-lander scenario, and distributed/in-process ratio;
 #   3. recording on versus off (40 landers), alternating, median of REPEATS.

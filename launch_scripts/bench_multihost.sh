@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmarks of issue 8, run as benchmarks, not tests: steps/s of the coverage scenario with 40
+# Benchmarks of the swarm across hosts, run as benchmarks, not tests: steps/s of the coverage scenario with 40
 # landers on one host against the same run spread over five network-namespace hosts (world,
 # mothership, and the landers split over three; launch_scripts/testnet.sh): on a kernel bridge,
 # on emulated links (VDE wirefilters) with 0, 1 and 10 ms added to every host's outgoing packets

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmarks of issue 7 (scale), run as benchmarks, not tests: launch-to-step-0 time and steps/s
+# Benchmarks of scale on one host, run as benchmarks, not tests: launch-to-step-0 time and steps/s
 # of the coverage scenario, distributed,
 #   - one process per lander for 10, 40, 65 and 100 landers, with plain all-to-all DDS
 #     discovery (HOPSWARM_DISCOVERY=all, the baseline) and with the default scoped discovery

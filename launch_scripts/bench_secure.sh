@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmarks of issue 9 (DDS Security), run as benchmarks, not tests: launch-to-step-0 time
+# Benchmarks of DDS Security, run as benchmarks, not tests: launch-to-step-0 time
 # ("ready", the world's time from its start to step 0) and steps/s of the coverage scenario,
 # open versus secure (`swarm.sh --keystore`), for 10 landers with one process each and 40
 # landers in the secure default hosting (10 processes of 4) and one process each; each the

@@ -16,11 +16,12 @@
 //! input.
 
 use clap::Parser;
+use hopswarm_lockstep::{Follower, Idle, Tick};
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
 use hopswarm_onboard::Onboard;
 use hopswarm_proto::{LanderId, JOIN_STEP};
 use hopswarm_ros::security::Enclave;
-use hopswarm_ros::{convert, names, qos, Next};
+use hopswarm_ros::{convert, follower_config, names, qos, End, Next, NodeError};
 use hopswarm_scenario::Scenario;
 use ros2_client::{Node, Publisher, Subscription};
 use std::path::PathBuf;
@@ -86,42 +87,34 @@ fn parse_ids(spec: &str, landers: u16) -> Result<Vec<LanderId>, String> {
     Ok(ids)
 }
 
-fn main() {
-    hopswarm_ros::init_logging();
+fn main() -> std::process::ExitCode {
     let args = Args::parse();
-    hopswarm_ros::Discovery::from_env_or_exit();
-    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario);
-    let ids = match (&args.ids, args.id) {
-        (Some(spec), _) => parse_ids(spec, scenario.landers),
-        (None, Some(id)) if id < u32::from(scenario.landers) => Ok(vec![id as LanderId]),
-        (None, id) => Err(format!(
-            "--id {} is not a lander of {} (scenario `{}` has ids 0..={})",
-            id.unwrap_or_default(),
-            args.scenario.display(),
-            scenario.name,
-            scenario.landers - 1
-        )),
-    };
-    let ids = match ids {
-        Ok(ids) => ids,
-        Err(e) => {
-            eprintln!("lander_node: {e}");
-            std::process::exit(2);
-        }
-    };
-    let enclave = Enclave::for_landers(&ids).expect("at least one lander id");
-    let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &enclave) {
-        Ok(dir) => dir,
-        Err(e) => {
-            eprintln!("lander_node: {e}");
-            std::process::exit(2);
-        }
-    };
-    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
-    if let Err(e) = rt.block_on(run(&args, Arc::new(scenario), &ids, enclave.as_deref())) {
-        eprintln!("lander_node: {e:#}");
-        std::process::exit(1);
-    }
+    hopswarm_ros::run_node(
+        None,
+        move || {
+            let scenario = hopswarm_ros::load_scenario(&args.scenario)?;
+            let ids = match (&args.ids, args.id) {
+                (Some(spec), _) => parse_ids(spec, scenario.landers),
+                (None, Some(id)) if id < u32::from(scenario.landers) => Ok(vec![id as LanderId]),
+                (None, id) => Err(format!(
+                    "--id {} is not a lander of {} (scenario `{}` has ids 0..={})",
+                    id.unwrap_or_default(),
+                    args.scenario.display(),
+                    scenario.name,
+                    scenario.landers - 1
+                )),
+            }
+            .map_err(|e| NodeError::input(anyhow::anyhow!(e)))?;
+            let enclave = Enclave::for_landers(&ids).expect("parse_ids gives at least one id");
+            let enclave =
+                hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &enclave).map_err(NodeError::input)?;
+            Ok((args, Arc::new(scenario), ids, enclave))
+        },
+        |(args, scenario, ids, enclave)| async move {
+            run(&args, scenario, &ids, enclave.as_deref()).await?;
+            Ok(End::Complete)
+        },
+    )
 }
 
 /// One hosted lander's ROS side.
@@ -223,81 +216,52 @@ async fn fly(
     let Endpoints { ticks, actions, node } = ep;
     let mut lander = Onboard::new(id, scenario);
     let killed = hopswarm_scenario::faults::killed_landers(scenario);
-    let first_wait = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
-    let idle = Duration::from_secs(scenario.lockstep.idle_timeout_s);
+    let mut follower = Follower::new(follower_config(scenario, true));
     let mut stream = Box::pin(ticks.async_stream());
     let mut stop = Box::pin(async move {
         let _ = stopped.wait_for(|s| *s).await;
     });
-    let mut last_step: Option<u64> = None;
     let mut rejected = 0u64;
-    // Before the first tick: when to ask to join. The world's tick writer and answer reader
-    // must both be discovered first: then a tick is taken and an answer reaches the world.
-    let mut join = hopswarm_ros::JoinSchedule::default();
+    // The world's tick writer and answer reader must both be discovered before a join
+    // request: then a tick is taken and an answer reaches the world.
     let world_known = || node.publisher_count(&names::tick(id)) > 0 && node.subscription_count(&names::action(id)) > 0;
-    if join.due(world_known) {
+    if follower.start(world_known) {
         ask_to_join(&actions, id).await;
     }
-    let ask_every = hopswarm_ros::JoinSchedule::POLL;
-    // Silence after the first tick: once it is longer than the world takes to count a lander
-    // lost (a cut link, a stalled host), ask to rejoin, every half second, until ticked again
-    // or `idle` has passed.
-    let lockstep = &scenario.lockstep;
-    let ask_after =
-        Duration::from_millis(lockstep.timeout_ms * u64::from(lockstep.lost_after_missed)) + Duration::from_secs(1);
-    let mut silent = Duration::ZERO;
     let outcome = loop {
-        // Until the first tick, ask to join once the world's endpoints are discovered: the
-        // world starts when every lander has asked (a tick or an answer sent before that
-        // would wait for a repair, or be lost), and a lander started with --rejoin is taken back.
-        let joining = last_step.is_none();
-        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, ask_every).await {
+        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, Follower::POLL).await {
             Next::Tick(m) => {
-                silent = Duration::ZERO;
+                follower.heard();
                 m
             }
             Next::Signal => break Ok(()),
-            Next::Idle(_) if joining && join.waited() < first_wait => {
-                join.polled();
-                if join.due(world_known) {
+            Next::Idle(_) => match follower.idle(world_known) {
+                idle @ (Idle::Wait | Idle::AskToJoin) => {
+                    if hooks.rejoin && follower.waited() == Follower::POLL {
+                        eprintln!("lander_node: lander {id}: asking the world to rejoin the run");
+                    }
+                    if idle == Idle::AskToJoin {
+                        ask_to_join(&actions, id).await;
+                    }
+                    continue;
+                }
+                Idle::AskToRejoin { first, silent, last_step } => {
+                    if first {
+                        eprintln!(
+                            "lander_node: lander {id}: no tick for {:.1} s after step {last_step}; asking the world to rejoin",
+                            silent.as_secs_f64(),
+                        );
+                    }
                     ask_to_join(&actions, id).await;
+                    continue;
                 }
-                if join.waited() == ask_every && hooks.rejoin {
-                    eprintln!("lander_node: lander {id}: asking the world to rejoin the run");
-                }
-                continue;
-            }
-            Next::Idle(_) if last_step.is_some() => {
-                silent += ask_every;
-                if silent >= ask_after.min(idle) && last_step == Some(scenario.steps.saturating_sub(1)) {
+                Idle::Done => {
                     // the run's last step was answered; its shutdown tick was lost (a lossy link)
                     eprintln!("lander_node: lander {id}: answered the run's last step; no shutdown tick came; done");
                     break Ok(());
                 }
-                if silent >= idle {
-                    break Err(anyhow::anyhow!(
-                        "lander {id}: no tick from the world for {} s (last step {last_step:?}); exiting",
-                        idle.as_secs()
-                    ));
-                }
-                if silent >= ask_after {
-                    if silent < ask_after + ask_every {
-                        eprintln!(
-                            "lander_node: lander {id}: no tick for {:.1} s after step {}; asking the world to rejoin",
-                            silent.as_secs_f64(),
-                            last_step.unwrap_or_default()
-                        );
-                    }
-                    ask_to_join(&actions, id).await;
-                }
-                continue;
-            }
-            Next::Idle(_) => {
-                break Err(anyhow::anyhow!(
-                    "lander {id}: no tick from the world for {} s (last step {last_step:?}); exiting",
-                    first_wait.as_secs()
-                ))
-            }
+                Idle::GiveUp(e) => break Err(anyhow::anyhow!("lander {id}: {e}; exiting")),
+            },
             Next::Closed => break Err(anyhow::anyhow!("lander {id}: tick stream closed")),
             Next::Unreadable(e) => {
                 rejected += 1;
@@ -318,25 +282,24 @@ async fn fly(
                 continue;
             }
         };
-        if tick.shutdown {
-            break Ok(());
-        }
-        if hooks.rejoin && last_step.is_none() {
-            eprintln!("lander_node: lander {id}: rejoined, ticked again from step {}", tick.step);
-        }
-        if last_step.is_some_and(|s| tick.step <= s) {
-            continue; // a repeat of a step already answered
-        }
-        // More than `lost_after_missed` steps without a tick: the world counted this lander
-        // lost and took it back. It starts afresh from what the tick says, as a restarted
-        // process does (and as the twin and `hopswarm resim` replay a rejoin).
-        if last_step.is_some_and(|s| tick.step > s + u64::from(lockstep.lost_after_missed)) {
-            eprintln!(
-                "lander_node: lander {id}: rejoined at step {} (last tick {}); onboard software restarted",
-                tick.step,
-                last_step.unwrap_or_default()
-            );
-            lander = Onboard::new(id, scenario);
+        match follower.tick(tick.step, tick.shutdown) {
+            Tick::Shutdown => break Ok(()),
+            Tick::Repeat => continue,
+            Tick::Answer { first, restart_after } => {
+                if first && hooks.rejoin {
+                    eprintln!("lander_node: lander {id}: rejoined, ticked again from step {}", tick.step);
+                }
+                // The world counted this lander lost and took it back: it starts afresh from
+                // what the tick says, as a restarted process does (and as the twin and
+                // `hopswarm resim` replay a rejoin).
+                if let Some(last) = restart_after {
+                    eprintln!(
+                        "lander_node: lander {id}: rejoined at step {} (last tick {last}); onboard software restarted",
+                        tick.step,
+                    );
+                    lander = Onboard::new(id, scenario);
+                }
+            }
         }
         if hooks.crash_at_step.is_some_and(|s| tick.step >= s) {
             std::process::exit(3);
@@ -352,7 +315,7 @@ async fn fly(
         if hooks.nan_from_step.is_some_and(|s| tick.step >= s) {
             action.force_n = [f64::NAN, f64::INFINITY];
         }
-        last_step = Some(tick.step);
+        follower.answered(tick.step);
         if let Err(e) = actions.async_publish(convert::action_to_wire(&action, tick.time_ns)).await {
             tracing::warn!("lander {id}: cannot publish action for step {}: {e:?}", tick.step);
         }

@@ -7,6 +7,7 @@
 //! 2 bad input.
 
 use clap::Parser;
+use hopswarm_lockstep::{Follower, Idle, Tick};
 use hopswarm_mission::Mothership;
 use hopswarm_msgs::lander_msgs::{MothershipAction, MothershipTick};
 use hopswarm_proto::JOIN_STEP;
@@ -30,23 +31,21 @@ struct Args {
     keystore: Option<PathBuf>,
 }
 
-fn main() {
-    hopswarm_ros::init_logging();
+fn main() -> std::process::ExitCode {
     let args = Args::parse();
-    hopswarm_ros::Discovery::from_env_or_exit();
-    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario);
-    let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::Mothership) {
-        Ok(dir) => dir,
-        Err(e) => {
-            eprintln!("mothership_node: {e}");
-            std::process::exit(2);
-        }
-    };
-    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
-    if let Err(e) = rt.block_on(run(args, scenario, enclave)) {
-        eprintln!("mothership_node: {e:#}");
-        std::process::exit(1);
-    }
+    hopswarm_ros::run_node(
+        None,
+        move || {
+            let scenario = hopswarm_ros::load_scenario(&args.scenario)?;
+            let enclave = hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::Mothership)
+                .map_err(hopswarm_ros::NodeError::input)?;
+            Ok((args, scenario, enclave))
+        },
+        |(args, scenario, enclave)| async move {
+            run(args, scenario, enclave).await?;
+            Ok(hopswarm_ros::End::Complete)
+        },
+    )
 }
 
 async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<PathBuf>) -> anyhow::Result<()> {
@@ -72,51 +71,34 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
     let (lead, observe) = hopswarm_world::observation_steps(&scenario);
     let mut ms = Mothership::new(hopswarm_world::scenario_goal(&scenario), scenario.mission.issue_step)
         .with_observation(lead, observe);
-    let first_wait = Duration::from_secs(scenario.lockstep.discovery_timeout_s + 30);
-    let idle = Duration::from_secs(scenario.lockstep.idle_timeout_s);
+    let mut follower = Follower::new(hopswarm_ros::follower_config(&scenario, false));
     let mut stream = Box::pin(ticks.async_stream());
     let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
-    let mut last_step: Option<u64> = None;
     let mut known_lost: Vec<u16> = Vec::new();
-    // after the run's last step, a lost shutdown tick (a lossy link) is waited for this long
-    let lockstep = &scenario.lockstep;
-    let end_wait =
-        Duration::from_millis(lockstep.timeout_ms * u64::from(lockstep.lost_after_missed)) + Duration::from_secs(1);
-    let last = scenario.steps.saturating_sub(1);
-    // before the first tick: when to ask to join, as a lander does
-    let mut join = hopswarm_ros::JoinSchedule::default();
     let world_known =
         || node.publisher_count(names::MOTHERSHIP_TICK) > 0 && node.subscription_count(names::MOTHERSHIP_ACTION) > 0;
-    if join.due(world_known) {
+    if follower.start(world_known) {
         ask_to_join(&actions).await;
     }
     let outcome = loop {
-        let wait = match last_step {
-            Some(s) if s == last => end_wait.min(idle),
-            Some(_) => idle,
-            None => first_wait,
-        };
-        // Until the first tick, ask to join once the world's endpoints are discovered: the
-        // world starts when the mothership has asked.
-        let wait = if last_step.is_none() { hopswarm_ros::JoinSchedule::POLL.min(wait) } else { wait };
-        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, wait).await {
-            Next::Tick(m) => m,
+        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, Follower::POLL).await {
+            Next::Tick(m) => {
+                follower.heard();
+                m
+            }
             Next::Signal => break Ok(()),
-            Next::Idle(_) if last_step.is_none() && join.waited() < first_wait => {
-                join.polled();
-                if join.due(world_known) {
+            Next::Idle(_) => match follower.idle(world_known) {
+                Idle::Wait | Idle::AskToRejoin { .. } => continue,
+                Idle::AskToJoin => {
                     ask_to_join(&actions).await;
+                    continue;
                 }
-                continue;
-            }
-            Next::Idle(_) if last_step == Some(last) => {
-                eprintln!("mothership_node: answered the run's last step; no shutdown tick came; done");
-                break Ok(());
-            }
-            Next::Idle(w) => {
-                let w = if last_step.is_none() { first_wait } else { w };
-                break Err(anyhow::anyhow!("no tick from the world for {} s (last step {last_step:?})", w.as_secs()));
-            }
+                Idle::Done => {
+                    eprintln!("mothership_node: answered the run's last step; no shutdown tick came; done");
+                    break Ok(());
+                }
+                Idle::GiveUp(e) => break Err(e.into()),
+            },
             Next::Closed => break Err(anyhow::anyhow!("tick stream closed")),
             Next::Unreadable(e) => {
                 tracing::warn!("unreadable tick rejected: {e}");
@@ -130,6 +112,9 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
                 continue;
             }
         };
+        if follower.tick(tick.step, tick.shutdown) == Tick::Repeat {
+            continue;
+        }
         if tick.shutdown {
             eprintln!(
                 "mothership_node: run over at step {}: {} reports received from {} landers, {} lost",
@@ -154,9 +139,6 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
             }
             break Ok(());
         }
-        if last_step.is_some_and(|s| tick.step <= s) {
-            continue;
-        }
         let action = ms.step(&tick);
         for id in ms.lost() {
             if !known_lost.contains(id) {
@@ -179,7 +161,7 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
                 tick.step
             );
         }
-        last_step = Some(tick.step);
+        follower.answered(tick.step);
         if let Err(e) = actions.async_publish(convert::ms_action_to_wire(&action, tick.time_ns)).await {
             tracing::warn!("cannot publish action for step {}: {e:?}", tick.step);
         }

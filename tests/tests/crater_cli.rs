@@ -1,4 +1,4 @@
-//! `hopswarm crater` (issue 5): Hayabusa2's SCI (2 kg copper at 2 km/s into 1190 kg/m^3 regolith,
+//! `hopswarm crater`: Hayabusa2's SCI (2 kg copper at 2 km/s into 1190 kg/m^3 regolith,
 //! Arakawa et al. 2020; Housen & Holsapple 2011 Table 3 sand constants) gives D = 14.5-15.5 m for
 //! g = 1.5e-4 .. 1.0e-4 (derived from their gravity-regime scaling; observed on Ryugu:
 //! 14.5 +- 0.8 m, Arakawa et al. 2020), tolerance 0.2 m; a strength-regime material says so; bad

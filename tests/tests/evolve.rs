@@ -1,4 +1,4 @@
-//! `hopswarm evolve` and `hopswarm score` end to end (issue 4's acceptance):
+//! `hopswarm evolve` and `hopswarm score` end to end:
 //!
 //! - the paper's protocol with the defaults (5 runs x population 50 x 40 generations, crossover
 //!   0.8, mutation 0.2, 10 % killed per evaluation) writes its CSVs, the Pareto fronts and the

@@ -143,7 +143,7 @@ fn parse_rows(out: &std::process::Output) -> Vec<Vec<f64>> {
 }
 
 /// `--fast` against the exact output on 400 points 0-100 m above Castalia (one in four on the
-/// surface): acceleration within 1e-4 relative (issue 3's bound for the fast field, measured on
+/// surface): acceleration within 1e-4 relative (the fast field's documented bound, measured on
 /// 14,000 points in core/asteroid/tests/fast_field.rs), potential within 1e-5 relative (measured
 /// there: 2.4e-6); the second run loads the cache file the first one wrote.
 #[test]

@@ -1,4 +1,4 @@
-//! Inspecting recordings of every shipped scenario (issue 6): `hopswarm resim` passes on a fresh
+//! Inspecting recordings of every shipped scenario: `hopswarm resim` passes on a fresh
 //! recording of each (coverage and donut planar, hop and castalia rigid body) and fails naming
 //! the step and lander on an altered one; the rigid-body pictures (`--kind lander`, Figs 7-10,
 //! and `--kind gravity`, Fig 2) are valid PNGs of the asked size with real content; bad lander

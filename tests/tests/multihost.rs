@@ -1,4 +1,4 @@
-//! The swarm across hosts (issue 8): test hosts are network namespaces joined by a bridge, or by
+//! The swarm across hosts: test hosts are network namespaces joined by a bridge, or by
 //! emulated links with loss and delay (`launch_scripts/testnet.sh`), each with its own address,
 //! multicast and port space, and each
 //! part of the swarm is started on its host with `swarm.sh --role`. Needs root (CI runs as
@@ -10,7 +10,7 @@ use std::process::{Child, Command, Stdio};
 
 /// One test of this binary at a time, baseline runs included: each runs whole swarms on the
 /// machine's 2 cores. Two networks at once starved answers past the step timeout, and so did a
-/// 40-lander single-host baseline run beside the loss test's swarm (a CI run saw it).
+/// 40-lander single-host baseline run beside the loss test's swarm.
 fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
     static TURN: std::sync::Mutex<()> = std::sync::Mutex::new(());
     TURN.lock().unwrap_or_else(|poisoned| poisoned.into_inner())

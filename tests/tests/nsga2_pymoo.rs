@@ -1,7 +1,7 @@
 //! `hopswarm nsga2` side by side with pymoo 0.6's NSGA-II (Blank & Deb's framework), both scored
 //! by one independent indicator.
 //!
-//! Criterion (issue 4's acceptance): on ZDT1, ZDT2, ZDT3 (population 100, real-coded, 30
+//! Criterion: on ZDT1, ZDT2, ZDT3 (population 100, real-coded, 30
 //! variables) and DTLZ2 (3 objectives, 12 variables) the median hypervolume that hopswarm's
 //! NSGA-II reaches is at least 98 % of pymoo 0.6 NSGA-II's at equal evaluations (reference
 //! point 1.1 in each objective, median of seeds 1-5). Tolerance: `ours >= 0.98 * pymoo`, on the
@@ -165,7 +165,7 @@ fn median_hypervolume_is_at_least_98_percent_of_pymoo_on_zdt1_zdt2_zdt3_dtlz2() 
             ));
         }
     }
-    assert!(short.is_empty(), "issue 4: below 98 % of pymoo 0.6 NSGA-II:\n{}", short.join("\n"));
+    assert!(short.is_empty(), "below 98 % of pymoo 0.6 NSGA-II:\n{}", short.join("\n"));
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! `hopswarm replay` (issue 6): a recording republished on ROS 2 and received by an independent
+//! `hopswarm replay`: a recording republished on ROS 2 and received by an independent
 //! Cyclone DDS (PyPI) subscriber (`tests/python/replay_peer.py`) arrives complete, in order, with
 //! the recorded stamps and values, at the requested rate within 10 % (the issue's tolerance);
 //! bad input gives one line and exit 2.

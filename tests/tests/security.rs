@@ -1,4 +1,4 @@
-//! DDS Security (issue 9): a swarm enrolled with `hopswarm keys` runs in secure mode
+//! DDS Security: a swarm enrolled with `hopswarm keys` runs in secure mode
 //! (`swarm.sh --keystore`) with the open-mode result, while strangers try to get in:
 //!
 //! - an unenrolled participant: Eclipse Cyclone DDS from PyPI (`tests/python/cyclone_peer.py`,

@@ -1,10 +1,11 @@
 //! The world's lockstep loop over ROS 2, with recording.
 
 use crate::recording::Rec;
-use crate::views::{self, Counters};
+use crate::views;
 use crate::Args;
 use anyhow::Context as _;
 use futures::StreamExt;
+use hopswarm_lockstep::{Answer, Barrier, Join, Mothership, Rejoin};
 use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
 use hopswarm_msgs::lander_msgs::{
     ImpactEvent, ImpactStatus, LanderAction, LanderStatus, LanderTick, MothershipAction, MothershipTick, SwarmMetrics,
@@ -18,7 +19,7 @@ use hopswarm_msgs::RosMessage;
 use hopswarm_proto::{LanderId, MothershipAction as DomainMsAction, JOIN_STEP};
 use hopswarm_record::{Channel, Recorder};
 use hopswarm_ros::console::{Cadence, Progress};
-use hopswarm_ros::{convert, names, qos, QosDesc};
+use hopswarm_ros::{convert, names, qos, End, QosDesc};
 use hopswarm_scenario::Scenario;
 use hopswarm_world::{Reject, Standing};
 use ros2_client::{Gid, Node, Publisher};
@@ -30,12 +31,6 @@ macro_rules! say {
 }
 use std::time::{Duration, Instant};
 use tokio::sync::mpsc;
-
-/// How a run ended.
-pub enum End {
-    Complete,
-    Signalled,
-}
 
 enum Inbound {
     Lander { id: LanderId, msg: LanderAction, writer: Gid },
@@ -77,15 +72,13 @@ fn metadata(scenario: &Scenario) -> BTreeMap<String, String> {
     m
 }
 
-pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::PathBuf>) -> anyhow::Result<End> {
-    let launched = Instant::now();
-    let mut world = match hopswarm_terrain_io::load_world(&scenario, &args.scenario) {
-        Ok(w) => w,
-        Err(e) => {
-            say!("{e:#}");
-            std::process::exit(2);
-        }
-    };
+pub async fn run(
+    args: Args,
+    scenario: Scenario,
+    enclave: Option<std::path::PathBuf>,
+    mut world: hopswarm_world::World,
+    launched: Instant,
+) -> anyhow::Result<End> {
     let n = world.lander_count();
     let domain = hopswarm_ros::domain_id(args.domain)?;
     let mut rec = Rec::new(match &args.record {
@@ -184,8 +177,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
     }
     drop(tx);
 
-    let mut counters = Counters::default();
-    let mut owners: BTreeMap<LanderId, Gid> = BTreeMap::new();
+    let mut barrier: Barrier<Gid, (hopswarm_proto::LanderAction, LanderAction)> =
+        Barrier::new(n, scenario.lockstep.lost_after_missed);
 
     // Discovery: every lander and the mothership matched both ways. The world's side is its
     // tick writer's matched reader; the far side says so itself: a follower asks to join
@@ -197,12 +190,10 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
     let deadline = started + Duration::from_secs(scenario.lockstep.discovery_timeout_s);
     let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
     let mut discovery = Progress::new("discovery", "landers matched", n as u64, Cadence::Every5s, false);
-    let mut ready = vec![false; n];
-    let mut ms_ready = false;
     loop {
         let missing: Vec<usize> =
-            (0..n).filter(|&i| !ready[i] || ticks[i].publisher.get_subscription_count(&node) == 0).collect();
-        let ms_ok = ms_ready && ms_tick.publisher.get_subscription_count(&node) > 0;
+            (0..n).filter(|&i| !barrier.is_ready(i) || ticks[i].publisher.get_subscription_count(&node) == 0).collect();
+        let ms_ok = barrier.mothership_ready() && ms_tick.publisher.get_subscription_count(&node) > 0;
         let found = n - missing.len();
         discovery.set(found as u64, if ms_ok { ", the mothership" } else { "" });
         if missing.is_empty() && ms_ok {
@@ -226,15 +217,9 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
         match msg {
             None => anyhow::bail!("all subscriptions closed"),
             Some(Inbound::Lander { id, msg, writer }) if msg.step == JOIN_STEP && msg.lander_id == id => {
-                // the first writer owns the topic; a second process's request is refused (it
-                // is named when it answers)
-                if *owners.entry(id).or_insert(writer) == writer {
-                    ready[usize::from(id)] = true;
-                } else {
-                    counters.rejected_impostor += 1;
-                }
+                barrier.join(id, writer, false);
             }
-            Some(Inbound::Mothership { msg }) if msg.step == JOIN_STEP => ms_ready = true,
+            Some(Inbound::Mothership { msg }) if msg.step == JOIN_STEP => barrier.mothership_join(),
             Some(_) => {} // nothing else is answered before the first tick
         }
     }
@@ -256,11 +241,6 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
         None => None,
     };
 
-    // a second process is named once for its answers and once for its requests to join
-    let mut impostors_reported = std::collections::BTreeSet::new();
-    let mut join_refusals_reported = std::collections::BTreeSet::new();
-    let mut joins: BTreeMap<LanderId, Gid> = BTreeMap::new();
-    let mut ms_missed = 0u32;
     let mut rejoined: Vec<serde_json::Value> = Vec::new();
     let timeout = Duration::from_millis(scenario.lockstep.timeout_ms);
     let t = &scenario.telemetry;
@@ -281,14 +261,10 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
         ms_tick.send(&mut rec, now_ns, convert::ms_tick_to_wire(&world.mothership_tick()))?;
 
         // Barrier: every expected lander and the mothership, or the timeout.
-        let mut answers: Vec<Option<hopswarm_proto::LanderAction>> = vec![None; n];
-        let mut wire_answers: Vec<Option<LanderAction>> = vec![None; n];
-        let mut answered = vec![false; n];
-        let mut pending = expected.len();
+        barrier.begin_step(k, &expected);
         let mut ms_answer: Option<(DomainMsAction, MothershipAction)> = None;
         let step_deadline = tokio::time::Instant::now() + timeout;
-        let wait_for_ms = ms_missed < scenario.lockstep.lost_after_missed;
-        while pending > 0 || (ms_answer.is_none() && wait_for_ms) {
+        while barrier.waiting() {
             let msg = tokio::select! {
                 m = tokio::time::timeout_at(step_deadline, rx.recv()) => m,
                 _ = &mut stop => { signalled = true; break; }
@@ -300,89 +276,51 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
             };
             match msg {
                 Inbound::LanderUnreadable { id } => {
-                    counters.rejected_malformed += 1;
+                    barrier.unreadable();
                     tracing::warn!("lander {id}: unreadable action rejected");
                 }
                 // asked to join before its first tick (repeated until it came)
                 Inbound::Mothership { msg } if msg.step == JOIN_STEP => {}
                 Inbound::Mothership { msg } => match convert::ms_action_from_wire(&msg) {
-                    Ok(a) if a.step == k => ms_answer = Some((a, msg)),
+                    Ok(a) if a.step == k => {
+                        ms_answer = Some((a, msg));
+                        barrier.mothership_answer();
+                    }
                     Ok(a) => tracing::debug!("mothership answer for step {} ignored at step {k}", a.step),
                     Err(e) => tracing::warn!("mothership: malformed action rejected: {e}"),
                 },
-                Inbound::Lander { id, msg, writer } => {
-                    if msg.step == JOIN_STEP && msg.lander_id == id {
-                        // a restarted process asks to rejoin: taken at the end of the step
-                        if matches!(world.standing().get(usize::from(id)), Some(Standing::Lost { .. })) {
-                            joins.entry(id).or_insert(writer);
-                        } else if owners.get(&id) == Some(&writer) {
+                Inbound::Lander { id, msg, writer } if msg.step == JOIN_STEP && msg.lander_id == id => {
+                    // a restarted process asks to rejoin: taken at the end of the step
+                    let lost = matches!(world.standing().get(usize::from(id)), Some(Standing::Lost { .. }));
+                    match barrier.join(id, writer, lost) {
+                        Some(Join::StillRunning) => {
                             // the lander itself, after a long silence (it was slow, not lost)
                             tracing::debug!("lander {id}: asks to rejoin but is still in the run");
-                        } else {
-                            counters.rejected_impostor += 1;
-                            if join_refusals_reported.insert(id) {
-                                say!(
-                                    "lander {id}: a second process asks to join as lander {id}, which \
-                                     is running; refused"
-                                );
-                            }
                         }
-                        continue;
+                        Some(Join::Refused { report: true }) => {
+                            say!("lander {id}: a second process asks to join as lander {id}, which is running; refused")
+                        }
+                        _ => {}
                     }
-                    let owner = *owners.entry(id).or_insert(writer);
-                    if owner != writer {
-                        counters.rejected_impostor += 1;
-                        if impostors_reported.insert(id) {
-                            say!(
-                                "lander {id}: a second process publishes {}; its answers are rejected \
-                                 (the topic is bound to its first writer)",
-                                names::action(id)
-                            );
-                        }
-                        continue;
-                    }
-                    let i = usize::from(id);
-                    // a malformed answer is no answer: the lander is not waited for any longer
-                    let close = |answered: &mut [bool], pending: &mut usize| {
-                        if msg.step == k && msg.lander_id == id && i < n && !answered[i] {
-                            answered[i] = true;
-                            *pending = pending.saturating_sub(1);
-                        }
-                    };
+                }
+                Inbound::Lander { id, msg, writer } => {
                     let checked = convert::action_from_wire(&msg)
                         .map_err(|_| Reject::NonFinite)
                         .and_then(|a| world.check_action(id, &a).map(|()| a));
-                    match checked {
-                        Ok(action) => {
-                            if answered[i] {
-                                counters.duplicate_answers += 1;
-                            } else {
-                                answered[i] = true;
-                                answers[i] = Some(action);
-                                wire_answers[i] = Some(msg);
-                                pending -= 1;
-                            }
-                        }
-                        Err(Reject::WrongStep) if msg.step < k => {
-                            // a late answer for a step already closed
-                            counters.rejected_wrong_step += 1;
-                        }
-                        Err(r) => {
-                            if r == Reject::NonFinite && counters.rejected_non_finite == 0 {
+                    let (step, lander) = (msg.step, msg.lander_id);
+                    match barrier.answer(id, writer, step, lander, checked.map(|a| (a, msg))) {
+                        Answer::Impostor { report: true } => say!(
+                            "lander {id}: a second process publishes {}; its answers are rejected (the topic is \
+                             bound to its first writer)",
+                            names::action(id)
+                        ),
+                        Answer::Rejected { reason, first_non_finite } => {
+                            if first_non_finite {
                                 say!("lander {id}: action with non-finite values rejected at step {k}");
                             }
-                            match r {
-                                Reject::NonFinite => counters.rejected_non_finite += 1,
-                                Reject::WrongStep => counters.rejected_wrong_step += 1,
-                                Reject::WrongLander => counters.rejected_wrong_lander += 1,
-                                Reject::OutOfRange => counters.rejected_out_of_range += 1,
-                                Reject::NotExpected => counters.rejected_not_expected += 1,
-                            }
-                            tracing::warn!("lander {id}: action for step {} rejected: {}", msg.step, r.as_str());
-                            if r != Reject::WrongLander && r != Reject::NotExpected {
-                                close(&mut answered, &mut pending);
-                            }
+                            tracing::warn!("lander {id}: action for step {step} rejected: {}", reason.as_str());
                         }
+                        _ => {}
                     }
                 }
             }
@@ -391,16 +329,17 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
             break;
         }
         // Record the accepted answers in lander-id order (arrival order never reaches the file).
-        for (i, a) in wire_answers.iter().enumerate() {
-            if let Some(a) = a {
-                rec.write(action_channels[i], now_ns, a)?;
+        for (i, a) in barrier.answers().iter().enumerate() {
+            if let Some((_, wire)) = a {
+                rec.write(action_channels[i], now_ns, wire)?;
             }
         }
+        let answers: Vec<Option<hopswarm_proto::LanderAction>> =
+            barrier.answers().iter().map(|a| a.as_ref().map(|(a, _)| *a)).collect();
         if let Some((_, wire)) = &ms_answer {
             rec.write(ms_channel, now_ns, wire)?;
         }
         let outcome = world.advance(&answers, ms_answer.as_ref().map(|(a, _)| a));
-        counters.unresponsive += outcome.unresponsive.len() as u64;
         for id in &outcome.newly_lost {
             let cause = world.impact().and_then(|imp| imp.fates[usize::from(*id)].lost);
             match cause {
@@ -418,42 +357,32 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
         }
         // A silent mothership is waited for until it missed `lost_after_missed` steps in a row;
         // then the run goes on with its last mission, and any answer in time is still taken.
-        if ms_answer.is_none() {
-            tracing::warn!("step {k}: no answer from the mothership");
-            ms_missed += 1;
-            if ms_missed == scenario.lockstep.lost_after_missed {
+        // Rejoins take effect from the next step; the new process owns the lander's topic.
+        match barrier.end_step(outcome.unresponsive.len()) {
+            Mothership::Answering => {}
+            Mothership::Back => say!("the mothership answers again at step {k}"),
+            Mothership::Missed { .. } => tracing::warn!("step {k}: no answer from the mothership"),
+            Mothership::GivenUp { missed } => {
+                tracing::warn!("step {k}: no answer from the mothership");
                 say!(
-                    "the mothership gave no answer for {ms_missed} steps (step {k}); no longer waited \
+                    "the mothership gave no answer for {missed} steps (step {k}); no longer waited \
                      for, the run goes on with its last mission"
                 );
             }
-        } else {
-            if ms_missed >= scenario.lockstep.lost_after_missed {
-                say!("the mothership answers again at step {k}");
-            }
-            ms_missed = 0;
         }
-        // Rejoins take effect from the next step; the new process owns the lander's topic.
-        for (id, writer) in std::mem::take(&mut joins) {
-            match world.rejoin(id) {
-                Ok(()) => {
-                    owners.insert(id, writer);
-                    impostors_reported.remove(&id);
-                    join_refusals_reported.remove(&id);
-                    counters.rejoined += 1;
-                    rejoined.push(serde_json::json!({"id": id, "step": k + 1}));
-                    say!("lander {id} rejoined at step {} (a restarted process)", k + 1);
+        for r in barrier.take_rejoins(|id| world.rejoin(id)) {
+            match r {
+                Rejoin::Taken { id, from_step } => {
+                    rejoined.push(serde_json::json!({"id": id, "step": from_step}));
+                    say!("lander {id} rejoined at step {from_step} (a restarted process)");
                 }
-                Err(why) => {
-                    counters.rejected_not_expected += 1;
-                    say!("lander {id}: rejoin refused at step {k}: {why}");
-                }
+                Rejoin::Refused { id, why } => say!("lander {id}: rejoin refused at step {k}: {why}"),
             }
         }
 
         let after_ns = world.time_ns();
         tf.send(&mut rec, after_ns, views::tf(&world, after_ns))?;
-        if k % t.odom_every == 0 {
+        if k.is_multiple_of(t.odom_every) {
             for (i, b) in world.bodies().iter().enumerate() {
                 let id = i as LanderId;
                 match world.rigid() {
@@ -470,7 +399,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
             }
         }
         metrics.send(&mut rec, after_ns, convert::metrics_to_wire(&outcome.metrics, after_ns))?;
-        if k % t.markers_every == 0 || world.is_done() {
+        if k.is_multiple_of(t.markers_every) || world.is_done() {
             markers.send(&mut rec, after_ns, views::markers(&world, after_ns))?;
         }
         if let (Some((event, status, ejecta)), Some(imp)) = (&impact_outs, world.impact()) {
@@ -494,7 +423,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                     impact_published = true;
                 }
                 let every = imp.spec.ejecta_every;
-                if (k - imp.step) % every == 0 || world.is_done() {
+                if (k - imp.step).is_multiple_of(every) || world.is_done() {
                     if let Some(m) = views::impact_status(&world, after_ns) {
                         status.send(&mut rec, after_ns, m)?;
                     }
@@ -504,8 +433,8 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                 }
             }
         }
-        if k % t.diagnostics_every == 0 || world.is_done() {
-            diagnostics.send(&mut rec, after_ns, views::diagnostics(&world, &counters, after_ns))?;
+        if k.is_multiple_of(t.diagnostics_every) || world.is_done() {
+            diagnostics.send(&mut rec, after_ns, views::diagnostics(&world, barrier.counters(), after_ns))?;
         }
         if k % flush_every == flush_every - 1 {
             rec.flush()?;
@@ -550,7 +479,7 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
             m.min_degree,
             m.components,
             world.lost_landers().len(),
-            counters.rejected_total()
+            barrier.counters().rejected_total()
         );
     }
     if enclave.is_some() {
@@ -575,10 +504,10 @@ pub async fn run(args: Args, scenario: Scenario, enclave: Option<std::path::Path
                 hopswarm_world::Standing::Active => None,
             }).collect::<Vec<_>>(),
             "rejoined": rejoined,
-            "unresponsive_answers": counters.unresponsive,
-            "rejected_total": counters.rejected_total(),
-            "rejected_non_finite": counters.rejected_non_finite,
-            "rejected_impostor": counters.rejected_impostor,
+            "unresponsive_answers": barrier.counters().unresponsive,
+            "rejected_total": barrier.counters().rejected_total(),
+            "rejected_non_finite": barrier.counters().rejected_non_finite,
+            "rejected_impostor": barrier.counters().rejected_impostor,
             // participants DDS Security refused (secure mode; not recorded: intruders come and
             // go with wall-clock time, the recording must not depend on them)
             "security_refused": hopswarm_ros::security::refusals::count(),

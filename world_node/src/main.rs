@@ -44,29 +44,22 @@ pub struct Args {
     log: Option<PathBuf>,
 }
 
-fn main() {
+fn main() -> std::process::ExitCode {
     let args = Args::parse();
-    if let Err(e) = hopswarm_ros::console::init(args.log.as_deref()) {
-        let code = if matches!(e, hopswarm_ros::console::ConsoleError::LogFile { .. }) { 2 } else { 1 };
-        hopswarm_ros::console::say(e);
-        std::process::exit(code);
-    }
-    hopswarm_ros::Discovery::from_env_or_exit();
-    let scenario = hopswarm_ros::load_scenario_or_exit(&args.scenario);
-    let enclave = match hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::World) {
-        Ok(dir) => dir,
-        Err(e) => {
-            hopswarm_ros::console::say(&e);
-            std::process::exit(2);
-        }
-    };
-    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("tokio runtime");
-    match rt.block_on(lockstep::run(args, scenario, enclave)) {
-        Ok(lockstep::End::Complete) => {}
-        Ok(lockstep::End::Signalled) => std::process::exit(130),
-        Err(e) => {
-            hopswarm_ros::console::say(format_args!("{e:#}"));
-            std::process::exit(1);
-        }
-    }
+    let log = args.log.clone();
+    hopswarm_ros::run_node(
+        log.as_deref(),
+        move || {
+            let launched = std::time::Instant::now();
+            let scenario = hopswarm_ros::load_scenario(&args.scenario)?;
+            let enclave = hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::World)
+                .map_err(hopswarm_ros::NodeError::input)?;
+            let world =
+                hopswarm_terrain_io::load_world(&scenario, &args.scenario).map_err(hopswarm_ros::NodeError::input)?;
+            Ok((args, launched, scenario, enclave, world))
+        },
+        |(args, launched, scenario, enclave, world)| async move {
+            Ok(lockstep::run(args, scenario, enclave, world, launched).await?)
+        },
+    )
 }

@@ -287,33 +287,7 @@ pub fn flat_plate(world: &World, stamp_ns: u64) -> Marker {
     terrain_marker(stamp_ns, points)
 }
 
-/// Counters the world keeps about the lockstep and the input it refused.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Counters {
-    pub unresponsive: u64,
-    pub rejected_non_finite: u64,
-    pub rejected_wrong_step: u64,
-    pub rejected_wrong_lander: u64,
-    pub rejected_out_of_range: u64,
-    pub rejected_not_expected: u64,
-    pub rejected_impostor: u64,
-    pub rejected_malformed: u64,
-    pub duplicate_answers: u64,
-    /// Landers taken back after a restart (`lander_node --rejoin`).
-    pub rejoined: u64,
-}
-
-impl Counters {
-    pub fn rejected_total(&self) -> u64 {
-        self.rejected_non_finite
-            + self.rejected_wrong_step
-            + self.rejected_wrong_lander
-            + self.rejected_out_of_range
-            + self.rejected_not_expected
-            + self.rejected_impostor
-            + self.rejected_malformed
-    }
-}
+pub use hopswarm_lockstep::Counters;
 
 fn kv(key: &str, value: impl ToString) -> KeyValue {
     KeyValue { key: key.to_string(), value: value.to_string() }

@@ -5,6 +5,8 @@
 pub mod console;
 pub mod convert;
 pub mod names;
+pub mod node_main;
+pub use node_main::{load_scenario, run_node, End, NodeError};
 pub mod qos;
 pub mod security;
 
@@ -106,15 +108,6 @@ impl Discovery {
         }
     }
 
-    /// [`Discovery::from_env`], or the error on one line and exit code 2 (bad input), for a
-    /// node's start.
-    pub fn from_env_or_exit() -> Discovery {
-        Discovery::from_env().unwrap_or_else(|e| {
-            console::say(e);
-            std::process::exit(2)
-        })
-    }
-
     fn parse(v: &str) -> anyhow::Result<Discovery> {
         match v.trim() {
             "" | "scoped" => Ok(Discovery::Scoped),
@@ -201,40 +194,12 @@ pub fn subscription<M: RosMessage>(node: &mut Node, full: &str, q: QosDesc) -> a
     node.create_subscription::<M>(&topic, Some(qos.clone())).with_context(|| format!("cannot subscribe {full}"))
 }
 
-/// Read and parse a scenario file, exiting with code 2 and a one-line message on any error
-/// (the documented exit code for bad input).
-pub fn load_scenario_or_exit(path: &std::path::Path) -> hopswarm_scenario::Scenario {
-    let file = path.display().to_string();
-    let text = match std::fs::read_to_string(path) {
-        Ok(t) => t,
-        Err(e) => {
-            console::say(format_args!("{file}: cannot read scenario: {e}"));
-            std::process::exit(2);
-        }
-    };
-    match hopswarm_scenario::Scenario::from_toml(&text, &file) {
-        Ok(s) => s,
-        Err(e) => {
-            console::say(e);
-            std::process::exit(2);
-        }
-    }
-}
-
 /// Resolves on SIGINT or SIGTERM.
 pub async fn shutdown_signal() {
     let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()).expect("SIGTERM handler");
     tokio::select! {
         _ = tokio::signal::ctrl_c() => {}
         _ = term.recv() => {}
-    }
-}
-
-/// Install the console ([`console::init`]) with no log file, exiting with code 1 if that fails.
-pub fn init_logging() {
-    if let Err(e) = console::init(None) {
-        console::say(e);
-        std::process::exit(1);
     }
 }
 
@@ -318,41 +283,17 @@ pub async fn connect_follower<T>(
     }
 }
 
-/// When a follower asks the world to join before its first tick: as soon as the world's
-/// endpoints are discovered, then again every [`JoinSchedule::REPEAT`] until ticked. The
-/// request is reliable; it is repeated only for the case where it was written just before its
-/// writer matched the world's reader (a volatile writer skips what it wrote before a match).
-/// Repeating it often would load the world at the start of a large swarm.
-#[derive(Debug, Default)]
-pub struct JoinSchedule {
-    waited: std::time::Duration,
-    last: Option<std::time::Duration>,
-}
-
-impl JoinSchedule {
-    /// How long a follower waits for a tick before it looks again.
-    pub const POLL: std::time::Duration = std::time::Duration::from_millis(500);
-    /// How often an unanswered request is repeated.
-    pub const REPEAT: std::time::Duration = std::time::Duration::from_secs(5);
-
-    /// Is a request due now? `world_known` is asked only when one would be.
-    pub fn due(&mut self, world_known: impl FnOnce() -> bool) -> bool {
-        let due = self.last.is_none_or(|t| self.waited >= t + Self::REPEAT) && world_known();
-        if due {
-            self.last = Some(self.waited);
-        }
-        due
-    }
-
-    /// One [`JoinSchedule::POLL`] passed without a tick.
-    pub fn polled(&mut self) {
-        self.waited += Self::POLL;
-    }
-
-    /// How long the follower has waited for its first tick.
-    pub fn waited(&self) -> std::time::Duration {
-        self.waited
-    }
+/// The follower timing of `scenario`'s `[lockstep]` (landers rejoin, the mothership does not).
+pub fn follower_config(scenario: &hopswarm_scenario::Scenario, rejoins: bool) -> hopswarm_lockstep::FollowerConfig {
+    let l = &scenario.lockstep;
+    hopswarm_lockstep::FollowerConfig::new(
+        l.timeout_ms,
+        l.lost_after_missed,
+        l.discovery_timeout_s,
+        l.idle_timeout_s,
+        scenario.steps,
+        rejoins,
+    )
 }
 
 #[cfg(test)]
@@ -374,27 +315,5 @@ mod tests {
         let names: std::collections::BTreeSet<_> =
             [Role::World, Role::Mothership, Role::Landers, Role::Tool].map(Role::entity_name).into();
         assert_eq!(names.len(), 4, "distinct entity names");
-    }
-
-    #[test]
-    fn a_join_request_goes_out_once_the_world_is_known_then_every_5_s() {
-        let mut j = JoinSchedule::default();
-        assert!(!j.due(|| false), "not before the world is known");
-        let mut sent = Vec::new();
-        for poll in 1..=30 {
-            j.polled();
-            if j.due(|| poll >= 3) {
-                sent.push(poll);
-            }
-        }
-        // known at the third poll (1.5 s), then every 10 polls (5 s)
-        assert_eq!(sent, vec![3, 13, 23]);
-        assert_eq!(j.waited(), std::time::Duration::from_secs(15));
-        let mut asked = false;
-        assert!(!JoinSchedule { waited: j.waited(), last: Some(j.waited()) }.due(|| {
-            asked = true;
-            true
-        }));
-        assert!(!asked, "the discovery database is not read when no request is due");
     }
 }

@@ -1,4 +1,4 @@
-//! Fuzzing the wire-to-domain conversions (issue 7: a bad message from the network is rejected,
+//! Fuzzing the wire-to-domain conversions (a bad message from the network is rejected,
 //! never a crash): corrupted encodings of every lockstep message, decoded and converted, give a
 //! value or an error, never a panic; and whatever converts converts back to the same wire value
 //! (the domain holds everything the wire said).

@@ -1,9 +1,9 @@
-//! The fast field against the exact one on Castalia: the 1e-4 band of issue 3, no NaN on the
+//! The fast field against the exact one on Castalia: the 1e-4 band 0-100 m above the surface, no NaN on the
 //! mesh's own vertices, edges and faces, the fallbacks, serialisation and determinism.
 //!
 //! Expected values come from `Polyhedron` (validated in `castalia_reference.rs`,
 //! `esa_cross_check.rs` and against 40-digit arithmetic to 2e-14); the tolerance, 1e-4 relative
-//! in `|a_fast - a_exact| / |a_exact|`, is the acceptance criterion of issue 3.
+//! in `|a_fast - a_exact| / |a_exact|`, is the bound `docs/model.md` states for the fast field.
 
 mod common;
 

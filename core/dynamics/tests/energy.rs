@@ -1,4 +1,4 @@
-//! Energy never grows in contact (issue 3, "Contact"): a lander dropped from 0.3 m onto the plate
+//! Energy never grows in contact: a lander dropped from 0.3 m onto the plate
 //! at g = 1e-3 with a sideways velocity and a tumble bounces, slides, rocks and settles with idle
 //! actuation. Mechanical energy: kinetic + gravitational + the elastic energy in the contact
 //! springs (`hopswarm_dynamics::energy`), sampled after every 10 ms step.

@@ -1,4 +1,4 @@
-//! The cube body cannot sink through the ground where its spikes miss it (issue 3, "cube faces as
+//! The cube body cannot sink through the ground where its spikes miss it ("cube faces as
 //! a fallback"): an upright lander dropped onto a small knob (a 3 cm sphere, gravity -z) lands on
 //! its bottom face centre, between its spikes; the hull contact holds it. Tolerance: penetration
 //! below 2 mm (a 1 kg lander at 1 cm/s on one 5000 N/m point: about v sqrt(m / k) = 0.14 mm).

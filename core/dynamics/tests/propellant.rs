@@ -1,4 +1,4 @@
-//! Propellant (issue 3, "Lander body"): the burn stops when the tank is empty, the mass drops by
+//! Propellant: the burn stops when the tank is empty, the mass drops by
 //! exactly the propellant used, the velocity gained follows the rocket equation
 //! `dv = Isp g0 ln(m0 / m1)` (Isp 370 s, paper Sec. 5.1; g0 = 9.80665), and an empty tank
 //! with the thruster commanded on counts as idle (a resting lander stays asleep).

@@ -1,4 +1,4 @@
-//! Resting landers neither creep nor jitter (issue 3, "Contact"): a lander dropped on the plate
+//! Resting landers neither creep nor jitter: a lander dropped on the plate
 //! comes to rest, then its centre of mass moves less than 1e-6 m and its attitude less than 1e-6 rad
 //! over 1000 s simulated, with sleeping disabled (the contact model itself holds it) and enabled
 //! (asleep, it is not integrated at all). Also on a 20 deg slope (below the friction angle

@@ -1,11 +1,13 @@
 //! The in-process twin: the same lockstep as the distributed run, in one thread.
 //!
 //! [`Sim`] owns a [`World`], one [`Onboard`] per id and the [`Mothership`], and performs exactly
-//! the protocol the nodes perform over ROS 2: ticks for the expected landers, answers applied in
-//! lander-id order, mission relayed through the world. Because the cores are the same code and
+//! the protocol the nodes perform over ROS 2, through the same [`Barrier`]: ticks for the
+//! expected landers, answers admitted by the world's checks and applied in lander-id order,
+//! rejoins taken after a step, mission relayed through the world. Because the cores are the same code and
 //! every value crosses the wire as an exact `f64`, a distributed run whose answers all arrive in
 //! time gives the same bits as this twin.
 
+use hopswarm_lockstep::{Barrier, Rejoin};
 use hopswarm_mission::Mothership;
 use hopswarm_onboard::Onboard;
 use hopswarm_proto::{LanderAction, LanderId, LanderTick, MothershipAction, MothershipTick};
@@ -30,8 +32,10 @@ pub struct Sim {
     dropped: Vec<bool>,
     /// The landers the scenario's `[faults]` kill at `faults.kill_step`, ascending.
     killed: Vec<LanderId>,
+    /// The lockstep's barrier: the step's admitted answers, by id (one writer per lander).
+    barrier: Barrier<(), LanderAction>,
     /// Buffers reused by every step (no state: rewritten in full before each use).
-    answers: Vec<Option<LanderAction>>,
+    expected: Vec<LanderId>,
     tick: Option<LanderTick>,
     ms_tick: Option<MothershipTick>,
 }
@@ -59,7 +63,8 @@ impl Sim {
             silenced: vec![false; usize::from(scenario.landers)],
             dropped: vec![false; usize::from(scenario.landers)],
             killed,
-            answers: Vec::new(),
+            barrier: Barrier::new(usize::from(scenario.landers), scenario.lockstep.lost_after_missed),
+            expected: Vec::new(),
             tick: None,
             ms_tick: None,
         }
@@ -94,7 +99,15 @@ impl Sim {
     /// restarted process: all it knows is what the world's ticks tell it), as
     /// [`World::rejoin`].
     pub fn rejoin(&mut self, id: LanderId) -> Result<(), &'static str> {
-        self.world.rejoin(id)?;
+        let lost = matches!(self.world.standing().get(usize::from(id)), Some(Standing::Lost { .. }));
+        self.barrier.join(id, (), lost);
+        let world = &mut self.world;
+        if let Some(Rejoin::Refused { why, .. }) = self.barrier.take_rejoins(|id| world.rejoin(id)).pop() {
+            return Err(why);
+        }
+        if !lost {
+            return world.rejoin(id); // the world refuses: no such lander, or it is not lost
+        }
         let i = usize::from(id);
         self.landers[i] = Onboard::new(id, self.world.scenario());
         self.silenced[i] = false;
@@ -111,14 +124,18 @@ impl Sim {
     /// Perform one lockstep step, with the step's ground-truth metrics.
     pub fn step(&mut self) -> StepOutcome {
         let ms_action = self.answers();
-        self.world.advance(&self.answers, Some(&ms_action))
+        let outcome = self.world.advance(self.barrier.answers(), Some(&ms_action));
+        self.barrier.end_step(outcome.unresponsive.len());
+        outcome
     }
 
     /// One step without computing metrics (the fast path for optimisers); returns the
     /// landers that did not answer.
     pub fn step_fast(&mut self) -> Vec<LanderId> {
         let ms_action = self.answers();
-        self.world.advance_physics(&self.answers, Some(&ms_action)).0
+        let unresponsive = self.world.advance_physics(self.barrier.answers(), Some(&ms_action)).0;
+        self.barrier.end_step(unresponsive.len());
+        unresponsive
     }
 
     /// Run to the end on the fast path; the metrics of the final state.
@@ -129,17 +146,19 @@ impl Sim {
         self.world.metrics()
     }
 
-    /// The step's answers into `self.answers` (by lander index), and the mothership's.
+    /// The step's answers through the barrier (by lander index), and the mothership's.
     fn answers(&mut self) -> MothershipAction {
         let n = self.world.lander_count();
-        self.answers.clear();
-        self.answers.resize(n, None);
+        let k = self.world.step();
+        self.expected.clear();
+        self.expected.extend((0..n).filter(|&i| self.world.standing()[i] == Standing::Active).map(|i| i as LanderId));
+        self.barrier.begin_step(k, &self.expected);
         for i in 0..n {
             let id = i as LanderId;
             let dropped = std::mem::take(&mut self.dropped[i]);
             if self.world.standing()[i] != Standing::Active
                 || self.silenced[i]
-                || hopswarm_scenario::faults::is_killed(self.world.scenario(), &self.killed, id, self.world.step())
+                || hopswarm_scenario::faults::is_killed(self.world.scenario(), &self.killed, id, k)
             {
                 continue;
             }
@@ -152,7 +171,8 @@ impl Sim {
             };
             let answer = self.landers[i].step(tick);
             if !dropped {
-                self.answers[i] = Some(answer);
+                let checked = self.world.check_action(id, &answer).map(|()| answer);
+                self.barrier.answer(id, (), answer.step, answer.lander_id, checked);
             }
         }
         let ms_tick = match &mut self.ms_tick {
@@ -162,6 +182,7 @@ impl Sim {
             }
             None => self.ms_tick.insert(self.world.mothership_tick()),
         };
+        self.barrier.mothership_answer();
         self.mothership.step(ms_tick)
     }
 

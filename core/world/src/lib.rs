@@ -33,32 +33,8 @@ use hopswarm_proto::{
 use hopswarm_scenario::layout::{Layout, ObstacleDisc};
 use hopswarm_scenario::{FaultKind, MissionKind, Model, Scenario, ScenarioError};
 
-/// Why an answer was refused.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Reject {
-    /// A value is NaN or infinite.
-    NonFinite,
-    /// The answer is for another step than the one in progress.
-    WrongStep,
-    /// The answer names another lander than the topic it came on.
-    WrongLander,
-    /// The commanded force exceeds the actuator limit.
-    OutOfRange,
-    /// The lander is lost or not part of the scenario.
-    NotExpected,
-}
-
-impl Reject {
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            Reject::NonFinite => "non_finite",
-            Reject::WrongStep => "wrong_step",
-            Reject::WrongLander => "wrong_lander",
-            Reject::OutOfRange => "out_of_range",
-            Reject::NotExpected => "not_expected",
-        }
-    }
-}
+/// Why an answer was refused (the lockstep's reasons).
+pub use hopswarm_lockstep::Reject;
 
 /// Ground-truth metrics after a step (the content of `/swarm/metrics`).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,0 +1,97 @@
+//! Every node binary's `main`: the console, the start-up checks, the tokio runtime, and the
+//! one map from how a run ended to the process's exit code.
+//!
+//! Exit codes (the same for `world_node`, `lander_node` and `mothership_node`): 0 at the end of
+//! the run, 1 on a runtime failure, 2 on bad input (arguments, scenario, environment,
+//! keystore), 130 when a signal ended the run.
+
+use crate::console;
+use std::future::Future;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Why a node stopped before the end of its run.
+#[derive(Debug, thiserror::Error)]
+pub enum NodeError {
+    /// Bad input: exit code 2.
+    #[error("{0:#}")]
+    Input(anyhow::Error),
+    /// A failure while running (the world vanished, DDS refused): exit code 1.
+    #[error("{0:#}")]
+    Runtime(#[from] anyhow::Error),
+}
+
+impl NodeError {
+    /// Bad input.
+    pub fn input(e: impl Into<anyhow::Error>) -> NodeError {
+        NodeError::Input(e.into())
+    }
+
+    /// The process's exit code for this error.
+    pub fn code(&self) -> u8 {
+        match self {
+            NodeError::Input(_) => 2,
+            NodeError::Runtime(_) => 1,
+        }
+    }
+}
+
+/// How a node's run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum End {
+    /// The run is over.
+    Complete,
+    /// A signal (SIGINT, SIGTERM) ended it.
+    Signalled,
+}
+
+impl End {
+    /// The process's exit code.
+    pub fn code(self) -> u8 {
+        match self {
+            End::Complete => 0,
+            End::Signalled => 130,
+        }
+    }
+}
+
+/// Run a node: set up the console (with `log`, a file every line also goes to), check the
+/// environment's discovery mode, `start` (read and check the input: bad input is
+/// [`NodeError::Input`]), then `run` on a single-threaded tokio runtime. Every error is said on
+/// one line; the result is the exit code.
+pub fn run_node<S, Fut>(
+    log: Option<&Path>,
+    start: impl FnOnce() -> Result<S, NodeError>,
+    run: impl FnOnce(S) -> Fut,
+) -> ExitCode
+where
+    Fut: Future<Output = Result<End, NodeError>>,
+{
+    if let Err(e) = console::init(log) {
+        let code = if matches!(e, console::ConsoleError::LogFile { .. }) { 2 } else { 1 };
+        console::say(e);
+        return ExitCode::from(code);
+    }
+    let outcome = crate::Discovery::from_env().map_err(NodeError::Input).and_then(|_| start()).and_then(|s| {
+        let rt = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .map_err(|e| NodeError::Runtime(anyhow::anyhow!("cannot start the tokio runtime: {e}")))?;
+        rt.block_on(run(s))
+    });
+    match outcome {
+        Ok(end) => ExitCode::from(end.code()),
+        Err(e) => {
+            console::say(&e);
+            ExitCode::from(e.code())
+        }
+    }
+}
+
+/// Read and parse a scenario file; any error is bad input, on one line.
+pub fn load_scenario(path: &Path) -> Result<hopswarm_scenario::Scenario, NodeError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| NodeError::input(anyhow::anyhow!("{file}: cannot read scenario: {e}")))?;
+    hopswarm_scenario::Scenario::from_toml(&text, &file).map_err(NodeError::input)
+}
