@@ -21,8 +21,8 @@ use hopswarm_record::{Channel, Recorder};
 use hopswarm_ros::console::{Cadence, Progress};
 use hopswarm_ros::{convert, names, qos, End, QosDesc};
 use hopswarm_scenario::Scenario;
-use hopswarm_world::{Reject, Standing};
-use ros2_client::{Gid, Node, Publisher};
+use hopswarm_world::{Reject, Standing, World};
+use ros2_client::{Gid, Node, Publisher, Subscription};
 use std::collections::BTreeMap;
 
 /// Say a line on stderr and in the log file (`--log`).
@@ -72,20 +72,48 @@ fn metadata(scenario: &Scenario) -> BTreeMap<String, String> {
     m
 }
 
+/// The world's endpoints, each publisher paired with its recording channel.
+struct Endpoints {
+    ticks: Vec<Out<LanderTick>>,
+    odoms: Vec<Out<Odometry>>,
+    imus: Vec<Out<Imu>>,
+    statuses: Vec<Out<LanderStatus>>,
+    action_channels: Vec<Option<Channel>>,
+    ms_tick: Out<MothershipTick>,
+    ms_channel: Option<Channel>,
+    clock: Out<Clock>,
+    tf: Out<TFMessage>,
+    metrics: Out<SwarmMetrics>,
+    markers: Out<MarkerArray>,
+    diagnostics: Out<DiagnosticArray>,
+    /// The static scene (rigid-body model): `/tf_static` and the terrain's shape, latched,
+    /// published and recorded once when stepping starts.
+    scene: Option<(Out<TFMessage>, Out<Marker>)>,
+    /// The impact (scenario [impact]): the event once (latched), the status and the ejecta.
+    impact: Option<(Out<ImpactEvent>, Out<ImpactStatus>, Out<Marker>)>,
+}
+
+/// The answer topics the world reads.
+struct Answers {
+    landers: Vec<Subscription<LanderAction>>,
+    mothership: Subscription<MothershipAction>,
+}
+
+/// The step's accepted lander answers: the domain action and the wire message recorded.
+type Accepted = (hopswarm_proto::LanderAction, LanderAction);
+
 pub async fn run(
     args: Args,
     scenario: Scenario,
     enclave: Option<std::path::PathBuf>,
-    mut world: hopswarm_world::World,
+    mut world: World,
     launched: Instant,
 ) -> anyhow::Result<End> {
-    let n = world.lander_count();
     let domain = hopswarm_ros::domain_id(args.domain)?;
     let mut rec = Rec::new(match &args.record {
         Some(p) => Some(Recorder::create(p, &metadata(&scenario))?),
         None => None,
     });
-
     let ctx = hopswarm_ros::secure_context(domain, enclave.as_deref(), hopswarm_ros::Role::World)?;
     let mut node = hopswarm_ros::node(&ctx, "/", "world")?;
     // Spin from the start: the spinner drains the participant's status events (the matches the
@@ -93,61 +121,255 @@ pub async fn run(
     // 127 landers matching while the world still creates its endpoints would exceed.
     let spinner = node.spinner().context("node spinner")?;
     let spin = tokio::spawn(spinner.spin());
-    let (tx, mut rx) = mpsc::unbounded_channel::<Inbound>();
-
-    let mut ticks = Vec::with_capacity(n);
-    let mut odoms = Vec::with_capacity(n);
-    let mut imus = Vec::new();
-    let mut statuses = Vec::new();
-    let mut action_subs = Vec::with_capacity(n);
-    let mut action_channels = Vec::with_capacity(n);
-    for i in 0..n {
-        let id = i as LanderId;
-        ticks.push(out::<LanderTick>(&mut node, &mut rec, &names::tick(id), qos::LOCKSTEP)?);
-        odoms.push(out::<Odometry>(&mut node, &mut rec, &names::odom(id), qos::TELEMETRY)?);
-        if world.rigid().is_some() {
-            imus.push(out::<Imu>(&mut node, &mut rec, &names::imu(id), qos::TELEMETRY)?);
-            statuses.push(out::<LanderStatus>(&mut node, &mut rec, &names::status(id), qos::TELEMETRY)?);
-        }
-        action_subs.push(hopswarm_ros::subscription::<LanderAction>(&mut node, &names::action(id), qos::LOCKSTEP)?);
-        action_channels.push(rec.channel::<LanderAction>(&names::action(id), qos::LOCKSTEP)?);
-        tokio::task::yield_now().await; // let the spinner drain the status events
-    }
-    let ms_tick = out::<MothershipTick>(&mut node, &mut rec, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
-    let ms_sub = hopswarm_ros::subscription::<MothershipAction>(&mut node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
-    let ms_channel = rec.channel::<MothershipAction>(names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
-    let clock = out::<Clock>(&mut node, &mut rec, names::CLOCK, qos::CLOCK)?;
-    let tf = out::<TFMessage>(&mut node, &mut rec, names::TF, qos::TF)?;
-    let metrics = out::<SwarmMetrics>(&mut node, &mut rec, names::METRICS, qos::TELEMETRY)?;
-    let markers = out::<MarkerArray>(&mut node, &mut rec, names::MARKERS, qos::TELEMETRY)?;
-    let diagnostics = out::<DiagnosticArray>(&mut node, &mut rec, names::DIAGNOSTICS, qos::TELEMETRY)?;
-    // The static scene (rigid-body model): `/tf_static` and the terrain's shape, latched,
-    // published and recorded once when stepping starts.
-    let scene = match world.rigid() {
-        Some(_) => Some((
-            out::<TFMessage>(&mut node, &mut rec, names::TF_STATIC, qos::TF_STATIC)?,
-            out::<Marker>(&mut node, &mut rec, names::ASTEROID_MESH, qos::LATCHED)?,
-            terrain_marker(&world, &scenario, &args)?,
-        )),
-        None => None,
-    };
-    // The impact (scenario [impact]): the event once (latched), the status and the ejecta.
-    let impact_outs = match world.impact() {
-        Some(_) => Some((
-            out::<ImpactEvent>(&mut node, &mut rec, names::IMPACT_EVENT, qos::LATCHED)?,
-            out::<ImpactStatus>(&mut node, &mut rec, names::IMPACT_STATUS, qos::TELEMETRY)?,
-            out::<Marker>(&mut node, &mut rec, names::IMPACT_EJECTA, qos::TELEMETRY)?,
-        )),
-        None => None,
-    };
-    let mut impact_published = false;
-
+    let (eps, answers, scene) = Endpoints::create(&mut node, &mut rec, &world, &scenario, &args).await?;
     rec.start();
+    let (forwarders, mut rx) = forward(answers);
+    let mut barrier: Barrier<Gid, Accepted> = Barrier::new(world.lander_count(), scenario.lockstep.lost_after_missed);
+    let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
+    let started = Instant::now();
+    let bar = tokio::select! {
+        r = discover(&node, &eps, &mut barrier, &mut rx, &scenario, domain) => r?,
+        _ = &mut stop => return Ok(End::Signalled),
+    };
+    let discovery_s = started.elapsed().as_secs_f64();
+    let ready_s = launched.elapsed().as_secs_f64();
+    let n = world.lander_count();
+    bar.finish(format_args!(
+        "all {n} landers and the mothership matched in {discovery_s:.1} s ({ready_s:.1} s after the world started); \
+         stepping"
+    ));
+    eps.publish_scene(&mut rec, &world, scene)?;
 
-    // Forwarded from the start: each lander says it is ready with a JOIN_STEP answer.
-    // Every answer goes into one queue; the first writer of a lander's action topic owns it.
+    let mut stepping = Stepping {
+        progress: Some(Progress::new("stepping", "steps", scenario.steps, Cadence::Tenths, true)),
+        rejoined: Vec::new(),
+        impact_published: false,
+        last_metrics: None,
+    };
+    let loop_started = Instant::now();
+    let mut signalled = false;
+    while !world.is_done() {
+        if !stepping.step(&mut world, &eps, &mut rec, &mut barrier, &mut rx, &mut stop, &scenario).await? {
+            signalled = true;
+            break;
+        }
+    }
+    let loop_s = loop_started.elapsed().as_secs_f64();
+    if let Some(bar) = stepping.progress.take() {
+        bar.finish("");
+    }
+    eps.shutdown(&world).await;
+    let messages = rec.finish()?;
+    let steps_done = world.step();
+    let timing = Timing { discovery_s, ready_s, loop_s, steps: steps_done };
+    report_end(&world, &scenario, &args, &barrier, &stepping, &timing, messages, enclave.is_some());
+    if let Some(path) = &args.summary {
+        let summary = summary(&world, &scenario, &barrier, &stepping, &timing, messages);
+        std::fs::write(path, serde_json::to_string_pretty(&summary)?)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    // Let the shutdown ticks go out before the participant says goodbye.
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    for f in forwarders {
+        f.abort();
+        let _ = f.await; // the subscriptions drop with their tasks, before the participant
+    }
+    spin.abort();
+    let _ = spin.await; // its readers and writers drop with it, before the participant
+    drop(eps);
+    drop(node);
+    drop(ctx);
+    Ok(if signalled { End::Signalled } else { End::Complete })
+}
+
+impl Endpoints {
+    /// Every topic the world writes or reads, in the order their recording channels are
+    /// numbered; the terrain's marker for the static scene of a rigid-body run.
+    async fn create(
+        node: &mut Node,
+        rec: &mut Rec,
+        world: &World,
+        scenario: &Scenario,
+        args: &Args,
+    ) -> anyhow::Result<(Endpoints, Answers, Option<Marker>)> {
+        let n = world.lander_count();
+        let (mut ticks, mut odoms, mut imus, mut statuses) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut landers, mut action_channels) = (Vec::new(), Vec::new());
+        for i in 0..n {
+            let id = i as LanderId;
+            ticks.push(out::<LanderTick>(node, rec, &names::tick(id), qos::LOCKSTEP)?);
+            odoms.push(out::<Odometry>(node, rec, &names::odom(id), qos::TELEMETRY)?);
+            if world.rigid().is_some() {
+                imus.push(out::<Imu>(node, rec, &names::imu(id), qos::TELEMETRY)?);
+                statuses.push(out::<LanderStatus>(node, rec, &names::status(id), qos::TELEMETRY)?);
+            }
+            landers.push(hopswarm_ros::subscription::<LanderAction>(node, &names::action(id), qos::LOCKSTEP)?);
+            action_channels.push(rec.channel::<LanderAction>(&names::action(id), qos::LOCKSTEP)?);
+            tokio::task::yield_now().await; // let the spinner drain the status events
+        }
+        let ms_tick = out::<MothershipTick>(node, rec, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
+        let mothership = hopswarm_ros::subscription::<MothershipAction>(node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
+        let ms_channel = rec.channel::<MothershipAction>(names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
+        let clock = out::<Clock>(node, rec, names::CLOCK, qos::CLOCK)?;
+        let tf = out::<TFMessage>(node, rec, names::TF, qos::TF)?;
+        let metrics = out::<SwarmMetrics>(node, rec, names::METRICS, qos::TELEMETRY)?;
+        let markers = out::<MarkerArray>(node, rec, names::MARKERS, qos::TELEMETRY)?;
+        let diagnostics = out::<DiagnosticArray>(node, rec, names::DIAGNOSTICS, qos::TELEMETRY)?;
+        let (scene, marker) = match world.rigid() {
+            Some(_) => (
+                Some((
+                    out::<TFMessage>(node, rec, names::TF_STATIC, qos::TF_STATIC)?,
+                    out::<Marker>(node, rec, names::ASTEROID_MESH, qos::LATCHED)?,
+                )),
+                Some(terrain_marker(world, scenario, args)?),
+            ),
+            None => (None, None),
+        };
+        let impact = match world.impact() {
+            Some(_) => Some((
+                out::<ImpactEvent>(node, rec, names::IMPACT_EVENT, qos::LATCHED)?,
+                out::<ImpactStatus>(node, rec, names::IMPACT_STATUS, qos::TELEMETRY)?,
+                out::<Marker>(node, rec, names::IMPACT_EJECTA, qos::TELEMETRY)?,
+            )),
+            None => None,
+        };
+        let eps = Endpoints {
+            ticks,
+            odoms,
+            imus,
+            statuses,
+            action_channels,
+            ms_tick,
+            ms_channel,
+            clock,
+            tf,
+            metrics,
+            markers,
+            diagnostics,
+            scene,
+            impact,
+        };
+        Ok((eps, Answers { landers, mothership }, marker))
+    }
+
+    /// The static scene, once when stepping starts.
+    fn publish_scene(&self, rec: &mut Rec, world: &World, marker: Option<Marker>) -> anyhow::Result<()> {
+        if let (Some((tf_static, mesh)), Some(marker)) = (&self.scene, marker) {
+            let t0 = world.time_ns();
+            if let Some(m) = views::tf_static(world, t0) {
+                tf_static.send(rec, t0, m)?;
+            }
+            mesh.send(rec, t0, marker)?;
+        }
+        Ok(())
+    }
+
+    /// The step's `/clock` and ticks, to every expected lander and the mothership.
+    fn send_ticks(&self, rec: &mut Rec, world: &World, expected: &[LanderId]) -> anyhow::Result<()> {
+        let now_ns = world.time_ns();
+        self.clock.send(rec, now_ns, Clock { clock: hopswarm_msgs::builtin_interfaces::Time::from_nanos(now_ns) })?;
+        for &id in expected {
+            self.ticks[usize::from(id)].send(rec, now_ns, convert::tick_to_wire(&world.lander_tick(id)))?;
+        }
+        self.ms_tick.send(rec, now_ns, convert::ms_tick_to_wire(&world.mothership_tick()))
+    }
+
+    /// Tell lander `id` the run is over for it (not recorded).
+    async fn shutdown_tick(&self, world: &World, id: LanderId) {
+        let mut tick = world.lander_tick(id);
+        tick.shutdown = true;
+        let _ = self.ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
+    }
+
+    /// Tell every node the run is over (also after a signal, so they exit at once).
+    async fn shutdown(&self, world: &World) {
+        for id in world.expected_landers() {
+            self.shutdown_tick(world, id).await;
+        }
+        let mut mt = world.mothership_tick();
+        mt.shutdown = true;
+        let _ = self.ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&mt)).await;
+    }
+
+    /// The step's telemetry after integration: `/tf`, odometry (and IMU and status in the
+    /// rigid-body model) every `odom_every` steps, metrics, markers, diagnostics.
+    fn telemetry(
+        &self,
+        rec: &mut Rec,
+        world: &World,
+        scenario: &Scenario,
+        k: u64,
+        metrics: &hopswarm_world::SwarmMetrics,
+    ) -> anyhow::Result<()> {
+        let t = &scenario.telemetry;
+        let after_ns = world.time_ns();
+        self.tf.send(rec, after_ns, views::tf(world, after_ns))?;
+        if k.is_multiple_of(t.odom_every) {
+            for (i, b) in world.bodies().iter().enumerate() {
+                let id = i as LanderId;
+                match world.rigid() {
+                    Some(r) => {
+                        let s = r.body_state(i);
+                        self.odoms[i].send(rec, after_ns, views::odom_3d(id, &s, after_ns))?;
+                        self.imus[i].send(rec, after_ns, views::imu(id, &s, after_ns))?;
+                        if let Some(st) = views::status(world, i, after_ns) {
+                            self.statuses[i].send(rec, after_ns, st)?;
+                        }
+                    }
+                    None => self.odoms[i].send(rec, after_ns, views::odom(id, b, after_ns))?,
+                }
+            }
+        }
+        self.metrics.send(rec, after_ns, convert::metrics_to_wire(metrics, after_ns))?;
+        if k.is_multiple_of(t.markers_every) || world.is_done() {
+            self.markers.send(rec, after_ns, views::markers(world, after_ns))?;
+        }
+        Ok(())
+    }
+
+    /// The impact's topics after its step: the event once, then the status and the ejecta
+    /// every `ejecta_every` steps and at the end. Returns whether the event is out.
+    fn impact(&self, rec: &mut Rec, world: &World, k: u64, published: bool) -> anyhow::Result<bool> {
+        let (Some((event, status, ejecta)), Some(imp)) = (&self.impact, world.impact()) else { return Ok(published) };
+        if !imp.happened() {
+            return Ok(published);
+        }
+        let after_ns = world.time_ns();
+        if !published {
+            if let Some(m) = views::impact_event(world, after_ns) {
+                event.send(rec, after_ns, m)?;
+                let (hit, _, _) = imp.fate_lists();
+                say!(
+                    "impact at step {}: crater {:.2} m across ({} regime), {} tracers, lofting radius {:.1} m, safe \
+                     radius {:.1} m, {} lander(s) in the crater",
+                    imp.step,
+                    2.0 * imp.crater.radius_m,
+                    imp.crater.regime.name(),
+                    imp.spec.tracers,
+                    imp.lofting_radius_m,
+                    imp.safe_radius_m,
+                    hit.len()
+                );
+            }
+        }
+        if (k - imp.step).is_multiple_of(imp.spec.ejecta_every) || world.is_done() {
+            if let Some(m) = views::impact_status(world, after_ns) {
+                status.send(rec, after_ns, m)?;
+            }
+            if let Some(m) = views::ejecta_marker(world, after_ns) {
+                ejecta.send(rec, after_ns, m)?;
+            }
+        }
+        Ok(true)
+    }
+}
+
+/// Forward every answer into one queue, from the start: each lander says it is ready with a
+/// JOIN_STEP answer before its first tick.
+fn forward(answers: Answers) -> (Vec<tokio::task::JoinHandle<()>>, mpsc::UnboundedReceiver<Inbound>) {
+    let (tx, rx) = mpsc::unbounded_channel::<Inbound>();
     let mut forwarders = Vec::new();
-    for (i, sub) in action_subs.into_iter().enumerate() {
+    for (i, sub) in answers.landers.into_iter().enumerate() {
         let tx = tx.clone();
         forwarders.push(tokio::spawn(async move {
             let mut s = Box::pin(sub.async_stream());
@@ -162,42 +384,46 @@ pub async fn run(
             }
         }));
     }
-    {
-        let tx = tx.clone();
-        forwarders.push(tokio::spawn(async move {
-            let mut s = Box::pin(ms_sub.async_stream());
-            while let Some(r) = s.next().await {
-                if let Ok((msg, _)) = r {
-                    if tx.send(Inbound::Mothership { msg }).is_err() {
-                        break;
-                    }
+    let ms_sub = answers.mothership;
+    forwarders.push(tokio::spawn(async move {
+        let mut s = Box::pin(ms_sub.async_stream());
+        while let Some(r) = s.next().await {
+            if let Ok((msg, _)) = r {
+                if tx.send(Inbound::Mothership { msg }).is_err() {
+                    break;
                 }
             }
-        }));
-    }
-    drop(tx);
+        }
+    }));
+    (forwarders, rx)
+}
 
-    let mut barrier: Barrier<Gid, (hopswarm_proto::LanderAction, LanderAction)> =
-        Barrier::new(n, scenario.lockstep.lost_after_missed);
-
-    // Discovery: every lander and the mothership matched both ways. The world's side is its
-    // tick writer's matched reader; the far side says so itself: a follower asks to join
-    // (a JOIN_STEP answer) once it has discovered the world's answer reader, and repeats it
-    // until ticked. The far side can learn the world's endpoints long after the world learnt
-    // its own (the world announces several endpoints per lander to every participant), and an
-    // answer written before that would be lost.
-    let started = Instant::now();
-    let deadline = started + Duration::from_secs(scenario.lockstep.discovery_timeout_s);
-    let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
+/// Wait until every lander and the mothership is matched both ways. The world's side is its
+/// tick writer's matched reader; the far side says so itself: a follower asks to join (a
+/// JOIN_STEP answer) once it has discovered the world's answer reader, and repeats it until
+/// ticked. The far side can learn the world's endpoints long after the world learnt its own (the
+/// world announces several endpoints per lander to every participant), and an answer written
+/// before that would be lost. The discovery bar, for the caller to finish.
+async fn discover(
+    node: &Node,
+    eps: &Endpoints,
+    barrier: &mut Barrier<Gid, Accepted>,
+    rx: &mut mpsc::UnboundedReceiver<Inbound>,
+    scenario: &Scenario,
+    domain: u16,
+) -> anyhow::Result<Progress> {
+    let n = eps.ticks.len();
+    let deadline = Instant::now() + Duration::from_secs(scenario.lockstep.discovery_timeout_s);
     let mut discovery = Progress::new("discovery", "landers matched", n as u64, Cadence::Every5s, false);
     loop {
-        let missing: Vec<usize> =
-            (0..n).filter(|&i| !barrier.is_ready(i) || ticks[i].publisher.get_subscription_count(&node) == 0).collect();
-        let ms_ok = barrier.mothership_ready() && ms_tick.publisher.get_subscription_count(&node) > 0;
+        let missing: Vec<usize> = (0..n)
+            .filter(|&i| !barrier.is_ready(i) || eps.ticks[i].publisher.get_subscription_count(node) == 0)
+            .collect();
+        let ms_ok = barrier.mothership_ready() && eps.ms_tick.publisher.get_subscription_count(node) > 0;
         let found = n - missing.len();
         discovery.set(found as u64, if ms_ok { ", the mothership" } else { "" });
         if missing.is_empty() && ms_ok {
-            break;
+            return Ok(discovery);
         }
         if Instant::now() > deadline {
             let list: Vec<String> = missing.iter().take(20).map(|i| i.to_string()).collect();
@@ -212,7 +438,6 @@ pub async fn run(
         let msg = tokio::select! {
             m = rx.recv() => m,
             _ = tokio::time::sleep(Duration::from_millis(100)) => continue,
-            _ = &mut stop => return Ok(End::Signalled),
         };
         match msg {
             None => anyhow::bail!("all subscriptions closed"),
@@ -223,132 +448,93 @@ pub async fn run(
             Some(_) => {} // nothing else is answered before the first tick
         }
     }
-    let discovery_s = started.elapsed().as_secs_f64();
-    let ready_s = launched.elapsed().as_secs_f64();
-    discovery.finish(format_args!(
-        "all {n} landers and the mothership matched in {discovery_s:.1} s ({ready_s:.1} s after the world started); \
-         stepping"
-    ));
-    let scene = match scene {
-        Some((tf_static, mesh, marker)) => {
-            let t0 = world.time_ns();
-            if let Some(m) = views::tf_static(&world, t0) {
-                tf_static.send(&mut rec, t0, m)?;
-            }
-            mesh.send(&mut rec, t0, marker)?;
-            Some((tf_static, mesh))
-        }
-        None => None,
-    };
+}
 
-    let mut rejoined: Vec<serde_json::Value> = Vec::new();
-    let timeout = Duration::from_millis(scenario.lockstep.timeout_ms);
-    let t = &scenario.telemetry;
-    let flush_every = 50u64;
-    let mut progress = Progress::new("stepping", "steps", scenario.steps, Cadence::Tenths, true);
-    let loop_started = Instant::now();
-    let mut signalled = false;
-    let mut last_metrics = None;
+/// What the stepping loop keeps between steps.
+struct Stepping {
+    /// The stepping bar (taken when it is finished).
+    progress: Option<Progress>,
+    rejoined: Vec<serde_json::Value>,
+    impact_published: bool,
+    last_metrics: Option<hopswarm_world::SwarmMetrics>,
+}
 
-    while !world.is_done() {
+impl Stepping {
+    /// One lockstep step: ticks out, the barrier, the answers recorded in lander-id order and
+    /// applied, what the step changed said, the telemetry. False when a signal ended the run.
+    #[allow(clippy::too_many_arguments)]
+    async fn step(
+        &mut self,
+        world: &mut World,
+        eps: &Endpoints,
+        rec: &mut Rec,
+        barrier: &mut Barrier<Gid, Accepted>,
+        rx: &mut mpsc::UnboundedReceiver<Inbound>,
+        stop: &mut std::pin::Pin<Box<impl std::future::Future<Output = ()>>>,
+        scenario: &Scenario,
+    ) -> anyhow::Result<bool> {
         let k = world.step();
         let now_ns = world.time_ns();
         let expected = world.expected_landers();
-        clock.send(&mut rec, now_ns, Clock { clock: hopswarm_msgs::builtin_interfaces::Time::from_nanos(now_ns) })?;
-        for &id in &expected {
-            ticks[usize::from(id)].send(&mut rec, now_ns, convert::tick_to_wire(&world.lander_tick(id)))?;
-        }
-        ms_tick.send(&mut rec, now_ns, convert::ms_tick_to_wire(&world.mothership_tick()))?;
-
-        // Barrier: every expected lander and the mothership, or the timeout.
+        eps.send_ticks(rec, world, &expected)?;
         barrier.begin_step(k, &expected);
-        let mut ms_answer: Option<(DomainMsAction, MothershipAction)> = None;
-        let step_deadline = tokio::time::Instant::now() + timeout;
-        while barrier.waiting() {
-            let msg = tokio::select! {
-                m = tokio::time::timeout_at(step_deadline, rx.recv()) => m,
-                _ = &mut stop => { signalled = true; break; }
-            };
-            let msg = match msg {
-                Err(_) => break, // timeout
-                Ok(None) => anyhow::bail!("all subscriptions closed"),
-                Ok(Some(m)) => m,
-            };
-            match msg {
-                Inbound::LanderUnreadable { id } => {
-                    barrier.unreadable();
-                    tracing::warn!("lander {id}: unreadable action rejected");
-                }
-                // asked to join before its first tick (repeated until it came)
-                Inbound::Mothership { msg } if msg.step == JOIN_STEP => {}
-                Inbound::Mothership { msg } => match convert::ms_action_from_wire(&msg) {
-                    Ok(a) if a.step == k => {
-                        ms_answer = Some((a, msg));
-                        barrier.mothership_answer();
-                    }
-                    Ok(a) => tracing::debug!("mothership answer for step {} ignored at step {k}", a.step),
-                    Err(e) => tracing::warn!("mothership: malformed action rejected: {e}"),
-                },
-                Inbound::Lander { id, msg, writer } if msg.step == JOIN_STEP && msg.lander_id == id => {
-                    // a restarted process asks to rejoin: taken at the end of the step
-                    let lost = matches!(world.standing().get(usize::from(id)), Some(Standing::Lost { .. }));
-                    match barrier.join(id, writer, lost) {
-                        Some(Join::StillRunning) => {
-                            // the lander itself, after a long silence (it was slow, not lost)
-                            tracing::debug!("lander {id}: asks to rejoin but is still in the run");
-                        }
-                        Some(Join::Refused { report: true }) => {
-                            say!("lander {id}: a second process asks to join as lander {id}, which is running; refused")
-                        }
-                        _ => {}
-                    }
-                }
-                Inbound::Lander { id, msg, writer } => {
-                    let checked = convert::action_from_wire(&msg)
-                        .map_err(|_| Reject::NonFinite)
-                        .and_then(|a| world.check_action(id, &a).map(|()| a));
-                    let (step, lander) = (msg.step, msg.lander_id);
-                    match barrier.answer(id, writer, step, lander, checked.map(|a| (a, msg))) {
-                        Answer::Impostor { report: true } => say!(
-                            "lander {id}: a second process publishes {}; its answers are rejected (the topic is \
-                             bound to its first writer)",
-                            names::action(id)
-                        ),
-                        Answer::Rejected { reason, first_non_finite } => {
-                            if first_non_finite {
-                                say!("lander {id}: action with non-finite values rejected at step {k}");
-                            }
-                            tracing::warn!("lander {id}: action for step {step} rejected: {}", reason.as_str());
-                        }
-                        _ => {}
-                    }
-                }
-            }
-        }
-        if signalled {
-            break;
-        }
+        let timeout = Duration::from_millis(scenario.lockstep.timeout_ms);
+        let Some(ms_answer) = (tokio::select! {
+            r = collect(world, barrier, rx, k, timeout) => Some(r?),
+            _ = &mut *stop => None,
+        }) else {
+            return Ok(false);
+        };
         // Record the accepted answers in lander-id order (arrival order never reaches the file).
         for (i, a) in barrier.answers().iter().enumerate() {
             if let Some((_, wire)) = a {
-                rec.write(action_channels[i], now_ns, wire)?;
+                rec.write(eps.action_channels[i], now_ns, wire)?;
             }
+        }
+        if let Some((_, wire)) = &ms_answer {
+            rec.write(eps.ms_channel, now_ns, wire)?;
         }
         let answers: Vec<Option<hopswarm_proto::LanderAction>> =
             barrier.answers().iter().map(|a| a.as_ref().map(|(a, _)| *a)).collect();
-        if let Some((_, wire)) = &ms_answer {
-            rec.write(ms_channel, now_ns, wire)?;
-        }
         let outcome = world.advance(&answers, ms_answer.as_ref().map(|(a, _)| a));
+        self.after_step(world, eps, barrier, &outcome, k, scenario).await;
+        eps.telemetry(rec, world, scenario, k, &outcome.metrics)?;
+        self.impact_published = eps.impact(rec, world, k, self.impact_published)?;
+        if k.is_multiple_of(scenario.telemetry.diagnostics_every) || world.is_done() {
+            let after_ns = world.time_ns();
+            eps.diagnostics.send(rec, after_ns, views::diagnostics(world, barrier.counters(), after_ns))?;
+        }
+        if k % FLUSH_EVERY == FLUSH_EVERY - 1 {
+            rec.flush()?;
+        }
+        self.last_metrics = Some(outcome.metrics);
+        let m = &outcome.metrics;
+        if let Some(bar) = &mut self.progress {
+            bar.set(
+                k + 1,
+                format_args!(", coverage {:.3}, degree {:.2} (min {})", m.coverage, m.mean_degree, m.min_degree),
+            );
+        }
+        Ok(true)
+    }
+
+    /// What the integrated step changed: landers lost (told, if the impact destroyed them),
+    /// the mothership's liveness, rejoins taken from the next step.
+    async fn after_step(
+        &mut self,
+        world: &mut World,
+        eps: &Endpoints,
+        barrier: &mut Barrier<Gid, Accepted>,
+        outcome: &hopswarm_world::StepOutcome,
+        k: u64,
+        scenario: &Scenario,
+    ) {
         for id in &outcome.newly_lost {
-            let cause = world.impact().and_then(|imp| imp.fates[usize::from(*id)].lost);
-            match cause {
+            match world.impact().and_then(|imp| imp.fates[usize::from(*id)].lost) {
                 Some((c, _)) => {
                     say!("lander {id} lost at step {k} to the impact ({})", c.as_str());
                     // it is no longer ticked: tell its process the run is over for it
-                    let mut tick = world.lander_tick(*id);
-                    tick.shutdown = true;
-                    let _ = ticks[usize::from(*id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
+                    eps.shutdown_tick(world, *id).await;
                 }
                 None => {
                     say!("lander {id} lost at step {k} (no answer for {} steps)", scenario.lockstep.lost_after_missed)
@@ -357,7 +543,6 @@ pub async fn run(
         }
         // A silent mothership is waited for until it missed `lost_after_missed` steps in a row;
         // then the run goes on with its last mission, and any answer in time is still taken.
-        // Rejoins take effect from the next step; the new process owns the lander's topic.
         match barrier.end_step(outcome.unresponsive.len()) {
             Mothership::Answering => {}
             Mothership::Back => say!("the mothership answers again at step {k}"),
@@ -365,112 +550,145 @@ pub async fn run(
             Mothership::GivenUp { missed } => {
                 tracing::warn!("step {k}: no answer from the mothership");
                 say!(
-                    "the mothership gave no answer for {missed} steps (step {k}); no longer waited \
-                     for, the run goes on with its last mission"
+                    "the mothership gave no answer for {missed} steps (step {k}); no longer waited for, the run goes \
+                     on with its last mission"
                 );
             }
         }
+        // Rejoins take effect from the next step; the new process owns the lander's topic.
         for r in barrier.take_rejoins(|id| world.rejoin(id)) {
             match r {
                 Rejoin::Taken { id, from_step } => {
-                    rejoined.push(serde_json::json!({"id": id, "step": from_step}));
+                    self.rejoined.push(serde_json::json!({"id": id, "step": from_step}));
                     say!("lander {id} rejoined at step {from_step} (a restarted process)");
                 }
                 Rejoin::Refused { id, why } => say!("lander {id}: rejoin refused at step {k}: {why}"),
             }
         }
-
-        let after_ns = world.time_ns();
-        tf.send(&mut rec, after_ns, views::tf(&world, after_ns))?;
-        if k.is_multiple_of(t.odom_every) {
-            for (i, b) in world.bodies().iter().enumerate() {
-                let id = i as LanderId;
-                match world.rigid() {
-                    Some(r) => {
-                        let s = r.body_state(i);
-                        odoms[i].send(&mut rec, after_ns, views::odom_3d(id, &s, after_ns))?;
-                        imus[i].send(&mut rec, after_ns, views::imu(id, &s, after_ns))?;
-                        if let Some(st) = views::status(&world, i, after_ns) {
-                            statuses[i].send(&mut rec, after_ns, st)?;
-                        }
-                    }
-                    None => odoms[i].send(&mut rec, after_ns, views::odom(id, b, after_ns))?,
-                }
-            }
-        }
-        metrics.send(&mut rec, after_ns, convert::metrics_to_wire(&outcome.metrics, after_ns))?;
-        if k.is_multiple_of(t.markers_every) || world.is_done() {
-            markers.send(&mut rec, after_ns, views::markers(&world, after_ns))?;
-        }
-        if let (Some((event, status, ejecta)), Some(imp)) = (&impact_outs, world.impact()) {
-            if imp.happened() {
-                if !impact_published {
-                    if let Some(m) = views::impact_event(&world, after_ns) {
-                        event.send(&mut rec, after_ns, m)?;
-                        let (hit, _, _) = imp.fate_lists();
-                        say!(
-                            "impact at step {}: crater {:.2} m across ({} regime), {} tracers, \
-                             lofting radius {:.1} m, safe radius {:.1} m, {} lander(s) in the crater",
-                            imp.step,
-                            2.0 * imp.crater.radius_m,
-                            imp.crater.regime.name(),
-                            imp.spec.tracers,
-                            imp.lofting_radius_m,
-                            imp.safe_radius_m,
-                            hit.len()
-                        );
-                    }
-                    impact_published = true;
-                }
-                let every = imp.spec.ejecta_every;
-                if (k - imp.step).is_multiple_of(every) || world.is_done() {
-                    if let Some(m) = views::impact_status(&world, after_ns) {
-                        status.send(&mut rec, after_ns, m)?;
-                    }
-                    if let Some(m) = views::ejecta_marker(&world, after_ns) {
-                        ejecta.send(&mut rec, after_ns, m)?;
-                    }
-                }
-            }
-        }
-        if k.is_multiple_of(t.diagnostics_every) || world.is_done() {
-            diagnostics.send(&mut rec, after_ns, views::diagnostics(&world, barrier.counters(), after_ns))?;
-        }
-        if k % flush_every == flush_every - 1 {
-            rec.flush()?;
-        }
-        last_metrics = Some(outcome.metrics);
-        let m = &outcome.metrics;
-        progress.set(
-            k + 1,
-            format_args!(", coverage {:.3}, degree {:.2} (min {})", m.coverage, m.mean_degree, m.min_degree),
-        );
     }
-    let loop_s = loop_started.elapsed().as_secs_f64();
-    progress.finish("");
+}
 
-    // Tell every node the run is over (also after a signal, so they exit at once).
-    for id in world.expected_landers() {
-        let mut tick = world.lander_tick(id);
-        tick.shutdown = true;
-        let _ = ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
+/// The recording is flushed every this many steps.
+const FLUSH_EVERY: u64 = 50;
+
+/// The barrier of step `k`: every answer that arrives goes to the barrier until it has every
+/// expected lander and the mothership, or the timeout. The mothership's answer, if it came.
+async fn collect(
+    world: &World,
+    barrier: &mut Barrier<Gid, Accepted>,
+    rx: &mut mpsc::UnboundedReceiver<Inbound>,
+    k: u64,
+    timeout: Duration,
+) -> anyhow::Result<Option<(DomainMsAction, MothershipAction)>> {
+    let mut ms_answer = None;
+    let step_deadline = tokio::time::Instant::now() + timeout;
+    while barrier.waiting() {
+        let msg = match tokio::time::timeout_at(step_deadline, rx.recv()).await {
+            Err(_) => break, // timeout
+            Ok(None) => anyhow::bail!("all subscriptions closed"),
+            Ok(Some(m)) => m,
+        };
+        match msg {
+            Inbound::LanderUnreadable { id } => {
+                barrier.unreadable();
+                tracing::warn!("lander {id}: unreadable action rejected");
+            }
+            // asked to join before its first tick (repeated until it came)
+            Inbound::Mothership { msg } if msg.step == JOIN_STEP => {}
+            Inbound::Mothership { msg } => match convert::ms_action_from_wire(&msg) {
+                Ok(a) if a.step == k => {
+                    ms_answer = Some((a, msg));
+                    barrier.mothership_answer();
+                }
+                Ok(a) => tracing::debug!("mothership answer for step {} ignored at step {k}", a.step),
+                Err(e) => tracing::warn!("mothership: malformed action rejected: {e}"),
+            },
+            Inbound::Lander { id, msg, writer } if msg.step == JOIN_STEP && msg.lander_id == id => {
+                join_request(world, barrier, id, writer);
+            }
+            Inbound::Lander { id, msg, writer } => answer(world, barrier, id, writer, msg, k),
+        }
     }
-    let mut mt = world.mothership_tick();
-    mt.shutdown = true;
-    let _ = ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&mt)).await;
+    Ok(ms_answer)
+}
 
-    let messages = rec.finish()?;
-    let steps_done = world.step();
-    let rate = steps_done as f64 / loop_s.max(1e-9);
+/// A lander's request to join during the run: a restarted process of a lost lander is taken
+/// at the end of the step.
+fn join_request(world: &World, barrier: &mut Barrier<Gid, Accepted>, id: LanderId, writer: Gid) {
+    let lost = matches!(world.standing().get(usize::from(id)), Some(Standing::Lost { .. }));
+    match barrier.join(id, writer, lost) {
+        Some(Join::StillRunning) => {
+            // the lander itself, after a long silence (it was slow, not lost)
+            tracing::debug!("lander {id}: asks to rejoin but is still in the run");
+        }
+        Some(Join::Refused { report: true }) => {
+            say!("lander {id}: a second process asks to join as lander {id}, which is running; refused")
+        }
+        _ => {}
+    }
+}
+
+/// A lander's answer to step `k`, checked by the world and admitted by the barrier.
+fn answer(world: &World, barrier: &mut Barrier<Gid, Accepted>, id: LanderId, writer: Gid, msg: LanderAction, k: u64) {
+    let checked = convert::action_from_wire(&msg)
+        .map_err(|_| Reject::NonFinite)
+        .and_then(|a| world.check_action(id, &a).map(|()| a));
+    let (step, lander) = (msg.step, msg.lander_id);
+    match barrier.answer(id, writer, step, lander, checked.map(|a| (a, msg))) {
+        Answer::Impostor { report: true } => say!(
+            "lander {id}: a second process publishes {}; its answers are rejected (the topic is bound to its first \
+             writer)",
+            names::action(id)
+        ),
+        Answer::Rejected { reason, first_non_finite } => {
+            if first_non_finite {
+                say!("lander {id}: action with non-finite values rejected at step {k}");
+            }
+            tracing::warn!("lander {id}: action for step {step} rejected: {}", reason.as_str());
+        }
+        _ => {}
+    }
+}
+
+/// The run's wall-clock timing.
+struct Timing {
+    discovery_s: f64,
+    ready_s: f64,
+    loop_s: f64,
+    steps: u64,
+}
+
+impl Timing {
+    fn rate(&self) -> f64 {
+        self.steps as f64 / self.loop_s.max(1e-9)
+    }
+}
+
+/// The run's last lines: steps and rate, the final metrics, DDS Security's refusals.
+#[allow(clippy::too_many_arguments)]
+fn report_end(
+    world: &World,
+    scenario: &Scenario,
+    args: &Args,
+    barrier: &Barrier<Gid, Accepted>,
+    stepping: &Stepping,
+    timing: &Timing,
+    messages: Option<u64>,
+    secure: bool,
+) {
     say!(
-        "{steps_done}/{} steps in {loop_s:.2} s ({rate:.0} steps/s) after {discovery_s:.1} s discovery{}",
+        "{}/{} steps in {:.2} s ({:.0} steps/s) after {:.1} s discovery{}",
+        timing.steps,
         scenario.steps,
+        timing.loop_s,
+        timing.rate(),
+        timing.discovery_s,
         match (&args.record, messages) {
             (Some(p), Some(m)) => format!("; recorded {m} messages to {}", p.display()),
             _ => String::new(),
         }
     );
-    if let Some(m) = &last_metrics {
+    if let Some(m) = &stepping.last_metrics {
         say!(
             "final coverage {:.3} (±{:.1e}), mean degree {:.2}, min degree {}, {} component(s), {} lost, {} rejected",
             m.coverage,
@@ -482,96 +700,102 @@ pub async fn run(
             barrier.counters().rejected_total()
         );
     }
-    if enclave.is_some() {
+    if secure {
         say!(
             "secure run; DDS Security refused {} participant(s) or attempt(s)",
             hopswarm_ros::security::refusals::count()
         );
     }
-    if let Some(path) = &args.summary {
-        let summary = serde_json::json!({
-            "scenario": scenario.name,
-            "landers": n,
-            "steps": steps_done,
-            "discovery_s": discovery_s,
-            "ready_s": ready_s,
-            "loop_s": loop_s,
-            "steps_per_s": rate,
-            "recorded_messages": messages,
-            "lost": world.lost_landers(),
-            "lost_at": world.standing().iter().enumerate().filter_map(|(i, st)| match st {
-                hopswarm_world::Standing::Lost { at_step } => Some(serde_json::json!({"id": i, "step": at_step})),
-                hopswarm_world::Standing::Active => None,
-            }).collect::<Vec<_>>(),
-            "rejoined": rejoined,
-            "unresponsive_answers": barrier.counters().unresponsive,
-            "rejected_total": barrier.counters().rejected_total(),
-            "rejected_non_finite": barrier.counters().rejected_non_finite,
-            "rejected_impostor": barrier.counters().rejected_impostor,
-            // participants DDS Security refused (secure mode; not recorded: intruders come and
-            // go with wall-clock time, the recording must not depend on them)
-            "security_refused": hopswarm_ros::security::refusals::count(),
-            "impact": world.impact().map(|imp| {
-                let t = imp.tally();
-                let (hit, lofted, escaped) = imp.fate_lists();
-                serde_json::json!({
-                    "step": imp.step,
-                    "happened": imp.happened(),
-                    "crater_diameter_m": 2.0 * imp.crater.radius_m,
-                    "crater_depth_m": imp.depth_m,
-                    "regime": imp.crater.regime.name(),
-                    "local_gravity_m_s2": imp.gravity_m_s2,
-                    "lofting_radius_m": imp.lofting_radius_m,
-                    "safe_radius_m": imp.safe_radius_m,
-                    "tracers": {"in_flight": t.in_flight.count, "landed": t.landed.count,
-                                "escaped": t.escaped.count, "absorbed": t.absorbed.count},
-                    "mass_kg": {"in_flight": t.in_flight.mass_kg, "landed": t.landed.mass_kg,
-                                "escaped": t.escaped.mass_kg, "absorbed": t.absorbed.mass_kg},
-                    "landers_hit": hit,
-                    "landers_lofted": lofted,
-                    "landers_escaped": escaped,
-                })
-            }),
-            "science": world.science().map(|sci| {
-                let d = &sci.delivered;
-                // the landers' last reports (of the last step they answered)
-                let reports = world.mothership_tick().reports;
-                serde_json::json!({
-                    "records_delivered": d.records,
-                    "camera_records": d.camera_records,
-                    "seismic_records": d.seismic_records,
-                    "relayed_records": d.relayed,
-                    "bytes_delivered": d.bytes,
-                    "detections_delivered": d.detections,
-                    "sectors_delivered": d.sectors(),
-                    "landers_delivered": d.origins.iter().filter(|o| **o).count(),
-                    "records_made": reports.iter().map(|r| u64::from(r.records_made)).sum::<u64>(),
-                    "records_stored": reports.iter().map(|r| u64::from(r.records_stored)).sum::<u64>(),
-                })
-            }),
-            "final_coverage": last_metrics.map(|m| m.coverage),
-            "final_min_degree": last_metrics.map(|m| m.min_degree),
-        });
-        std::fs::write(path, serde_json::to_string_pretty(&summary)?)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-    }
-    // Let the shutdown ticks go out before the participant says goodbye.
-    tokio::time::sleep(Duration::from_millis(300)).await;
-    for f in forwarders {
-        f.abort();
-        let _ = f.await; // the subscriptions drop with their tasks, before the participant
-    }
-    spin.abort();
-    let _ = spin.await; // its readers and writers drop with it, before the participant
-    drop((ticks, odoms, imus, statuses, ms_tick, clock, tf, metrics, markers, diagnostics, scene, impact_outs));
-    drop(node);
-    drop(ctx);
-    Ok(if signalled { End::Signalled } else { End::Complete })
+}
+
+/// `summary.json`: timings, final metrics, counters, the impact and the science delivered.
+fn summary(
+    world: &World,
+    scenario: &Scenario,
+    barrier: &Barrier<Gid, Accepted>,
+    stepping: &Stepping,
+    timing: &Timing,
+    messages: Option<u64>,
+) -> serde_json::Value {
+    let c = barrier.counters();
+    serde_json::json!({
+        "scenario": scenario.name,
+        "landers": world.lander_count(),
+        "steps": timing.steps,
+        "discovery_s": timing.discovery_s,
+        "ready_s": timing.ready_s,
+        "loop_s": timing.loop_s,
+        "steps_per_s": timing.rate(),
+        "recorded_messages": messages,
+        "lost": world.lost_landers(),
+        "lost_at": world.standing().iter().enumerate().filter_map(|(i, st)| match st {
+            Standing::Lost { at_step } => Some(serde_json::json!({"id": i, "step": at_step})),
+            Standing::Active => None,
+        }).collect::<Vec<_>>(),
+        "rejoined": stepping.rejoined,
+        "unresponsive_answers": c.unresponsive,
+        "rejected_total": c.rejected_total(),
+        "rejected_non_finite": c.rejected_non_finite,
+        "rejected_impostor": c.rejected_impostor,
+        // participants DDS Security refused (secure mode; not recorded: intruders come and
+        // go with wall-clock time, the recording must not depend on them)
+        "security_refused": hopswarm_ros::security::refusals::count(),
+        "impact": impact_summary(world),
+        "science": science_summary(world),
+        "final_coverage": stepping.last_metrics.map(|m| m.coverage),
+        "final_min_degree": stepping.last_metrics.map(|m| m.min_degree),
+    })
+}
+
+/// The impact's part of `summary.json`.
+fn impact_summary(world: &World) -> Option<serde_json::Value> {
+    world.impact().map(|imp| {
+        let t = imp.tally();
+        let (hit, lofted, escaped) = imp.fate_lists();
+        serde_json::json!({
+            "step": imp.step,
+            "happened": imp.happened(),
+            "crater_diameter_m": 2.0 * imp.crater.radius_m,
+            "crater_depth_m": imp.depth_m,
+            "regime": imp.crater.regime.name(),
+            "local_gravity_m_s2": imp.gravity_m_s2,
+            "lofting_radius_m": imp.lofting_radius_m,
+            "safe_radius_m": imp.safe_radius_m,
+            "tracers": {"in_flight": t.in_flight.count, "landed": t.landed.count,
+                        "escaped": t.escaped.count, "absorbed": t.absorbed.count},
+            "mass_kg": {"in_flight": t.in_flight.mass_kg, "landed": t.landed.mass_kg,
+                        "escaped": t.escaped.mass_kg, "absorbed": t.absorbed.mass_kg},
+            "landers_hit": hit,
+            "landers_lofted": lofted,
+            "landers_escaped": escaped,
+        })
+    })
+}
+
+/// The science delivered to the mothership, for `summary.json`.
+fn science_summary(world: &World) -> Option<serde_json::Value> {
+    world.science().map(|sci| {
+        let d = &sci.delivered;
+        // the landers' last reports (of the last step they answered)
+        let reports = world.mothership_tick().reports;
+        serde_json::json!({
+            "records_delivered": d.records,
+            "camera_records": d.camera_records,
+            "seismic_records": d.seismic_records,
+            "relayed_records": d.relayed,
+            "bytes_delivered": d.bytes,
+            "detections_delivered": d.detections,
+            "sectors_delivered": d.sectors(),
+            "landers_delivered": d.origins.iter().filter(|o| **o).count(),
+            "records_made": reports.iter().map(|r| u64::from(r.records_made)).sum::<u64>(),
+            "records_stored": reports.iter().map(|r| u64::from(r.records_stored)).sum::<u64>(),
+        })
+    })
 }
 
 /// The terrain's shape as a marker: the mesh of a mesh terrain (read again through the same
 /// loader the world used, so the same vertices), the plate on `flat`.
-fn terrain_marker(world: &hopswarm_world::World, scenario: &Scenario, args: &Args) -> anyhow::Result<Marker> {
+fn terrain_marker(world: &World, scenario: &Scenario, args: &Args) -> anyhow::Result<Marker> {
     Ok(match hopswarm_terrain_io::load_mesh(scenario, &args.scenario)? {
         Some(mesh) => views::asteroid_mesh(mesh.vertices(), mesh.faces(), world.time_ns()),
         None => views::flat_plate(world, world.time_ns()),
