@@ -237,7 +237,8 @@ async fn fly(
             Next::Signal => break Ok(()),
             Next::Idle(_) => match follower.idle(world_known) {
                 idle @ (Idle::Wait | Idle::AskToJoin) => {
-                    if hooks.rejoin && follower.waited() == Follower::POLL {
+                    if hooks.rejoin && follower.last_step().is_none() && follower.first_wait_so_far() == Follower::POLL
+                    {
                         eprintln!("lander_node: lander {id}: asking the world to rejoin the run");
                     }
                     if idle == Idle::AskToJoin {

@@ -101,6 +101,7 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
             },
             Next::Closed => break Err(anyhow::anyhow!("tick stream closed")),
             Next::Unreadable(e) => {
+                follower.heard();
                 tracing::warn!("unreadable tick rejected: {e}");
                 continue;
             }

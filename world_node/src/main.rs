@@ -50,10 +50,10 @@ fn main() -> std::process::ExitCode {
     hopswarm_ros::run_node(
         log.as_deref(),
         move || {
-            let launched = std::time::Instant::now();
             let scenario = hopswarm_ros::load_scenario(&args.scenario)?;
             let enclave = hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::World)
                 .map_err(hopswarm_ros::NodeError::input)?;
+            let launched = std::time::Instant::now(); // `ready_s` counts from here
             let world =
                 hopswarm_terrain_io::load_world(&scenario, &args.scenario).map_err(hopswarm_ros::NodeError::input)?;
             Ok((args, launched, scenario, enclave, world))

@@ -1,9 +1,9 @@
 //! Every node binary's `main`: the console, the start-up checks, the tokio runtime, and the
 //! one map from how a run ended to the process's exit code.
 //!
-//! Exit codes (the same for `world_node`, `lander_node` and `mothership_node`): 0 at the end of
-//! the run, 1 on a runtime failure, 2 on bad input (arguments, scenario, environment,
-//! keystore), 130 when a signal ended the run.
+//! Exit codes: 0 at the end of the run, 1 on a runtime failure, 2 on bad input (arguments,
+//! scenario, environment, keystore), 130 when a signal ended the world's run (a lander or the
+//! mothership stopped by a signal ends normally, with 0).
 
 use crate::console;
 use std::future::Future;

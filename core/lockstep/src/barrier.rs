@@ -96,8 +96,8 @@ pub struct Barrier<W, A> {
 }
 
 impl<W: Copy + PartialEq, A> Barrier<W, A> {
-    /// A barrier over landers `0..n`; a lander is lost after `lost_after_missed` missed steps,
-    /// and the mothership no longer waited for.
+    /// A barrier over landers `0..n`; the mothership is no longer waited for after
+    /// `lost_after_missed` missed steps in a row (the world decides when a lander is lost).
     pub fn new(n: usize, lost_after_missed: u32) -> Barrier<W, A> {
         Barrier {
             lost_after_missed,

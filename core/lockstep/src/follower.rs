@@ -19,7 +19,7 @@ use std::time::Duration;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FollowerConfig {
     /// How long a follower waits for its first tick: `discovery_timeout_s` + 30 s (the world
-    /// waits `discovery_timeout_s` for everyone, then steps).
+    /// gives up after `discovery_timeout_s` without everyone; the margin covers its start).
     pub first_wait: Duration,
     /// How long a follower that was ticked waits for the next tick before it gives up
     /// (`idle_timeout_s`).
@@ -153,7 +153,8 @@ impl Follower {
         Idle::Wait
     }
 
-    /// A tick came (readable or not): the silence is over.
+    /// A tick came: the silence is over. (The mothership also counts an unreadable sample as
+    /// the end of a silence; a lander does not.)
     pub fn heard(&mut self) {
         self.silent = Duration::ZERO;
     }
@@ -184,8 +185,8 @@ impl Follower {
         self.last_step
     }
 
-    /// How long the follower has waited for its first tick.
-    pub fn waited(&self) -> Duration {
+    /// How long the follower has waited for its first tick (it stops counting at that tick).
+    pub fn first_wait_so_far(&self) -> Duration {
         self.waited
     }
 

@@ -27,7 +27,7 @@ fn a_join_request_goes_out_once_the_world_is_known_then_every_5_s() {
     // known at the third poll (1.5 s), then every 10 polls (5 s)
     let asked = polls(&mut f, 30, |p| p >= 3);
     assert_eq!(asked, vec![(3, Idle::AskToJoin), (13, Idle::AskToJoin), (23, Idle::AskToJoin)]);
-    assert_eq!(f.waited(), Duration::from_secs(15));
+    assert_eq!(f.first_wait_so_far(), Duration::from_secs(15));
 }
 
 #[test]

@@ -99,14 +99,14 @@ impl Sim {
     /// restarted process: all it knows is what the world's ticks tell it), as
     /// [`World::rejoin`].
     pub fn rejoin(&mut self, id: LanderId) -> Result<(), &'static str> {
-        let lost = matches!(self.world.standing().get(usize::from(id)), Some(Standing::Lost { .. }));
-        self.barrier.join(id, (), lost);
+        if !matches!(self.world.standing().get(usize::from(id)), Some(Standing::Lost { .. })) {
+            return self.world.rejoin(id); // the world's refusal: no such lander, or it is not lost
+        }
+        // as the world node does: the request queued, then taken after the step
+        self.barrier.join(id, (), true);
         let world = &mut self.world;
         if let Some(Rejoin::Refused { why, .. }) = self.barrier.take_rejoins(|id| world.rejoin(id)).pop() {
             return Err(why);
-        }
-        if !lost {
-            return world.rejoin(id); // the world refuses: no such lander, or it is not lost
         }
         let i = usize::from(id);
         self.landers[i] = Onboard::new(id, self.world.scenario());
