@@ -109,21 +109,22 @@ fn list_info_echo_and_hz_work_during_a_run() {
     assert!(String::from_utf8_lossy(&none.stderr).contains("topic /clock is not published on domain"));
 }
 
-#[test]
-fn echo_prints_what_pyyaml_prints_for_every_recorded_topic() {
-    // first the scalars: 3000 random strings and floats besides the tricky ones
-    let check = Command::new(venv_python())
-        .arg(root().join("tests/python/check_echo_yaml.py"))
-        .arg("scalars")
-        .arg(bin("hopswarm_yaml"))
-        .output()
-        .unwrap();
+/// `tests/python/check_echo_yaml.py ARGS...` passes (`what` names the check in a failure).
+fn check_echo_yaml(what: &str, args: &[&std::ffi::OsStr]) {
+    let check =
+        Command::new(venv_python()).arg(root().join("tests/python/check_echo_yaml.py")).args(args).output().unwrap();
     assert!(
         check.status.success(),
-        "{}{}",
+        "{what}: {}{}",
         String::from_utf8_lossy(&check.stdout),
         String::from_utf8_lossy(&check.stderr)
     );
+}
+
+#[test]
+fn echo_prints_what_pyyaml_prints_for_every_recorded_topic() {
+    // first the scalars: 3000 random strings and floats besides the tricky ones
+    check_echo_yaml("scalars", &["scalars".as_ref(), bin("hopswarm_yaml").as_os_str()]);
     let tmp = tempfile::tempdir().unwrap();
     for rec in ["coverage-format1.mcap", "hop-format1.mcap"] {
         let mcap = root().join("tests/data/recordings").join(rec);
@@ -131,17 +132,6 @@ fn echo_prints_what_pyyaml_prints_for_every_recorded_topic() {
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let jsonl = tmp.path().join(format!("{rec}.jsonl"));
         std::fs::write(&jsonl, &out.stdout).unwrap();
-        let check = Command::new(venv_python())
-            .arg(root().join("tests/python/check_echo_yaml.py"))
-            .arg(&mcap)
-            .arg(&jsonl)
-            .output()
-            .unwrap();
-        assert!(
-            check.status.success(),
-            "{rec}: {}{}",
-            String::from_utf8_lossy(&check.stdout),
-            String::from_utf8_lossy(&check.stderr)
-        );
+        check_echo_yaml(rec, &[mcap.as_os_str(), jsonl.as_os_str()]);
     }
 }

@@ -150,8 +150,7 @@ impl Sim {
     fn answers(&mut self) -> MothershipAction {
         let n = self.world.lander_count();
         let k = self.world.step();
-        self.expected.clear();
-        self.expected.extend((0..n).filter(|&i| self.world.standing()[i] == Standing::Active).map(|i| i as LanderId));
+        self.world.expected_landers_into(&mut self.expected);
         self.barrier.begin_step(k, &self.expected);
         for i in 0..n {
             let id = i as LanderId;

@@ -273,7 +273,15 @@ impl World {
 
     /// Landers expected to answer the step in progress, ascending.
     pub fn expected_landers(&self) -> Vec<LanderId> {
-        (0..self.bodies.len()).filter(|&i| self.standing[i] == Standing::Active).map(|i| i as LanderId).collect()
+        let mut ids = Vec::new();
+        self.expected_landers_into(&mut ids);
+        ids
+    }
+
+    /// [`World::expected_landers`] into a reused buffer (the twin's per-step path).
+    pub fn expected_landers_into(&self, ids: &mut Vec<LanderId>) {
+        ids.clear();
+        ids.extend((0..self.bodies.len()).filter(|&i| self.standing[i] == Standing::Active).map(|i| i as LanderId));
     }
 
     /// Take lander `id` back into the lockstep from the next step on (a restarted process asked
