@@ -4,9 +4,9 @@ usage: layering.py METADATA.json
 
 Every workspace crate belongs to the layer of its folder; a crate's normal dependencies (not
 dev or build) may be only the workspace crates of the layers its layer may use, and, for the
-core and wire layers, only the external crates allow-listed below. The whole normal
-dependency closure of a core crate must hold no adapter, node, tool or test crate and no I/O
-or middleware crate. Exits 1 naming every crate and dependency that breaks the rule.
+core, wire and views layers, only the external crates allow-listed below. The whole normal
+dependency closure of a core or views crate must hold no crate of a layer it may not use and no
+I/O or middleware crate (the views may build JSON). Exits 1 naming every crate and dependency that breaks the rule.
 """
 
 import json
@@ -16,15 +16,18 @@ import sys
 LAYERS = {
     "core": (("core/",), {"core"}),
     "wire": (("msgs",), set()),
-    "adapters": (("adapters/",), {"core", "wire", "adapters"}),
-    "nodes": (("world_node", "lander_node", "mothership_node"), {"core", "wire", "adapters"}),
-    "tools": (("tools",), {"core", "wire", "adapters"}),
-    "tests": (("tests",), {"core", "wire", "adapters", "nodes", "tools"}),
+    "views": (("views",), {"core", "wire"}),
+    "adapters": (("adapters/",), {"core", "wire", "views", "adapters"}),
+    "nodes": (("world_node", "lander_node", "mothership_node"), {"core", "wire", "views", "adapters"}),
+    "tools": (("tools",), {"core", "wire", "views", "adapters"}),
+    "tests": (("tests",), {"core", "wire", "views", "adapters", "nodes", "tools"}),
 }
 # the only external crates a pure layer may name (pure computation: no I/O, clock or network)
 EXTERNAL = {
     "core": {"thiserror", "rayon", "nalgebra", "parry3d-f64", "rand", "rand_chacha", "serde", "toml", "serde_path_to_error"},
     "wire": {"serde", "cdr-encoding", "thiserror", "byteorder", "serde_bytes"},
+    # the views build JSON values (summary.json) but write nothing
+    "views": {"thiserror", "serde_json"},
 }
 # never anywhere in a core crate's closure
 IO_CRATES = {
@@ -64,7 +67,7 @@ def main():
                     problems.append(f"{layer} crate {name} depends on {dlayer} crate {dname}")
             elif layer in EXTERNAL and dname not in EXTERNAL[layer]:
                 problems.append(f"{layer} crate {name} depends on {dname}, not on the {layer} layer's allow-list")
-        if layer == "core":
+        if layer in ("core", "views"):
             seen, todo = set(), [pid]
             while todo:
                 for dep in normal_deps(todo.pop()):
@@ -73,10 +76,10 @@ def main():
                         todo.append(dep)
             for dep in sorted(seen, key=lambda d: pkgs[d]["name"]):
                 dname = pkgs[dep]["name"]
-                if dep in members and layer_of.get(dep) != "core":
-                    problems.append(f"core crate {name} depends, through its dependencies, on {layer_of.get(dep)} crate {dname}")
-                elif dname in IO_CRATES:
-                    problems.append(f"core crate {name} depends, through its dependencies, on {dname} (I/O or middleware)")
+                if dep in members and layer_of.get(dep) not in LAYERS[layer][1] | {layer}:
+                    problems.append(f"{layer} crate {name} depends, through its dependencies, on {layer_of.get(dep)} crate {dname}")
+                elif dname in IO_CRATES - EXTERNAL[layer]:
+                    problems.append(f"{layer} crate {name} depends, through its dependencies, on {dname} (I/O or middleware)")
     for p in problems:
         print(f"layering: {p}", file=sys.stderr)
     if problems:

@@ -16,12 +16,13 @@
 //! input.
 
 use clap::Parser;
-use hopswarm_lockstep::{Follower, Idle, Tick};
+use hopswarm_lockstep::{Follower, Idle};
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
 use hopswarm_onboard::Onboard;
 use hopswarm_proto::{LanderId, JOIN_STEP};
+use hopswarm_ros::console::say;
 use hopswarm_ros::security::Enclave;
-use hopswarm_ros::{convert, follower_config, names, qos, End, Next, NodeError};
+use hopswarm_ros::{convert, follower, follower_config, names, qos, End, NodeError};
 use hopswarm_scenario::Scenario;
 use ros2_client::{Node, Publisher, Subscription};
 use std::path::PathBuf;
@@ -166,12 +167,7 @@ async fn run(
     let (ctx, endpoints) =
         hopswarm_ros::connect_follower(&who, enclave.is_some(), limit, || connect(domain, enclave, ids), seen).await?;
     if ids.len() > 1 {
-        eprintln!(
-            "lander_node: hosting {} landers ({}..={}) on one participant",
-            ids.len(),
-            ids[0],
-            ids[ids.len() - 1]
-        );
+        say(format_args!("hosting {} landers ({}..={}) on one participant", ids.len(), ids[0], ids[ids.len() - 1]));
     }
     let hooks = Hooks { nan_from_step: args.nan_from_step, crash_at_step: args.crash_at_step, rejoin: args.rejoin };
     let stop = tokio::sync::watch::channel(false);
@@ -214,127 +210,110 @@ async fn fly(
     mut stopped: tokio::sync::watch::Receiver<bool>,
 ) -> anyhow::Result<()> {
     let Endpoints { ticks, actions, node } = ep;
-    let mut lander = Onboard::new(id, scenario);
-    let killed = hopswarm_scenario::faults::killed_landers(scenario);
-    let mut follower = Follower::new(follower_config(scenario, true));
-    let mut stream = Box::pin(ticks.async_stream());
-    let mut stop = Box::pin(async move {
-        let _ = stopped.wait_for(|s| *s).await;
-    });
-    let mut rejected = 0u64;
-    // The world's tick writer and answer reader must both be discovered before a join
-    // request: then a tick is taken and an answer reaches the world.
-    let world_known = || node.publisher_count(&names::tick(id)) > 0 && node.subscription_count(&names::action(id)) > 0;
-    if follower.start(world_known) {
-        ask_to_join(&actions, id).await;
-    }
-    let outcome = loop {
-        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, Follower::POLL).await {
-            Next::Tick(m) => {
-                follower.heard();
-                m
-            }
-            Next::Signal => break Ok(()),
-            Next::Idle(_) => match follower.idle(world_known) {
-                idle @ (Idle::Wait | Idle::AskToJoin) => {
-                    if hooks.rejoin && follower.last_step().is_none() && follower.first_wait_so_far() == Follower::POLL
-                    {
-                        eprintln!("lander_node: lander {id}: asking the world to rejoin the run");
-                    }
-                    if idle == Idle::AskToJoin {
-                        ask_to_join(&actions, id).await;
-                    }
-                    continue;
-                }
-                Idle::AskToRejoin { first, silent, last_step } => {
-                    if first {
-                        eprintln!(
-                            "lander_node: lander {id}: no tick for {:.1} s after step {last_step}; asking the world to rejoin",
-                            silent.as_secs_f64(),
-                        );
-                    }
-                    ask_to_join(&actions, id).await;
-                    continue;
-                }
-                Idle::Done => {
-                    // the run's last step was answered; its shutdown tick was lost (a lossy link)
-                    eprintln!("lander_node: lander {id}: answered the run's last step; no shutdown tick came; done");
-                    break Ok(());
-                }
-                Idle::GiveUp(e) => break Err(anyhow::anyhow!("lander {id}: {e}; exiting")),
-            },
-            Next::Closed => break Err(anyhow::anyhow!("lander {id}: tick stream closed")),
-            Next::Unreadable(e) => {
-                rejected += 1;
-                tracing::warn!("lander {id}: unreadable tick rejected ({e}), {rejected} so far");
-                continue;
-            }
-        };
-        let tick = match convert::tick_from_wire(&msg) {
-            Ok(t) if t.lander_id == id => t,
-            Ok(t) => {
-                rejected += 1;
-                tracing::warn!("lander {id}: tick addressed to lander {} rejected", t.lander_id);
-                continue;
-            }
-            Err(e) => {
-                rejected += 1;
-                tracing::warn!("lander {id}: malformed tick rejected: {e}");
-                continue;
-            }
-        };
-        match follower.tick(tick.step, tick.shutdown) {
-            Tick::Shutdown => break Ok(()),
-            Tick::Repeat => continue,
-            Tick::Answer { first, restart_after } => {
-                if first && hooks.rejoin {
-                    eprintln!("lander_node: lander {id}: rejoined, ticked again from step {}", tick.step);
-                }
-                // The world counted this lander lost and took it back: it starts afresh from
-                // what the tick says, as a restarted process does (and as the twin and
-                // `hopswarm resim` replay a rejoin).
-                if let Some(last) = restart_after {
-                    eprintln!(
-                        "lander_node: lander {id}: rejoined at step {} (last tick {last}); onboard software restarted",
-                        tick.step,
-                    );
-                    lander = Onboard::new(id, scenario);
-                }
-            }
-        }
-        if hooks.crash_at_step.is_some_and(|s| tick.step >= s) {
-            std::process::exit(3);
-        }
-        if hopswarm_scenario::faults::is_killed(scenario, &killed, id, tick.step) {
-            eprintln!(
-                "lander_node: lander {id}: failing at step {} as the scenario's [faults] say; stopping",
-                tick.step
-            );
-            break Ok(());
-        }
-        let mut action = lander.step(&tick);
-        if hooks.nan_from_step.is_some_and(|s| tick.step >= s) {
-            action.force_n = [f64::NAN, f64::INFINITY];
-        }
-        follower.answered(tick.step);
-        if let Err(e) = actions.async_publish(convert::action_to_wire(&action, tick.time_ns)).await {
-            tracing::warn!("lander {id}: cannot publish action for step {}: {e:?}", tick.step);
-        }
+    let mut role = Lander {
+        id,
+        who: format!("lander {id}"),
+        onboard: Onboard::new(id, scenario),
+        killed: hopswarm_scenario::faults::killed_landers(scenario),
+        scenario,
+        hooks,
     };
-    drop(stream);
-    // let the last action's acknowledgement go out before the endpoints are dropped
-    tokio::time::sleep(Duration::from_millis(50)).await;
+    let (tick, action) = (names::tick(id), names::action(id));
+    let stop = async move {
+        let _ = stopped.wait_for(|s| *s).await;
+    };
+    let config = follower_config(scenario, true);
+    let outcome =
+        follower::follow(&mut role, config, &ticks, &actions, || follower::world_known(&node, &tick, &action), stop)
+            .await;
     drop(actions);
     drop(ticks);
     drop(node);
     outcome
 }
 
-/// Ask the world to take this lander in, or back ([`JOIN_STEP`]).
-async fn ask_to_join(actions: &Publisher<LanderAction>, id: LanderId) {
-    let join = LanderAction { step: JOIN_STEP, lander_id: id, ..LanderAction::default() };
-    if let Err(e) = actions.async_publish(join).await {
-        tracing::warn!("lander {id}: cannot ask to rejoin: {e:?}");
+/// One lander's side of the lockstep: the onboard software on each tick.
+struct Lander<'a> {
+    id: LanderId,
+    who: String,
+    onboard: Onboard,
+    killed: Vec<LanderId>,
+    scenario: &'a Scenario,
+    hooks: Hooks,
+}
+
+impl follower::Role for Lander<'_> {
+    type Wire = LanderTick;
+    type Tick = hopswarm_proto::LanderTick;
+    type Action = LanderAction;
+
+    fn who(&self) -> &str {
+        &self.who
+    }
+
+    fn read(&self, wire: &LanderTick) -> Result<Self::Tick, String> {
+        match convert::tick_from_wire(wire) {
+            Ok(t) if t.lander_id == self.id => Ok(t),
+            Ok(t) => Err(format!("tick addressed to lander {} rejected", t.lander_id)),
+            Err(e) => Err(format!("malformed tick rejected: {e}")),
+        }
+    }
+
+    fn step(tick: &Self::Tick) -> (u64, bool) {
+        (tick.step, tick.shutdown)
+    }
+
+    fn join(&self) -> LanderAction {
+        LanderAction { step: JOIN_STEP, lander_id: self.id, ..LanderAction::default() }
+    }
+
+    fn idle(&mut self, idle: &Idle, follower: &Follower) {
+        match idle {
+            Idle::Wait | Idle::AskToJoin
+                if self.hooks.rejoin
+                    && follower.last_step().is_none()
+                    && follower.first_wait_so_far() == Follower::POLL =>
+            {
+                say(format_args!("{}: asking the world to rejoin the run", self.who));
+            }
+            Idle::AskToRejoin { first: true, silent, last_step } => say(format_args!(
+                "{}: no tick for {:.1} s after step {last_step}; asking the world to rejoin",
+                self.who,
+                silent.as_secs_f64(),
+            )),
+            _ => {}
+        }
+    }
+
+    fn ticked(&mut self, tick: &Self::Tick, first: bool, restart_after: Option<u64>) {
+        if first && self.hooks.rejoin {
+            say(format_args!("{}: rejoined, ticked again from step {}", self.who, tick.step));
+        }
+        // The world counted this lander lost and took it back: it starts afresh from what the
+        // tick says, as a restarted process does (and as the twin and `hopswarm resim` replay a
+        // rejoin).
+        if let Some(last) = restart_after {
+            say(format_args!(
+                "{}: rejoined at step {} (last tick {last}); onboard software restarted",
+                self.who, tick.step
+            ));
+            self.onboard = Onboard::new(self.id, self.scenario);
+        }
+    }
+
+    fn answer(&mut self, tick: &Self::Tick) -> Option<LanderAction> {
+        if self.hooks.crash_at_step.is_some_and(|s| tick.step >= s) {
+            std::process::exit(3);
+        }
+        if hopswarm_scenario::faults::is_killed(self.scenario, &self.killed, self.id, tick.step) {
+            say(format_args!("{}: failing at step {} as the scenario's [faults] say; stopping", self.who, tick.step));
+            return None;
+        }
+        let mut action = self.onboard.step(tick);
+        if self.hooks.nan_from_step.is_some_and(|s| tick.step >= s) {
+            action.force_n = [f64::NAN, f64::INFINITY];
+        }
+        Some(convert::action_to_wire(&action, tick.time_ns))
     }
 }
 

@@ -7,12 +7,12 @@
 //! 2 bad input.
 
 use clap::Parser;
-use hopswarm_lockstep::{Follower, Idle, Tick};
 use hopswarm_mission::Mothership;
 use hopswarm_msgs::lander_msgs::{MothershipAction, MothershipTick};
 use hopswarm_proto::JOIN_STEP;
+use hopswarm_ros::console::say;
 use hopswarm_ros::security::Enclave;
-use hopswarm_ros::{convert, names, qos, Next};
+use hopswarm_ros::{convert, follower, names, qos};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -67,115 +67,95 @@ async fn run(args: Args, scenario: hopswarm_scenario::Scenario, enclave: Option<
     )
     .await?;
     // No spinner: it would add ros2-client's own /clock reader; the node needs no graph events.
-
     let (lead, observe) = hopswarm_world::observation_steps(&scenario);
-    let mut ms = Mothership::new(hopswarm_world::scenario_goal(&scenario), scenario.mission.issue_step)
-        .with_observation(lead, observe);
-    let mut follower = Follower::new(hopswarm_ros::follower_config(&scenario, false));
-    let mut stream = Box::pin(ticks.async_stream());
-    let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
-    let mut known_lost: Vec<u16> = Vec::new();
-    let world_known =
-        || node.publisher_count(names::MOTHERSHIP_TICK) > 0 && node.subscription_count(names::MOTHERSHIP_ACTION) > 0;
-    if follower.start(world_known) {
-        ask_to_join(&actions).await;
+    let mut role = Coordinator {
+        ms: Mothership::new(hopswarm_world::scenario_goal(&scenario), scenario.mission.issue_step)
+            .with_observation(lead, observe),
+        known_lost: Vec::new(),
+    };
+    follower::follow(
+        &mut role,
+        hopswarm_ros::follower_config(&scenario, false),
+        &ticks,
+        &actions,
+        || follower::world_known(&node, names::MOTHERSHIP_TICK, names::MOTHERSHIP_ACTION),
+        hopswarm_ros::shutdown_signal(),
+    )
+    .await
+}
+
+/// The mothership's side of the lockstep: the mission core on each tick.
+struct Coordinator {
+    ms: Mothership,
+    /// the landers said lost (to say each loss and return once)
+    known_lost: Vec<u16>,
+}
+
+impl follower::Role for Coordinator {
+    type Wire = MothershipTick;
+    type Tick = hopswarm_proto::MothershipTick;
+    type Action = MothershipAction;
+
+    fn who(&self) -> &str {
+        "mothership"
     }
-    let outcome = loop {
-        let msg = match hopswarm_ros::next_tick(&mut stream, &mut stop, Follower::POLL).await {
-            Next::Tick(m) => {
-                follower.heard();
-                m
-            }
-            Next::Signal => break Ok(()),
-            Next::Idle(_) => match follower.idle(world_known) {
-                Idle::Wait | Idle::AskToRejoin { .. } => continue,
-                Idle::AskToJoin => {
-                    ask_to_join(&actions).await;
-                    continue;
-                }
-                Idle::Done => {
-                    eprintln!("mothership_node: answered the run's last step; no shutdown tick came; done");
-                    break Ok(());
-                }
-                Idle::GiveUp(e) => break Err(e.into()),
-            },
-            Next::Closed => break Err(anyhow::anyhow!("tick stream closed")),
-            Next::Unreadable(e) => {
-                follower.heard();
-                tracing::warn!("unreadable tick rejected: {e}");
-                continue;
-            }
-        };
-        let tick = match convert::ms_tick_from_wire(&msg) {
-            Ok(t) => t,
-            Err(e) => {
-                tracing::warn!("malformed tick rejected: {e}");
-                continue;
-            }
-        };
-        if follower.tick(tick.step, tick.shutdown) == Tick::Repeat {
-            continue;
+
+    fn read(&self, wire: &MothershipTick) -> Result<Self::Tick, String> {
+        convert::ms_tick_from_wire(wire).map_err(|e| format!("malformed tick rejected: {e}"))
+    }
+
+    fn step(tick: &Self::Tick) -> (u64, bool) {
+        (tick.step, tick.shutdown)
+    }
+
+    fn join(&self) -> MothershipAction {
+        MothershipAction { step: JOIN_STEP, ..MothershipAction::default() }
+    }
+
+    fn over(&mut self, tick: &Self::Tick) {
+        let ms = &self.ms;
+        say(format_args!(
+            "run over at step {}: {} reports received from {} landers, {} lost",
+            tick.step,
+            ms.reports_received(),
+            ms.latest_reports().len(),
+            tick.lost_landers.len()
+        ));
+        let r = ms.received();
+        if r.records > 0 || tick.impact.is_some() {
+            say(format_args!(
+                "science received: {} records ({} camera, {} seismic), {} bytes, {} ejecta detections, from {} \
+                 landers in sectors {:?}",
+                r.records,
+                r.camera_records,
+                r.seismic_records,
+                r.bytes,
+                r.detections,
+                r.origins.len(),
+                r.sectors
+            ));
         }
-        if tick.shutdown {
-            eprintln!(
-                "mothership_node: run over at step {}: {} reports received from {} landers, {} lost",
-                tick.step,
-                ms.reports_received(),
-                ms.latest_reports().len(),
-                tick.lost_landers.len()
-            );
-            let r = ms.received();
-            if r.records > 0 || tick.impact.is_some() {
-                eprintln!(
-                    "mothership_node: science received: {} records ({} camera, {} seismic), {} bytes, {} ejecta \
-                     detections, from {} landers in sectors {:?}",
-                    r.records,
-                    r.camera_records,
-                    r.seismic_records,
-                    r.bytes,
-                    r.detections,
-                    r.origins.len(),
-                    r.sectors
-                );
-            }
-            break Ok(());
-        }
-        let action = ms.step(&tick);
-        for id in ms.lost() {
-            if !known_lost.contains(id) {
-                eprintln!("mothership_node: lander {id} reported lost by the world at step {}", tick.step);
-                known_lost.push(*id);
+    }
+
+    fn answer(&mut self, tick: &Self::Tick) -> Option<MothershipAction> {
+        let action = self.ms.step(tick);
+        for id in self.ms.lost() {
+            if !self.known_lost.contains(id) {
+                say(format_args!("lander {id} reported lost by the world at step {}", tick.step));
+                self.known_lost.push(*id);
             }
         }
-        known_lost.retain(|id| {
+        let ms = &self.ms;
+        self.known_lost.retain(|id| {
             let back = !ms.lost().contains(id);
             if back {
-                eprintln!("mothership_node: lander {id} is back (rejoined) at step {}", tick.step);
+                say(format_args!("lander {id} is back (rejoined) at step {}", tick.step));
             }
             !back
         });
         if let Some(m) = &action.issue {
-            eprintln!(
-                "mothership_node: {} phase: issuing mission {:?} at step {}",
-                ms.phase().as_str(),
-                m.goal,
-                tick.step
-            );
+            say(format_args!("{} phase: issuing mission {:?} at step {}", ms.phase().as_str(), m.goal, tick.step));
         }
-        follower.answered(tick.step);
-        if let Err(e) = actions.async_publish(convert::ms_action_to_wire(&action, tick.time_ns)).await {
-            tracing::warn!("cannot publish action for step {}: {e:?}", tick.step);
-        }
-    };
-    drop(stream);
-    tokio::time::sleep(Duration::from_millis(50)).await;
-    outcome
-}
-
-/// Ask the world to take the mothership in ([`JOIN_STEP`]).
-async fn ask_to_join(actions: &ros2_client::Publisher<MothershipAction>) {
-    let join = MothershipAction { step: JOIN_STEP, ..MothershipAction::default() };
-    if let Err(e) = actions.async_publish(join).await {
-        tracing::warn!("cannot ask to join: {e:?}");
+        Some(convert::ms_action_to_wire(&action, tick.time_ns))
     }
 }

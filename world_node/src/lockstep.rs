@@ -1,7 +1,6 @@
 //! The world's lockstep loop over ROS 2, with recording.
 
 use crate::recording::Rec;
-use crate::views;
 use crate::Args;
 use anyhow::Context as _;
 use futures::StreamExt;
@@ -21,6 +20,8 @@ use hopswarm_record::{Channel, Recorder};
 use hopswarm_ros::console::{Cadence, Progress};
 use hopswarm_ros::{convert, names, qos, End, QosDesc};
 use hopswarm_scenario::Scenario;
+use hopswarm_views::summary::{self, Timing};
+use hopswarm_views::world as views;
 use hopswarm_world::{Reject, Standing, World};
 use ros2_client::{Gid, Node, Publisher, Subscription};
 use std::collections::BTreeMap;
@@ -164,7 +165,16 @@ pub async fn run(
     let timing = Timing { discovery_s, ready_s, loop_s, steps: steps_done };
     report_end(&world, &scenario, &args, &barrier, &stepping, &timing, messages, enclave.is_some());
     if let Some(path) = &args.summary {
-        let summary = summary(&world, &scenario, &barrier, &stepping, &timing, messages);
+        let end = summary::RunEnd {
+            scenario: &scenario.name,
+            timing,
+            counters: barrier.counters(),
+            recorded_messages: messages,
+            rejoined: &stepping.rejoined,
+            security_refused: hopswarm_ros::security::refusals::count(),
+            last_metrics: stepping.last_metrics,
+        };
+        let summary = summary::summary(&world, &end);
         std::fs::write(path, serde_json::to_string_pretty(&summary)?)
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
@@ -650,20 +660,6 @@ fn answer(world: &World, barrier: &mut Barrier<Gid, Accepted>, id: LanderId, wri
     }
 }
 
-/// The run's wall-clock timing.
-struct Timing {
-    discovery_s: f64,
-    ready_s: f64,
-    loop_s: f64,
-    steps: u64,
-}
-
-impl Timing {
-    fn rate(&self) -> f64 {
-        self.steps as f64 / self.loop_s.max(1e-9)
-    }
-}
-
 /// The run's last lines: steps and rate, the final metrics, DDS Security's refusals.
 #[allow(clippy::too_many_arguments)]
 fn report_end(
@@ -706,91 +702,6 @@ fn report_end(
             hopswarm_ros::security::refusals::count()
         );
     }
-}
-
-/// `summary.json`: timings, final metrics, counters, the impact and the science delivered.
-fn summary(
-    world: &World,
-    scenario: &Scenario,
-    barrier: &Barrier<Gid, Accepted>,
-    stepping: &Stepping,
-    timing: &Timing,
-    messages: Option<u64>,
-) -> serde_json::Value {
-    let c = barrier.counters();
-    serde_json::json!({
-        "scenario": scenario.name,
-        "landers": world.lander_count(),
-        "steps": timing.steps,
-        "discovery_s": timing.discovery_s,
-        "ready_s": timing.ready_s,
-        "loop_s": timing.loop_s,
-        "steps_per_s": timing.rate(),
-        "recorded_messages": messages,
-        "lost": world.lost_landers(),
-        "lost_at": world.standing().iter().enumerate().filter_map(|(i, st)| match st {
-            Standing::Lost { at_step } => Some(serde_json::json!({"id": i, "step": at_step})),
-            Standing::Active => None,
-        }).collect::<Vec<_>>(),
-        "rejoined": stepping.rejoined,
-        "unresponsive_answers": c.unresponsive,
-        "rejected_total": c.rejected_total(),
-        "rejected_non_finite": c.rejected_non_finite,
-        "rejected_impostor": c.rejected_impostor,
-        // participants DDS Security refused (secure mode; not recorded: intruders come and
-        // go with wall-clock time, the recording must not depend on them)
-        "security_refused": hopswarm_ros::security::refusals::count(),
-        "impact": impact_summary(world),
-        "science": science_summary(world),
-        "final_coverage": stepping.last_metrics.map(|m| m.coverage),
-        "final_min_degree": stepping.last_metrics.map(|m| m.min_degree),
-    })
-}
-
-/// The impact's part of `summary.json`.
-fn impact_summary(world: &World) -> Option<serde_json::Value> {
-    world.impact().map(|imp| {
-        let t = imp.tally();
-        let (hit, lofted, escaped) = imp.fate_lists();
-        serde_json::json!({
-            "step": imp.step,
-            "happened": imp.happened(),
-            "crater_diameter_m": 2.0 * imp.crater.radius_m,
-            "crater_depth_m": imp.depth_m,
-            "regime": imp.crater.regime.name(),
-            "local_gravity_m_s2": imp.gravity_m_s2,
-            "lofting_radius_m": imp.lofting_radius_m,
-            "safe_radius_m": imp.safe_radius_m,
-            "tracers": {"in_flight": t.in_flight.count, "landed": t.landed.count,
-                        "escaped": t.escaped.count, "absorbed": t.absorbed.count},
-            "mass_kg": {"in_flight": t.in_flight.mass_kg, "landed": t.landed.mass_kg,
-                        "escaped": t.escaped.mass_kg, "absorbed": t.absorbed.mass_kg},
-            "landers_hit": hit,
-            "landers_lofted": lofted,
-            "landers_escaped": escaped,
-        })
-    })
-}
-
-/// The science delivered to the mothership, for `summary.json`.
-fn science_summary(world: &World) -> Option<serde_json::Value> {
-    world.science().map(|sci| {
-        let d = &sci.delivered;
-        // the landers' last reports (of the last step they answered)
-        let reports = world.mothership_tick().reports;
-        serde_json::json!({
-            "records_delivered": d.records,
-            "camera_records": d.camera_records,
-            "seismic_records": d.seismic_records,
-            "relayed_records": d.relayed,
-            "bytes_delivered": d.bytes,
-            "detections_delivered": d.detections,
-            "sectors_delivered": d.sectors(),
-            "landers_delivered": d.origins.iter().filter(|o| **o).count(),
-            "records_made": reports.iter().map(|r| u64::from(r.records_made)).sum::<u64>(),
-            "records_stored": reports.iter().map(|r| u64::from(r.records_stored)).sum::<u64>(),
-        })
-    })
 }
 
 /// The terrain's shape as a marker: the mesh of a mesh terrain (read again through the same

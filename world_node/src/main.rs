@@ -13,7 +13,6 @@
 
 mod lockstep;
 mod recording;
-mod views;
 
 use clap::Parser;
 use hopswarm_ros::security::Enclave;

@@ -3,8 +3,8 @@
 //! `lander_msgs` wire types (which reject malformed values instead of panicking).
 
 pub mod console;
-pub mod convert;
-pub mod names;
+pub mod follower;
+pub use hopswarm_views::{convert, names};
 pub mod node_main;
 pub use node_main::{load_scenario, run_node, End, NodeError};
 pub mod qos;

@@ -153,10 +153,18 @@ impl Follower {
         Idle::Wait
     }
 
-    /// A tick came: the silence is over. (The mothership also counts an unreadable sample as
-    /// the end of a silence; a lander does not.)
+    /// A tick came: the silence is over.
     pub fn heard(&mut self) {
         self.silent = Duration::ZERO;
+    }
+
+    /// A sample came that could not be read. A follower that does not rejoin (the mothership)
+    /// counts it as the end of a silence; one that rejoins (a lander) does not, so unreadable
+    /// samples cannot hold off its request to rejoin.
+    pub fn unreadable(&mut self) {
+        if !self.config.rejoins {
+            self.heard();
+        }
     }
 
     /// A tick for `step` came, addressed to this follower; `shutdown` if the world says the run

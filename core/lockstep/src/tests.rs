@@ -104,6 +104,24 @@ fn a_silent_lander_asks_to_rejoin_after_the_lost_wait_and_gives_up_when_idle() {
 }
 
 #[test]
+fn an_unreadable_sample_ends_the_mothership_s_silence_but_not_a_lander_s() {
+    for (rejoins, asks) in [(true, true), (false, false)] {
+        let mut f = Follower::new(config(100, rejoins));
+        f.answered(10);
+        polls(&mut f, 13, |_| true);
+        f.unreadable();
+        let asked = polls(&mut f, 1, |_| true).iter().any(|(_, i)| matches!(i, Idle::AskToRejoin { .. }));
+        assert_eq!(asked, asks, "rejoins {rejoins}");
+    }
+    // the mothership's idle wait restarts at an unreadable sample
+    let mut m = Follower::new(config(100, false));
+    m.answered(10);
+    polls(&mut m, 59, |_| true);
+    m.unreadable();
+    assert!(polls(&mut m, 59, |_| true).is_empty());
+}
+
+#[test]
 fn the_mothership_never_asks_to_rejoin_and_gives_up_when_idle() {
     let mut m = Follower::new(config(100, false));
     m.answered(10);

@@ -2,6 +2,8 @@
 //! diagnostics, built from the world core's state, and (rigid-body model) the static scene:
 //! `/tf_static` and the terrain's shape. Pure functions, no I/O.
 
+use crate::convert::header;
+use crate::names;
 use hopswarm_msgs::builtin_interfaces::{Duration, Time};
 use hopswarm_msgs::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
 use hopswarm_msgs::geometry_msgs::{
@@ -14,12 +16,7 @@ use hopswarm_msgs::std_msgs::{ColorRGBA, Header};
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_msgs::visualization_msgs::{Marker, MarkerArray};
 use hopswarm_proto::{BodyState, LanderId, MissionGoal};
-use hopswarm_ros::names;
 use hopswarm_world::{Body, Standing, World};
-
-fn header(stamp_ns: u64) -> Header {
-    Header { stamp: Time::from_nanos(stamp_ns), frame_id: names::MAP_FRAME.to_string() }
-}
 
 fn point(p: [f64; 2]) -> Point {
     Point { x: p[0], y: p[1], z: 0.0 }

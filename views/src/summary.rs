@@ -1,0 +1,112 @@
+//! `summary.json`, the run's machine-readable account: timings, final metrics, the lockstep's
+//! counters, the impact and the science delivered. Built from plain data; the node writes it.
+
+use hopswarm_lockstep::Counters;
+use hopswarm_world::{Standing, SwarmMetrics, World};
+
+/// The run's wall-clock timing.
+#[derive(Clone, Copy, Debug)]
+pub struct Timing {
+    pub discovery_s: f64,
+    pub ready_s: f64,
+    pub loop_s: f64,
+    pub steps: u64,
+}
+
+impl Timing {
+    /// Steps per second of the stepping loop.
+    pub fn rate(&self) -> f64 {
+        self.steps as f64 / self.loop_s.max(1e-9)
+    }
+}
+
+/// What the run ended with, besides the world: the lockstep's counters and what the node saw.
+pub struct RunEnd<'a> {
+    pub scenario: &'a str,
+    pub timing: Timing,
+    pub counters: &'a Counters,
+    /// messages written to the recording (`None` without one)
+    pub recorded_messages: Option<u64>,
+    /// `{"id", "step"}` for each lander that rejoined
+    pub rejoined: &'a [serde_json::Value],
+    /// participants DDS Security refused (secure mode; not recorded: intruders come and go with
+    /// wall-clock time, the recording must not depend on them)
+    pub security_refused: u64,
+    pub last_metrics: Option<SwarmMetrics>,
+}
+
+/// `summary.json`.
+pub fn summary(world: &World, end: &RunEnd<'_>) -> serde_json::Value {
+    let (c, timing) = (end.counters, &end.timing);
+    serde_json::json!({
+        "scenario": end.scenario,
+        "landers": world.lander_count(),
+        "steps": timing.steps,
+        "discovery_s": timing.discovery_s,
+        "ready_s": timing.ready_s,
+        "loop_s": timing.loop_s,
+        "steps_per_s": timing.rate(),
+        "recorded_messages": end.recorded_messages,
+        "lost": world.lost_landers(),
+        "lost_at": world.standing().iter().enumerate().filter_map(|(i, st)| match st {
+            Standing::Lost { at_step } => Some(serde_json::json!({"id": i, "step": at_step})),
+            Standing::Active => None,
+        }).collect::<Vec<_>>(),
+        "rejoined": end.rejoined,
+        "unresponsive_answers": c.unresponsive,
+        "rejected_total": c.rejected_total(),
+        "rejected_non_finite": c.rejected_non_finite,
+        "rejected_impostor": c.rejected_impostor,
+        "security_refused": end.security_refused,
+        "impact": impact_summary(world),
+        "science": science_summary(world),
+        "final_coverage": end.last_metrics.map(|m| m.coverage),
+        "final_min_degree": end.last_metrics.map(|m| m.min_degree),
+    })
+}
+
+/// The impact's part of `summary.json`.
+fn impact_summary(world: &World) -> Option<serde_json::Value> {
+    world.impact().map(|imp| {
+        let t = imp.tally();
+        let (hit, lofted, escaped) = imp.fate_lists();
+        serde_json::json!({
+            "step": imp.step,
+            "happened": imp.happened(),
+            "crater_diameter_m": 2.0 * imp.crater.radius_m,
+            "crater_depth_m": imp.depth_m,
+            "regime": imp.crater.regime.name(),
+            "local_gravity_m_s2": imp.gravity_m_s2,
+            "lofting_radius_m": imp.lofting_radius_m,
+            "safe_radius_m": imp.safe_radius_m,
+            "tracers": {"in_flight": t.in_flight.count, "landed": t.landed.count,
+                        "escaped": t.escaped.count, "absorbed": t.absorbed.count},
+            "mass_kg": {"in_flight": t.in_flight.mass_kg, "landed": t.landed.mass_kg,
+                        "escaped": t.escaped.mass_kg, "absorbed": t.absorbed.mass_kg},
+            "landers_hit": hit,
+            "landers_lofted": lofted,
+            "landers_escaped": escaped,
+        })
+    })
+}
+
+/// The science delivered to the mothership, for `summary.json`.
+fn science_summary(world: &World) -> Option<serde_json::Value> {
+    world.science().map(|sci| {
+        let d = &sci.delivered;
+        // the landers' last reports (of the last step they answered)
+        let reports = world.mothership_tick().reports;
+        serde_json::json!({
+            "records_delivered": d.records,
+            "camera_records": d.camera_records,
+            "seismic_records": d.seismic_records,
+            "relayed_records": d.relayed,
+            "bytes_delivered": d.bytes,
+            "detections_delivered": d.detections,
+            "sectors_delivered": d.sectors(),
+            "landers_delivered": d.origins.iter().filter(|o| **o).count(),
+            "records_made": reports.iter().map(|r| u64::from(r.records_made)).sum::<u64>(),
+            "records_stored": reports.iter().map(|r| u64::from(r.records_stored)).sum::<u64>(),
+        })
+    })
+}
