@@ -2,9 +2,9 @@
 # The refactoring guard: runs every shipped scenario (short runs) and every configuration the
 # determinism tests record, distributed with the release binaries, and compares each recording
 # with the digest kept in tests/data/recording_digests.jsonl (written before a redesign, with
-# --write). A recording matches when its bytes are the same; where a scenario key has been
-# renamed since (tests/data/scenario_key_renames.txt, lines `old.name new.name`), when every
-# message's bytes are the same and the metadata is the same with the key names mapped back.
+# --write). A recording matches when every message's bytes are the same and the metadata is the
+# same with renamed scenario keys mapped back to their old names (`hopswarm scenario renamed`
+# lists them, `old new` a line, from core/scenario's RENAMED_KEYS).
 # Anything else fails, naming the topics that moved.
 #
 # usage: tests/recording_hashes.sh [--write] [--only NAME] [--domain-base D]
@@ -15,7 +15,6 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 digests="tests/data/recording_digests.jsonl"
-renames_file="tests/data/scenario_key_renames.txt"
 write=0 only="" base=180
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -50,12 +49,9 @@ py="$root/.venv/bin/python"
 cargo build --release --workspace --bins --quiet "${cargo_features[@]}"
 
 renames=()
-if [ -f "$renames_file" ]; then
-  while read -r old new; do
-    case "$old" in ''|'#'*) continue ;; esac
-    renames+=(--rename "$old=$new")
-  done <"$renames_file"
-fi
+while read -r old new; do
+  renames+=(--rename "$old=$new")
+done < <(target/release/hopswarm scenario renamed)
 
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT

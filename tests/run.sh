@@ -29,7 +29,7 @@ fi
 . launch_scripts/cargo_features.sh
 step "cargo fmt --check"
 cargo fmt --all --check
-step "cargo clippy (warnings denied)"
+step "cargo clippy (warnings denied; no function over 80 lines, clippy.toml)"
 cargo clippy --release --workspace --all-targets --quiet "${cargo_features[@]}" -- -D warnings
 step "layering"
 tests/check_layering.sh

@@ -29,6 +29,13 @@ pub trait SampleVisitor {
 
 /// Calls `visitor.visit(&sample)` once for every message type of the crate.
 pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
+    visit_standard(visitor);
+    visit_lockstep(visitor);
+    visit_telemetry(visitor);
+}
+
+/// The standard ROS 2 messages.
+fn visit_standard<V: SampleVisitor>(visitor: &mut V) {
     visitor.visit(&time());
     visitor.visit(&Duration { sec: -2, nanosec: 300_000_000 });
     visitor.visit(&header("base_link"));
@@ -63,6 +70,10 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         header: header("diag"),
         status: vec![diagnostic_status(), DiagnosticStatus::default()],
     });
+}
+
+/// `lander_msgs` of the lockstep: ticks, answers and what they carry.
+fn visit_lockstep<V: SampleVisitor>(visitor: &mut V) {
     visitor.visit(&beacon(3));
     visitor.visit(&range_reading(RangeReading::KIND_WALL));
     visitor.visit(&mission());
@@ -88,7 +99,21 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
     });
     visitor.visit(&data_record(5));
     visitor.visit(&lander_body());
-    visitor.visit(&LanderStatus {
+    visitor.visit(&lander_status());
+    visitor.visit(&lander_action());
+    visitor.visit(&mothership_tick());
+    visitor.visit(&mothership_action());
+}
+
+/// `lander_msgs` of the telemetry: metrics and the impact.
+fn visit_telemetry<V: SampleVisitor>(visitor: &mut V) {
+    visitor.visit(&swarm_metrics());
+    visitor.visit(&impact_event());
+    visitor.visit(&impact_status());
+}
+
+fn lander_status() -> LanderStatus {
+    LanderStatus {
         header: header("map"),
         lander_id: 12,
         wheel_speed_rad_s: [125.5, -0.25, 0.0],
@@ -103,8 +128,11 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         propellant_used_kg: 0.000125,
         wheel_energy_j: 3.5,
         hops: 17,
-    });
-    visitor.visit(&LanderAction {
+    }
+}
+
+fn lander_action() -> LanderAction {
+    LanderAction {
         header: header("map"),
         step: 1234,
         lander_id: 7,
@@ -117,8 +145,11 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         data_send: true,
         data_to: LanderAction::TO_MOTHERSHIP,
         data_record: data_record(2),
-    });
-    visitor.visit(&MothershipTick {
+    }
+}
+
+fn mothership_tick() -> MothershipTick {
+    MothershipTick {
         header: header("mothership"),
         step: u64::MAX - 1,
         dt_ns: 50_000_000,
@@ -130,8 +161,11 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         impact_step: 600,
         impact_safe_radius_m: 44.25,
         data: vec![data_record(1), data_record(6)],
-    });
-    visitor.visit(&MothershipAction {
+    }
+}
+
+fn mothership_action() -> MothershipAction {
+    MothershipAction {
         header: header("m"),
         step: 99,
         issue_mission: true,
@@ -143,8 +177,11 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         detections_received: 1_314_865,
         sectors_received: vec![0, 1, 2, 3, 6, 7],
         landers_received: vec![0, 4, 19],
-    });
-    visitor.visit(&SwarmMetrics {
+    }
+}
+
+fn swarm_metrics() -> SwarmMetrics {
+    SwarmMetrics {
         header: header("map"),
         step: 5000,
         coverage: 0.6875,
@@ -159,8 +196,11 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         cumulative_displacement_m: 987.625,
         cumulative_energy_j: 12.5,
         hops: 4321,
-    });
-    visitor.visit(&ImpactEvent {
+    }
+}
+
+fn impact_event() -> ImpactEvent {
+    ImpactEvent {
         header: header("map"),
         step: 600,
         site: point(3.0, -1.0, -0.25),
@@ -177,8 +217,11 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         tracers: 2000,
         lofting_radius_m: 29.5,
         safe_radius_m: 44.25,
-    });
-    visitor.visit(&ImpactStatus {
+    }
+}
+
+fn impact_status() -> ImpactStatus {
+    ImpactStatus {
         header: header("map"),
         step: 1200,
         tracers_in_flight: 100,
@@ -199,7 +242,7 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
         bytes_delivered: 457_323_768,
         detections_delivered: 1_314_865,
         sectors_delivered: vec![0, 1, 2, 3, 6, 7],
-    });
+    }
 }
 
 fn lander_body() -> LanderBody {

@@ -131,6 +131,87 @@ pub fn rewrite_mcap_with(
     meta: impl FnOnce(&mut BTreeMap<String, String>),
     mut edit: impl FnMut(&str, usize, &mut Vec<u8>),
 ) {
+    rewrite_mcap_while(src, dst, meta, |t, i, d| {
+        edit(t, i, d);
+        Some(())
+    })
+}
+
+/// Copy a recording with one value of one message changed: message `index` of `topic` gets its
+/// last floating-point field moved by one unit in the last place (or, if it has none, its last
+/// integer field moved by one). At most `keep_after` messages after it are kept (a cut
+/// recording, which `hopswarm resim` compares as far as it goes). Returns the changed field's
+/// path as `hopswarm resim` names it (`pose.pose.position.z`, `transforms[0].transform...`).
+pub fn alter_one_value(src: &Path, dst: &Path, topic: &str, index: usize, keep_after: usize) -> String {
+    use hopswarm_views::outbox::Msg;
+    let mut field = None;
+    let mut left: Option<usize> = None;
+    rewrite_mcap_while(
+        src,
+        dst,
+        |_| {},
+        |t, i, data| {
+            if let Some(n) = &mut left {
+                *n = n.checked_sub(1)?;
+            } else if t == topic && i == index {
+                let msg = Msg::decode(t, data).expect("a topic the world writes").expect("readable");
+                let mut json = msg.to_json();
+                let (path, pointer) = last_number(&json, String::new(), String::new(), true)
+                    .or_else(|| last_number(&json, String::new(), String::new(), false))
+                    .expect("a message with a number");
+                let leaf = json.pointer_mut(&pointer).unwrap();
+                *leaf = match leaf.as_f64() {
+                    Some(x) if leaf.is_f64() => serde_json::Value::from(f64::from_bits(x.to_bits() + 1)),
+                    _ => serde_json::Value::from(leaf.as_u64().expect("an unsigned integer") + 1),
+                };
+                *data = msg.with_json(json).expect("the same type").encode();
+                field = Some(path);
+                left = Some(keep_after);
+            }
+            Some(())
+        },
+    );
+    field.unwrap_or_else(|| panic!("{}: no message {index} on {topic}", src.display()))
+}
+
+/// Alter one value of message `index` of `topic` in `src` ([`alter_one_value`], into `dir`) and
+/// check that `hopswarm resim` fails naming the topic, the step and the field.
+pub fn check_resim_detects(src: &Path, dir: &Path, topic: &str, index: usize) {
+    let dst = dir.join(format!("{}.mcap", topic.replace('/', "_")));
+    let field = alter_one_value(src, &dst, topic, index, 200);
+    let out = Command::new(bin("hopswarm")).arg("resim").arg(&dst).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{topic} {field}: {err}{}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        err.contains(&format!(", {topic}")) && err.contains(&format!(": {field}: recorded")),
+        "{topic} {field}: {err}"
+    );
+    assert!(err.contains("differs at step "), "{err}");
+}
+
+/// The last number in `v` (the last floating-point one if `float`): its path and JSON pointer.
+fn last_number(v: &serde_json::Value, at: String, ptr: String, float: bool) -> Option<(String, String)> {
+    use serde_json::Value;
+    let join = |key: &str| if at.is_empty() { key.to_string() } else { format!("{at}.{key}") };
+    match v {
+        Value::Object(o) => o.iter().rev().find_map(|(k, x)| last_number(x, join(k), format!("{ptr}/{k}"), float)),
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .rev()
+            .find_map(|(i, x)| last_number(x, format!("{at}[{i}]"), format!("{ptr}/{i}"), float)),
+        Value::Number(n) if n.is_f64() == float && (float || n.is_u64()) => Some((at, ptr)),
+        _ => None,
+    }
+}
+
+/// [`rewrite_mcap_with`], stopping where `edit` returns `None`.
+fn rewrite_mcap_while(
+    src: &Path,
+    dst: &Path,
+    meta: impl FnOnce(&mut BTreeMap<String, String>),
+    mut edit: impl FnMut(&str, usize, &mut Vec<u8>) -> Option<()>,
+) {
     let bytes = std::fs::read(src).expect("recording readable");
     let mut metadata = run_metadata(src);
     meta(&mut metadata);
@@ -145,7 +226,9 @@ pub fn rewrite_mcap_with(
         let m = m.unwrap();
         let idx = seen.entry(m.channel.topic.clone()).or_insert(0);
         let mut data = m.data.into_owned();
-        edit(&m.channel.topic, *idx, &mut data);
+        if edit(&m.channel.topic, *idx, &mut data).is_none() {
+            break;
+        }
         *idx += 1;
         w.write(&mcap::Message {
             channel: m.channel.clone(),

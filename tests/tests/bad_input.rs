@@ -158,7 +158,7 @@ fn bad_rigid_body_input_exits_2_with_one_line() {
     let rb = "name = \"x\"\n[dynamics]\nmodel = \"rigid_body\"\n";
     // a mesh with a hole: the first offending face and edge are named
     let obj = write(tmp.path(), "broken.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\n");
-    let cases: [(&str, String, &str); 6] = [
+    let cases: [(&str, String, &str); 7] = [
         (
             "broken mesh",
             format!("{rb}[terrain]\nkind = \"castalia\"\nshape_file = \"{}\"\nshape_units = \"m\"\n", obj.display()),
@@ -173,8 +173,13 @@ fn bad_rigid_body_input_exits_2_with_one_line() {
         ("negative mass", format!("{rb}[lander]\nmass_kg = -1.0\n"), "key `lander.mass_kg` = -1 is out of range"),
         (
             "negative torque",
-            format!("{rb}[lander]\nwheel_max_torque_nm = -0.01\n"),
-            "key `lander.wheel_max_torque_nm` = -0.01 is out of range",
+            format!("{rb}[lander]\nwheel_max_torque_n_m = -0.01\n"),
+            "key `lander.wheel_max_torque_n_m` = -0.01 is out of range",
+        ),
+        (
+            "renamed key",
+            format!("{rb}[lander]\ncontact_stiffness_n_m = 5000.0\n"),
+            "key `lander.contact_stiffness_n_m` was renamed `lander.contact_stiffness_n_per_m`; use the new name",
         ),
         (
             "negative spike",

@@ -91,6 +91,8 @@ fn tail(text: &str, n: usize) -> String {
 }
 
 #[test]
+// one swarm seen by an independent DDS, check after check: one story
+#[allow(clippy::too_many_lines)]
 fn cyclone_dds_discovers_and_decodes_the_swarm() {
     let started = Instant::now();
     let domain = domain_for("cyclone_interop");
@@ -345,6 +347,8 @@ fn endpoint(topic: impl Into<String>, ty: &str) -> Endpoint {
     (topic.into(), ty.to_string())
 }
 
+// every node and endpoint of the graph, in the order `ros2 node info` lists them
+#[allow(clippy::too_many_lines)]
 fn check_graph(graph: &BTreeMap<String, Participant>) {
     assert_eq!(
         graph.len(),

@@ -7,7 +7,9 @@
 
 use hopswarm_msgs::lander_msgs::{ImpactEvent, ImpactStatus, MothershipAction};
 use hopswarm_msgs::visualization_msgs::Marker;
-use hopswarm_tests::{bin, by_topic, cache_dir, domain_for, launch, messages, root, summary, topic_counts};
+use hopswarm_tests::{
+    bin, by_topic, cache_dir, check_resim_detects, domain_for, launch, messages, root, summary, topic_counts,
+};
 use std::process::Command;
 
 #[test]
@@ -92,6 +94,10 @@ fn the_impact_scenario_runs_distributed_and_deterministic() {
     let ok = Command::new(bin("hopswarm")).arg("resim").arg(&mcap).output().unwrap();
     assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
     assert!(String::from_utf8_lossy(&ok.stdout).contains("identical"));
+    // and it finds a one-value change in each of the impact's topics
+    for (topic, index) in [("/impact/event", 0), ("/impact/status", 2), ("/impact/ejecta", 2)] {
+        check_resim_detects(&mcap, tmp.path(), topic, index);
+    }
 }
 
 #[test]

@@ -48,7 +48,7 @@ fn every_scenario_resims_and_the_rigid_body_pictures_draw() {
         assert!(out.status.success(), "{name}: resim failed: {}", String::from_utf8_lossy(&out.stderr));
         assert!(String::from_utf8_lossy(&out.stdout).contains("identical, bit for bit"), "{name}");
     }
-    // an altered castalia recording (lander 1's z on /tf at step 30, one ulp) names step and lander
+    // an altered castalia recording (lander 1's x on /tf at step 30, one ulp) names step and field
     let castalia = &recordings[3].1;
     let altered = tmp.path().join("altered.mcap");
     rewrite_mcap(castalia, &altered, |topic, idx, data| {
@@ -62,7 +62,7 @@ fn every_scenario_resims_and_the_rigid_body_pictures_draw() {
     let bad = hopswarm(&["resim", altered.to_str().unwrap()]);
     assert_eq!(bad.status.code(), Some(1));
     let err = String::from_utf8_lossy(&bad.stderr);
-    assert!(err.contains("differs at step 30, lander 1: position.x"), "{err}");
+    assert!(err.contains("differs at step 30, /tf: transforms[1].transform.translation.x: recorded"), "{err}");
 
     // Figs 7-10 from the hop recording, Fig 2 from the castalia one
     let hop = &recordings[2].1;

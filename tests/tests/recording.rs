@@ -7,6 +7,8 @@ use std::collections::BTreeMap;
 use std::process::Command;
 
 #[test]
+// one run, then each reader in turn: one story
+#[allow(clippy::too_many_lines)]
 fn every_recorded_message_decodes_with_two_independent_python_readers() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("run");

@@ -97,6 +97,8 @@ fn wait_with_limit(child: &mut Child, limit: Duration) -> std::process::ExitStat
 }
 
 #[test]
+// one secure swarm, then each intruder in turn: one story
+#[allow(clippy::too_many_lines)]
 fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
     let tmp = tempfile::tempdir().unwrap();
     let (ks, foreign, stale) = (tmp.path().join("keys"), tmp.path().join("foreign"), tmp.path().join("stale"));

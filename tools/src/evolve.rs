@@ -1,6 +1,9 @@
 //! `hopswarm evolve` and `hopswarm score`: the paper's design search (Sec. 7) and the human
 //! versus evolved comparison, with their files.
 
+use crate::cli::{CrossoverKind, EvolveArgs, OverrideArgs, ScoreArgs};
+use crate::common::{load, out, parse_seeds, progress, search_base, search_config, utc_stamp, with_threads};
+use crate::fail::{Failure, OrInput as _};
 use hopswarm_design::{
     evolve, score, Candidate, Design, EvolveConfig, EvolveOutcome, Fitness, GenerationStats, Measurement,
 };
@@ -8,10 +11,158 @@ use hopswarm_scenario::Scenario;
 use hopswarm_terrain_io::TerrainSource;
 use std::fmt::Write as _;
 use std::io::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// The coverage scenario the search evaluates on when none is given (paper Sec. 6).
 pub const BUILTIN_SCENARIO: &str = include_str!("../../scenarios/coverage.toml");
+
+/// `hopswarm evolve`: runs the search into `--out` (its files, the comparison on held-out
+/// seeds, `summary.json`) and prints the outcome; bad parameters are bad input.
+pub fn command(a: EvolveArgs) -> Result<(), Failure> {
+    check(&a)?;
+    let (base, terrain) = search_base(&a.search)?;
+    let cfg = config(&a);
+    let dir = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("runs/evolve-{}", utc_stamp())));
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| Failure::input(format!("{}: cannot create the output folder: {e}", dir.display())))?;
+    let human = Design::of(&base);
+    let (outcome, wall) = search(&a, &dir, &base, &human, &cfg, &terrain)?;
+    write_outputs(&dir, &base, &cfg, &outcome)?;
+    crate::plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
+    let best = outcome.best().clone();
+    let md = held_out(&a, &base, &human, best.design, &cfg, &terrain)?;
+    std::fs::write(dir.join("comparison.md"), &md).map_err(Failure::runtime)?;
+    let evaluations: u64 = outcome.runs.iter().map(|r| r.history.last().map_or(0, |g| g.evaluations)).sum();
+    let summary = summary(&a, &best, evaluations, wall);
+    let summary = serde_json::to_string_pretty(&summary).map_err(Failure::runtime)? + "\n";
+    std::fs::write(dir.join("summary.json"), summary).map_err(Failure::runtime)?;
+    out(&format!(
+        "evolve: {evaluations} evaluations in {wall:.1} s ({:.0} evaluations/s)\n\
+         best design: {} (genome {}), eq (18) {:.4} mean over seeds {}..={}\n\n{md}\n\
+         files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json,evolution.png}}\n",
+        evaluations as f64 / wall,
+        best.design,
+        best.genome,
+        best.overall,
+        a.seed,
+        a.seed + a.runs as u64 - 1,
+        dir.display()
+    ))
+}
+
+/// The search's probabilities, population and runs are in range.
+fn check(a: &EvolveArgs) -> Result<(), Failure> {
+    for (flag, v) in [("--crossover", a.crossover), ("--mutation", a.mutation)] {
+        if !(0.0..=1.0).contains(&v) {
+            return Err(Failure::input(format!("{flag} {v} is out of range (allowed: 0 <= x <= 1, a probability)")));
+        }
+    }
+    if a.population < 2 {
+        return Err(Failure::input(format!("--population {} is out of range (allowed: >= 2)", a.population)));
+    }
+    if a.runs == 0 {
+        return Err(Failure::input("--runs 0 is out of range (allowed: >= 1)"));
+    }
+    Ok(())
+}
+
+/// The search's configuration from its flags.
+fn config(a: &EvolveArgs) -> EvolveConfig {
+    let mut cfg = search_config(&a.search);
+    cfg.population = a.population;
+    cfg.generations = a.generations;
+    cfg.crossover_prob = a.crossover;
+    cfg.mutation_prob = a.mutation;
+    cfg.crossover = match a.crossover_kind {
+        CrossoverKind::SinglePoint => hopswarm_evolve::BinaryCrossover::SinglePoint,
+        CrossoverKind::Uniform => hopswarm_evolve::BinaryCrossover::Uniform,
+    };
+    cfg.runs = a.runs;
+    cfg.seed = a.seed;
+    cfg
+}
+
+/// Announce the search on stderr and run it with a progress bar; the outcome and its wall
+/// time, s.
+fn search(
+    a: &EvolveArgs,
+    dir: &Path,
+    base: &Scenario,
+    human: &Design,
+    cfg: &EvolveConfig,
+    terrain: &TerrainSource,
+) -> Result<(EvolveOutcome, f64), Failure> {
+    let (runs, population, generations) = (a.runs, a.population, a.generations);
+    let total = (runs * population * (generations + 1)) as u64;
+    eprintln!(
+        "hopswarm evolve: {runs} runs x population {population} x {generations} generations \
+         ({total} evaluations, {} model, {} threads) into {}",
+        a.search.model,
+        a.search.threads.unwrap_or_else(rayon::current_num_threads),
+        dir.display()
+    );
+    let bar = std::sync::Mutex::new(progress("evolve", "evaluations", total));
+    let t0 = Instant::now();
+    let outcome = with_threads(a.search.threads, || run(base, human, cfg, terrain, Some(&bar)))?.or_input()?;
+    let wall = t0.elapsed().as_secs_f64();
+    bar.into_inner().unwrap_or_else(|p| p.into_inner()).finish("");
+    Ok((outcome, wall))
+}
+
+/// The human and the evolved design compared on the held-out seeds, as markdown.
+fn held_out(
+    a: &EvolveArgs,
+    base: &Scenario,
+    human: &Design,
+    evolved: Design,
+    cfg: &EvolveConfig,
+    terrain: &TerrainSource,
+) -> Result<String, Failure> {
+    let (seed, compare_seeds) = (a.seed, a.compare_seeds);
+    let seeds: Vec<u64> = (0..compare_seeds).map(|k| seed + 1000 + k).collect();
+    let named = vec![("human".to_string(), *human), ("evolved".to_string(), evolved)];
+    let table = with_threads(a.search.threads, || compare(base, human, &named, &seeds, cfg, terrain))?.or_input()?;
+    Ok(format!(
+        "Human versus evolved design on held-out seeds {}..={} ({} % killed at step {}, D_req {}):\n\n{table}",
+        seed + 1000,
+        seed + 999 + compare_seeds,
+        cfg.kill_fraction * 100.0,
+        cfg.kill_step,
+        cfg.degree_required
+    ))
+}
+
+/// `summary.json` of a search: its parameters, speed and best design.
+fn summary(a: &EvolveArgs, best: &Candidate, evaluations: u64, wall: f64) -> serde_json::Value {
+    serde_json::json!({
+        "runs": a.runs, "population": a.population, "generations": a.generations,
+        "crossover": a.crossover, "mutation": a.mutation, "seed": a.seed,
+        "model": a.search.model, "threads": a.search.threads.unwrap_or_else(rayon::current_num_threads),
+        "evaluations": evaluations, "wall_s": wall, "evaluations_per_s": evaluations as f64 / wall,
+        "best": {"genome": best.genome.to_string(), "landers": best.design.landers,
+                 "required_degree": best.design.degree, "c_cov": best.design.c_cov, "c_com": best.design.c_com,
+                 "area": best.fitness.area, "degree": best.fitness.degree, "time": best.fitness.time,
+                 "energy": best.fitness.energy, "overall": best.overall},
+    })
+}
+
+/// `hopswarm score`: the designs against the human one on `--seeds`, as a markdown table; bad
+/// seeds, scenarios or parameters are bad input.
+pub fn score_command(a: ScoreArgs) -> Result<(), Failure> {
+    let seeds = parse_seeds(&a.seeds).map_err(|e| Failure::input(format!("--seeds {}: {e}", a.seeds)))?;
+    let (base, terrain) = search_base(&a.search)?;
+    let cfg = search_config(&a.search);
+    let human = Design::of(&base);
+    let mut named = vec![("human".to_string(), human)];
+    for f in &a.designs {
+        let s = load(f, &OverrideArgs::default())?;
+        named.push((f.display().to_string(), Design::of(&s)));
+    }
+    let table =
+        with_threads(a.search.threads, || compare(&base, &human, &named, &seeds, &cfg, &terrain))?.or_input()?;
+    out(&table)
+}
 
 fn write(path: &Path, text: &str) -> anyhow::Result<()> {
     let mut f = std::fs::File::create(path).map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;

@@ -9,11 +9,27 @@
 //! Output: `x_m,y_m,z_m,potential,ax,ay,az`, potential > 0 (m^2/s^2), acceleration = +grad
 //! potential (m/s^2, pointing into the body), full f64 precision.
 
+use crate::cli::{GravityArgs, Units};
+use crate::fail::{Failure, OrInput as _};
 use anyhow::Context as _;
 use hopswarm_asteroid::GravityField;
 use hopswarm_fieldcache::CacheOutcome;
 use std::io::{BufRead, Write};
 use std::path::Path;
+
+/// `hopswarm gravity`: a density out of 0 < x <= 1e5 kg/m^3, or a shape or points that cannot
+/// be read, is bad input.
+pub fn command(a: GravityArgs) -> Result<(), Failure> {
+    let GravityArgs { shape, units, density, points, fast } = a;
+    if !(density.is_finite() && density > 0.0 && density <= 1e5) {
+        return Err(Failure::input(format!("--density {density} is out of range (allowed: 0 < x <= 100000 kg/m^3)")));
+    }
+    let scale = match units {
+        Units::Km => 1000.0,
+        Units::M => 1.0,
+    };
+    run(&shape, scale, density, points.as_deref(), fast).or_input()
+}
 
 pub fn run(shape: &Path, metres_per_unit: f64, density: f64, points: Option<&Path>, fast: bool) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(shape).with_context(|| format!("{}: cannot read shape", shape.display()))?;

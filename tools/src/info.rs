@@ -3,6 +3,9 @@
 //! Reads the summary section when the file has one (a finished recording); a file without one
 //! (a run that was killed) is scanned message by message up to its last complete chunk.
 
+use crate::cli::InfoArgs;
+use crate::common::out;
+use crate::fail::{Failure, OrInput as _};
 use anyhow::Context as _;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -43,7 +46,10 @@ impl Recording {
         let text = self.info.metadata.get("scenario_toml").with_context(|| {
             format!("{}: no hopswarm metadata record (not a hopswarm recording?)", self.path.display())
         })?;
-        Ok(hopswarm_scenario::Scenario::from_toml(text, &format!("{} (recorded scenario)", self.path.display()))?)
+        Ok(hopswarm_scenario::Scenario::from_recorded_toml(
+            text,
+            &format!("{} (recorded scenario)", self.path.display()),
+        )?)
     }
 
     /// Call `f(topic, payload)` for every readable message in file order; a cut recording
@@ -152,6 +158,30 @@ fn info_of(path: &Path, bytes: &[u8]) -> anyhow::Result<Info> {
         hopswarm_record::format_version(&info.metadata).with_context(|| path.display().to_string())?;
     }
     Ok(info)
+}
+
+/// `hopswarm info`: the text report or, with `--json`, its JSON; a file that is not a
+/// readable recording is bad input.
+pub fn command(a: InfoArgs) -> Result<(), Failure> {
+    let info = read(&a.file).or_input()?;
+    if a.json {
+        out(&format!("{}\n", serde_json::to_string_pretty(&json(&info)).map_err(Failure::runtime)?))
+    } else {
+        out(&render(&a.file, &info))
+    }
+}
+
+/// The JSON report: the same fields as the text, topics by name.
+fn json(info: &Info) -> serde_json::Value {
+    let topics: serde_json::Map<String, serde_json::Value> = info
+        .topics
+        .iter()
+        .map(|(k, t)| (k.clone(), serde_json::json!({"type": t.ros_type, "count": t.count})))
+        .collect();
+    serde_json::json!({
+        "complete": info.complete, "messages": info.messages, "steps": info.steps,
+        "start_ns": info.start_ns, "end_ns": info.end_ns, "topics": topics, "metadata": info.metadata,
+    })
 }
 
 /// The text report, as `ros2 bag info` lays it out.

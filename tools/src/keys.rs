@@ -10,6 +10,9 @@
 //! The CAs' keys stay in `DIR/private` and each node's key in its enclave, all mode 0600;
 //! nothing here prints a key.
 
+use crate::cli::KeysCmd;
+use crate::common::out;
+use crate::fail::{Failure, OrInput as _};
 use anyhow::{bail, Context as _};
 use chrono::{DateTime, Duration, SecondsFormat, Utc};
 use hopswarm_proto::LanderId;
@@ -207,6 +210,29 @@ pub fn enrol(dir: &Path, enclave: &Enclave, period: Period) -> anyhow::Result<()
     write(&out.join("permissions.xml"), perms.as_bytes(), false)?;
     write(&out.join("permissions.p7s"), &smime_sign(&perms, &pca, &pca_key)?, false)?;
     Ok(())
+}
+
+/// `hopswarm keys init | enrol`: a bad period, node or keystore is bad input.
+pub fn command(cmd: KeysCmd) -> Result<(), Failure> {
+    match cmd {
+        KeysCmd::Init { dir, landers, period } => {
+            if landers > 999 {
+                return Err(Failure::input(format!("--landers {landers} is out of range (allowed: 0..=999)")));
+            }
+            let enclaves = swarm_enclaves(landers);
+            init(&dir, period.get()?, &enclaves).or_input()?;
+            out(&format!(
+                "keystore {}: CAs created, enrolled world, mothership{}\n",
+                dir.display(),
+                if landers > 0 { format!(" and landers 0..={}", landers - 1) } else { String::new() }
+            ))
+        }
+        KeysCmd::Enrol { dir, who, period } => {
+            let enclave = who.get()?;
+            enrol(&dir, &enclave, period.get()?).or_input()?;
+            out(&format!("keystore {}: enrolled {enclave}\n", dir.display()))
+        }
+    }
 }
 
 /// The enclaves of a whole swarm of `landers`: the world, the mothership, each lander alone

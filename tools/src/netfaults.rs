@@ -10,6 +10,9 @@
 //! or this host is cut off for good), or a command fails, it heals every link it changed, says
 //! which faults never started, and exits 1.
 
+use crate::cli::NetfaultsArgs;
+use crate::common::{load, out};
+use crate::fail::{Failure, OrInput as _};
 use anyhow::Context as _;
 use hopswarm_msgs::rosgraph_msgs::Clock;
 use hopswarm_scenario::faults::{LinkStates, NetworkSchedule};
@@ -33,6 +36,26 @@ pub struct Outcome {
     pub changes: u32,
     /// The last step heard on `/clock`.
     pub last_step: u64,
+}
+
+/// `hopswarm netfaults`: a scenario without network faults, a bad domain or no testnet.sh is
+/// bad input; a failed run is [`Failure::Run`] (`hopswarm netfaults: ...`).
+pub fn command(a: NetfaultsArgs) -> Result<(), Failure> {
+    let s = load(&a.file, &a.overrides)?;
+    if s.faults.network.is_empty() {
+        return Err(Failure::input(format!("{}: no [[faults.network]] to apply", a.file.display())));
+    }
+    let domain = hopswarm_ros::domain_id(a.domain).or_input()?;
+    let testnet = find_testnet(a.testnet)
+        .ok_or_else(|| Failure::input("no testnet.sh: give --testnet PATH or set HOPSWARM_TESTNET"))?;
+    let o = Options { testnet, net: a.net, domain };
+    let r = run(&s, &o).map_err(|error| Failure::Run { command: "netfaults", error })?;
+    out(&format!(
+        "netfaults: {} fault(s) applied with {} link change(s); the world was at step {}\n",
+        s.faults.network.len(),
+        r.changes,
+        r.last_step
+    ))
 }
 
 /// The testnet.sh arguments that put host `host`'s `kind` into the state of fault `f` (or

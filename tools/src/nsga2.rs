@@ -1,6 +1,9 @@
 //! `hopswarm nsga2`: the NSGA-II library alone on a test problem with a known front (ZDT1-3,
 //! DTLZ2), to validate it against other implementations and to time it.
 
+use crate::cli::Nsga2Args;
+use crate::common::{out, with_threads};
+use crate::fail::{Failure, OrInput as _};
 use hopswarm_evolve::problems::{Dtlz2, Zdt};
 use hopswarm_evolve::{hypervolume, Nsga2, Nsga2Config, Problem, RealGenetics};
 use std::io::Write;
@@ -20,6 +23,24 @@ pub struct Outcome {
     pub front: Vec<Vec<f64>>,
     pub seconds: f64,
     pub evaluations: u64,
+}
+
+/// `hopswarm nsga2`: prints the run and its hypervolume, writes the front with `--out`;
+/// bad parameters are bad input.
+pub fn command(a: Nsga2Args) -> Result<(), Failure> {
+    let Nsga2Args { problem, population, generations, seed, threads, out: csv } = a;
+    let outcome = with_threads(threads, || run(problem, population, generations, seed))?.or_input()?;
+    if let Some(path) = &csv {
+        write_front(path, &outcome.front)?;
+    }
+    out(&format!(
+        "{}: population {population}, {generations} generations, {} evaluations in {:.3} s; \
+         hypervolume {:.6} (reference point 1.1)\n",
+        format!("{problem:?}").to_lowercase(),
+        outcome.evaluations,
+        outcome.seconds,
+        hv(&outcome.front)
+    ))
 }
 
 /// Run pymoo's default real-coded NSGA-II configuration on `problem`.

@@ -6,6 +6,9 @@
 //! - `coverage`: coverage against step for one or several recordings (Fig 16, e.g. a D sweep),
 //!   labelled by each run's required degree.
 
+use crate::cli::{PlotArgs, PlotKind};
+use crate::common::out;
+use crate::fail::{Failure, OrInput as _};
 use crate::info::{Info, Recording};
 use hopswarm_msgs::lander_msgs::SwarmMetrics;
 use hopswarm_msgs::tf2_msgs::TFMessage;
@@ -26,6 +29,55 @@ pub struct Run {
     pub metrics: Vec<SwarmMetrics>,
     /// What the recording holds.
     pub info: Info,
+}
+
+/// `hopswarm plot`: draws `--kind` of the files into `--out` and prints its path. A bad
+/// `--size`, the wrong number of files or a file that cannot be drawn is bad input.
+pub fn command(a: PlotArgs) -> Result<(), Failure> {
+    let size = image_size(&a.size)?;
+    let (files, png) = (&a.files, &a.out);
+    match a.kind {
+        PlotKind::Evolution => evolution(single(files, "evolution")?, png, size).or_input()?,
+        PlotKind::Lander => crate::plot_lander::load(single(files, "lander")?, a.lander)
+            .and_then(|series| crate::plot_lander::lander(&series, png, size))
+            .or_input()?,
+        PlotKind::Gravity => crate::plot_lander::gravity(single(files, "gravity")?, png, size).or_input()?,
+        PlotKind::Impact => crate::plot_impact::load(single(files, "impact")?)
+            .and_then(|run| crate::plot_impact::impact(&run, png, size))
+            .or_input()?,
+        PlotKind::Positions => {
+            let runs = load_all(files)?;
+            if runs.len() != 1 {
+                return Err(Failure::input("--kind positions takes exactly one recording"));
+            }
+            let last = runs[0].positions.len() as u64 - 1;
+            let steps = if a.at.is_empty() { vec![0, last / 2, last] } else { a.at.clone() };
+            positions(&runs[0], &steps, png, size).or_input()?;
+        }
+        PlotKind::Coverage => coverage(&load_all(files)?, png, size)?,
+    }
+    out(&format!("{}\n", png.display()))
+}
+
+/// `--size WIDTHxHEIGHT`, each 200..=8000 pixels.
+fn image_size(size: &str) -> Result<(u32, u32), Failure> {
+    size.split_once('x')
+        .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)))
+        .filter(|&(w, h)| (200..=8000).contains(&w) && (200..=8000).contains(&h))
+        .ok_or_else(|| Failure::input(format!("--size {size}: expected WIDTHxHEIGHT, each 200..=8000")))
+}
+
+/// The one file of `--kind what`.
+fn single<'a>(files: &'a [std::path::PathBuf], what: &str) -> Result<&'a Path, Failure> {
+    match files {
+        [file] => Ok(file),
+        _ => Err(Failure::input(format!("--kind {what} takes exactly one file"))),
+    }
+}
+
+/// Every recording, in order; the first that cannot be read is bad input.
+fn load_all(files: &[std::path::PathBuf]) -> Result<Vec<Run>, Failure> {
+    files.iter().map(|f| load(f).or_input()).collect()
 }
 
 pub fn load(path: &Path) -> anyhow::Result<Run> {

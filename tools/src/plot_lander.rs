@@ -167,28 +167,9 @@ pub fn gravity(path: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()> 
     }
     let mesh = hopswarm_terrain_io::load_mesh(&s, path)?.expect("a mesh terrain has a mesh");
     let poly = Polyhedron::with_codata_g(&mesh, s.terrain.density_kg_m3)?;
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for v in mesh.vertices() {
-        for k in 0..2 {
-            lo[k] = lo[k].min(v[k]);
-            hi[k] = hi[k].max(v[k]);
-        }
-    }
-    let pad = 0.25 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
-    let (x0, x1, y0, y1) = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad);
-    let cols = (size.0 / 6).clamp(40, 240) as usize;
-    let rows = ((cols as f64) * (y1 - y0) / (x1 - x0)).round().max(10.0) as usize;
-    let (dx, dy) = ((x1 - x0) / cols as f64, (y1 - y0) / rows as f64);
-    let g: Vec<f64> = (0..rows * cols)
-        .into_par_iter()
-        .map(|i| {
-            let (r, c) = (i / cols, i % cols);
-            let p = [x0 + (c as f64 + 0.5) * dx, y0 + (r as f64 + 0.5) * dy, 0.0];
-            let (_, a) = poly.accel_potential(p);
-            (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-        })
-        .collect();
-    let (gmin, gmax) = g.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+    let grid = Grid::of(&poly, &mesh, size.0);
+    let (x0, x1, y0, y1) = grid.bounds;
+    let (gmin, gmax) = grid.g.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
     let root = BitMapBackend::new(out, size).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (plot_area, bar_area) = root.split_horizontally(size.0 - 110);
@@ -207,15 +188,63 @@ pub fn gravity(path: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()> 
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
     c.configure_mesh().x_desc("x (m)").y_desc("y (m)").disable_mesh().draw().map_err(err)?;
-    c.draw_series(g.iter().enumerate().map(|(i, &v)| {
+    let (cols, (dx, dy)) = (grid.cols, grid.cell);
+    c.draw_series(grid.g.iter().enumerate().map(|(i, &v)| {
         let (r, col) = (i / cols, i % cols);
         let (xa, ya) = (x0 + col as f64 * dx, y0 + r as f64 * dy);
         Rectangle::new([(xa, ya), (xa + dx, ya + dy)], ViridisRGB::get_color_normalized(v, gmin, gmax).filled())
     }))
     .map_err(err)?;
     // the outline: where each face crosses z = 0
-    let segments: Vec<[(f64, f64); 2]> = mesh
-        .faces()
+    c.draw_series(outline(&mesh).into_iter().map(|s| PathElement::new(s.to_vec(), WHITE.stroke_width(2))))
+        .map_err(err)?;
+    colour_bar(&bar_area, gmin, gmax)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// |g| on a grid of cells over the shape's x-y extent (padded by a quarter), in the plane
+/// z = 0, about one cell per 6 pixels of an image `width` wide.
+struct Grid {
+    /// x0, x1, y0, y1 (m).
+    bounds: (f64, f64, f64, f64),
+    cols: usize,
+    /// A cell's width and height (m).
+    cell: (f64, f64),
+    /// |g| of each cell at its centre, row by row from y0 (m/s^2).
+    g: Vec<f64>,
+}
+
+impl Grid {
+    fn of(poly: &Polyhedron, mesh: &hopswarm_asteroid::Mesh, width: u32) -> Grid {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for v in mesh.vertices() {
+            for k in 0..2 {
+                lo[k] = lo[k].min(v[k]);
+                hi[k] = hi[k].max(v[k]);
+            }
+        }
+        let pad = 0.25 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        let (x0, x1, y0, y1) = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad);
+        let cols = (width / 6).clamp(40, 240) as usize;
+        let rows = ((cols as f64) * (y1 - y0) / (x1 - x0)).round().max(10.0) as usize;
+        let (dx, dy) = ((x1 - x0) / cols as f64, (y1 - y0) / rows as f64);
+        let g: Vec<f64> = (0..rows * cols)
+            .into_par_iter()
+            .map(|i| {
+                let (r, c) = (i / cols, i % cols);
+                let p = [x0 + (c as f64 + 0.5) * dx, y0 + (r as f64 + 0.5) * dy, 0.0];
+                let (_, a) = poly.accel_potential(p);
+                (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+            })
+            .collect();
+        Grid { bounds: (x0, x1, y0, y1), cols, cell: (dx, dy), g }
+    }
+}
+
+/// The shape's outline in the plane z = 0: one segment per face that crosses it.
+fn outline(mesh: &hopswarm_asteroid::Mesh) -> Vec<[(f64, f64); 2]> {
+    mesh.faces()
         .iter()
         .filter_map(|f| {
             let v = f.map(|i| mesh.vertices()[i as usize]);
@@ -228,10 +257,16 @@ pub fn gravity(path: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()> 
             }
             (pts.len() == 2).then(|| [pts[0], pts[1]])
         })
-        .collect();
-    c.draw_series(segments.into_iter().map(|s| PathElement::new(s.to_vec(), WHITE.stroke_width(2)))).map_err(err)?;
-    // colour bar
-    let mut bar = ChartBuilder::on(&bar_area)
+        .collect()
+}
+
+/// The colour bar of |g| from `gmin` to `gmax` (m/s^2), labelled in mm/s^2.
+fn colour_bar(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    gmin: f64,
+    gmax: f64,
+) -> anyhow::Result<()> {
+    let mut bar = ChartBuilder::on(area)
         .margin_top(40)
         .margin_bottom(42)
         .margin_right(10)
@@ -253,7 +288,6 @@ pub fn gravity(path: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()> 
         Rectangle::new([(0.0, va * 1e3), (1.0, vb * 1e3)], ViridisRGB::get_color_normalized(va, gmin, gmax).filled())
     }))
     .map_err(err)?;
-    root.present().map_err(err)?;
     Ok(())
 }
 

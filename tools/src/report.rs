@@ -1,6 +1,9 @@
 //! `hopswarm report RUN_DIR`: a small HTML page beside a run's recording, with the final
 //! metrics, the main pictures and the scenario, that a person can open in a browser.
 
+use crate::cli::ReportArgs;
+use crate::common::out;
+use crate::fail::{Failure, OrInput as _};
 use anyhow::Context as _;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -28,36 +31,74 @@ pub fn sig3(x: f64) -> String {
     format!("{rounded:.decimals$}")
 }
 
+/// `hopswarm report`: writes the page and prints its path; a run that cannot be reported is
+/// bad input.
+pub fn command(a: ReportArgs) -> Result<(), Failure> {
+    let rec = a.recording.unwrap_or_else(|| a.run_dir.join("run.mcap"));
+    let page = write(&a.run_dir, &rec).or_input()?;
+    out(&format!("{}\n", page.display()))
+}
+
 /// Write `RUN_DIR/report.html`, `positions.png` and `coverage.png` from `RUN_DIR/run.mcap`
 /// (or `recording`), `lander.png` for a rigid-body run, `impact.png` for a run with an impact,
 /// and `summary.json` if present. Returns the page's path.
 pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::PathBuf> {
     let run = crate::plot::load(recording)?;
-    let info = &run.info;
+    let pictures = pictures(run_dir, recording, &run)?;
+    let summary: Option<serde_json::Value> =
+        std::fs::read_to_string(run_dir.join("summary.json")).ok().and_then(|t| serde_json::from_str(&t).ok());
+    let mut h = head(&run.scenario);
+    h.push_str("<h2>Result</h2>\n<table>\n");
+    {
+        let mut row = |k: &str, v: String| {
+            let _ = writeln!(h, "<tr><th>{}</th><td>{}</td></tr>", esc(k), esc(&v));
+        };
+        result_rows(&run, recording, &mut row);
+        if let Some(v) = &summary {
+            summary_rows(v, &mut row);
+        }
+    }
+    h.push_str("</table>\n");
+    h.push_str(&tail(&run.scenario, &pictures));
+    let page = run_dir.join("report.html");
+    std::fs::write(&page, h).with_context(|| format!("cannot write {}", page.display()))?;
+    Ok(page)
+}
+
+/// The pictures drawn beside the page.
+struct Pictures {
+    /// The steps of `positions.png`.
+    steps: Vec<u64>,
+    /// `lander.png` (a rigid-body run).
+    lander: bool,
+    /// `impact.png` (a run with an impact).
+    impact: bool,
+}
+
+fn pictures(run_dir: &Path, recording: &Path, run: &crate::plot::Run) -> anyhow::Result<Pictures> {
     let last = run.positions.len() as u64 - 1;
     let mut steps = vec![0, last / 4, last / 2, last];
     steps.dedup();
-    crate::plot::positions(&run, &steps, &run_dir.join("positions.png"), (1200, 800))?;
-    crate::plot::coverage(std::slice::from_ref(&run), &run_dir.join("coverage.png"), (900, 500))?;
+    crate::plot::positions(run, &steps, &run_dir.join("positions.png"), (1200, 800))?;
+    crate::plot::coverage(std::slice::from_ref(run), &run_dir.join("coverage.png"), (900, 500))?;
     // rigid body: lander 0's hop telemetry (Figs 7-10)
-    let rigid = run.scenario.dynamics.model == hopswarm_scenario::Model::RigidBody;
-    if rigid {
+    let lander = run.scenario.dynamics.model == hopswarm_scenario::Model::RigidBody;
+    if lander {
         let series = crate::plot_lander::load(recording, 0)?;
         crate::plot_lander::lander(&series, &run_dir.join("lander.png"), (1200, 800))?;
     }
     // an impact: the crater, the ejecta, their fate and the shaking
-    let impact = info.topics.contains_key("/impact/event");
+    let impact = run.info.topics.contains_key("/impact/event");
     if impact {
         let imp = crate::plot_impact::load(recording)?;
         crate::plot_impact::impact(&imp, &run_dir.join("impact.png"), (1400, 1000))?;
     }
-    let summary: Option<serde_json::Value> =
-        std::fs::read_to_string(run_dir.join("summary.json")).ok().and_then(|t| serde_json::from_str(&t).ok());
+    Ok(Pictures { steps, lander, impact })
+}
 
-    let s = &run.scenario;
-    let mut h = String::new();
-    let _ = write!(
-        h,
+/// The page up to its first section: title, style, the run's name and description.
+fn head(s: &hopswarm_scenario::Scenario) -> String {
+    format!(
         "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hopswarm run {name}</title>\n\
          <style>body{{font-family:sans-serif;max-width:1250px;margin:2em auto;padding:0 1em}}\
          table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 10px;text-align:left}}\
@@ -65,11 +106,12 @@ pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::Path
          <h1>Run <code>{name}</code></h1>\n<p>{desc}</p>\n",
         name = esc(&s.name),
         desc = esc(&s.description)
-    );
-    h.push_str("<h2>Result</h2>\n<table>\n");
-    let mut row = |k: &str, v: String| {
-        let _ = writeln!(h, "<tr><th>{}</th><td>{}</td></tr>", esc(k), esc(&v));
-    };
+    )
+}
+
+/// The result table's rows from the recording: its size and the final metrics.
+fn result_rows(run: &crate::plot::Run, recording: &Path, row: &mut impl FnMut(&str, String)) {
+    let (s, info) = (&run.scenario, &run.info);
     row("landers / steps / seed", format!("{} / {} / {}", s.landers, info.steps, s.seed));
     row("recording", format!("{} ({} messages on {} topics)", recording.display(), info.messages, info.topics.len()));
     if let Some(m) = run.metrics.last() {
@@ -87,42 +129,47 @@ pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::Path
         );
         row("hops", m.hops.to_string());
     }
-    if let Some(v) = &summary {
-        let num = |k: &str| v.get(k).and_then(serde_json::Value::as_f64);
-        if let Some(x) = num("ready_s") {
-            row("ready (launch to step 0)", format!("{} s", sig3(x)));
-        }
-        if let Some(x) = num("discovery_s") {
-            row("discovery (the world's start to every node matched)", format!("{} s", sig3(x)));
-        }
-        if let Some(x) = num("steps_per_s") {
-            row("steps per second (wall clock)", format!("{} steps/s", sig3(x)));
-        }
-        if let Some(lost) = v.get("lost").and_then(serde_json::Value::as_array) {
-            let ids: Vec<String> = lost.iter().map(|v| v.to_string()).collect();
-            row(
-                "landers lost",
-                if lost.is_empty() { "none".into() } else { format!("{} ({})", lost.len(), ids.join(", ")) },
-            );
-        }
-        if let Some(x) = v.get("rejected_total").and_then(serde_json::Value::as_u64) {
-            row("rejected messages", x.to_string());
-        }
+}
+
+/// The result table's rows from the run's `summary.json`: timings, landers lost, rejections.
+fn summary_rows(v: &serde_json::Value, row: &mut impl FnMut(&str, String)) {
+    let num = |k: &str| v.get(k).and_then(serde_json::Value::as_f64);
+    if let Some(x) = num("ready_s") {
+        row("ready (launch to step 0)", format!("{} s", sig3(x)));
     }
-    h.push_str("</table>\n");
-    let _ = write!(
-        h,
+    if let Some(x) = num("discovery_s") {
+        row("discovery (the world's start to every node matched)", format!("{} s", sig3(x)));
+    }
+    if let Some(x) = num("steps_per_s") {
+        row("steps per second (wall clock)", format!("{} steps/s", sig3(x)));
+    }
+    if let Some(lost) = v.get("lost").and_then(serde_json::Value::as_array) {
+        let ids: Vec<String> = lost.iter().map(|v| v.to_string()).collect();
+        row(
+            "landers lost",
+            if lost.is_empty() { "none".into() } else { format!("{} ({})", lost.len(), ids.join(", ")) },
+        );
+    }
+    if let Some(x) = v.get("rejected_total").and_then(serde_json::Value::as_u64) {
+        row("rejected messages", x.to_string());
+    }
+}
+
+/// The page after the result table: the pictures' sections and the scenario.
+fn tail(s: &hopswarm_scenario::Scenario, p: &Pictures) -> String {
+    format!(
         "<h2>Positions</h2>\n<p>Landers (black), links within R_c = {rc} m (blue), obstacles (red), at steps {steps:?}.</p>\n\
          <img src=\"positions.png\" alt=\"lander positions\">\n<h2>Coverage</h2>\n<img src=\"coverage.png\" alt=\"coverage against step\">\n\
          {lander}{impact}<h2>Scenario</h2>\n<pre>{toml}</pre>\n<p>Generated by <code>hopswarm report</code> from the recording.</p>\n</body></html>\n",
         rc = s.radio.comm_range_m,
-        lander = if rigid {
+        steps = p.steps,
+        lander = if p.lander {
             "<h2>Lander 0</h2>\n<p>Trajectory, Euler angles, body rates and wheel speeds (the paper's Figs 7-10).</p>\n\
              <img src=\"lander.png\" alt=\"lander 0 telemetry\">\n"
         } else {
             ""
         },
-        impact = if impact {
+        impact = if p.impact {
             "<h2>Impact</h2>\n<p>Map view (crater rim, safe and lofting radii, landers at the end, ejecta ground tracks), \
              the ejecta curtain, the ejecta's fate and the landers' IMU as the seismic wave passes.</p>\n\
              <img src=\"impact.png\" alt=\"the impact\">\n"
@@ -130,10 +177,7 @@ pub fn write(run_dir: &Path, recording: &Path) -> anyhow::Result<std::path::Path
             ""
         },
         toml = esc(&s.to_toml())
-    );
-    let page = run_dir.join("report.html");
-    std::fs::write(&page, h).with_context(|| format!("cannot write {}", page.display()))?;
-    Ok(page)
+    )
 }
 
 #[cfg(test)]

@@ -3,6 +3,8 @@
 //! (force, beacon, report). With `--with`, the planner takes its parameters from another
 //! scenario file (a what-if) and the differences are summarised instead.
 
+use crate::common::out;
+use crate::fail::{Failure, OrInput as _};
 use anyhow::Context as _;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
 use hopswarm_proto::lander_namespace;
@@ -17,6 +19,30 @@ pub struct LanderReport {
     pub first_difference: Option<(u64, String, String, String)>,
     pub steps_differing: u64,
     pub max_force_change_n: f64,
+}
+
+/// `hopswarm resim --lander K [--with OTHER.toml]`: without `--with`, an action that differs
+/// is [`Failure::Differs`]; a recording that cannot be re-run is bad input.
+pub fn command(file: &Path, k: u16, with: Option<&Path>) -> Result<(), Failure> {
+    let r = run(file, k, with).or_input()?;
+    let file = file.display();
+    match (with, &r.first_difference) {
+        (None, None) => out(&format!(
+            "{file}: lander {k}: {} recorded actions re-computed from its ticks: identical, bit for bit\n",
+            r.ticks
+        )),
+        (None, Some((step, field, rec, mine))) => Err(Failure::Differs(format!(
+            "{file}: lander {k} differs at step {step}, {field}: recorded {rec}, re-computed {mine}"
+        ))),
+        (Some(w), first) => out(&format!(
+            "{file}: lander {k} with the planner of {}: {} of {} actions differ; largest force change {:.6} N{}\n",
+            w.display(),
+            r.steps_differing,
+            r.ticks,
+            r.max_force_change_n,
+            first.as_ref().map(|(s, f, _, _)| format!("; first at step {s} ({f})")).unwrap_or_default()
+        )),
+    }
 }
 
 pub fn run(path: &Path, lander: u16, with: Option<&Path>) -> anyhow::Result<LanderReport> {

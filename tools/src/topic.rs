@@ -9,6 +9,8 @@
 //! ([`hopswarm_msgs::yaml`]). On a secure swarm it joins with an observer enclave
 //! (`--keystore DIR --observer NAME`, enrolled with `hopswarm keys enrol DIR --observer NAME`).
 
+use crate::cli::TopicCmd;
+use crate::fail::Failure;
 use futures::StreamExt as _;
 use hopswarm_msgs::yaml::{EchoOptions, Value};
 use hopswarm_msgs::{RosMessage, TypeVisitor};
@@ -143,7 +145,49 @@ async fn discover(
     }
 }
 
-/// Runs the verb; `Err` is a runtime failure (exit 1). Ctrl-C (or SIGTERM) ends it normally,
+/// `hopswarm topic`: bad flags are bad input, a failed run a runtime failure (exit 1).
+pub fn command(cmd: TopicCmd) -> Result<(), Failure> {
+    let (conn, verb) = verb(cmd)?;
+    run(&conn, verb).map_err(Failure::runtime)
+}
+
+/// The connection and the verb of `cmd`, checked.
+fn verb(cmd: TopicCmd) -> Result<(Connection, Verb), Failure> {
+    Ok(match cmd {
+        TopicCmd::List { show_types, count_topics, conn } => (conn.get()?, Verb::List { show_types, count_topics }),
+        TopicCmd::Info { topic, verbose, conn } => (conn.get()?, Verb::Info { topic, verbose }),
+        TopicCmd::Echo { topic, message_type, once, field, truncate_length, full_length, no_str, timeout, conn } => {
+            if let Some(t) = timeout {
+                if !(t.is_finite() && t > 0.0 && t <= 86_400.0) {
+                    return Err(Failure::input(format!("--timeout {t} is out of range (allowed: 0 < x <= 86400 s)")));
+                }
+            }
+            if field.as_deref().is_some_and(|f| f.split('.').all(str::is_empty)) {
+                return Err(Failure::input(format!("Invalid field value '{}'", field.unwrap_or_default())));
+            }
+            let message_type = message_type.map(|t| hopswarm_ros::names::full_type_name(&t));
+            if let Some(t) = &message_type {
+                if hopswarm_msgs::schema::lookup(t).is_none() {
+                    return Err(Failure::input(format!(
+                        "{t} is not a message type hopswarm knows (`hopswarm topic list -t` shows the types)"
+                    )));
+                }
+            }
+            let options = EchoOptions { truncate_length: (!full_length).then_some(truncate_length), no_str };
+            let args = EchoArgs { topic, msg_type: message_type, once, field, options, timeout_s: timeout };
+            (conn.get()?, Verb::Echo(args))
+        }
+        TopicCmd::Hz { topic, window, conn } => {
+            if window == 0 {
+                return Err(Failure::input("--window 0: at least one interval is needed"));
+            }
+            (conn.get()?, Verb::Hz { topic, window })
+        }
+    })
+}
+
+/// Runs the verb; `Err` is a runtime failure (exit 1), or carries the [`Failure`] of writing
+/// stdout ([`Failure::Quiet`] once it is closed). Ctrl-C (or SIGTERM) ends it normally,
 /// as it ends `ros2 topic echo` and `hz`.
 pub fn run(conn: &Connection, verb: Verb) -> anyhow::Result<()> {
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
@@ -185,7 +229,7 @@ fn settled() -> impl FnMut(&BTreeMap<String, TopicGraph>, Duration) -> bool {
 async fn list(ctx: &ros2_client::Context, limit: Duration, show_types: bool, count: bool) -> anyhow::Result<()> {
     let g = discover(ctx, limit, settled()).await;
     if count {
-        crate::out(&format!("{}\n", g.len()));
+        crate::common::out(&format!("{}\n", g.len()))?;
         return Ok(());
     }
     let mut text = String::new();
@@ -196,7 +240,7 @@ async fn list(ctx: &ros2_client::Context, limit: Duration, show_types: bool, cou
         }
         text.push('\n');
     }
-    crate::out(&text);
+    crate::common::out(&text)?;
     Ok(())
 }
 
@@ -233,7 +277,7 @@ async fn info(ctx: &ros2_client::Context, limit: Duration, topic: &str, verbose:
     };
     block("Publisher", &t.publishers, &mut text);
     block("Subscription", &t.subscriptions, &mut text);
-    crate::out(&text);
+    crate::common::out(&text)?;
     Ok(())
 }
 
@@ -347,10 +391,10 @@ async fn echo(ctx: &ros2_client::Context, limit: Duration, domain: u16, a: EchoA
                         anyhow::anyhow!("Invalid field '{}': the message has no such field", field.join("."))
                     })?
                 };
-                crate::out(&match selected {
+                crate::common::out(&match selected {
                     Value::Map(_) => format!("{}---\n", selected.truncated(&a.options).to_yaml()),
                     other => format!("{}\n---\n", other.truncated(&a.options).to_python_str()),
-                });
+                })?;
                 printed += 1;
                 if a.once {
                     return Ok(());
@@ -406,9 +450,9 @@ async fn hz(
                     }
                     _ = report.tick() => {
                         if let (true, Some((rate, min, max, std, n))) = (fresh, hz_stats(&intervals)) {
-                            crate::out(&format!(
+                            crate::common::out(&format!(
                                 "average rate: {rate:.3}\n\tmin: {min:.3}s max: {max:.3}s std dev: {std:.5}s window: {n}\n"
-                            ));
+                            ))?;
                             fresh = false;
                         }
                     }

@@ -5,5 +5,6 @@
 
 pub mod convert;
 pub mod names;
+pub mod outbox;
 pub mod summary;
 pub mod world;

@@ -20,6 +20,7 @@ use hopswarm_record::{Channel, Recorder};
 use hopswarm_ros::console::{Cadence, Progress};
 use hopswarm_ros::{convert, names, qos, End, QosDesc};
 use hopswarm_scenario::Scenario;
+use hopswarm_views::outbox::{self, Msg, Stamped, Telemetry};
 use hopswarm_views::summary::{self, Timing};
 use hopswarm_views::world as views;
 use hopswarm_world::{Reject, Standing, World};
@@ -139,12 +140,12 @@ pub async fn run(
         "all {n} landers and the mothership matched in {discovery_s:.1} s ({ready_s:.1} s after the world started); \
          stepping"
     ));
-    eps.publish_scene(&mut rec, &world, scene)?;
+    eps.write_all(&mut rec, outbox::scene(&world, scene))?;
 
     let mut stepping = Stepping {
         progress: Some(Progress::new("stepping", "steps", scenario.steps, Cadence::Tenths, true)),
         rejoined: Vec::new(),
-        impact_published: false,
+        telemetry: Telemetry::default(),
         last_metrics: None,
     };
     let loop_started = Instant::now();
@@ -262,26 +263,33 @@ impl Endpoints {
         Ok((eps, Answers { landers, mothership }, marker))
     }
 
-    /// The static scene, once when stepping starts.
-    fn publish_scene(&self, rec: &mut Rec, world: &World, marker: Option<Marker>) -> anyhow::Result<()> {
-        if let (Some((tf_static, mesh)), Some(marker)) = (&self.scene, marker) {
-            let t0 = world.time_ns();
-            if let Some(m) = views::tf_static(world, t0) {
-                tf_static.send(rec, t0, m)?;
-            }
-            mesh.send(rec, t0, marker)?;
+    /// Publish and record one message of the run (answers are recorded only).
+    fn write(&self, rec: &mut Rec, (t, msg): Stamped) -> anyhow::Result<()> {
+        let missing = |what: &str| anyhow::anyhow!("no {what} endpoints in this run");
+        let lander = |id: LanderId| usize::from(id);
+        match msg {
+            Msg::Clock(m) => self.clock.send(rec, t, m),
+            Msg::Tick(id, m) => self.ticks[lander(id)].send(rec, t, m),
+            Msg::MothershipTick(m) => self.ms_tick.send(rec, t, m),
+            Msg::Action(id, m) => rec.write(self.action_channels[lander(id)], t, &m),
+            Msg::MothershipAction(m) => rec.write(self.ms_channel, t, &m),
+            Msg::Tf(m) => self.tf.send(rec, t, m),
+            Msg::Odom(id, m) => self.odoms[lander(id)].send(rec, t, m),
+            Msg::Imu(id, m) => self.imus[lander(id)].send(rec, t, m),
+            Msg::Status(id, m) => self.statuses[lander(id)].send(rec, t, m),
+            Msg::Metrics(m) => self.metrics.send(rec, t, m),
+            Msg::Markers(m) => self.markers.send(rec, t, m),
+            Msg::Diagnostics(m) => self.diagnostics.send(rec, t, m),
+            Msg::TfStatic(m) => self.scene.as_ref().ok_or_else(|| missing("scene"))?.0.send(rec, t, m),
+            Msg::Mesh(m) => self.scene.as_ref().ok_or_else(|| missing("scene"))?.1.send(rec, t, m),
+            Msg::ImpactEvent(m) => self.impact.as_ref().ok_or_else(|| missing("impact"))?.0.send(rec, t, m),
+            Msg::ImpactStatus(m) => self.impact.as_ref().ok_or_else(|| missing("impact"))?.1.send(rec, t, m),
+            Msg::Ejecta(m) => self.impact.as_ref().ok_or_else(|| missing("impact"))?.2.send(rec, t, m),
         }
-        Ok(())
     }
 
-    /// The step's `/clock` and ticks, to every expected lander and the mothership.
-    fn send_ticks(&self, rec: &mut Rec, world: &World, expected: &[LanderId]) -> anyhow::Result<()> {
-        let now_ns = world.time_ns();
-        self.clock.send(rec, now_ns, Clock { clock: hopswarm_msgs::builtin_interfaces::Time::from_nanos(now_ns) })?;
-        for &id in expected {
-            self.ticks[usize::from(id)].send(rec, now_ns, convert::tick_to_wire(&world.lander_tick(id)))?;
-        }
-        self.ms_tick.send(rec, now_ns, convert::ms_tick_to_wire(&world.mothership_tick()))
+    fn write_all(&self, rec: &mut Rec, msgs: Vec<Stamped>) -> anyhow::Result<()> {
+        msgs.into_iter().try_for_each(|m| self.write(rec, m))
     }
 
     /// Tell lander `id` the run is over for it (not recorded).
@@ -299,78 +307,6 @@ impl Endpoints {
         let mut mt = world.mothership_tick();
         mt.shutdown = true;
         let _ = self.ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&mt)).await;
-    }
-
-    /// The step's telemetry after integration: `/tf`, odometry (and IMU and status in the
-    /// rigid-body model) every `odom_every` steps, metrics, markers, diagnostics.
-    fn telemetry(
-        &self,
-        rec: &mut Rec,
-        world: &World,
-        scenario: &Scenario,
-        k: u64,
-        metrics: &hopswarm_world::SwarmMetrics,
-    ) -> anyhow::Result<()> {
-        let t = &scenario.telemetry;
-        let after_ns = world.time_ns();
-        self.tf.send(rec, after_ns, views::tf(world, after_ns))?;
-        if k.is_multiple_of(t.odom_every) {
-            for (i, b) in world.bodies().iter().enumerate() {
-                let id = i as LanderId;
-                match world.rigid() {
-                    Some(r) => {
-                        let s = r.body_state(i);
-                        self.odoms[i].send(rec, after_ns, views::odom_3d(id, &s, after_ns))?;
-                        self.imus[i].send(rec, after_ns, views::imu(id, &s, after_ns))?;
-                        if let Some(st) = views::status(world, i, after_ns) {
-                            self.statuses[i].send(rec, after_ns, st)?;
-                        }
-                    }
-                    None => self.odoms[i].send(rec, after_ns, views::odom(id, b, after_ns))?,
-                }
-            }
-        }
-        self.metrics.send(rec, after_ns, convert::metrics_to_wire(metrics, after_ns))?;
-        if k.is_multiple_of(t.markers_every) || world.is_done() {
-            self.markers.send(rec, after_ns, views::markers(world, after_ns))?;
-        }
-        Ok(())
-    }
-
-    /// The impact's topics after its step: the event once, then the status and the ejecta
-    /// every `ejecta_every` steps and at the end. Returns whether the event is out.
-    fn impact(&self, rec: &mut Rec, world: &World, k: u64, published: bool) -> anyhow::Result<bool> {
-        let (Some((event, status, ejecta)), Some(imp)) = (&self.impact, world.impact()) else { return Ok(published) };
-        if !imp.happened() {
-            return Ok(published);
-        }
-        let after_ns = world.time_ns();
-        if !published {
-            if let Some(m) = views::impact_event(world, after_ns) {
-                event.send(rec, after_ns, m)?;
-                let (hit, _, _) = imp.fate_lists();
-                say!(
-                    "impact at step {}: crater {:.2} m across ({} regime), {} tracers, lofting radius {:.1} m, safe \
-                     radius {:.1} m, {} lander(s) in the crater",
-                    imp.step,
-                    2.0 * imp.crater.radius_m,
-                    imp.crater.regime.name(),
-                    imp.spec.tracers,
-                    imp.lofting_radius_m,
-                    imp.safe_radius_m,
-                    hit.len()
-                );
-            }
-        }
-        if (k - imp.step).is_multiple_of(imp.spec.ejecta_every) || world.is_done() {
-            if let Some(m) = views::impact_status(world, after_ns) {
-                status.send(rec, after_ns, m)?;
-            }
-            if let Some(m) = views::ejecta_marker(world, after_ns) {
-                ejecta.send(rec, after_ns, m)?;
-            }
-        }
-        Ok(true)
     }
 }
 
@@ -465,7 +401,7 @@ struct Stepping {
     /// The stepping bar (taken when it is finished).
     progress: Option<Progress>,
     rejoined: Vec<serde_json::Value>,
-    impact_published: bool,
+    telemetry: Telemetry,
     last_metrics: Option<hopswarm_world::SwarmMetrics>,
 }
 
@@ -486,7 +422,7 @@ impl Stepping {
         let k = world.step();
         let now_ns = world.time_ns();
         let expected = world.expected_landers();
-        eps.send_ticks(rec, world, &expected)?;
+        eps.write_all(rec, outbox::ticks(world, &expected))?;
         barrier.begin_step(k, &expected);
         let timeout = Duration::from_millis(scenario.lockstep.timeout_ms);
         let Some(ms_answer) = (tokio::select! {
@@ -496,24 +432,18 @@ impl Stepping {
             return Ok(false);
         };
         // Record the accepted answers in lander-id order (arrival order never reaches the file).
-        for (i, a) in barrier.answers().iter().enumerate() {
-            if let Some((_, wire)) = a {
-                rec.write(eps.action_channels[i], now_ns, wire)?;
-            }
-        }
-        if let Some((_, wire)) = &ms_answer {
-            rec.write(eps.ms_channel, now_ns, wire)?;
-        }
+        let taken =
+            barrier.answers().iter().enumerate().filter_map(|(i, a)| a.as_ref().map(|(_, w)| (i as LanderId, w)));
+        eps.write_all(rec, outbox::answers(now_ns, taken, ms_answer.as_ref().map(|(_, w)| w)))?;
         let answers: Vec<Option<hopswarm_proto::LanderAction>> =
             barrier.answers().iter().map(|a| a.as_ref().map(|(a, _)| *a)).collect();
         let outcome = world.advance(&answers, ms_answer.as_ref().map(|(a, _)| a));
         self.after_step(world, eps, barrier, &outcome, k, scenario).await;
-        eps.telemetry(rec, world, scenario, k, &outcome.metrics)?;
-        self.impact_published = eps.impact(rec, world, k, self.impact_published)?;
-        if k.is_multiple_of(scenario.telemetry.diagnostics_every) || world.is_done() {
-            let after_ns = world.time_ns();
-            eps.diagnostics.send(rec, after_ns, views::diagnostics(world, barrier.counters(), after_ns))?;
+        let telemetry = self.telemetry.after_step(world, k, &outcome.metrics, barrier.counters());
+        if telemetry.iter().any(|(_, m)| matches!(m, Msg::ImpactEvent(_))) {
+            say!("{}", outbox::impact_line(world).unwrap_or_default());
         }
+        eps.write_all(rec, telemetry)?;
         if k % FLUSH_EVERY == FLUSH_EVERY - 1 {
             rec.flush()?;
         }

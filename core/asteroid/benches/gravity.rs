@@ -13,6 +13,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use hopswarm_asteroid::{parse_obj, FastField, FastFieldParams, Mesh, Polyhedron, GRAVITATIONAL_CONSTANT};
+use hopswarm_rng::SplitMix64;
 
 const POINTS: usize = 10_000;
 const RUNS: usize = 5;
@@ -179,21 +180,4 @@ fn unit_normal(t: [[f64; 3]; 3]) -> [f64; 3] {
     let c = cross_ab(t);
     let n = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
     c.map(|x| x / n)
-}
-
-/// SplitMix64 (Steele, Lea & Flood 2014): a tiny fixed generator, enough for benchmark points.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
 }

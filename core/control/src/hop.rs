@@ -141,22 +141,7 @@ pub fn plan_thruster_hop(
     req: &ThrusterHopRequest,
     terrain_from_body: &UnitQuaternion<f64>,
 ) -> Result<ThrusterHopPlan, ControlError> {
-    finite_vec("gravity_m_s2", &site.gravity_m_s2)?;
-    finite_vec("position_m", &site.position_m)?;
-    finite_vec("displacement_m", &req.displacement_m)?;
-    positive("escape_speed_m_s", site.escape_speed_m_s)?;
-    positive("thrust_n", thruster.thrust_n)?;
-    positive("isp_s", thruster.isp_s)?;
-    let m0 = positive("mass_kg", req.mass_kg)?;
-    non_negative("propellant_left_kg", req.propellant_left_kg)?;
-    if req.propellant_left_kg >= m0 {
-        return Err(ControlError::BadInput {
-            name: "propellant_left_kg",
-            value: req.propellant_left_kg,
-            reason: "must be less than the mass",
-        });
-    }
-    positive("escape_fraction", req.escape_fraction)?;
+    let m0 = check_thruster_hop(site, thruster, req)?;
     let up = site.up;
     let g = site.gravity_m_s2;
     if g.dot(&up) >= 0.0 {
@@ -169,15 +154,7 @@ pub fn plan_thruster_hop(
     let burn = Burn { c: thruster.exhaust_speed_m_s(), mdot: thruster.mass_flow_kg_s(), m0 };
     let dv_propellant = burn.delta_v(burn.time_for_propellant(req.propellant_left_kg));
     let dv_escape = req.escape_fraction * site.escape_speed_m_s;
-    let cap = |dv: f64| -> (f64, Option<HopLimit>) {
-        if dv > dv_escape && dv_escape <= dv_propellant {
-            (dv_escape, Some(HopLimit::EscapeSpeed))
-        } else if dv > dv_propellant {
-            (dv_propellant, Some(HopLimit::Propellant))
-        } else {
-            (dv, None)
-        }
-    };
+    let cap = |dv: f64| cap_delta_v(dv, dv_escape, dv_propellant);
     let fixed_dv = match req.launch {
         LaunchAngle::ElevationRad(e) => {
             if !(e.is_finite() && e > 0.0 && e < std::f64::consts::FRAC_PI_2) {
@@ -192,26 +169,7 @@ pub fn plan_thruster_hop(
         }
     };
 
-    // Fixed point on the burn's equivalent start point `o`.
-    let mut o = Vector3::zeros();
-    let mut u = Vector3::zeros();
-    let mut dv = 0.0;
-    let mut limited_by = None;
-    for _ in 0..100 {
-        let v0 = impulsive_launch(&(p - o), &g, &up, &req.launch, fixed_dv.map(|(v, _)| v))?;
-        u = v0.normalize();
-        (dv, limited_by) = match fixed_dv {
-            Some(fixed) => fixed,
-            None => cap(v0.norm()),
-        };
-        let t = burn.time_for_delta_v(dv);
-        let o_new = u * (burn.distance(t) - dv * t);
-        let moved = (o_new - o).norm();
-        o = o_new;
-        if moved < 1e-13 {
-            break;
-        }
-    }
+    let BurnStart { o, u, dv, limited_by } = burn_start(&p, &g, &up, &req.launch, &burn, fixed_dv, cap)?;
     let burn_s = burn.time_for_delta_v(dv);
     let v = u * dv;
     let g_n = -g.dot(&up);
@@ -233,6 +191,84 @@ pub fn plan_thruster_hop(
         limited_by,
         terrain_from_body: point_body_z(terrain_from_body, &thrust_dir),
     })
+}
+
+/// The inputs of a thruster hop checked; the lander's mass.
+fn check_thruster_hop(
+    site: &HopSite,
+    thruster: &ThrusterParams,
+    req: &ThrusterHopRequest,
+) -> Result<f64, ControlError> {
+    finite_vec("gravity_m_s2", &site.gravity_m_s2)?;
+    finite_vec("position_m", &site.position_m)?;
+    finite_vec("displacement_m", &req.displacement_m)?;
+    positive("escape_speed_m_s", site.escape_speed_m_s)?;
+    positive("thrust_n", thruster.thrust_n)?;
+    positive("isp_s", thruster.isp_s)?;
+    let m0 = positive("mass_kg", req.mass_kg)?;
+    non_negative("propellant_left_kg", req.propellant_left_kg)?;
+    if req.propellant_left_kg >= m0 {
+        return Err(ControlError::BadInput {
+            name: "propellant_left_kg",
+            value: req.propellant_left_kg,
+            reason: "must be less than the mass",
+        });
+    }
+    positive("escape_fraction", req.escape_fraction)?;
+    Ok(m0)
+}
+
+/// A delta-v capped by the escape speed's fraction and by the propellant left, with the limit
+/// that capped it.
+fn cap_delta_v(dv: f64, dv_escape: f64, dv_propellant: f64) -> (f64, Option<HopLimit>) {
+    if dv > dv_escape && dv_escape <= dv_propellant {
+        (dv_escape, Some(HopLimit::EscapeSpeed))
+    } else if dv > dv_propellant {
+        (dv_propellant, Some(HopLimit::Propellant))
+    } else {
+        (dv, None)
+    }
+}
+
+/// The fixed point on the burn's equivalent start point `o` (a finite burn flies as an
+/// impulsive launch from `o`).
+fn burn_start(
+    p: &Vector3<f64>,
+    g: &Vector3<f64>,
+    up: &Unit<Vector3<f64>>,
+    launch: &LaunchAngle,
+    burn: &Burn,
+    fixed_dv: Option<(f64, Option<HopLimit>)>,
+    cap: impl Fn(f64) -> (f64, Option<HopLimit>),
+) -> Result<BurnStart, ControlError> {
+    let mut o = Vector3::zeros();
+    let mut u = Vector3::zeros();
+    let mut dv = 0.0;
+    let mut limited_by = None;
+    for _ in 0..100 {
+        let v0 = impulsive_launch(&(p - o), g, up, launch, fixed_dv.map(|(v, _)| v))?;
+        u = v0.normalize();
+        (dv, limited_by) = match fixed_dv {
+            Some(fixed) => fixed,
+            None => cap(v0.norm()),
+        };
+        let t = burn.time_for_delta_v(dv);
+        let o_new = u * (burn.distance(t) - dv * t);
+        let moved = (o_new - o).norm();
+        o = o_new;
+        if moved < 1e-13 {
+            break;
+        }
+    }
+    Ok(BurnStart { o, u, dv, limited_by })
+}
+
+/// A burn's equivalent start point `o`, thrust direction `u`, delta-v and what limited it.
+struct BurnStart {
+    o: Vector3<f64>,
+    u: Vector3<f64>,
+    dv: f64,
+    limited_by: Option<HopLimit>,
 }
 
 /// The attitude nearest `current` whose body `+z` points along `dir` (terrain frame).

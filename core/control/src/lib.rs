@@ -78,5 +78,5 @@ pub use attitude::{attitude_error, AttitudeController, AttitudeMode, PdGains, Wh
 pub use error::ControlError;
 pub use hop::{plan_thruster_hop, point_body_z, HopLimit, HopSite, LaunchAngle, ThrusterHopPlan, ThrusterHopRequest};
 pub use manoeuvre::{Actuation, Busy, Event, Phase, Plan, Sequencer, SequencerParams, TickInput, TickOutput};
-pub use params::{BodyParams, ThrusterParams, WheelParams, RAD_S_PER_RPM, STANDARD_GRAVITY_M_S2};
+pub use params::{BodyParams, ThrusterParams, WheelParams, STANDARD_GRAVITY_M_S2};
 pub use wheel_hop::{plan_tumble, plan_wheel_hop, TumblePlan, WheelHopPlan, WheelHopRequest, WheelSpin};

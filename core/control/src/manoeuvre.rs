@@ -332,21 +332,7 @@ impl Sequencer {
         let p = self.params;
         match self.phase {
             Phase::Idle => None,
-            Phase::Orient { ticks } => {
-                let Some(Plan::Thruster(plan)) = self.plan else {
-                    return self.finish(Event::TimedOut { phase: self.phase });
-                };
-                let err = attitude_error(&input.terrain_from_body, &plan.terrain_from_body).norm();
-                if err < p.orient_tolerance_rad && input.body_rate_rad_s.norm() < p.orient_rate_tolerance_rad_s {
-                    self.phase = Phase::Burn { ticks_left: self.burn_ticks(plan.burn_s) - 1 };
-                    Some(Event::BurnStarted)
-                } else if ticks >= p.ticks(p.orient_timeout_s) {
-                    self.finish(Event::TimedOut { phase: self.phase })
-                } else {
-                    self.phase = Phase::Orient { ticks: ticks + 1 };
-                    None
-                }
-            }
+            Phase::Orient { ticks } => self.orient(input, ticks),
             Phase::Burn { ticks_left: 0 } => {
                 self.phase = Phase::Coast { ticks: 0 };
                 Some(Event::BurnEnded)
@@ -355,51 +341,9 @@ impl Sequencer {
                 self.phase = Phase::Burn { ticks_left: ticks_left - 1 };
                 None
             }
-            Phase::SpinUp { ticks } => {
-                let spin = *self.spin()?;
-                let speed = input.wheel_speed_rad_s[spin.wheel];
-                if speed * spin.wheel_speed_rad_s.signum() >= spin.wheel_speed_rad_s.abs() * (1.0 - 1e-9) {
-                    self.phase = Phase::Brake { ticks: 0 };
-                    Some(Event::SpunUp)
-                } else if ticks >= p.ticks(2.0 * spin.spin_up_s + p.spin_up_slack_s) {
-                    self.finish(Event::TimedOut { phase: self.phase })
-                } else {
-                    self.phase = Phase::SpinUp { ticks: ticks + 1 };
-                    None
-                }
-            }
-            Phase::Tip { ticks } => {
-                let Some(Plan::Tumble(plan)) = self.plan else {
-                    return self.finish(Event::TimedOut { phase: self.phase });
-                };
-                let start = *self.tip_start.get_or_insert(input.terrain_from_body);
-                let turned = (start.inverse() * input.terrain_from_body).angle();
-                let kinetic = 0.5 * plan.pivot_inertia_kg_m2 * input.body_rate_rad_s.norm_squared();
-                let to_climb = plan.weight_moment_n_m * (1.0 - (plan.tip_angle_rad - turned).max(0.0).cos());
-                if turned >= plan.tip_angle_rad || kinetic >= p.tip_energy_margin * to_climb {
-                    self.phase = Phase::Coast { ticks: 0 };
-                    Some(Event::Tipped)
-                } else if ticks >= p.ticks(3.0 * plan.tip_time_s + 10.0) {
-                    self.finish(Event::TimedOut { phase: self.phase })
-                } else {
-                    self.phase = Phase::Tip { ticks: ticks + 1 };
-                    None
-                }
-            }
-            Phase::Brake { ticks } => {
-                let spin = *self.spin()?;
-                let ideal_s =
-                    self.controller.wheel.inertia_kg_m2 * spin.wheel_speed_rad_s.abs() / spin.brake_torque_n_m;
-                if input.wheel_speed_rad_s[spin.wheel].abs() < p.brake_done_rad_s {
-                    self.phase = Phase::Coast { ticks: 0 };
-                    Some(Event::Braked)
-                } else if ticks >= p.ticks(2.0 * ideal_s + 1.0) {
-                    self.finish(Event::TimedOut { phase: self.phase })
-                } else {
-                    self.phase = Phase::Brake { ticks: ticks + 1 };
-                    None
-                }
-            }
+            Phase::SpinUp { ticks } => self.spin_up(input, ticks),
+            Phase::Tip { ticks } => self.tip(input, ticks),
+            Phase::Brake { ticks } => self.brake(input, ticks),
             Phase::Coast { ticks } => {
                 if ticks >= p.ticks(p.min_coast_s) && input.contacts > 0 {
                     self.phase = Phase::Settling { quiet_ticks: 0, airborne_ticks: 0 };
@@ -418,23 +362,98 @@ impl Sequencer {
                 };
                 None
             }
-            Phase::Settling { quiet_ticks, .. } => {
-                let quiet = input.contacts >= p.settle_min_contacts
-                    && input.body_rate_rad_s.norm() < p.settle_rate_rad_s
-                    && input.velocity_m_s.is_none_or(|v| v.norm() < p.settle_speed_m_s);
-                let quiet_ticks = if quiet { quiet_ticks + 1 } else { 0 };
-                if quiet_ticks < p.settle_ticks {
-                    self.phase = Phase::Settling { quiet_ticks, airborne_ticks: 0 };
-                    None
-                } else if self.tumbles_left > 1 {
-                    self.tumbles_left -= 1;
-                    self.tip_start = None;
-                    self.phase = Phase::Tip { ticks: 0 };
-                    Some(Event::TumbleDone { left: self.tumbles_left })
-                } else {
-                    self.finish(Event::Settled)
-                }
-            }
+            Phase::Settling { quiet_ticks, .. } => self.settle(input, quiet_ticks),
+        }
+    }
+
+    /// Orienting for a burn: burn once on target and still, give up after the timeout.
+    fn orient(&mut self, input: &TickInput, ticks: u64) -> Option<Event> {
+        let p = self.params;
+        let Some(Plan::Thruster(plan)) = self.plan else {
+            return self.finish(Event::TimedOut { phase: self.phase });
+        };
+        let err = attitude_error(&input.terrain_from_body, &plan.terrain_from_body).norm();
+        if err < p.orient_tolerance_rad && input.body_rate_rad_s.norm() < p.orient_rate_tolerance_rad_s {
+            self.phase = Phase::Burn { ticks_left: self.burn_ticks(plan.burn_s) - 1 };
+            Some(Event::BurnStarted)
+        } else if ticks >= p.ticks(p.orient_timeout_s) {
+            self.finish(Event::TimedOut { phase: self.phase })
+        } else {
+            self.phase = Phase::Orient { ticks: ticks + 1 };
+            None
+        }
+    }
+
+    /// Spinning a wheel up for a hop: brake once at speed, give up after twice the spin-up time.
+    fn spin_up(&mut self, input: &TickInput, ticks: u64) -> Option<Event> {
+        let p = self.params;
+        let spin = *self.spin()?;
+        let speed = input.wheel_speed_rad_s[spin.wheel];
+        if speed * spin.wheel_speed_rad_s.signum() >= spin.wheel_speed_rad_s.abs() * (1.0 - 1e-9) {
+            self.phase = Phase::Brake { ticks: 0 };
+            Some(Event::SpunUp)
+        } else if ticks >= p.ticks(2.0 * spin.spin_up_s + p.spin_up_slack_s) {
+            self.finish(Event::TimedOut { phase: self.phase })
+        } else {
+            self.phase = Phase::SpinUp { ticks: ticks + 1 };
+            None
+        }
+    }
+
+    /// Tipping over an edge: coast once turned far enough or with the energy to climb it.
+    fn tip(&mut self, input: &TickInput, ticks: u64) -> Option<Event> {
+        let p = self.params;
+        let Some(Plan::Tumble(plan)) = self.plan else {
+            return self.finish(Event::TimedOut { phase: self.phase });
+        };
+        let start = *self.tip_start.get_or_insert(input.terrain_from_body);
+        let turned = (start.inverse() * input.terrain_from_body).angle();
+        let kinetic = 0.5 * plan.pivot_inertia_kg_m2 * input.body_rate_rad_s.norm_squared();
+        let to_climb = plan.weight_moment_n_m * (1.0 - (plan.tip_angle_rad - turned).max(0.0).cos());
+        if turned >= plan.tip_angle_rad || kinetic >= p.tip_energy_margin * to_climb {
+            self.phase = Phase::Coast { ticks: 0 };
+            Some(Event::Tipped)
+        } else if ticks >= p.ticks(3.0 * plan.tip_time_s + 10.0) {
+            self.finish(Event::TimedOut { phase: self.phase })
+        } else {
+            self.phase = Phase::Tip { ticks: ticks + 1 };
+            None
+        }
+    }
+
+    /// Braking the spun-up wheel: coast once it is stopped.
+    fn brake(&mut self, input: &TickInput, ticks: u64) -> Option<Event> {
+        let p = self.params;
+        let spin = *self.spin()?;
+        let ideal_s = self.controller.wheel.inertia_kg_m2 * spin.wheel_speed_rad_s.abs() / spin.brake_torque_n_m;
+        if input.wheel_speed_rad_s[spin.wheel].abs() < p.brake_done_rad_s {
+            self.phase = Phase::Coast { ticks: 0 };
+            Some(Event::Braked)
+        } else if ticks >= p.ticks(2.0 * ideal_s + 1.0) {
+            self.finish(Event::TimedOut { phase: self.phase })
+        } else {
+            self.phase = Phase::Brake { ticks: ticks + 1 };
+            None
+        }
+    }
+
+    /// Settling on the ground: settled (or the next tumble) after `settle_ticks` quiet ticks.
+    fn settle(&mut self, input: &TickInput, quiet_ticks: u32) -> Option<Event> {
+        let p = self.params;
+        let quiet = input.contacts >= p.settle_min_contacts
+            && input.body_rate_rad_s.norm() < p.settle_rate_rad_s
+            && input.velocity_m_s.is_none_or(|v| v.norm() < p.settle_speed_m_s);
+        let quiet_ticks = if quiet { quiet_ticks + 1 } else { 0 };
+        if quiet_ticks < p.settle_ticks {
+            self.phase = Phase::Settling { quiet_ticks, airborne_ticks: 0 };
+            None
+        } else if self.tumbles_left > 1 {
+            self.tumbles_left -= 1;
+            self.tip_start = None;
+            self.phase = Phase::Tip { ticks: 0 };
+            Some(Event::TumbleDone { left: self.tumbles_left })
+        } else {
+            self.finish(Event::Settled)
         }
     }
 

@@ -2,11 +2,8 @@
 //! Secs. 4, 5.1, 5.2). They are the lander's own model of itself, kept separate from the dynamics
 //! crate's parameters so the onboard code depends on no simulator.
 
-/// Standard gravity used to turn Isp into exhaust speed, m/s^2.
-pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
-
-/// rad/s per rpm.
-pub const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
+use hopswarm_units::rad_s_of_rpm;
+pub use hopswarm_units::STANDARD_GRAVITY_M_S2;
 
 /// The lander body as the pivot model of eqs (2)-(7) sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,7 +65,7 @@ impl Default for WheelParams {
         WheelParams {
             inertia_kg_m2: 0.5 * 0.1 * 0.043 * 0.043,
             max_torque_n_m: 0.01,
-            max_speed_rad_s: 6000.0 * RAD_S_PER_RPM,
+            max_speed_rad_s: rad_s_of_rpm(6000.0),
             brake_torque_n_m: 0.03,
         }
     }

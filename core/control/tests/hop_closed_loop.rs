@@ -19,9 +19,9 @@ const SUBSTEPS: u32 = 50;
 fn control_wheel(params: &LanderParams) -> WheelParams {
     WheelParams {
         inertia_kg_m2: params.wheel_inertia_kg_m2(),
-        max_torque_n_m: params.wheel.max_torque_nm,
+        max_torque_n_m: params.wheel.max_torque_n_m,
         max_speed_rad_s: params.wheel.max_speed_rad_s,
-        brake_torque_n_m: params.wheel.brake_torque_nm,
+        brake_torque_n_m: params.wheel.brake_torque_n_m,
     }
 }
 
@@ -201,7 +201,7 @@ fn a_planned_wheel_hop_goes_the_planned_way_and_distance() {
         "wheel hop: touched down {:.3?}: {along:.3} m along, {across:.3} m across (planned {:.3} m, wheel {:.1} rpm)",
         down.as_slice(),
         plan.predicted_distance_m,
-        plan.spin.wheel_speed_rad_s / hopswarm_control::RAD_S_PER_RPM
+        hopswarm_units::rpm_of_rad_s(plan.spin.wheel_speed_rad_s)
     );
     assert!((along / plan.predicted_distance_m - 1.0).abs() < 0.05, "{along} m");
     assert!(across < 0.05 * along, "{across} m off the line");

@@ -24,9 +24,9 @@ struct Slew {
 fn controller(params: &LanderParams, dt_s: f64) -> AttitudeController {
     let wheel = WheelParams {
         inertia_kg_m2: params.wheel_inertia_kg_m2(),
-        max_torque_n_m: params.wheel.max_torque_nm,
+        max_torque_n_m: params.wheel.max_torque_n_m,
         max_speed_rad_s: params.wheel.max_speed_rad_s,
-        brake_torque_n_m: params.wheel.brake_torque_nm,
+        brake_torque_n_m: params.wheel.brake_torque_n_m,
     };
     AttitudeController::new(PdGains::default(), wheel, dt_s)
 }
@@ -84,7 +84,7 @@ fn ninety_degree_slews_settle_within_the_stated_time_inside_the_wheel_limits() {
                 s.max_wheel_speed_rad_s,
             );
             eprintln!("{what}");
-            assert!(s.max_torque_n_m <= params.wheel.max_torque_nm, "{what}");
+            assert!(s.max_torque_n_m <= params.wheel.max_torque_n_m, "{what}");
             assert!(s.max_wheel_speed_rad_s <= params.wheel.max_speed_rad_s, "{what}");
             assert!(s.settling_s <= SLEW_90_DEG_SETTLING_S, "{what}");
             assert!(s.final_error_deg < 1e-3, "{what}: final error {} deg", s.final_error_deg);
@@ -103,5 +103,5 @@ fn the_speed_guard_holds_a_wheel_at_its_limit_in_the_loop() {
     params.wheel.max_speed_rad_s = 5.0;
     let s = slew(&params, Vector3::z(), 90f64.to_radians(), 0.1, 30.0);
     assert!(s.max_wheel_speed_rad_s <= 5.0 + 1e-9, "{}", s.max_wheel_speed_rad_s);
-    assert!(s.max_torque_n_m <= params.wheel.max_torque_nm);
+    assert!(s.max_torque_n_m <= params.wheel.max_torque_n_m);
 }

@@ -9,7 +9,8 @@ use hopswarm_control::wheel_hop::{
     hop_distance_m, hop_wheel_speed_rad_s, longest_hop_m, min_brake_torque_n_m, tumble_min_torque_n_m,
     tumble_wheel_speed_rad_s,
 };
-use hopswarm_control::{plan_tumble, plan_wheel_hop, BodyParams, WheelHopRequest, WheelParams, RAD_S_PER_RPM};
+use hopswarm_control::{plan_tumble, plan_wheel_hop, BodyParams, WheelHopRequest, WheelParams};
+use hopswarm_units::{rad_s_of_rpm, rpm_of_rad_s};
 use nalgebra::{UnitQuaternion, Vector3};
 
 fn paper() -> (BodyParams, WheelParams) {
@@ -31,7 +32,7 @@ fn printed(value: f64, text: &str) {
 }
 
 fn rpm(rad_s: f64) -> f64 {
-    rad_s / RAD_S_PER_RPM
+    rpm_of_rad_s(rad_s)
 }
 
 #[test]
@@ -143,7 +144,7 @@ fn the_planner_hops_the_request_with_the_scenario_brake_and_caps_with_a_weak_one
     printed(p.predicted_distance_m, "4.77");
     // the wheel speed limit caps too
     wheel.brake_torque_n_m = 0.03;
-    wheel.max_speed_rad_s = 1000.0 * RAD_S_PER_RPM;
+    wheel.max_speed_rad_s = rad_s_of_rpm(1000.0);
     let p = plan_wheel_hop(&body, &wheel, &level(10.0, 1e-3)).unwrap();
     assert!(p.limited && p.spin.wheel_speed_rad_s.abs() <= wheel.max_speed_rad_s);
     assert!(p.predicted_distance_m < 10.0);
@@ -154,7 +155,7 @@ fn the_tumble_plan_uses_eq3_and_eq4() {
     let (body, wheel) = paper();
     let t = plan_tumble(&body, &wheel, &level(0.5, 1e-4), 2.0).unwrap();
     printed(t.min_torque_n_m, "7.07e-6");
-    printed(t.brake_mode_wheel_speed_rad_s / RAD_S_PER_RPM, "27.1");
+    printed(rpm(t.brake_mode_wheel_speed_rad_s), "27.1");
     // tipping by torque: twice eq (3), on wheel 1 (up x +x = +y), the body feeling +y
     assert_eq!(t.wheel, 1);
     assert!((t.tip_torque_n_m + 2.0 * t.min_torque_n_m).abs() < 1e-18);

@@ -65,14 +65,14 @@ pub(crate) fn point_contact_probed(
     let n = probe.normal.into_inner();
     let depth = -probe.distance_m;
     let vn = v_m_s.dot(&n);
-    let fn_mag = (params.normal_stiffness_n_m * depth - params.normal_damping_n_s_m * vn).max(0.0);
+    let fn_mag = (params.normal_stiffness_n_per_m * depth - params.normal_damping_n_s_per_m * vn).max(0.0);
     // The point's projection onto the surface.
     let surf = probe.point;
     let anchor = *memory.anchor_m.get_or_insert(surf);
     let s = surf - anchor;
     let s_t = s - n * s.dot(&n);
     let v_t = v_m_s - n * vn;
-    let trial = -s_t * params.tangential_stiffness_n_m - v_t * params.tangential_damping_n_s_m;
+    let trial = -s_t * params.tangential_stiffness_n_per_m - v_t * params.tangential_damping_n_s_per_m;
     let limit = params.friction_mu * fn_mag;
     let trial_sq = trial.norm_squared();
     let (f_t, sliding) = if trial_sq <= limit * limit {
@@ -81,7 +81,7 @@ pub(crate) fn point_contact_probed(
         let f_t = if trial_sq > 0.0 { trial * (limit / trial_sq.sqrt()) } else { Vector3::zeros() };
         // Slide: pull the anchor along so that the bristle's stretch is at most what the Coulomb
         // limit allows. The stretch only ever shrinks here, so sliding never stores elastic energy.
-        let s_max = limit / params.tangential_stiffness_n_m;
+        let s_max = limit / params.tangential_stiffness_n_per_m;
         let s_mag = s_t.norm();
         if s_mag > s_max {
             memory.anchor_m = Some(surf - s_t * (s_max / s_mag));
@@ -100,10 +100,10 @@ mod tests {
     fn sticks_below_the_limit_and_slides_above() {
         let t = FlatTerrain::new(1e-3);
         let c = ContactParams {
-            normal_stiffness_n_m: 500.0,
-            normal_damping_n_s_m: 5.0,
-            tangential_stiffness_n_m: 500.0,
-            tangential_damping_n_s_m: 5.0,
+            normal_stiffness_n_per_m: 500.0,
+            normal_damping_n_s_per_m: 5.0,
+            tangential_stiffness_n_per_m: 500.0,
+            tangential_damping_n_s_per_m: 5.0,
             friction_mu: 1.0,
         };
         let mut m = ContactMemory::default();

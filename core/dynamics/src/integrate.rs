@@ -460,12 +460,12 @@ impl Working {
         for k in 0..3 {
             let rel = self.h_rotor[k] / self.i_r - omega_i[k];
             if act.brake[k] {
-                let cap = wp.brake_torque_nm * h;
+                let cap = wp.brake_torque_n_m * h;
                 self.h_rotor[k] += (-rel / couple).clamp(-cap, cap);
                 continue;
             }
             let cmd = act.wheel_torque_nm[k];
-            let tau = if cmd.is_finite() { cmd.clamp(-wp.max_torque_nm, wp.max_torque_nm) } else { 0.0 };
+            let tau = if cmd.is_finite() { cmd.clamp(-wp.max_torque_n_m, wp.max_torque_n_m) } else { 0.0 };
             let mut dh = tau * h;
             let after = rel + dh * couple;
             if after.abs() > wp.max_speed_rad_s {

@@ -38,9 +38,10 @@ pub mod params;
 pub mod rest;
 pub mod state;
 
+pub use hopswarm_units::STANDARD_GRAVITY_M_S2;
 pub use integrate::{step, SpikeReport, StepReport, PLANE_TRAVEL_M};
 pub use params::{
-    ContactParams, LanderParams, ParamError, SleepParams, ThrusterParams, WheelParams, CONTACT_POINT_COUNT, G0_M_S2,
+    ContactParams, LanderParams, ParamError, SleepParams, ThrusterParams, WheelParams, CONTACT_POINT_COUNT,
     HULL_POINT_COUNT, SPIKE_COUNT,
 };
 pub use rest::{angular_momentum_com, energy, is_at_rest, rest_on, settle, spikes_touching, Energy};

@@ -21,7 +21,7 @@
 use nalgebra::Vector3;
 
 /// Standard gravity for the rocket equation, m/s^2.
-pub const G0_M_S2: f64 = 9.80665;
+use hopswarm_units::STANDARD_GRAVITY_M_S2;
 
 /// Number of spikes (one per cube corner).
 pub const SPIKE_COUNT: usize = 8;
@@ -39,13 +39,13 @@ pub struct WheelParams {
     /// Rotor radius, m (default 0.043). The rotor is a solid disc: `I_r = mass r^2 / 2`.
     pub radius_m: f64,
     /// Largest motor torque magnitude, N m (default 0.01: the paper's "10 mN").
-    pub max_torque_nm: f64,
+    pub max_torque_n_m: f64,
     /// Largest wheel speed relative to the body, rad/s (default 6000 rpm = 628.3 rad/s). A hard
     /// governor: the wheel never exceeds it, whatever the body does.
     pub max_speed_rad_s: f64,
     /// Brake torque, N m (default 0.03): opposes the wheel's speed relative to the body and never
     /// reverses it; with the wheel stopped it holds the wheel locked up to this torque.
-    pub brake_torque_nm: f64,
+    pub brake_torque_n_m: f64,
 }
 
 impl WheelParams {
@@ -60,9 +60,9 @@ impl Default for WheelParams {
         WheelParams {
             mass_kg: 0.1,
             radius_m: 0.043,
-            max_torque_nm: 0.01,
+            max_torque_n_m: 0.01,
             max_speed_rad_s: 6000.0 * std::f64::consts::TAU / 60.0,
-            brake_torque_nm: 0.03,
+            brake_torque_n_m: 0.03,
         }
     }
 }
@@ -79,7 +79,7 @@ pub struct ThrusterParams {
 impl ThrusterParams {
     /// Propellant mass flow while firing, kg/s.
     pub fn mass_flow_kg_s(&self) -> f64 {
-        self.thrust_n / (self.isp_s * G0_M_S2)
+        self.thrust_n / (self.isp_s * STANDARD_GRAVITY_M_S2)
     }
 }
 
@@ -94,14 +94,14 @@ impl Default for ThrusterParams {
 pub struct ContactParams {
     /// Normal spring per contact point, N/m (default 5000: stiff enough that the energy the springs
     /// store during a wheel hop's braking, returned at lift-off, adds < 2 % to the hop).
-    pub normal_stiffness_n_m: f64,
+    pub normal_stiffness_n_per_m: f64,
     /// Normal damper per contact point, N s/m (default 10). The normal force never pulls.
-    pub normal_damping_n_s_m: f64,
+    pub normal_damping_n_s_per_m: f64,
     /// Tangential (bristle) spring per contact point, N/m (default 5000), anchored where the point
     /// stuck.
-    pub tangential_stiffness_n_m: f64,
+    pub tangential_stiffness_n_per_m: f64,
     /// Tangential damper per contact point, N s/m (default 10).
-    pub tangential_damping_n_s_m: f64,
+    pub tangential_damping_n_s_per_m: f64,
     /// Coulomb friction coefficient (default 1.0; a 45 deg launch needs >= 1).
     pub friction_mu: f64,
 }
@@ -109,10 +109,10 @@ pub struct ContactParams {
 impl Default for ContactParams {
     fn default() -> ContactParams {
         ContactParams {
-            normal_stiffness_n_m: 5000.0,
-            normal_damping_n_s_m: 10.0,
-            tangential_stiffness_n_m: 5000.0,
-            tangential_damping_n_s_m: 10.0,
+            normal_stiffness_n_per_m: 5000.0,
+            normal_damping_n_s_per_m: 10.0,
+            tangential_stiffness_n_per_m: 5000.0,
+            tangential_damping_n_s_per_m: 10.0,
             friction_mu: 1.0,
         }
     }
@@ -203,20 +203,30 @@ impl LanderParams {
         let w = &self.wheel;
         check("wheel.mass_kg", w.mass_kg, w.mass_kg > 0.0, POS)?;
         check("wheel.radius_m", w.radius_m, w.radius_m > 0.0, POS)?;
-        check("wheel.max_torque_nm", w.max_torque_nm, w.max_torque_nm >= 0.0, NONNEG)?;
+        check("wheel.max_torque_n_m", w.max_torque_n_m, w.max_torque_n_m >= 0.0, NONNEG)?;
         check("wheel.max_speed_rad_s", w.max_speed_rad_s, w.max_speed_rad_s > 0.0, POS)?;
-        check("wheel.brake_torque_nm", w.brake_torque_nm, w.brake_torque_nm >= 0.0, NONNEG)?;
+        check("wheel.brake_torque_n_m", w.brake_torque_n_m, w.brake_torque_n_m >= 0.0, NONNEG)?;
         let t = &self.thruster;
         check("thruster.thrust_n", t.thrust_n, t.thrust_n >= 0.0, NONNEG)?;
         check("thruster.isp_s", t.isp_s, t.isp_s > 0.0, POS)?;
         let c = &self.contact;
-        check("contact.normal_stiffness_n_m", c.normal_stiffness_n_m, c.normal_stiffness_n_m > 0.0, POS)?;
-        check("contact.normal_damping_n_s_m", c.normal_damping_n_s_m, c.normal_damping_n_s_m >= 0.0, NONNEG)?;
-        check("contact.tangential_stiffness_n_m", c.tangential_stiffness_n_m, c.tangential_stiffness_n_m > 0.0, POS)?;
+        check("contact.normal_stiffness_n_per_m", c.normal_stiffness_n_per_m, c.normal_stiffness_n_per_m > 0.0, POS)?;
         check(
-            "contact.tangential_damping_n_s_m",
-            c.tangential_damping_n_s_m,
-            c.tangential_damping_n_s_m >= 0.0,
+            "contact.normal_damping_n_s_per_m",
+            c.normal_damping_n_s_per_m,
+            c.normal_damping_n_s_per_m >= 0.0,
+            NONNEG,
+        )?;
+        check(
+            "contact.tangential_stiffness_n_per_m",
+            c.tangential_stiffness_n_per_m,
+            c.tangential_stiffness_n_per_m > 0.0,
+            POS,
+        )?;
+        check(
+            "contact.tangential_damping_n_s_per_m",
+            c.tangential_damping_n_s_per_m,
+            c.tangential_damping_n_s_per_m >= 0.0,
             NONNEG,
         )?;
         check("contact.friction_mu", c.friction_mu, c.friction_mu >= 0.0, NONNEG)?;
@@ -295,8 +305,8 @@ impl LanderParams {
         let m = self.dry_mass_kg;
         let r = self.reach_m();
         let m_eff = 1.0 / (1.0 / m + r * r / self.body_inertia_kg_m2);
-        let k = self.contact.normal_stiffness_n_m.max(self.contact.tangential_stiffness_n_m);
-        let c = self.contact.normal_damping_n_s_m.max(self.contact.tangential_damping_n_s_m);
+        let k = self.contact.normal_stiffness_n_per_m.max(self.contact.tangential_stiffness_n_per_m);
+        let c = self.contact.normal_damping_n_s_per_m.max(self.contact.tangential_damping_n_s_per_m);
         let spring = 0.1 * std::f64::consts::TAU * (m_eff / k).sqrt();
         if c > 0.0 {
             spring.min(0.5 * m_eff / c)
@@ -339,8 +349,8 @@ mod tests {
         assert_eq!(e, ParamError::OutOfRange { field: "spike_length_m", value: -0.01, allowed: "finite and >= 0" });
         assert!(e.to_string().contains("spike_length_m = -0.01"));
         let mut p = LanderParams::default();
-        p.wheel.brake_torque_nm = -1.0;
-        assert!(p.validate().unwrap_err().to_string().contains("wheel.brake_torque_nm"));
+        p.wheel.brake_torque_n_m = -1.0;
+        assert!(p.validate().unwrap_err().to_string().contains("wheel.brake_torque_n_m"));
         let p = LanderParams { dry_mass_kg: f64::NAN, ..LanderParams::default() };
         assert!(p.validate().unwrap_err().to_string().contains("dry_mass_kg"));
     }

@@ -108,7 +108,7 @@ pub fn rest_on(
     let mut state = LanderState::new(params, probe.point, q);
     let m = state.mass_kg(params);
     let g_n = (-terrain.effective_gravity(&probe.point).dot(&n)).max(0.0);
-    let compression = m * g_n / (4.0 * params.contact.normal_stiffness_n_m);
+    let compression = m * g_n / (4.0 * params.contact.normal_stiffness_n_per_m);
     state.pos_m = probe.point + n.into_inner() * (params.bottom_tip_depth_m() - compression);
     // On a curved patch (a crater bowl) the tips away from the probe point sit deeper than the
     // static compression: lift the lander by the excess, or the springs would throw it (1 mm of
@@ -196,12 +196,12 @@ pub fn energy(state: &LanderState, params: &LanderParams, terrain: &dyn Terrain)
         let p = state.pos_m + r.transform_vector(&params.contact_point_body_m(i));
         if let Some(s) = terrain.probe(&p, 0.01) {
             if s.distance_m < 0.0 {
-                spring += 0.5 * c.normal_stiffness_n_m * s.distance_m * s.distance_m;
+                spring += 0.5 * c.normal_stiffness_n_per_m * s.distance_m * s.distance_m;
                 if let Some(a) = state.contacts[i].anchor_m {
                     let n: &Unit<Vector3<f64>> = &s.normal;
                     let d = s.point - a;
                     let t = d - n.into_inner() * d.dot(n);
-                    spring += 0.5 * c.tangential_stiffness_n_m * t.norm_squared();
+                    spring += 0.5 * c.tangential_stiffness_n_per_m * t.norm_squared();
                 }
             }
         }

@@ -84,9 +84,9 @@ impl LanderState {
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Actuation {
     /// Motor torque on each wheel about body x, y, z, N m (the body gets the opposite). Clamped to
-    /// `wheel.max_torque_nm`; a non-finite value counts as 0. The wheel speed limit always holds.
+    /// `wheel.max_torque_n_m`; a non-finite value counts as 0. The wheel speed limit always holds.
     pub wheel_torque_nm: [f64; 3],
-    /// Brake each wheel: a torque of `wheel.brake_torque_nm` against the wheel's speed relative to
+    /// Brake each wheel: a torque of `wheel.brake_torque_n_m` against the wheel's speed relative to
     /// the body that never reverses it (then holds the wheel locked). A braked wheel ignores its
     /// motor command.
     pub brake: [bool; 3],

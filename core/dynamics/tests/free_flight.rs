@@ -76,7 +76,7 @@ fn wheel_speed_limit_and_torque_limit_hold() {
     let a = Actuation { wheel_torque_nm: [1.0, 0.0, -1.0], ..Actuation::IDLE };
     step(&mut s, &params, &a, &terrain, 0.1, 100);
     let couple = 1.0 / params.wheel_inertia_kg_m2() + 1.0 / params.body_inertia_kg_m2;
-    let expect = params.wheel.max_torque_nm * 0.1 * couple;
+    let expect = params.wheel.max_torque_n_m * 0.1 * couple;
     assert!((s.wheel_speed_rad_s[0] / expect - 1.0).abs() < 1e-12, "{} vs {expect}", s.wheel_speed_rad_s[0]);
     let mut top: f64 = 0.0;
     for _ in 0..1000 {
@@ -97,7 +97,7 @@ fn brake_stops_the_wheel_without_reversing_it() {
     let h0 = angular_momentum_com(&s, &params, &terrain);
     let a = Actuation { brake: [true; 3], ..Actuation::IDLE };
     let couple = 1.0 / params.wheel_inertia_kg_m2() + 1.0 / params.body_inertia_kg_m2;
-    let stop_s = 300.0 / (params.wheel.brake_torque_nm * couple);
+    let stop_s = 300.0 / (params.wheel.brake_torque_n_m * couple);
     let mut prev = 300.0;
     let mut stopped_at = None;
     for k in 0..200 {

@@ -10,7 +10,7 @@
 mod common;
 
 use common::flat;
-use hopswarm_dynamics::{rest_on, step, Actuation, LanderParams, LanderState, G0_M_S2};
+use hopswarm_dynamics::{rest_on, step, Actuation, LanderParams, LanderState, STANDARD_GRAVITY_M_S2};
 use hopswarm_terrain::FlatTerrain;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
@@ -41,7 +41,7 @@ fn burn_stops_when_empty_and_mass_drops_by_the_propellant_used() {
     }
     let t_burn = last_burning_substep as f64 * h;
     let m1 = s.mass_kg(&params);
-    let dv_expected = params.thruster.isp_s * G0_M_S2 * (m0 / m1).ln();
+    let dv_expected = params.thruster.isp_s * STANDARD_GRAVITY_M_S2 * (m0 / m1).ln();
     eprintln!(
         "1 g burn: {t_burn:.3} s (expected {burn_s:.3} s), used {used:.3e} kg, dv {:.6} m/s (rocket eq {dv_expected:.6})",
         s.vel_m_s.z

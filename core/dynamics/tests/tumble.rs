@@ -20,8 +20,8 @@ use common::{flat, run, tilt_rad};
 use hopswarm_dynamics::{is_at_rest, rest_on, Actuation, LanderParams};
 use nalgebra::Point3;
 
-/// Final tilt (deg) after the torque pulse of `tau_nm` on the body about +y at gravity `g`.
-fn tumble_final_tilt_deg(params: &LanderParams, g: f64, tau_nm: f64, hold_limit_s: f64) -> f64 {
+/// Final tilt (deg) after the torque pulse of `tau_n_m` on the body about +y at gravity `g`.
+fn tumble_final_tilt_deg(params: &LanderParams, g: f64, tau_n_m: f64, hold_limit_s: f64) -> f64 {
     let params = *params;
     let terrain = flat(g);
     let mut s = rest_on(&terrain, &Point3::new(0.0, 0.0, 1.0), 0.0, &params).unwrap();
@@ -41,7 +41,7 @@ fn tumble_final_tilt_deg(params: &LanderParams, g: f64, tau_nm: f64, hold_limit_
             let mut a = Actuation::IDLE;
             if !pulse_over.get() {
                 // The body receives the opposite of the motor torque.
-                a.wheel_torque_nm[1] = -tau_nm;
+                a.wheel_torque_nm[1] = -tau_n_m;
             }
             a
         },

@@ -10,7 +10,7 @@
 //!
 //! Protocol: lander placed upright at rest on the plate (g = 1e-3, and one case at 1e-4); the y wheel spins up at half the
 //! tumbling torque (so the lander stays put) to the wheel speed eq (5) gives for the target hop, then
-//! brakes at `brake_torque_nm` and stays braked. Hop distance: from the centre of mass at lift-off
+//! brakes at `brake_torque_n_m` and stays braked. Hop distance: from the centre of mass at lift-off
 //! (the first 10 ms step with no contact) to where its trajectory comes back down to the lift-off
 //! height, as in eq (7) (a level-ground range). The crossing is interpolated from the simulated
 //! flight; if the lander touches down first (its centre of mass is higher at touchdown, as it spins
@@ -90,20 +90,20 @@ fn simulate(params: &LanderParams, w_target: f64, g: f64) -> (f64, f64) {
     panic!("no hop");
 }
 
-fn case(mu: f64, d_target: f64, brake_nm: f64, g: f64) -> (f64, f64, f64) {
-    case_with(LanderParams::default(), mu, d_target, brake_nm, g)
+fn case(mu: f64, d_target: f64, brake_n_m: f64, g: f64) -> (f64, f64, f64) {
+    case_with(LanderParams::default(), mu, d_target, brake_n_m, g)
 }
 
-fn case_with(mut params: LanderParams, mu: f64, d_target: f64, brake_nm: f64, g: f64) -> (f64, f64, f64) {
+fn case_with(mut params: LanderParams, mu: f64, d_target: f64, brake_n_m: f64, g: f64) -> (f64, f64, f64) {
     params.contact.friction_mu = mu;
-    params.wheel.brake_torque_nm = brake_nm;
+    params.wheel.brake_torque_n_m = brake_n_m;
     let w = eq5_wheel_speed(&params, d_target, g);
-    let expected = eq7_distance(&params, w, brake_nm, g);
+    let expected = eq7_distance(&params, w, brake_n_m, g);
     let (d, elev) = simulate(&params, w, g);
     eprintln!(
         "g {g}, mu {mu}, brake {:.0} mN m, wheel {:.1} rad/s ({:.0} rpm): simulated {d:.4} m, eq (7) {expected:.4} m \
          ({:+.2} %), launch elevation {elev:.1} deg",
-        brake_nm * 1e3,
+        brake_n_m * 1e3,
         w,
         w * 60.0 / std::f64::consts::TAU,
         (d / expected - 1.0) * 100.0
@@ -150,10 +150,10 @@ fn ten_metre_hop_at_1e_4_and_30_mnm_matches_eq7() {
 /// spikes still slip and the hop falls short.
 fn stiff_regolith() -> LanderParams {
     let mut p = LanderParams::default();
-    p.contact.normal_stiffness_n_m = 20000.0;
-    p.contact.normal_damping_n_s_m = 60.0;
-    p.contact.tangential_stiffness_n_m = 20000.0;
-    p.contact.tangential_damping_n_s_m = 60.0;
+    p.contact.normal_stiffness_n_per_m = 20000.0;
+    p.contact.normal_damping_n_s_per_m = 60.0;
+    p.contact.tangential_stiffness_n_per_m = 20000.0;
+    p.contact.tangential_damping_n_s_per_m = 60.0;
     p
 }
 

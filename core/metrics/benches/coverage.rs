@@ -8,14 +8,10 @@
 use hopswarm_metrics::{CoverageGrid, CoverageScratch, Disc, Rect};
 use std::time::Instant;
 
-/// A fixed pseudo-random stream (xorshift64), uniform in [0, 1).
-fn stream(mut state: u64) -> impl FnMut() -> f64 {
-    move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    }
+/// A fixed pseudo-random stream, uniform in [0, 1).
+fn stream(seed: u64) -> impl FnMut() -> f64 {
+    let mut rng = hopswarm_rng::SplitMix64(seed);
+    move || rng.unit()
 }
 
 fn main() {

@@ -418,10 +418,31 @@ impl CoverageGrid {
             return empty;
         }
         let h = self.h;
+        if !self.sorted_entries(scratch, sensors, r) {
+            return empty;
+        }
+        let (union_sum, overlap_sum) = self.sweep(scratch, r);
+        let entries = &scratch.entries;
+        let covered = ((union_sum - overlap_sum) * h).clamp(0.0, free);
+        let fraction = if free > 0.0 { (covered / free).min(1.0) } else { 0.0 };
+        let (sm, ss) = circle_error_terms(r, h);
+        let n = entries.len() as f64;
+        let e_cov = (n * sm + self.obs_error.0, n * ss + self.obs_error.1);
+        Coverage {
+            fraction,
+            covered_area: covered,
+            free_area: free,
+            error_bound: fraction_bound(e_cov.0, self.obs_error.0, fraction, free),
+            strict_error_bound: fraction_bound(e_cov.1, self.obs_error.1, fraction, free),
+        }
+    }
+
+    /// The sensors' discs that reach the grid, each with its first and last row, sorted by first
+    /// row, then centre (into `scratch.entries`). False when none does.
+    fn sorted_entries(&self, scratch: &mut CoverageScratch, sensors: &[P2], r: f64) -> bool {
+        let h = self.h;
         let [x0, y0] = self.rect.min;
         let [x1, y1] = self.rect.max;
-        let r2 = r * r;
-
         let entries = &mut scratch.entries;
         entries.clear();
         for &[cx, cy] in sensors {
@@ -433,10 +454,19 @@ impl CoverageGrid {
             }
         }
         if entries.is_empty() {
-            return empty;
+            return false;
         }
         entries.sort_unstable_by(|p, q| p.lo.cmp(&q.lo).then(p.cx.total_cmp(&q.cx)).then(p.cy.total_cmp(&q.cy)));
+        true
+    }
 
+    /// The row sweep over the sorted entries: the sums over the rows of the discs' union length
+    /// and of its overlap with the obstacles.
+    fn sweep(&self, scratch: &mut CoverageScratch, r: f64) -> (f64, f64) {
+        let h = self.h;
+        let [x0, y0] = self.rect.min;
+        let x1 = self.rect.max[0];
+        let r2 = r * r;
         // Active discs (rows lo..=hi contain the current row), kept sorted by centre x, as
         // separate arrays so the interval pass vectorises.
         let CoverageScratch { entries, act_cx, act_cy, act_hi, cut_s, cut_t, stack } = scratch;
@@ -471,38 +501,31 @@ impl CoverageGrid {
             union_sum += len;
             overlap_sum += ov;
             if row >= min_hi {
-                let mut k = 0;
-                for j in 0..act_hi.len() {
-                    if act_hi[j] > row {
-                        act_cx[k] = act_cx[j];
-                        act_cy[k] = act_cy[j];
-                        act_hi[k] = act_hi[j];
-                        k += 1;
-                    }
-                }
-                act_cx.truncate(k);
-                act_cy.truncate(k);
-                act_hi.truncate(k);
-                min_hi = act_hi.iter().copied().min().unwrap_or(u32::MAX);
+                min_hi = retire(act_cx, act_cy, act_hi, row);
             }
             row += 1;
         }
-
-        let covered = ((union_sum - overlap_sum) * h).clamp(0.0, free);
-        let fraction = if free > 0.0 { (covered / free).min(1.0) } else { 0.0 };
-        let (sm, ss) = circle_error_terms(r, h);
-        let n = entries.len() as f64;
-        let e_cov = (n * sm + self.obs_error.0, n * ss + self.obs_error.1);
-        Coverage {
-            fraction,
-            covered_area: covered,
-            free_area: free,
-            error_bound: fraction_bound(e_cov.0, self.obs_error.0, fraction, free),
-            strict_error_bound: fraction_bound(e_cov.1, self.obs_error.1, fraction, free),
-        }
+        (union_sum, overlap_sum)
     }
 }
 
+/// Drop the active discs whose last row is `row` (keeping the others in order); the smallest
+/// last row left.
+fn retire(act_cx: &mut Vec<f64>, act_cy: &mut Vec<f64>, act_hi: &mut Vec<u32>, row: u32) -> u32 {
+    let mut k = 0;
+    for j in 0..act_hi.len() {
+        if act_hi[j] > row {
+            act_cx[k] = act_cx[j];
+            act_cy[k] = act_cy[j];
+            act_hi[k] = act_hi[j];
+            k += 1;
+        }
+    }
+    act_cx.truncate(k);
+    act_cy.truncate(k);
+    act_hi.truncate(k);
+    act_hi.iter().copied().min().unwrap_or(u32::MAX)
+}
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -123,9 +123,9 @@ fn exact_reference_sanity() {
 }
 
 fn random_config(rng: &mut Rng, n: usize, n_obs: usize) -> (Vec<P2>, Vec<Disc>) {
-    let sensors = (0..n).map(|_| [rng.uniform(-2.0, 32.0), rng.uniform(-2.0, 32.0)]).collect();
+    let sensors = (0..n).map(|_| [rng.range(-2.0, 32.0), rng.range(-2.0, 32.0)]).collect();
     let obs = (0..n_obs)
-        .map(|_| Disc { center: [rng.uniform(-1.0, 31.0), rng.uniform(-1.0, 31.0)], radius: rng.uniform(0.5, 3.0) })
+        .map(|_| Disc { center: [rng.range(-1.0, 31.0), rng.range(-1.0, 31.0)], radius: rng.range(0.5, 3.0) })
         .collect();
     (sensors, obs)
 }
@@ -138,7 +138,7 @@ fn check_against_exact(rows: usize, cases: usize, seed: u64) -> f64 {
         let n = 1 + (rng.next_u64() % 60) as usize;
         let n_obs = (rng.next_u64() % 12) as usize;
         let (sensors, obs) = random_config(&mut rng, n, n_obs);
-        let r = if case % 2 == 0 { RS } else { rng.uniform(1.0, 4.0) };
+        let r = if case % 2 == 0 { RS } else { rng.range(1.0, 4.0) };
         let g = CoverageGrid::new(AREA, &obs, rows);
         let c = g.coverage(&sensors, r);
         let exact = exact_covered_area(&AREA, &discs(&sensors, r), &obs) / exact_free_area(&AREA, &obs);
@@ -204,11 +204,11 @@ fn near_tangent_chains_within_bound() {
         for _ in 0..30 {
             let mut centres = Vec::new();
             for col in 0..5 {
-                let x = 3.0 + 6.0 * col as f64 + rng.uniform(-0.5, 0.5);
-                let mut y = 2.5 + rng.uniform(0.0, 0.1);
+                let x = 3.0 + 6.0 * col as f64 + rng.range(-0.5, 0.5);
+                let mut y = 2.5 + rng.range(0.0, 0.1);
                 while y < 28.0 {
-                    centres.push([x + rng.uniform(-0.05, 0.05), y]);
-                    y += 2.0 * RS - rng.uniform(0.0, 0.02);
+                    centres.push([x + rng.range(-0.05, 0.05), y]);
+                    y += 2.0 * RS - rng.range(0.0, 0.02);
                 }
             }
             let g = CoverageGrid::new(AREA, &[], rows);
@@ -259,7 +259,7 @@ fn timing_report() {
     let mut rng = Rng(2024);
     let (sensors, _) = random_config(&mut rng, 40, 0);
     let obs: Vec<Disc> = (0..10)
-        .map(|_| Disc { center: [rng.uniform(0.0, 30.0), rng.uniform(0.0, 30.0)], radius: rng.uniform(0.5, 2.0) })
+        .map(|_| Disc { center: [rng.range(0.0, 30.0), rng.range(0.0, 30.0)], radius: rng.range(0.5, 2.0) })
         .collect();
     for rows in [500, 1000, 2000] {
         let g = CoverageGrid::new(AREA, &obs, rows);

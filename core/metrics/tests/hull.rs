@@ -59,7 +59,7 @@ fn degenerate_inputs_are_zero() {
 #[test]
 fn hull_is_counter_clockwise() {
     let mut rng = Rng(5);
-    let pts: Vec<P2> = (0..50).map(|_| [rng.uniform(0.0, 30.0), rng.uniform(0.0, 30.0)]).collect();
+    let pts: Vec<P2> = (0..50).map(|_| [rng.range(0.0, 30.0), rng.range(0.0, 30.0)]).collect();
     let h = convex_hull(&pts);
     for i in 0..h.len() {
         let (a, b, c) = (h[i], h[(i + 1) % h.len()], h[(i + 2) % h.len()]);

@@ -110,14 +110,14 @@ impl RigidLander {
         let l = &s.lander;
         let dt_s = s.dynamics.dt_s;
         let wheel = WheelParams {
-            inertia_kg_m2: 0.5 * l.wheel_mass_kg * l.wheel_radius_m * l.wheel_radius_m,
-            max_torque_n_m: l.wheel_max_torque_nm,
-            max_speed_rad_s: l.wheel_max_speed_rpm * std::f64::consts::PI / 30.0,
-            brake_torque_n_m: l.wheel_brake_torque_nm,
+            inertia_kg_m2: l.wheel_inertia_kg_m2(),
+            max_torque_n_m: l.wheel_max_torque_n_m,
+            max_speed_rad_s: l.wheel_max_speed_rad_s(),
+            brake_torque_n_m: l.wheel_brake_torque_n_m,
         };
         let gains = PdGains {
-            kp_n_m_per_rad: s.control.kp_nm_per_rad,
-            kd_n_m_s_per_rad: s.control.kd_nm_s_per_rad,
+            kp_n_m_per_rad: s.control.kp_n_m_per_rad,
+            kd_n_m_s_per_rad: s.control.kd_n_m_s_per_rad,
             ..PdGains::default()
         };
         // burn within 0.5 deg of the planned attitude: a hop's range goes as sin(2 elevation), so
@@ -132,10 +132,8 @@ impl RigidLander {
             wheel,
             body: BodyParams {
                 mass_kg: l.mass_kg,
-                inertia_kg_m2: l.mass_kg * l.side_m * l.side_m / 6.0,
-                // the tumbling pivot: the edge between two bottom spike tips, which sit on the
-                // corner diagonals at (a/2 + s/sqrt 3) per axis from the centre
-                pivot_m: (0.5 * l.side_m + l.spike_length_m / 3f64.sqrt()) * std::f64::consts::SQRT_2,
+                inertia_kg_m2: l.body_inertia_kg_m2(),
+                pivot_m: l.pivot_m(),
                 alpha_rad: std::f64::consts::FRAC_PI_4,
             },
             mobility: s.control.mobility,

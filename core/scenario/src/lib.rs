@@ -34,11 +34,68 @@ pub enum ScenarioError {
     /// The seeded layout could not be built (e.g. no room to place the landers).
     #[error("{file}: {message}")]
     Layout { file: String, message: String },
+    /// A key of an older version, renamed since (see [`RENAMED_KEYS`]).
+    #[error("{file}: key `{old}` was renamed `{new}`; use the new name")]
+    Renamed { file: String, old: &'static str, new: &'static str },
+}
+
+/// Scenario keys renamed since recordings were first made, `(old, new)` as dotted paths: one
+/// spelling for each unit (`_n_m` torque in N m, `_n_per_m` stiffness in N/m, `_n_s_per_m`
+/// damping in N s/m). A scenario file with an old name is refused with the new one
+/// ([`Scenario::from_toml`]); a recording's scenario text is read with either
+/// ([`Scenario::from_recorded_toml`]).
+pub const RENAMED_KEYS: &[(&str, &str)] = &[
+    ("lander.wheel_max_torque_nm", "lander.wheel_max_torque_n_m"),
+    ("lander.wheel_brake_torque_nm", "lander.wheel_brake_torque_n_m"),
+    ("lander.contact_stiffness_n_m", "lander.contact_stiffness_n_per_m"),
+    ("lander.contact_damping_n_s_m", "lander.contact_damping_n_s_per_m"),
+    ("control.kp_nm_per_rad", "control.kp_n_m_per_rad"),
+    ("control.kd_nm_s_per_rad", "control.kd_n_m_s_per_rad"),
+];
+
+/// The table holding `path`'s last key, and that key.
+fn parent<'a>(table: &'a mut toml::Table, path: &'a str) -> Option<(&'a mut toml::Table, &'a str)> {
+    let (head, key) = path.rsplit_once('.').unwrap_or(("", path));
+    let mut t = table;
+    for part in head.split('.').filter(|p| !p.is_empty()) {
+        t = t.get_mut(part)?.as_table_mut()?;
+    }
+    Some((t, key))
 }
 
 impl Scenario {
-    /// Parse and validate scenario text; `file` names it in errors.
+    /// Parse and validate scenario text; `file` names it in errors. A key renamed since
+    /// ([`RENAMED_KEYS`]) is refused with its new name.
     pub fn from_toml(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
+        if let Ok(mut table) = text.parse::<toml::Table>() {
+            for &(old, new) in RENAMED_KEYS {
+                if parent(&mut table, old).is_some_and(|(t, key)| t.contains_key(key)) {
+                    return Err(ScenarioError::Renamed { file: file.to_string(), old, new });
+                }
+            }
+        }
+        Self::parse(text, file)
+    }
+
+    /// [`Scenario::from_toml`] for the scenario text a recording keeps, which may use the names
+    /// of [`RENAMED_KEYS`] from before they were renamed.
+    pub fn from_recorded_toml(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
+        let Ok(mut table) = text.parse::<toml::Table>() else { return Self::parse(text, file) };
+        let mut renamed = false;
+        for &(old, new) in RENAMED_KEYS {
+            let value = parent(&mut table, old).and_then(|(t, key)| t.remove(key));
+            if let (Some(v), Some((t, key))) = (value, parent(&mut table, new)) {
+                t.insert(key.to_string(), v);
+                renamed = true;
+            }
+        }
+        if !renamed {
+            return Self::parse(text, file);
+        }
+        Self::parse(&toml::to_string(&table).unwrap_or_default(), file)
+    }
+
+    fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
         let de = toml::Deserializer::new(text);
         let scenario: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
@@ -86,7 +143,7 @@ impl Scenario {
 
     /// The step duration in integer nanoseconds.
     pub fn dt_ns(&self) -> u64 {
-        (self.dynamics.dt_s * 1e9).round() as u64
+        hopswarm_units::ns_of_seconds(self.dynamics.dt_s)
     }
 }
 

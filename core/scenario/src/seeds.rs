@@ -21,13 +21,7 @@ pub enum Purpose {
     Ejecta = 6,
 }
 
-/// SplitMix64 finaliser: a bijective mix of 64 bits.
-pub fn mix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+pub use hopswarm_rng::mix64;
 
 /// The stream for (seed, purpose, index).
 pub fn stream(seed: u64, purpose: Purpose, index: u64) -> ChaCha8Rng {

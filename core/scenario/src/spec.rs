@@ -186,11 +186,11 @@ pub struct LanderSpec {
     pub wheel_mass_kg: f64,
     pub wheel_radius_m: f64,
     /// Largest motor torque of a wheel, N m (the paper's "10 mN").
-    pub wheel_max_torque_nm: f64,
+    pub wheel_max_torque_n_m: f64,
     /// Wheel speed limit relative to the body, rpm.
     pub wheel_max_speed_rpm: f64,
     /// Brake torque of a wheel, N m.
-    pub wheel_brake_torque_nm: f64,
+    pub wheel_brake_torque_n_m: f64,
     /// Thrust along body +z, N.
     pub thrust_n: f64,
     /// Specific impulse, s.
@@ -198,9 +198,34 @@ pub struct LanderSpec {
     /// Coulomb friction coefficient at the spike tips.
     pub friction_mu: f64,
     /// Normal spring of a spike tip in the regolith, N/m.
-    pub contact_stiffness_n_m: f64,
+    pub contact_stiffness_n_per_m: f64,
     /// Normal damper of a spike tip, N s/m (sets how much a touchdown bounces).
-    pub contact_damping_n_s_m: f64,
+    pub contact_damping_n_s_per_m: f64,
+}
+
+impl LanderSpec {
+    /// The cube body's moment of inertia about its centre, `m a^2 / 6`, kg m^2 (a uniform cube of
+    /// the whole mass: 1.667e-3 for 1 kg, 10 cm).
+    pub fn body_inertia_kg_m2(&self) -> f64 {
+        self.mass_kg * self.side_m * self.side_m / 6.0
+    }
+
+    /// A wheel's axial moment of inertia as a solid disc, `m r^2 / 2`, kg m^2 (9.245e-5 for
+    /// 100 g, 4.3 cm).
+    pub fn wheel_inertia_kg_m2(&self) -> f64 {
+        0.5 * self.wheel_mass_kg * self.wheel_radius_m * self.wheel_radius_m
+    }
+
+    /// The wheel speed limit relative to the body, rad/s.
+    pub fn wheel_max_speed_rad_s(&self) -> f64 {
+        hopswarm_units::rad_s_of_rpm(self.wheel_max_speed_rpm)
+    }
+
+    /// The tumbling pivot's distance from the centre, m: the edge between two bottom spike tips,
+    /// which sit on the corner diagonals at `a/2 + s/sqrt 3` per axis from the centre.
+    pub fn pivot_m(&self) -> f64 {
+        (0.5 * self.side_m + self.spike_length_m / 3f64.sqrt()) * std::f64::consts::SQRT_2
+    }
 }
 
 impl Default for LanderSpec {
@@ -212,14 +237,14 @@ impl Default for LanderSpec {
             spike_length_m: 0.1,
             wheel_mass_kg: 0.1,
             wheel_radius_m: 0.043,
-            wheel_max_torque_nm: 0.01,
+            wheel_max_torque_n_m: 0.01,
             wheel_max_speed_rpm: 6000.0,
-            wheel_brake_torque_nm: 0.03,
+            wheel_brake_torque_n_m: 0.03,
             thrust_n: 0.0445,
             isp_s: 370.0,
             friction_mu: 1.0,
-            contact_stiffness_n_m: 5000.0,
-            contact_damping_n_s_m: 20.0,
+            contact_stiffness_n_per_m: 5000.0,
+            contact_damping_n_s_per_m: 20.0,
         }
     }
 }
@@ -241,8 +266,8 @@ pub enum Mobility {
 #[serde(deny_unknown_fields, default)]
 pub struct ControlSpec {
     /// PD attitude gains, eq (1) with the corrected sign: N m / rad and N m s / rad.
-    pub kp_nm_per_rad: f64,
-    pub kd_nm_s_per_rad: f64,
+    pub kp_n_m_per_rad: f64,
+    pub kd_n_m_s_per_rad: f64,
     /// Launch elevation of a thruster hop above the local horizontal, degrees.
     pub hop_elevation_deg: f64,
     /// Launch speed cap as a fraction of the local escape speed.
@@ -274,8 +299,8 @@ pub struct ScriptedHop {
 impl Default for ControlSpec {
     fn default() -> Self {
         ControlSpec {
-            kp_nm_per_rad: 0.02,
-            kd_nm_s_per_rad: 0.01,
+            kp_n_m_per_rad: 0.02,
+            kd_n_m_s_per_rad: 0.01,
             hop_elevation_deg: 45.0,
             escape_fraction: 0.3,
             hop_m_per_n: 2.0,

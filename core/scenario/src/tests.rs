@@ -113,16 +113,16 @@ fn rigid_body_keys_are_range_checked_with_one_line_errors() {
     let cases = [
         ("[lander]\nmass_kg = -1.0\n", "bad.toml: key `lander.mass_kg` = -1 is out of range (allowed: 0 < x <= 1000)"),
         (
-            "[lander]\nwheel_brake_torque_nm = -0.01\n",
-            "bad.toml: key `lander.wheel_brake_torque_nm` = -0.01 is out of range (allowed: 0 <= x <= 100)",
+            "[lander]\nwheel_brake_torque_n_m = -0.01\n",
+            "bad.toml: key `lander.wheel_brake_torque_n_m` = -0.01 is out of range (allowed: 0 <= x <= 100)",
         ),
         (
             "[lander]\nspike_length_m = -0.1\n",
             "bad.toml: key `lander.spike_length_m` = -0.1 is out of range (allowed: 0 <= x <= 10)",
         ),
         (
-            "[lander]\nwheel_max_torque_nm = 0.0\n",
-            "bad.toml: key `lander.wheel_max_torque_nm` = 0 is out of range (allowed: 0 < x <= 100)",
+            "[lander]\nwheel_max_torque_n_m = 0.0\n",
+            "bad.toml: key `lander.wheel_max_torque_n_m` = 0 is out of range (allowed: 0 < x <= 100)",
         ),
         (
             "[terrain]\nkind = \"castalia\"\n",
@@ -193,4 +193,31 @@ fn an_annulus_deploys_every_lander_between_its_radii() {
     // the annulus must fit in the area
     let e = Scenario::from_toml(&text.replace("35.0", "60.0"), "t.toml").unwrap_err().to_string();
     assert!(e.contains("deploy.radius_max_m"), "{e}");
+}
+
+#[test]
+fn a_renamed_key_is_refused_in_a_file_with_its_new_name_and_read_in_a_recording() {
+    let old = "name = \"t\"\n[lander]\ncontact_stiffness_n_m = 4000.0\nwheel_max_torque_nm = 0.02\n\
+               [control]\nkp_nm_per_rad = 0.03\n";
+    let e = Scenario::from_toml(old, "old.toml").unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "old.toml: key `lander.wheel_max_torque_nm` was renamed `lander.wheel_max_torque_n_m`; use the new name"
+    );
+    // the scenario text a recording keeps reads with the old names, to the same scenario
+    let recorded = Scenario::from_recorded_toml(old, "rec").unwrap();
+    let new = old
+        .replace("contact_stiffness_n_m", "contact_stiffness_n_per_m")
+        .replace("wheel_max_torque_nm", "wheel_max_torque_n_m")
+        .replace("kp_nm_per_rad", "kp_n_m_per_rad");
+    assert_eq!(recorded, Scenario::from_toml(&new, "new.toml").unwrap());
+    assert_eq!((recorded.lander.contact_stiffness_n_per_m, recorded.control.kp_n_m_per_rad), (4000.0, 0.03));
+    // and so does today's text
+    assert_eq!(Scenario::from_recorded_toml(&new, "rec").unwrap(), recorded);
+    // every old name is gone from the schema: the canonical text has only the new ones
+    let canonical = Scenario::from_toml("name = \"t\"", "t").unwrap().to_toml();
+    for (old, new) in RENAMED_KEYS {
+        let (o, n) = (old.rsplit('.').next().unwrap(), new.rsplit('.').next().unwrap());
+        assert!(!canonical.contains(&format!("\n{o} =")) && canonical.contains(&format!("\n{n} =")), "{old}");
+    }
 }

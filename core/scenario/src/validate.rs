@@ -48,6 +48,21 @@ pub const MAX_LANDERS: u16 = 999;
 
 pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     let c = Checker { file };
+    validate_basics(&c, s)?;
+    validate_area_and_deploy(&c, s)?;
+    validate_mission(&c, s)?;
+    validate_lockstep_and_telemetry(&c, s)?;
+    validate_fault_events(&c, s)?;
+    validate_network_faults(&c, s)?;
+    validate_mothership_and_instruments(&c, s)?;
+    if let Some(imp) = &s.impact {
+        validate_impact(&c, s, imp)?;
+    }
+    Ok(())
+}
+
+/// The name, frame and units, the swarm's size and length, the dynamics, radio, sensing and planner.
+fn validate_basics(c: &Checker<'_>, s: &Scenario) -> Result<(), ScenarioError> {
     if s.name.is_empty() || !s.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-') {
         return Err(c.err("name", format!("{:?}", s.name), "non-empty, letters, digits, '_' or '-'"));
     }
@@ -67,7 +82,7 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     c.f("dynamics.lander_radius_m", d.lander_radius_m, 0.0, 10.0, true)?;
     c.i("dynamics.substeps", d.substeps.into(), 1, 100_000)?;
     // checked whatever the model, so a bad value never waits for the day it is used
-    validate_rigid_body(&c, s)?;
+    validate_rigid_body(c, s)?;
 
     c.f("radio.comm_range_m", s.radio.comm_range_m, 0.0, 1e5, false)?;
     c.f("sensing.sensing_range_m", s.sensing.sensing_range_m, 0.0, 1e5, false)?;
@@ -83,6 +98,11 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     c.f("planner.min_force_n", p.min_force_n, 0.0, p.max_force_n, true)?;
     c.f("planner.settle_speed_m_s", p.settle_speed_m_s, 0.0, 1e3, true)?;
 
+    Ok(())
+}
+
+/// The area, the obstacles, and the deployment inside the area.
+fn validate_area_and_deploy(c: &Checker<'_>, s: &Scenario) -> Result<(), ScenarioError> {
     let a = &s.area;
     c.finite2("area.min_m", a.min_m)?;
     c.finite2("area.max_m", a.max_m)?;
@@ -130,7 +150,12 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     }
     c.f("deploy.min_separation_m", dep.min_separation_m, 0.0, 1e4, true)?;
 
-    let m = &s.mission;
+    Ok(())
+}
+
+/// The mission: issued before the last step; a ring's site inside the area and its safe radius.
+fn validate_mission(c: &Checker<'_>, s: &Scenario) -> Result<(), ScenarioError> {
+    let (m, a) = (&s.mission, &s.area);
     if m.issue_step >= s.steps {
         return Err(c.err("mission.issue_step", m.issue_step, &format!("0..{} (before the last step)", s.steps)));
     }
@@ -155,6 +180,11 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
         }
     }
 
+    Ok(())
+}
+
+/// The lockstep's timing, the telemetry cadences, the metrics and the `[faults]` kill.
+fn validate_lockstep_and_telemetry(c: &Checker<'_>, s: &Scenario) -> Result<(), ScenarioError> {
     let l = &s.lockstep;
     c.i("lockstep.timeout_ms", l.timeout_ms, 1, 600_000)?;
     c.i("lockstep.lost_after_missed", l.lost_after_missed.into(), 1, 1_000_000)?;
@@ -172,6 +202,11 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     if s.faults.kill_step >= s.steps {
         return Err(c.err("faults.kill_step", s.faults.kill_step, &format!("0..{} (before the last step)", s.steps)));
     }
+    Ok(())
+}
+
+/// `[[faults.events]]`: each one's lander, step, axis, and what its kind allows.
+fn validate_fault_events(c: &Checker<'_>, s: &Scenario) -> Result<(), ScenarioError> {
     for (k, e) in s.faults.events.iter().enumerate() {
         let key = |f: &str| format!("faults.events[{k}].{f}");
         c.i(&key("lander"), e.lander.into(), 0, u64::from(s.landers) - 1)?;
@@ -190,6 +225,11 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
             return Err(c.err(&key("steps"), e.steps, "0 (a killed lander does not come back)"));
         }
     }
+    Ok(())
+}
+
+/// `[[faults.network]]`: each one's host, step, duration, and the fields its kind has.
+fn validate_network_faults(c: &Checker<'_>, s: &Scenario) -> Result<(), ScenarioError> {
     for (k, e) in s.faults.network.iter().enumerate() {
         let key = |f: &str| format!("faults.network[{k}].{f}");
         c.i(&key("host"), e.host.into(), 0, 199)?;
@@ -216,6 +256,11 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
             }
         }
     }
+    Ok(())
+}
+
+/// The mothership's station and observation, the instruments.
+fn validate_mothership_and_instruments(c: &Checker<'_>, s: &Scenario) -> Result<(), ScenarioError> {
     let ms = &s.mothership;
     c.f("mothership.station_range_m", ms.station_range_m, 0.0, 1e9, false)?;
     c.f("mothership.inclination_deg", ms.inclination_deg, -180.0, 180.0, true)?;
@@ -233,9 +278,6 @@ pub(crate) fn validate(s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     c.f("instruments.seismic_trigger_m_s2", ins.seismic_trigger_m_s2, 0.0, 1e3, false)?;
     c.i("instruments.seismic_sample_bytes", ins.seismic_sample_bytes.into(), 1, 1_000_000)?;
     c.i("instruments.sectors", ins.sectors.into(), 1, 36)?;
-    if let Some(imp) = &s.impact {
-        validate_impact(&c, s, imp)?;
-    }
     Ok(())
 }
 
@@ -325,18 +367,18 @@ fn validate_rigid_body(c: &Checker, s: &Scenario) -> Result<(), ScenarioError> {
     c.f("lander.spike_length_m", l.spike_length_m, 0.0, 10.0, true)?;
     c.f("lander.wheel_mass_kg", l.wheel_mass_kg, 0.0, l.mass_kg, false)?;
     c.f("lander.wheel_radius_m", l.wheel_radius_m, 0.0, l.side_m, false)?;
-    c.f("lander.wheel_max_torque_nm", l.wheel_max_torque_nm, 0.0, 100.0, false)?;
+    c.f("lander.wheel_max_torque_n_m", l.wheel_max_torque_n_m, 0.0, 100.0, false)?;
     c.f("lander.wheel_max_speed_rpm", l.wheel_max_speed_rpm, 0.0, 1e6, false)?;
-    c.f("lander.wheel_brake_torque_nm", l.wheel_brake_torque_nm, 0.0, 100.0, true)?;
+    c.f("lander.wheel_brake_torque_n_m", l.wheel_brake_torque_n_m, 0.0, 100.0, true)?;
     c.f("lander.thrust_n", l.thrust_n, 0.0, 1e4, true)?;
     c.f("lander.isp_s", l.isp_s, 0.0, 1e5, false)?;
     c.f("lander.friction_mu", l.friction_mu, 0.0, 100.0, true)?;
-    c.f("lander.contact_stiffness_n_m", l.contact_stiffness_n_m, 0.0, 1e7, false)?;
-    c.f("lander.contact_damping_n_s_m", l.contact_damping_n_s_m, 0.0, 1e5, true)?;
+    c.f("lander.contact_stiffness_n_per_m", l.contact_stiffness_n_per_m, 0.0, 1e7, false)?;
+    c.f("lander.contact_damping_n_s_per_m", l.contact_damping_n_s_per_m, 0.0, 1e5, true)?;
 
     let k = &s.control;
-    c.f("control.kp_nm_per_rad", k.kp_nm_per_rad, 0.0, 1e3, true)?;
-    c.f("control.kd_nm_s_per_rad", k.kd_nm_s_per_rad, 0.0, 1e3, true)?;
+    c.f("control.kp_n_m_per_rad", k.kp_n_m_per_rad, 0.0, 1e3, true)?;
+    c.f("control.kd_n_m_s_per_rad", k.kd_n_m_s_per_rad, 0.0, 1e3, true)?;
     c.f("control.hop_elevation_deg", k.hop_elevation_deg, 0.0, 90.0, false)?;
     c.f("control.escape_fraction", k.escape_fraction, 0.0, 1.0, false)?;
     c.f("control.hop_m_per_n", k.hop_m_per_n, 0.0, 1e6, false)?;

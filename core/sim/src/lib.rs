@@ -30,6 +30,10 @@ pub struct Sim {
     silenced: Vec<bool>,
     /// `dropped[i]`: lander i's answer to the next step is computed but does not arrive.
     dropped: Vec<bool>,
+    /// The mothership's answer to the next step is computed but does not arrive.
+    ms_dropped: bool,
+    /// The mothership's answer the last step took.
+    ms_taken: Option<MothershipAction>,
     /// The landers the scenario's `[faults]` kill at `faults.kill_step`, ascending.
     killed: Vec<LanderId>,
     /// The lockstep's barrier: the step's admitted answers, by id (one writer per lander).
@@ -62,6 +66,8 @@ impl Sim {
             mothership,
             silenced: vec![false; usize::from(scenario.landers)],
             dropped: vec![false; usize::from(scenario.landers)],
+            ms_dropped: false,
+            ms_taken: None,
             killed,
             barrier: Barrier::new(usize::from(scenario.landers), scenario.lockstep.lost_after_missed),
             expected: Vec::new(),
@@ -121,10 +127,16 @@ impl Sim {
         self.dropped[usize::from(id)] = true;
     }
 
+    /// The mothership's answer to the next step does not reach the world (its software still
+    /// runs on the tick).
+    pub fn drop_mothership_answer(&mut self) {
+        self.ms_dropped = true;
+    }
+
     /// Perform one lockstep step, with the step's ground-truth metrics.
     pub fn step(&mut self) -> StepOutcome {
-        let ms_action = self.answers();
-        let outcome = self.world.advance(self.barrier.answers(), Some(&ms_action));
+        self.answers();
+        let outcome = self.world.advance(self.barrier.answers(), self.ms_taken.as_ref());
         self.barrier.end_step(outcome.unresponsive.len());
         outcome
     }
@@ -132,10 +144,21 @@ impl Sim {
     /// One step without computing metrics (the fast path for optimisers); returns the
     /// landers that did not answer.
     pub fn step_fast(&mut self) -> Vec<LanderId> {
-        let ms_action = self.answers();
-        let unresponsive = self.world.advance_physics(self.barrier.answers(), Some(&ms_action)).0;
+        self.answers();
+        let unresponsive = self.world.advance_physics(self.barrier.answers(), self.ms_taken.as_ref()).0;
         self.barrier.end_step(unresponsive.len());
         unresponsive
+    }
+
+    /// The answers the last step took: the landers' by id, and the mothership's.
+    pub fn taken(&self) -> (&[Option<LanderAction>], Option<&MothershipAction>) {
+        (self.barrier.answers(), self.ms_taken.as_ref())
+    }
+
+    /// The lockstep's counters, as the world node's `/diagnostics` and `summary.json` report
+    /// them (the twin refuses no message: its refusal counters stay zero).
+    pub fn counters(&self) -> &hopswarm_lockstep::Counters {
+        self.barrier.counters()
     }
 
     /// Run to the end on the fast path; the metrics of the final state.
@@ -147,7 +170,7 @@ impl Sim {
     }
 
     /// The step's answers through the barrier (by lander index), and the mothership's.
-    fn answers(&mut self) -> MothershipAction {
+    fn answers(&mut self) {
         let n = self.world.lander_count();
         let k = self.world.step();
         self.world.expected_landers_into(&mut self.expected);
@@ -181,8 +204,13 @@ impl Sim {
             }
             None => self.ms_tick.insert(self.world.mothership_tick()),
         };
-        self.barrier.mothership_answer();
-        self.mothership.step(ms_tick)
+        let ms_action = self.mothership.step(ms_tick);
+        if std::mem::take(&mut self.ms_dropped) {
+            self.ms_taken = None;
+        } else {
+            self.barrier.mothership_answer();
+            self.ms_taken = Some(ms_action);
+        }
     }
 
     /// Run to the end, calling `observe` after every step with the world and the outcome.

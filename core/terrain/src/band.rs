@@ -66,6 +66,65 @@ const MIN_BAND_M: f64 = 2.0;
 const CELLS_PER_EDGE: f64 = 6.0;
 const MAX_CELLS_ALONG: f64 = 256.0;
 
+fn centre(origin: Point3<f64>, cell_m: f64, i: usize, j: usize, k: usize) -> Point3<f64> {
+    origin + Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * cell_m
+}
+
+/// The (cell, triangle) pairs within `reach` of each other, packed as `cell << 32 | triangle` and
+/// sorted, so that a cell's triangles are adjacent.
+fn cell_pairs(triangles: &[Triangle], origin: Point3<f64>, cell_m: f64, dims: [usize; 3], reach: f64) -> Vec<u64> {
+    let [_, ny, nz] = dims;
+    let cell_of = |x: f64, k: usize| (((x - origin[k]) / cell_m).floor().max(0.0) as usize).min(dims[k] - 1);
+    let mut pairs: Vec<u64> = Vec::new();
+    for (t, tri) in triangles.iter().enumerate() {
+        let n = tri.scaled_normal().normalize();
+        let tlo = tri.a.inf(&tri.b).inf(&tri.c);
+        let thi = tri.a.sup(&tri.b).sup(&tri.c);
+        for i in cell_of(tlo.x - reach, 0)..=cell_of(thi.x + reach, 0) {
+            for j in cell_of(tlo.y - reach, 1)..=cell_of(thi.y + reach, 1) {
+                for k in cell_of(tlo.z - reach, 2)..=cell_of(thi.z + reach, 2) {
+                    let c = centre(origin, cell_m, i, j, k);
+                    if n.dot(&(c - tri.a)).abs() <= reach && tri.distance_to_local_point(&c, false) <= reach {
+                        pairs.push(((((i * ny + j) * nz + k) as u64) << 32) | t as u64);
+                    }
+                }
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs
+}
+
+/// The sorted pairs as compressed columns: each (x, y) column's first listed cell
+/// (`col_start`), each listed cell's height and first triangle (`cell_k`, `tri_start`), and
+/// the triangles of the cells one after another (`tris`).
+fn columns(pairs: &[u64], dims: [usize; 3]) -> (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>) {
+    let [nx, ny, nz] = dims;
+    let mut col_count = vec![0u32; nx * ny];
+    let (mut cell_k, mut tri_start, mut tris) = (Vec::new(), Vec::new(), Vec::with_capacity(pairs.len()));
+    let mut last = u64::MAX;
+    for &pair in pairs {
+        let lin = pair >> 32;
+        if lin != last {
+            last = lin;
+            let lin = lin as usize;
+            col_count[lin / nz] += 1;
+            cell_k.push((lin % nz) as u32);
+            tri_start.push(tris.len() as u32);
+        }
+        tris.push(pair as u32);
+    }
+    tri_start.push(tris.len() as u32);
+    let mut col_start = Vec::with_capacity(nx * ny + 1);
+    let mut acc = 0u32;
+    col_start.push(0);
+    for c in &col_count {
+        acc += c;
+        col_start.push(acc);
+    }
+    (col_start, cell_k, tri_start, tris)
+}
+
 impl Band {
     /// Builds the band for `triangles` inside the box `lo..hi`; `is_inside(p, tri, q, location)`
     /// is the pseudo-normal side test for `p` whose nearest point `q` on triangle `tri` is at
@@ -82,53 +141,8 @@ impl Band {
         let origin = lo - Vector3::repeat(cell_m);
         let dims = [0, 1, 2].map(|k| (extent[k] / cell_m).ceil() as usize + 2);
         let [nx, ny, nz] = dims;
-        let centre = |i: usize, j: usize, k: usize| {
-            origin + Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * cell_m
-        };
-        let cell_of = |x: f64, k: usize| (((x - origin[k]) / cell_m).floor().max(0.0) as usize).min(dims[k] - 1);
-
-        // (cell, triangle) pairs within reach, packed so that sorting groups by cell.
-        let mut pairs: Vec<u64> = Vec::new();
-        for (t, tri) in triangles.iter().enumerate() {
-            let n = tri.scaled_normal().normalize();
-            let tlo = tri.a.inf(&tri.b).inf(&tri.c);
-            let thi = tri.a.sup(&tri.b).sup(&tri.c);
-            for i in cell_of(tlo.x - reach, 0)..=cell_of(thi.x + reach, 0) {
-                for j in cell_of(tlo.y - reach, 1)..=cell_of(thi.y + reach, 1) {
-                    for k in cell_of(tlo.z - reach, 2)..=cell_of(thi.z + reach, 2) {
-                        let c = centre(i, j, k);
-                        if n.dot(&(c - tri.a)).abs() <= reach && tri.distance_to_local_point(&c, false) <= reach {
-                            pairs.push(((((i * ny + j) * nz + k) as u64) << 32) | t as u64);
-                        }
-                    }
-                }
-            }
-        }
-        pairs.sort_unstable();
-
-        let mut col_count = vec![0u32; nx * ny];
-        let (mut cell_k, mut tri_start, mut tris) = (Vec::new(), Vec::new(), Vec::with_capacity(pairs.len()));
-        let mut last = u64::MAX;
-        for &pair in &pairs {
-            let lin = pair >> 32;
-            if lin != last {
-                last = lin;
-                let lin = lin as usize;
-                col_count[lin / nz] += 1;
-                cell_k.push((lin % nz) as u32);
-                tri_start.push(tris.len() as u32);
-            }
-            tris.push(pair as u32);
-        }
-        tri_start.push(tris.len() as u32);
-        let mut col_start = Vec::with_capacity(nx * ny + 1);
-        let mut acc = 0u32;
-        col_start.push(0);
-        for c in &col_count {
-            acc += c;
-            col_start.push(acc);
-        }
-
+        let pairs = cell_pairs(&triangles, origin, cell_m, dims, reach);
+        let (col_start, cell_k, tri_start, tris) = columns(&pairs, dims);
         let mut band = Band {
             origin,
             cell_m,
@@ -141,27 +155,39 @@ impl Band {
             tris,
             inside: vec![0u64; (nx * ny * nz).div_ceil(64)],
         };
+        band.mark_inside(is_inside);
+        band
+    }
+
+    /// The centre of cell `(i, j, k)`.
+    fn centre(&self, i: usize, j: usize, k: usize) -> Point3<f64> {
+        centre(self.origin, self.cell_m, i, j, k)
+    }
+
+    /// Mark the cells whose centre is inside, walking each column upwards: a listed cell takes
+    /// the side of its nearest triangle, an empty one the side of the listed cell below it.
+    fn mark_inside(&mut self, is_inside: SideTest<'_>) {
+        let [nx, ny, nz] = self.dims;
         for i in 0..nx {
             for j in 0..ny {
                 let col = i * ny + j;
                 let mut side_inside = false;
-                let mut next = band.col_start[col] as usize;
-                let end = band.col_start[col + 1] as usize;
+                let mut next = self.col_start[col] as usize;
+                let end = self.col_start[col + 1] as usize;
                 for k in 0..nz {
-                    if next < end && band.cell_k[next] as usize == k {
-                        let c = centre(i, j, k);
-                        let near = band.nearest_listed(next, &c).0;
+                    if next < end && self.cell_k[next] as usize == k {
+                        let c = self.centre(i, j, k);
+                        let near = self.nearest_listed(next, &c).0;
                         side_inside = is_inside(&c, near.tri, &near.point, near.location);
                         next += 1;
                     }
                     if side_inside {
                         let lin = (i * ny + j) * nz + k;
-                        band.inside[lin / 64] |= 1 << (lin % 64);
+                        self.inside[lin / 64] |= 1 << (lin % 64);
                     }
                 }
             }
         }
-        band
     }
 
     /// The band's thickness, m: queries with larger limits go to the tree.

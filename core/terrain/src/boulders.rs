@@ -18,9 +18,9 @@
 
 use nalgebra::{Point3, Unit, Vector3};
 
-use crate::rng::SplitMix64;
 use crate::site::tangent_basis;
 use crate::{RayHit, SurfaceProbe, Terrain, TerrainError};
+use hopswarm_rng::SplitMix64;
 
 /// One spherical boulder.
 #[derive(Clone, Copy, Debug, PartialEq)]

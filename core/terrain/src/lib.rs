@@ -31,7 +31,6 @@ mod crater;
 mod error;
 mod flat;
 mod mesh_terrain;
-mod rng;
 mod site;
 mod spin;
 mod two_lobed;
@@ -41,8 +40,8 @@ pub use castalia::{load_castalia_text, CASTALIA_DENSITY_KG_M3, CASTALIA_SOURCE, 
 pub use crater::{Bowl, Cratered, SIMPLE_CRATER_DEPTH_TO_DIAMETER};
 pub use error::TerrainError;
 pub use flat::FlatTerrain;
+pub use hopswarm_rng::SplitMix64;
 pub use mesh_terrain::MeshTerrain;
-pub use rng::SplitMix64;
 pub use site::SiteFrame;
 pub use spin::{max_moment_axis, spin_from_period};
 pub use two_lobed::{two_lobed_mesh, TWO_LOBED_EXTENTS_M, TWO_LOBED_VOLUME_M3};

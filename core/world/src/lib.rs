@@ -419,8 +419,8 @@ impl World {
             return Err(Reject::OutOfRange);
         }
         let a = &action.actuation;
-        let max_torque = self.scenario.lander.wheel_max_torque_nm * (1.0 + 1e-9);
-        let dt_s = self.dt_ns as f64 * 1e-9;
+        let max_torque = self.scenario.lander.wheel_max_torque_n_m * (1.0 + 1e-9);
+        let dt_s = hopswarm_units::seconds_of_ns(self.dt_ns);
         if a.wheel_torque_nm.iter().any(|t| t.abs() > max_torque)
             || a.brakes > 0b111
             || a.thrust_s < 0.0
@@ -449,65 +449,94 @@ impl World {
         ms: Option<&MothershipAction>,
     ) -> (Vec<LanderId>, Vec<LanderId>) {
         let n = self.bodies.len();
-        let mut unresponsive = Vec::new();
-        let mut newly_lost = Vec::new();
+        let mut lost = Vec::new();
         // the records sent this step, by index (impact runs only)
         let mut data_out: Vec<Option<hopswarm_proto::DataTx>> =
             if self.science.is_some() { vec![None; n] } else { Vec::new() };
         let mut scratch = std::mem::take(&mut self.scratch_step);
-        let StepScratch { forces, acts, sent, reports, start, receivers, radio: radio_grid, contacts } = &mut scratch;
+        let unresponsive = self.take_answers(answers, &mut scratch, &mut data_out, &mut lost);
+        self.route_radio(&mut scratch);
+        self.integrate(&mut scratch, &mut lost);
+        let settled = self.account(&scratch);
+        if let Some(m) = ms.and_then(|m| if m.step == self.step { m.issue } else { None }) {
+            self.mission = m;
+        }
+        self.deliver_science(&data_out, &scratch.start);
+        self.last_settled = settled;
+        self.last_unresponsive = unresponsive.len() as u16;
+        self.step += 1;
+        self.scratch_step = scratch;
+        (unresponsive, lost)
+    }
+
+    /// The step's answers applied: each active lander's commanded force and actuation (less
+    /// what its failed hardware does not do), the beacons, records and reports its radio sends;
+    /// a lander without an answer is unresponsive, and lost after `lost_after_missed` in a row
+    /// (pushed on `lost`). Returns the unresponsive landers.
+    fn take_answers(
+        &mut self,
+        answers: &[Option<LanderAction>],
+        scratch: &mut StepScratch,
+        data_out: &mut [Option<hopswarm_proto::DataTx>],
+        lost: &mut Vec<LanderId>,
+    ) -> Vec<LanderId> {
+        let n = self.bodies.len();
+        let StepScratch { forces, acts, sent, reports, .. } = scratch;
         forces.clear();
         forces.resize(n, [0.0; 2]);
         acts.clear();
         acts.resize(n, Actuation::default());
         sent.clear();
         reports.clear();
+        let mut unresponsive = Vec::new();
         for i in 0..n {
             if self.standing[i] != Standing::Active {
                 continue;
             }
             let accepted =
                 answers.get(i).and_then(|a| a.as_ref()).filter(|a| self.check_action(i as LanderId, a).is_ok());
-            match accepted {
-                Some(a) => {
-                    self.missed[i] = 0;
-                    forces[i] = a.force_n;
-                    acts[i] = a.actuation;
-                    let mut radio_up = true;
-                    // the scenario's hardware faults: what the lander commands, its hardware
-                    // does not do
-                    for f in hopswarm_scenario::faults::hardware_faults(&self.scenario, i as LanderId, self.step) {
-                        match f.kind {
-                            FaultKind::Radio => radio_up = false,
-                            FaultKind::Thruster => {
-                                forces[i] = [0.0; 2];
-                                acts[i].thrust_s = 0.0;
-                            }
-                            FaultKind::Wheel => acts[i].wheel_torque_nm[usize::from(f.axis)] = 0.0,
-                            FaultKind::Kill => {}
-                        }
-                    }
-                    if radio_up {
-                        sent.push((i, a.beacon));
-                        if let Some(d) = data_out.get_mut(i) {
-                            *d = a.data;
-                        }
-                        reports.push(a.report);
-                    }
+            let Some(a) = accepted else {
+                unresponsive.push(i as LanderId);
+                self.missed[i] += 1;
+                if self.missed[i] >= self.scenario.lockstep.lost_after_missed {
+                    self.standing[i] = Standing::Lost { at_step: self.step };
+                    lost.push(i as LanderId);
                 }
-                None => {
-                    unresponsive.push(i as LanderId);
-                    self.missed[i] += 1;
-                    if self.missed[i] >= self.scenario.lockstep.lost_after_missed {
-                        self.standing[i] = Standing::Lost { at_step: self.step };
-                        newly_lost.push(i as LanderId);
+                continue;
+            };
+            self.missed[i] = 0;
+            forces[i] = a.force_n;
+            acts[i] = a.actuation;
+            let mut radio_up = true;
+            // the scenario's hardware faults: what the lander commands, its hardware does not do
+            for f in hopswarm_scenario::faults::hardware_faults(&self.scenario, i as LanderId, self.step) {
+                match f.kind {
+                    FaultKind::Radio => radio_up = false,
+                    FaultKind::Thruster => {
+                        forces[i] = [0.0; 2];
+                        acts[i].thrust_s = 0.0;
                     }
+                    FaultKind::Wheel => acts[i].wheel_torque_nm[usize::from(f.axis)] = 0.0,
+                    FaultKind::Kill => {}
                 }
             }
+            if radio_up {
+                sent.push((i, a.beacon));
+                if let Some(d) = data_out.get_mut(i) {
+                    *d = a.data;
+                }
+                reports.push(a.report);
+            }
         }
+        unresponsive
+    }
 
-        // Radio: beacons sent this step reach landers within R_c of the sender, judged on the
-        // positions at transmission time (the start of the step); delivered next tick.
+    /// Radio: beacons sent this step reach landers within R_c of the sender, judged on the
+    /// positions at transmission time (the start of the step, kept in `scratch.start`);
+    /// delivered next tick. The reports go to the mothership's inbox.
+    fn route_radio(&mut self, scratch: &mut StepScratch) {
+        let n = self.bodies.len();
+        let StepScratch { sent, reports, start, receivers, radio: radio_grid, .. } = scratch;
         start.clear();
         start.extend(self.bodies.iter().map(|b| b.position_m));
         receivers.clear();
@@ -522,73 +551,40 @@ impl World {
             self.on_air[tx] = beacon;
         }
         std::mem::swap(&mut self.ms_inbox, reports);
+    }
 
+    /// Integrate the step: rigid bodies under their actuation (and the impact, its wave and
+    /// its ejecta, when there is one), the rest of the world seeing their projection; or the
+    /// planar model's eq (12) with the commanded forces, then contacts. Landers the impact
+    /// takes are pushed on `lost`.
+    fn integrate(&mut self, scratch: &mut StepScratch, lost: &mut Vec<LanderId>) {
         let d = &self.scenario.dynamics;
-        let dt_s = self.dt_ns as f64 * 1e-9;
-        if let Some(rigid) = &mut self.rigid {
-            // Rigid bodies under their actuation; the rest of the world sees their projection.
-            match &mut self.impact {
-                None => rigid.advance(acts, dt_s),
-                Some(imp) => {
-                    if self.step == imp.step && !imp.happened() {
-                        let taken =
-                            imp.strike(rigid, self.scenario.seed, self.step).expect("checked when the world was built");
-                        for id in taken {
-                            let i = usize::from(id);
-                            if self.standing[i] == Standing::Active {
-                                self.standing[i] = Standing::Lost { at_step: self.step };
-                                newly_lost.push(id);
-                            }
-                        }
-                    }
-                    let since = imp.since_s(self.step, dt_s);
-                    let shakes: Vec<_> = (0..n)
-                        .map(|i| {
-                            let live = self.standing[i] == Standing::Active;
-                            live.then(|| imp.shake(&rigid.states[i].pos_m, since, dt_s)).flatten()
-                        })
-                        .collect();
-                    // resting: on the ground and still (slower than RESTING_SPEED_M_S) at the start
-                    // of the step, starting no manoeuvre (no thrust, no brake newly engaged): a
-                    // lander that takes off on its own, or is still bouncing from a hop, is not
-                    // lofted by the wave
-                    let resting: Vec<Option<bool>> = shakes
-                        .iter()
-                        .enumerate()
-                        .map(|(i, sh)| {
-                            let starts =
-                                acts[i].thrust_s > 0.0 || (acts[i].brakes & !rigid.logs[i].actuation.brakes) != 0;
-                            let still =
-                                !rigid.logs[i].airborne && rigid.states[i].vel_m_s.norm() < impact::RESTING_SPEED_M_S;
-                            sh.map(|_| still && !starts)
-                        })
-                        .collect();
-                    rigid.advance_shaken(acts, dt_s, &shakes);
-                    let judged: Vec<Option<(bool, bool)>> =
-                        resting.iter().enumerate().map(|(i, r)| r.map(|b| (b, rigid.logs[i].left_ground))).collect();
-                    let active: Vec<bool> = self.standing.iter().map(|s| *s == Standing::Active).collect();
-                    let lost = imp.after_step(rigid, &active, self.step, dt_s, &judged).expect("tracers advance");
-                    for (id, _) in lost {
-                        let i = usize::from(id);
-                        self.standing[i] = Standing::Lost { at_step: self.step };
-                        newly_lost.push(id);
-                    }
-                    newly_lost.sort_unstable();
-                }
-            }
-            for (i, b) in self.bodies.iter_mut().enumerate() {
-                *b = rigid.planar_view(i);
-            }
-        } else {
-            // Dynamics: eq (12) with the commanded forces, then contacts.
+        let dt_s = hopswarm_units::seconds_of_ns(self.dt_ns);
+        let StepScratch { forces, acts, contacts, .. } = scratch;
+        let Some(rigid) = &mut self.rigid else {
             let eq12 = PlanarStep::new(d.mass_kg, d.damping_n_s_per_m, dt_s);
             for (b, f) in self.bodies.iter_mut().zip(forces.iter()) {
                 eq12.integrate(b, *f);
             }
             resolve_contacts_with(contacts, &mut self.bodies, &self.obstacles, &self.area, d.lander_radius_m);
+            return;
+        };
+        match &mut self.impact {
+            None => rigid.advance(acts, dt_s),
+            Some(imp) => {
+                let at = Strike { step: self.step, seed: self.scenario.seed, dt_s };
+                impact_step(imp, rigid, &mut self.standing, acts, at, lost);
+            }
         }
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            *b = rigid.planar_view(i);
+        }
+    }
 
-        // Bookkeeping and metrics.
+    /// The step's bookkeeping: displacement, energy and hops of the active landers. Returns
+    /// how many are settled.
+    fn account(&mut self, scratch: &StepScratch) -> u16 {
+        let StepScratch { forces, start, .. } = scratch;
         let settle = self.scenario.metrics.settle_displacement_m;
         let mut settled = 0u16;
         for (i, b) in self.bodies.iter().enumerate() {
@@ -618,32 +614,30 @@ impl World {
             self.totals.energy_j += rigid.step_energy_j();
             self.totals.hops = rigid.logs.iter().map(|l| u64::from(l.hops)).sum();
         }
-        if let Some(m) = ms.and_then(|m| if m.step == self.step { m.issue } else { None }) {
-            self.mission = m;
-        }
-        if let (Some(sci), Some(rigid)) = (&mut self.science, &self.rigid) {
-            let active: Vec<bool> = self.standing.iter().map(|s| *s == Standing::Active).collect();
-            let radio_up: Vec<bool> = (0..n).map(|i| radio_works(&self.scenario, i, self.step)).collect();
-            let cloud = self.impact.as_ref().and_then(|imp| imp.cloud.as_ref());
-            let t_next_s = (self.step + 1) as f64 * dt_s;
-            sci.after_step(
-                rigid,
-                &data_out,
-                &active,
-                &radio_up,
-                start,
-                self.scenario.radio.comm_range_m,
-                self.mission.goal.site(),
-                cloud,
-                self.step,
-                t_next_s,
-            );
-        }
-        self.last_settled = settled;
-        self.last_unresponsive = unresponsive.len() as u16;
-        self.step += 1;
-        self.scratch_step = scratch;
-        (unresponsive, newly_lost)
+        settled
+    }
+
+    /// The science of the step (impact runs): the records sent, relayed and delivered.
+    fn deliver_science(&mut self, data_out: &[Option<hopswarm_proto::DataTx>], start: &[[f64; 2]]) {
+        let (Some(sci), Some(rigid)) = (&mut self.science, &self.rigid) else { return };
+        let n = self.bodies.len();
+        let dt_s = hopswarm_units::seconds_of_ns(self.dt_ns);
+        let active: Vec<bool> = self.standing.iter().map(|s| *s == Standing::Active).collect();
+        let radio_up: Vec<bool> = (0..n).map(|i| radio_works(&self.scenario, i, self.step)).collect();
+        let cloud = self.impact.as_ref().and_then(|imp| imp.cloud.as_ref());
+        let t_next_s = (self.step + 1) as f64 * dt_s;
+        sci.after_step(
+            rigid,
+            data_out,
+            &active,
+            &radio_up,
+            start,
+            self.scenario.radio.comm_range_m,
+            self.mission.goal.site(),
+            cloud,
+            self.step,
+            t_next_s,
+        );
     }
 
     /// Whether lander `i`'s radio works at `step` (scenario `[[faults.events]]` of kind `radio`).
@@ -699,6 +693,68 @@ pub fn scenario_goal(s: &Scenario) -> MissionGoal {
             MissionGoal::Ring { area, site_m: s.mission.site_m, safe_radius_m: s.mission.safe_radius_m }
         }
     }
+}
+
+/// When the impact step runs: the step, the scenario's seed (the ejecta's draws), the step length.
+#[derive(Clone, Copy)]
+struct Strike {
+    step: u64,
+    seed: u64,
+    dt_s: f64,
+}
+
+/// One rigid-body step with the impact: the strike at its step (the landers it takes are lost),
+/// the seismic shaking of the active landers, then the ejecta and the landers they hit or loft
+/// (lost too). `lost` ends sorted.
+fn impact_step(
+    imp: &mut Impact,
+    rigid: &mut RigidWorld,
+    standing: &mut [Standing],
+    acts: &[Actuation],
+    at: Strike,
+    lost: &mut Vec<LanderId>,
+) {
+    let Strike { step, seed, dt_s } = at;
+    if step == imp.step && !imp.happened() {
+        let taken = imp.strike(rigid, seed, step).expect("checked when the world was built");
+        for id in taken {
+            let i = usize::from(id);
+            if standing[i] == Standing::Active {
+                standing[i] = Standing::Lost { at_step: step };
+                lost.push(id);
+            }
+        }
+    }
+    let since = imp.since_s(step, dt_s);
+    let shakes: Vec<_> = (0..standing.len())
+        .map(|i| {
+            let live = standing[i] == Standing::Active;
+            live.then(|| imp.shake(&rigid.states[i].pos_m, since, dt_s)).flatten()
+        })
+        .collect();
+    // resting: on the ground and still (slower than RESTING_SPEED_M_S) at the start of the step,
+    // starting no manoeuvre (no thrust, no brake newly engaged): a lander that takes off on its
+    // own, or is still bouncing from a hop, is not lofted by the wave
+    let resting: Vec<Option<bool>> = shakes
+        .iter()
+        .enumerate()
+        .map(|(i, sh)| {
+            let starts = acts[i].thrust_s > 0.0 || (acts[i].brakes & !rigid.logs[i].actuation.brakes) != 0;
+            let still = !rigid.logs[i].airborne && rigid.states[i].vel_m_s.norm() < impact::RESTING_SPEED_M_S;
+            sh.map(|_| still && !starts)
+        })
+        .collect();
+    rigid.advance_shaken(acts, dt_s, &shakes);
+    let judged: Vec<Option<(bool, bool)>> =
+        resting.iter().enumerate().map(|(i, r)| r.map(|b| (b, rigid.logs[i].left_ground))).collect();
+    let active: Vec<bool> = standing.iter().map(|s| *s == Standing::Active).collect();
+    let taken = imp.after_step(rigid, &active, step, dt_s, &judged).expect("tracers advance");
+    for (id, _) in taken {
+        let i = usize::from(id);
+        standing[i] = Standing::Lost { at_step: step };
+        lost.push(id);
+    }
+    lost.sort_unstable();
 }
 
 /// Whether lander `i`'s radio works at `step` in scenario `s`.

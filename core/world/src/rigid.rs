@@ -31,9 +31,6 @@ use crate::impact::Shake;
 /// A boulder is sunk into the regolith by this fraction of its radius.
 pub const BOULDER_SINK_FRACTION: f64 = 0.3;
 
-/// Standard gravity for the rocket equation, m/s^2.
-const G0_M_S2: f64 = 9.80665;
-
 /// The terrain of a rigid-body run and its `map` chart.
 #[derive(Clone, Debug)]
 pub struct RigidSetup {
@@ -129,20 +126,20 @@ pub fn lander_params(s: &Scenario) -> LanderParams {
         dry_mass_kg: l.mass_kg - l.propellant_kg,
         propellant_capacity_kg: l.propellant_kg,
         cube_side_m: l.side_m,
-        body_inertia_kg_m2: l.mass_kg * l.side_m * l.side_m / 6.0,
+        body_inertia_kg_m2: l.body_inertia_kg_m2(),
         spike_length_m: l.spike_length_m,
         ..LanderParams::default()
     };
     p.wheel.mass_kg = l.wheel_mass_kg;
     p.wheel.radius_m = l.wheel_radius_m;
-    p.wheel.max_torque_nm = l.wheel_max_torque_nm;
-    p.wheel.max_speed_rad_s = l.wheel_max_speed_rpm * std::f64::consts::PI / 30.0;
-    p.wheel.brake_torque_nm = l.wheel_brake_torque_nm;
+    p.wheel.max_torque_n_m = l.wheel_max_torque_n_m;
+    p.wheel.max_speed_rad_s = l.wheel_max_speed_rad_s();
+    p.wheel.brake_torque_n_m = l.wheel_brake_torque_n_m;
     p.thruster.thrust_n = l.thrust_n;
     p.thruster.isp_s = l.isp_s;
     p.contact.friction_mu = l.friction_mu;
-    p.contact.normal_stiffness_n_m = l.contact_stiffness_n_m;
-    p.contact.normal_damping_n_s_m = l.contact_damping_n_s_m;
+    p.contact.normal_stiffness_n_per_m = l.contact_stiffness_n_per_m;
+    p.contact.normal_damping_n_s_per_m = l.contact_damping_n_s_per_m;
     p
 }
 
@@ -416,7 +413,7 @@ impl RigidWorld {
     /// Energy the swarm spent in the last step, J: the wheels' electrical energy plus the jet's
     /// kinetic energy (`m_p v_e^2 / 2` for the propellant burnt, `v_e = Isp g0`).
     pub fn step_energy_j(&self) -> f64 {
-        let ve = self.params.thruster.isp_s * G0_M_S2;
+        let ve = self.params.thruster.isp_s * hopswarm_units::STANDARD_GRAVITY_M_S2;
         self.logs.iter().map(|l| l.report.wheel_energy_j + 0.5 * l.report.propellant_used_kg * ve * ve).sum()
     }
 

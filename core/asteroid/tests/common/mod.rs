@@ -77,27 +77,15 @@ impl Worst {
     }
 }
 
-/// SplitMix64 (Steele, Lea & Flood 2014): a tiny fixed generator for seeded test points.
-pub struct SplitMix64(pub u64);
+pub use hopswarm_rng::SplitMix64;
 
-impl SplitMix64 {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-    /// Uniform in [lo, hi).
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    /// Uniform direction on the unit sphere.
-    pub fn direction(&mut self) -> [f64; 3] {
+/// A uniform direction on the unit sphere.
+pub trait Direction {
+    fn direction(&mut self) -> [f64; 3];
+}
+
+impl Direction for SplitMix64 {
+    fn direction(&mut self) -> [f64; 3] {
         let z = self.range(-1.0, 1.0);
         let phi = self.range(0.0, std::f64::consts::TAU);
         let s = (1.0 - z * z).sqrt();

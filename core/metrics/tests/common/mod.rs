@@ -4,22 +4,8 @@
 use hopswarm_metrics::{Disc, Rect, P2};
 use std::f64::consts::{PI, TAU};
 
-/// SplitMix64: small deterministic RNG for test configurations.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [a, b).
-    pub fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+/// The seeded generator of the test configurations.
+pub use hopswarm_rng::SplitMix64 as Rng;
 
 /// Area of the lens (intersection) of two discs of radii `r1`, `r2` at centre distance `d`
 /// (standard circle-circle intersection formula, e.g. Weisstein, "Circle-Circle Intersection",

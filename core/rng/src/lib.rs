@@ -1,6 +1,7 @@
 //! SplitMix64 (Steele, Lea & Flood 2014, "Fast splittable pseudorandom number generators"): a
-//! tiny fixed generator, so seeded terrain features are the same bits on every platform and
-//! every version of every dependency.
+//! tiny fixed generator, so seeded terrain features, ejecta, scenario streams, test cases and
+//! benchmark inputs are the same bits on every platform and every version of every dependency.
+//! The one copy in the workspace.
 
 /// The SplitMix64 generator; the state is the seed.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -27,6 +28,12 @@ impl SplitMix64 {
     }
 }
 
+/// The SplitMix64 output for state `z`: a bijective mix of 64 bits (the first output of
+/// `SplitMix64(z)`).
+pub fn mix64(z: u64) -> u64 {
+    SplitMix64(z).next_u64()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -38,5 +45,6 @@ mod tests {
         assert_eq!(r.next_u64(), 0xe220_a839_7b1d_cdaf);
         assert_eq!(r.next_u64(), 0x6e78_9e6a_a1b9_65f4);
         assert_eq!(r.next_u64(), 0x06c4_5d18_8009_454f);
+        assert_eq!(mix64(0), 0xe220_a839_7b1d_cdaf);
     }
 }
