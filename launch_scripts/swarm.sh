@@ -99,37 +99,16 @@ mkdir -p "$run_dir/logs" || exit 1
 resolved="$run_dir/scenario.toml"
 "$bin/hopswarm" scenario resolve "$scenario" "${overrides[@]}" --out "$resolved" || exit 2
 landers="$(sed -n 's/^landers = \([0-9]*\)$/\1/p' "$resolved" | head -1)"
-# the landers this host runs: first_id..=last_id
-first_id=0 last_id=$((landers - 1))
-if [ "$role" = world ] || [ "$role" = mothership ]; then
-  first_id=0 last_id=-1
-elif [ -n "$ids" ]; then
-  case "$ids" in
-    *[!0-9-]*|-*|*-|*-*-*|'') echo "swarm.sh: --ids $ids must be A-B or one id" >&2; exit 2 ;;
-    *-*) first_id="${ids%-*}" last_id="${ids#*-}" ;;
-    *) first_id="$ids" last_id="$ids" ;;
-  esac
-  first_id=$((10#$first_id)) last_id=$((10#$last_id))
-  if [ "$first_id" -gt "$last_id" ] || [ "$last_id" -ge "$landers" ]; then
-    echo "swarm.sh: --ids $ids is not a range of the scenario's landers (0..=$((landers - 1)))" >&2; exit 2
-  fi
-fi
-here=$((last_id - first_id + 1))
-if [ -z "$per_process" ]; then
-  if [ -n "$keystore" ]; then
-    # secure: every pair of participants authenticates (a handshake each), which on 2 cores
-    # gets through about 12 participants, not 42: at most 10 lander processes for the whole
-    # swarm, ceil(landers/10) each (the ranges `hopswarm keys init` enrols; a host's --ids
-    # should start at a multiple of it)
-    per_process=$(( (landers + 9) / 10 ))
-  elif [ "$here" -gt 64 ]; then per_process=$(( (here + 3) / 4 )); else per_process=1; fi
-fi
-lander_procs=$(( (here + per_process - 1) / per_process ))
-if [ "$lander_procs" -gt 110 ]; then
-  echo "swarm.sh: warning: $lander_procs lander processes plus world and mothership is more DDS participants" \
-       "than one host allows per domain (about 120); expect 'Could not find free ParticipantId'" \
-       "(use --per-process)" >&2
-fi
+# the lander processes this host starts, one "ENCLAVE FIRST LAST" line each: the hosting rule is
+# the Rust code's (`hopswarm scenario hosting`, hopswarm_views::names::hosting)
+hosting=("$bin/hopswarm" scenario hosting "$resolved" --role "$role")
+[ -n "$ids" ] && hosting+=(--ids "$ids")
+[ -n "$per_process" ] && hosting+=(--per-process "$per_process")
+[ -n "$keystore" ] && hosting+=(--secure)
+hosted="$("${hosting[@]}")" || exit 2
+procs=()
+[ -n "$hosted" ] && mapfile -t procs <<<"$hosted"
+lander_procs=${#procs[@]}
 sec=()
 if [ -n "$keystore" ]; then
   [ -d "$keystore/enclaves" ] || { echo "swarm.sh: --keystore $keystore: not a keystore (no enclaves/; create one with hopswarm keys init $keystore --landers $landers)" >&2; exit 2; }
@@ -139,9 +118,9 @@ if [ -n "$keystore" ]; then
   need=()
   { [ "$role" = all ] || [ "$role" = world ]; } && need+=("world:--world")
   { [ "$role" = all ] || [ "$role" = mothership ]; } && need+=("mothership:--mothership")
-  for ((p = 0; p < lander_procs; p++)); do
-    a=$(( first_id + p * per_process )); b=$(( a + per_process - 1 )); [ $b -le $last_id ] || b=$last_id
-    if [ $a -eq $b ]; then need+=("$(printf 'lander_%03d' $a):--lander $a"); else need+=("$(printf 'landers_%03d-%03d' $a $b):--landers $a-$b"); fi
+  for proc in "${procs[@]}"; do
+    read -r enclave a b <<<"$proc"
+    if [ "$a" -eq "$b" ]; then need+=("$enclave:--lander $a"); else need+=("$enclave:--landers $a-$b"); fi
   done
   for n in "${need[@]}"; do
     for f in identity_ca.cert.pem cert.pem key.pem permissions_ca.cert.pem governance.p7s permissions.p7s; do
@@ -188,11 +167,13 @@ case "$role" in
   all) echo "swarm.sh: run $name with $landers landers in $lander_procs lander processes on domain $domain${keystore:+, secure (keystore $keystore)}; logs in $run_dir" >&2 ;;
   world) echo "swarm.sh: run $name: the world for $landers landers on domain $domain (the other parts run elsewhere); logs in $run_dir" >&2 ;;
   mothership) echo "swarm.sh: run $name: the mothership on domain $domain; logs in $run_dir" >&2 ;;
-  landers) echo "swarm.sh: run $name: landers $first_id-$last_id of $landers in $lander_procs lander processes on domain $domain; logs in $run_dir" >&2 ;;
+  landers)
+    read -r _ first_here _ <<<"${procs[0]}"; read -r _ _ last_here <<<"${procs[$((lander_procs - 1))]}"
+    echo "swarm.sh: run $name: landers $first_here-$last_here of $landers in $lander_procs lander processes on domain $domain; logs in $run_dir" >&2 ;;
 esac
 if [ "$role" = all ] || [ "$role" = world ]; then
   "$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" "${sec[@]}" \
-    --summary "$run_dir/summary.json" --log "$run_dir/logs/world.log" &
+    --summary "$run_dir/summary.json" --events "$run_dir/events.jsonl" --log "$run_dir/logs/world.log" &
   world_pid=$!; pids+=("$world_pid")
 fi
 if [ "$role" = all ] || [ "$role" = mothership ]; then
@@ -201,17 +182,15 @@ if [ "$role" = all ] || [ "$role" = mothership ]; then
 fi
 for ((p = 0; p < lander_procs; p++)); do
   [ $stopping -eq 1 ] && break
-  first=$(( first_id + p * per_process )); last=$(( first + per_process - 1 ))
-  [ $last -le $last_id ] || last=$last_id
+  read -r enclave first last <<<"${procs[$p]}"
   extra=""
   for ((i = first; i <= last; i++)); do extra="$extra ${lander_extra[$i]:-}"; done
-  if [ $per_process -eq 1 ]; then
-    log="$run_dir/logs/$(printf 'lander_%03d' "$first").log"
+  log="$run_dir/logs/$enclave.log"
+  if [ "$first" -eq "$last" ]; then
     # shellcheck disable=SC2086
     "$bin/lander_node" --scenario "$resolved" --id "$first" --domain "$domain" "${sec[@]}" $extra >"$log" 2>&1 &
     lander_of_pid[$!]="lander $first"
   else
-    log="$run_dir/logs/$(printf 'landers_%03d-%03d' "$first" "$last").log"
     # shellcheck disable=SC2086
     "$bin/lander_node" --scenario "$resolved" --ids "$first-$last" --domain "$domain" "${sec[@]}" $extra >"$log" 2>&1 &
     lander_of_pid[$!]="landers $first-$last"

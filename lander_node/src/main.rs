@@ -16,14 +16,13 @@
 //! input.
 
 use clap::Parser;
-use hopswarm_lockstep::{Follower, Idle};
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick};
-use hopswarm_onboard::Onboard;
-use hopswarm_proto::{LanderId, JOIN_STEP};
+use hopswarm_proto::LanderId;
 use hopswarm_ros::console::say;
 use hopswarm_ros::security::Enclave;
-use hopswarm_ros::{convert, follower, follower_config, names, qos, End, NodeError};
+use hopswarm_ros::{follower, follower_config, names, qos, End, NodeError};
 use hopswarm_scenario::Scenario;
+use hopswarm_views::roles::{Hooks, LanderRole};
 use ros2_client::{Node, Publisher, Subscription};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -63,31 +62,6 @@ struct Args {
     crash_at_step: Option<u64>,
 }
 
-/// Parse `--ids`: comma-separated ids and inclusive ranges, each below `landers`; the result is
-/// ascending and without repeats.
-fn parse_ids(spec: &str, landers: u16) -> Result<Vec<LanderId>, String> {
-    let mut ids = Vec::new();
-    for part in spec.split(',').map(str::trim) {
-        let num = |s: &str| -> Result<u32, String> {
-            s.trim().parse::<u32>().map_err(|_| format!("--ids {spec:?}: {s:?} is not a lander id"))
-        };
-        let (a, b) = match part.split_once('-') {
-            Some((a, b)) => (num(a)?, num(b)?),
-            None => (num(part)?, num(part)?),
-        };
-        if a > b {
-            return Err(format!("--ids {spec:?}: range {part} is empty"));
-        }
-        if b >= u32::from(landers) {
-            return Err(format!("--ids {spec:?}: lander {b} is out of range (allowed: 0..={})", landers - 1));
-        }
-        ids.extend((a..=b).map(|i| i as LanderId));
-    }
-    ids.sort_unstable();
-    ids.dedup();
-    Ok(ids)
-}
-
 fn main() -> std::process::ExitCode {
     let args = Args::parse();
     hopswarm_ros::run_node(
@@ -95,7 +69,7 @@ fn main() -> std::process::ExitCode {
         move || {
             let scenario = hopswarm_ros::load_scenario(&args.scenario)?;
             let ids = match (&args.ids, args.id) {
-                (Some(spec), _) => parse_ids(spec, scenario.landers),
+                (Some(spec), _) => names::parse_ids(spec, scenario.landers),
                 (None, Some(id)) if id < u32::from(scenario.landers) => Ok(vec![id as LanderId]),
                 (None, id) => Err(format!(
                     "--id {} is not a lander of {} (scenario `{}` has ids 0..={})",
@@ -123,14 +97,6 @@ struct Endpoints {
     ticks: Subscription<LanderTick>,
     actions: Publisher<LanderAction>,
     node: Node,
-}
-
-/// Test hooks, the same for every lander of the process.
-#[derive(Clone, Copy)]
-struct Hooks {
-    nan_from_step: Option<u64>,
-    crash_at_step: Option<u64>,
-    rejoin: bool,
 }
 
 /// A participant on `domain` and the hosted landers' nodes and endpoints.
@@ -210,124 +176,18 @@ async fn fly(
     mut stopped: tokio::sync::watch::Receiver<bool>,
 ) -> anyhow::Result<()> {
     let Endpoints { ticks, actions, node } = ep;
-    let mut role = Lander {
-        id,
-        who: format!("lander {id}"),
-        onboard: Onboard::new(id, scenario),
-        killed: hopswarm_scenario::faults::killed_landers(scenario),
-        scenario,
-        hooks,
-    };
+    let mut role = LanderRole::new(id, scenario, hooks);
     let (tick, action) = (names::tick(id), names::action(id));
     let stop = async move {
         let _ = stopped.wait_for(|s| *s).await;
     };
     let config = follower_config(scenario, true);
-    let outcome =
-        follower::follow(&mut role, config, &ticks, &actions, || follower::world_known(&node, &tick, &action), stop)
-            .await;
+    let known = || follower::world_known(&node, &tick, &action);
+    if follower::follow(&mut role, config, &ticks, &actions, known, stop).await? == follower::Ended::Crash {
+        std::process::exit(3); // the crash test hook: no goodbye
+    }
     drop(actions);
     drop(ticks);
     drop(node);
-    outcome
-}
-
-/// One lander's side of the lockstep: the onboard software on each tick.
-struct Lander<'a> {
-    id: LanderId,
-    who: String,
-    onboard: Onboard,
-    killed: Vec<LanderId>,
-    scenario: &'a Scenario,
-    hooks: Hooks,
-}
-
-impl follower::Role for Lander<'_> {
-    type Wire = LanderTick;
-    type Tick = hopswarm_proto::LanderTick;
-    type Action = LanderAction;
-
-    fn who(&self) -> &str {
-        &self.who
-    }
-
-    fn read(&self, wire: &LanderTick) -> Result<Self::Tick, String> {
-        match convert::tick_from_wire(wire) {
-            Ok(t) if t.lander_id == self.id => Ok(t),
-            Ok(t) => Err(format!("tick addressed to lander {} rejected", t.lander_id)),
-            Err(e) => Err(format!("malformed tick rejected: {e}")),
-        }
-    }
-
-    fn step(tick: &Self::Tick) -> (u64, bool) {
-        (tick.step, tick.shutdown)
-    }
-
-    fn join(&self) -> LanderAction {
-        LanderAction { step: JOIN_STEP, lander_id: self.id, ..LanderAction::default() }
-    }
-
-    fn idle(&mut self, idle: &Idle, follower: &Follower) {
-        match idle {
-            Idle::Wait | Idle::AskToJoin
-                if self.hooks.rejoin
-                    && follower.last_step().is_none()
-                    && follower.first_wait_so_far() == Follower::POLL =>
-            {
-                say(format_args!("{}: asking the world to rejoin the run", self.who));
-            }
-            Idle::AskToRejoin { first: true, silent, last_step } => say(format_args!(
-                "{}: no tick for {:.1} s after step {last_step}; asking the world to rejoin",
-                self.who,
-                silent.as_secs_f64(),
-            )),
-            _ => {}
-        }
-    }
-
-    fn ticked(&mut self, tick: &Self::Tick, first: bool, restart_after: Option<u64>) {
-        if first && self.hooks.rejoin {
-            say(format_args!("{}: rejoined, ticked again from step {}", self.who, tick.step));
-        }
-        // The world counted this lander lost and took it back: it starts afresh from what the
-        // tick says, as a restarted process does (and as the twin and `hopswarm resim` replay a
-        // rejoin).
-        if let Some(last) = restart_after {
-            say(format_args!(
-                "{}: rejoined at step {} (last tick {last}); onboard software restarted",
-                self.who, tick.step
-            ));
-            self.onboard = Onboard::new(self.id, self.scenario);
-        }
-    }
-
-    fn answer(&mut self, tick: &Self::Tick) -> Option<LanderAction> {
-        if self.hooks.crash_at_step.is_some_and(|s| tick.step >= s) {
-            std::process::exit(3);
-        }
-        if hopswarm_scenario::faults::is_killed(self.scenario, &self.killed, self.id, tick.step) {
-            say(format_args!("{}: failing at step {} as the scenario's [faults] say; stopping", self.who, tick.step));
-            return None;
-        }
-        let mut action = self.onboard.step(tick);
-        if self.hooks.nan_from_step.is_some_and(|s| tick.step >= s) {
-            action.force_n = [f64::NAN, f64::INFINITY];
-        }
-        Some(convert::action_to_wire(&action, tick.time_ns))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::parse_ids;
-
-    #[test]
-    fn ids_are_lists_and_ranges_checked_against_the_swarm() {
-        assert_eq!(parse_ids("0-3,8,10-11", 20).unwrap(), vec![0, 1, 2, 3, 8, 10, 11]);
-        assert_eq!(parse_ids("5", 6).unwrap(), vec![5]);
-        assert_eq!(parse_ids("3,1-3", 6).unwrap(), vec![1, 2, 3]);
-        assert!(parse_ids("0-6", 6).unwrap_err().contains("lander 6 is out of range (allowed: 0..=5)"));
-        assert!(parse_ids("4-2", 6).unwrap_err().contains("range 4-2 is empty"));
-        assert!(parse_ids("a", 6).unwrap_err().contains("\"a\" is not a lander id"));
-    }
+    Ok(())
 }

@@ -290,11 +290,18 @@ pub fn spawn_launcher(scenario: &Path, domain: u16, dir: &Path, args: &[&str]) -
         .unwrap()
 }
 
-/// Wait until the world's log contains `needle` (panics after `limit`).
-pub fn wait_for_world_log(run: &Path, needle: &str, limit: Duration) {
+/// Wait until the world's events file (`RUN_DIR/events.jsonl`, [`hopswarm_ros::events`]) has
+/// an event `event` whose `fields` have these values, at most `limit`.
+pub fn wait_for_event(run: &Path, event: &str, fields: &[(&str, u64)], limit: Duration) {
     let t0 = Instant::now();
-    while !std::fs::read_to_string(run.join("logs/world.log")).unwrap_or_default().contains(needle) {
-        assert!(t0.elapsed() < limit, "the world's log never said {needle:?}");
+    let seen = || {
+        std::fs::read_to_string(run.join("events.jsonl")).unwrap_or_default().lines().any(|line| {
+            let Ok(v) = serde_json::from_str::<serde_json::Value>(line) else { return false };
+            v["event"] == event && fields.iter().all(|(k, want)| v[*k].as_u64() == Some(*want))
+        })
+    };
+    while !seen() {
+        assert!(t0.elapsed() < limit, "the world's events never had {event} {fields:?} within {limit:?}");
         std::thread::sleep(Duration::from_millis(20));
     }
 }

@@ -88,7 +88,7 @@ fn a_lander_id_the_scenario_lacks_exits_2() {
     for (args, says) in [
         (vec!["--role", "robot"], "--role robot must be all, world, mothership or landers"),
         (vec!["--ids", "0-3"], "--ids needs --role landers"),
-        (vec!["--role", "landers", "--ids", "30-40"], "--ids 30-40 is not a range of the scenario's landers (0..=39)"),
+        (vec!["--role", "landers", "--ids", "30-40"], "--ids \"30-40\": lander 40 is out of range (allowed: 0..=39)"),
     ] {
         let out = Command::new(root().join("launch_scripts/swarm.sh"))
             .arg(root().join("scenarios/coverage.toml"))

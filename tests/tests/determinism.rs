@@ -21,6 +21,19 @@ fn distributed_run_matches_the_in_process_twin_bit_for_bit_and_recordings_repeat
     run(&a, domain_for("determinism_a"));
     run(&b, domain_for("determinism_b"));
 
+    // The world's events (RUN_DIR/events.jsonl): stepping, each tenth of the steps, the end
+    let events: Vec<serde_json::Value> = std::fs::read_to_string(a.join("events.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let kinds: Vec<&str> = events.iter().map(|e| e["event"].as_str().unwrap()).collect();
+    assert_eq!(kinds.first(), Some(&"stepping"), "{events:?}");
+    assert_eq!(events[0]["landers"], 10);
+    let steps: Vec<u64> = events.iter().filter(|e| e["event"] == "step").map(|e| e["step"].as_u64().unwrap()).collect();
+    assert_eq!(steps, (1..=10).map(|t| t * 6).collect::<Vec<_>>(), "a step event at each tenth of 60 steps");
+    assert_eq!(events.last().unwrap(), &serde_json::json!({"event": "end", "steps": 60, "signalled": false}));
+
     // The in-process twin of the resolved scenario the processes read.
     let resolved = std::fs::read_to_string(a.join("scenario.toml")).unwrap();
     let s = Scenario::from_toml(&resolved, "scenario.toml").unwrap();

@@ -6,7 +6,7 @@ use hopswarm_msgs::lander_msgs::LanderAction;
 use hopswarm_msgs::tf2_msgs::TFMessage;
 use hopswarm_tests::{
     assert_matches_twin, bin, domain_for, launch, messages, root, spawn_launcher, summary, topic_counts, venv_python,
-    wait_for_world_log,
+    wait_for_event,
 };
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -48,7 +48,7 @@ fn four_of_forty_lander_processes_killed_mid_run_are_lost_at_the_right_steps_and
     let resolved = run.join("scenario.toml").display().to_string();
     let victims = [(400u64, [3u16, 17]), (1000, [22, 35])];
     for (at, ids) in victims {
-        wait_for_world_log(&run, &format!("stepping {at}/{steps} steps"), Duration::from_secs(180));
+        wait_for_event(&run, "step", &[("step", at)], Duration::from_secs(180));
         for id in ids {
             let pids = pids_matching(&format!("lander_node --scenario {resolved} --id {id} --domain"));
             assert_eq!(pids.len(), 1, "lander {id}'s process: {pids:?}");
@@ -100,7 +100,7 @@ fn a_killed_world_leaves_a_readable_partial_recording_and_no_process_behind() {
     let run = tmp.path().join("run");
     let marker = run.display().to_string();
     let kill_after = 6000u64;
-    wait_for_world_log(&run, &format!("stepping {kill_after}/{steps} steps"), Duration::from_secs(180));
+    wait_for_event(&run, "step", &[("step", kill_after)], Duration::from_secs(180));
     // No supervisor: the launcher goes first, so the nodes must notice the world's death alone.
     kill9(launcher.id());
     let _ = launcher.wait();
@@ -139,7 +139,7 @@ fn an_impostor_answering_for_lander_5_is_rejected_counted_and_changes_nothing() 
     let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "8", "--steps", "4000"]);
     let run = tmp.path().join("run");
     // the impostor joins once lander 5's real process has answered (and so owns the topic)
-    wait_for_world_log(&run, "stepping", Duration::from_secs(120));
+    wait_for_event(&run, "stepping", &[], Duration::from_secs(120));
     let mut impostor = Command::new(bin("hopswarm_impostor"))
         .args(["--lander", "5", "--domain", &domain.to_string()])
         .stderr(std::fs::File::create(tmp.path().join("impostor.log")).unwrap())
@@ -237,11 +237,11 @@ fn a_killed_lander_restarted_mid_run_rejoins_with_its_state_from_the_world() {
     let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "8", "--steps", "6000"]);
     let run = tmp.path().join("run");
     let resolved = run.join("scenario.toml");
-    wait_for_world_log(&run, &format!("stepping 600/{steps} steps"), Duration::from_secs(120));
+    wait_for_event(&run, "step", &[("step", 600)], Duration::from_secs(120));
     let pids = pids_matching(&format!("lander_node --scenario {} --id 3 --domain", resolved.display()));
     assert_eq!(pids.len(), 1, "{pids:?}");
     kill9(pids[0]);
-    wait_for_world_log(&run, "lander 3 lost at step", Duration::from_secs(60));
+    wait_for_event(&run, "lost", &[("lander", 3)], Duration::from_secs(60));
     // a new process for lander 3
     let restarted = Command::new(bin("lander_node"))
         .arg("--scenario")
@@ -298,7 +298,7 @@ fn a_killed_mothership_is_waited_for_three_steps_then_the_run_goes_on() {
     let scenario = coverage_with(tmp.path(), "s.toml", "[lockstep]\ntimeout_ms = 1000\n");
     let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "6", "--steps", "3000"]);
     let run = tmp.path().join("run");
-    wait_for_world_log(&run, &format!("stepping 600/{steps} steps"), Duration::from_secs(120));
+    wait_for_event(&run, "step", &[("step", 600)], Duration::from_secs(120));
     let ms = pids_matching(&format!("mothership_node --scenario {}", run.join("scenario.toml").display()));
     assert_eq!(ms.len(), 1, "{ms:?}");
     kill9(ms[0]);

@@ -12,7 +12,7 @@
 //! None of them hears a tick or gets an action in; the recording equals the open run's, byte
 //! for byte.
 
-use hopswarm_tests::{bin, domain_for, launch, root, spawn_launcher, summary, venv_python, wait_for_world_log};
+use hopswarm_tests::{bin, domain_for, launch, root, spawn_launcher, summary, venv_python, wait_for_event};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -134,7 +134,7 @@ fn a_secure_swarm_gives_the_open_result_and_lets_no_stranger_in() {
     let mut launcher =
         spawn_launcher(&scenario, domain, tmp.path(), &["--landers", LANDERS, "--steps", STEPS, "--keystore", &ks_arg]);
     let run = tmp.path().join("run");
-    wait_for_world_log(&run, "stepping", Duration::from_secs(120));
+    wait_for_event(&run, "stepping", &[], Duration::from_secs(120));
     let logs = tmp.path();
     let mut intruders = [
         ("unenrolled ros2-client", intruder(domain, None, 15, &logs.join("open.log"))),

@@ -3,7 +3,7 @@
 //! on every topic of a planar and a rigid-body recording. (The secure swarm's observer enclave
 //! is exercised in `security.rs`.)
 
-use hopswarm_tests::{bin, domain_for, root, spawn_launcher, venv_python, wait_for_world_log};
+use hopswarm_tests::{bin, domain_for, root, spawn_launcher, venv_python, wait_for_event};
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
@@ -36,7 +36,7 @@ fn list_info_echo_and_hz_work_during_a_run() {
     let scenario = root().join("scenarios/coverage.toml");
     let mut launcher = Swarm(spawn_launcher(&scenario, domain, tmp.path(), &["--landers", "6", "--steps", "100000"]));
     let run = tmp.path().join("run");
-    wait_for_world_log(&run, "stepping", Duration::from_secs(60));
+    wait_for_event(&run, "stepping", &[], Duration::from_secs(60));
 
     let list = stdout(&topic(domain, &["list", "-t"]));
     for want in

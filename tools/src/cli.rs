@@ -533,6 +533,24 @@ pub enum ScenarioCmd {
     /// The scenario keys renamed since recordings were first made, one `old new` pair a line
     /// (an old name is refused in a file; a recording's scenario text is read with either).
     Renamed,
+    /// The lander processes a host of the launcher starts for a scenario: one `ENCLAVE FIRST LAST`
+    /// line each (its enclave and log name, its first and last lander id).
+    Hosting {
+        file: PathBuf,
+        /// The part of the swarm on this host: all, world, mothership or landers.
+        #[arg(long, default_value = "all")]
+        role: String,
+        /// The landers on this host, `A-B` or one id (default: all of them).
+        #[arg(long)]
+        ids: Option<String>,
+        /// Landers in each process (default: one each up to 64 landers, else 4 processes; a
+        /// secure swarm at most 10 processes).
+        #[arg(long)]
+        per_process: Option<u16>,
+        /// A secure swarm (`swarm.sh --keystore`).
+        #[arg(long)]
+        secure: bool,
+    },
 }
 
 #[derive(Args, Clone, Debug, Default)]

@@ -95,13 +95,13 @@ fn search(
 ) -> Result<(EvolveOutcome, f64), Failure> {
     let (runs, population, generations) = (a.runs, a.population, a.generations);
     let total = (runs * population * (generations + 1)) as u64;
-    eprintln!(
-        "hopswarm evolve: {runs} runs x population {population} x {generations} generations \
+    hopswarm_ros::console::say(format_args!(
+        "evolve: {runs} runs x population {population} x {generations} generations \
          ({total} evaluations, {} model, {} threads) into {}",
         a.search.model,
         a.search.threads.unwrap_or_else(rayon::current_num_threads),
         dir.display()
-    );
+    ));
     let bar = std::sync::Mutex::new(progress("evolve", "evaluations", total));
     let t0 = Instant::now();
     let outcome = with_threads(a.search.threads, || run(base, human, cfg, terrain, Some(&bar)))?.or_input()?;

@@ -43,12 +43,19 @@ pub fn run(shape: &Path, metres_per_unit: f64, density: f64, points: Option<&Pat
         let (field, outcome) = hopswarm_fieldcache::load_or_build_with_outcome(&body, &mesh, &params, None)?;
         let took = start.elapsed().as_secs_f64();
         match outcome {
-            CacheOutcome::Loaded(p) => eprintln!("fast field: loaded {} ({took:.2} s)", p.display()),
-            CacheOutcome::Built(p) => eprintln!("fast field: built in {took:.1} s, cached as {}", p.display()),
-            CacheOutcome::Rebuilt(p) => {
-                eprintln!("fast field: cache file was unusable, rebuilt in {took:.1} s as {}", p.display())
+            CacheOutcome::Loaded(p) => {
+                hopswarm_ros::console::say(format_args!("fast field: loaded {} ({took:.2} s)", p.display()))
             }
-            CacheOutcome::NotCached => eprintln!("fast field: built in {took:.1} s, not cached (no usable cache dir)"),
+            CacheOutcome::Built(p) => {
+                hopswarm_ros::console::say(format_args!("fast field: built in {took:.1} s, cached as {}", p.display()))
+            }
+            CacheOutcome::Rebuilt(p) => hopswarm_ros::console::say(format_args!(
+                "fast field: cache file was unusable, rebuilt in {took:.1} s as {}",
+                p.display()
+            )),
+            CacheOutcome::NotCached => hopswarm_ros::console::say(format_args!(
+                "fast field: built in {took:.1} s, not cached (no usable cache dir)"
+            )),
         }
         Box::new(field)
     } else {

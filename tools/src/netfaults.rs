@@ -130,17 +130,17 @@ fn drive(s: &Scenario, o: &Options, applied: &mut LinkStates, out: &mut Outcome)
     let idle = Duration::from_secs(s.lockstep.idle_timeout_s);
     let mut heard = Instant::now();
     let mut first = true;
-    eprintln!(
+    hopswarm_ros::console::say(format_args!(
         "netfaults: {} network fault(s) for test network {} on domain {}, waiting for /clock",
         faults.len(),
         o.net,
         o.domain
-    );
+    ));
     loop {
         while let Some((c, _)) = clock.take().context("reading /clock")? {
             let step = c.clock.to_nanos() / dt_ns;
             if first {
-                eprintln!("netfaults: hearing the world at step {step}");
+                hopswarm_ros::console::say(format_args!("netfaults: hearing the world at step {step}"));
                 first = false;
             }
             out.last_step = out.last_step.max(step);
@@ -151,13 +151,20 @@ fn drive(s: &Scenario, o: &Options, applied: &mut LinkStates, out: &mut Outcome)
         // nothing starts before the world is heard (a fault at step 0 waits for it too)
         let started = if first { Vec::new() } else { sched.advance(out.last_step, t) };
         for i in started {
-            eprintln!("netfaults: step {} ({t:.1} s): {}", out.last_step, describe(&faults[i]));
+            hopswarm_ros::console::say(format_args!(
+                "netfaults: step {} ({t:.1} s): {}",
+                out.last_step,
+                describe(&faults[i])
+            ));
         }
         for (&(host, kind), &state) in &sched.links(t) {
             let was = applied.get(&(host, kind)).copied().flatten();
             if was != state {
                 if state.is_none() {
-                    eprintln!("netfaults: {t:.1} s: host {host} {} healed", kind.as_str());
+                    hopswarm_ros::console::say(format_args!(
+                        "netfaults: {t:.1} s: host {host} {} healed",
+                        kind.as_str()
+                    ));
                 }
                 // recorded before it runs: a half-done command is healed too
                 applied.insert((host, kind), state);

@@ -1,10 +1,12 @@
 //! Pure views of the cores for the wire, with no I/O and no middleware: the conversions between
 //! the cores' domain types and the `lander_msgs` wire types, the ROS names users see, the
 //! world's standard ROS messages (`/tf`, odometry, IMU, markers, diagnostics, the impact
-//! topics) and `summary.json`. The nodes publish and write what these functions return.
+//! topics), `summary.json`, and the lander's and the mothership's answers to their ticks. The
+//! nodes publish and write what these functions return.
 
 pub mod convert;
 pub mod names;
 pub mod outbox;
+pub mod roles;
 pub mod summary;
 pub mod world;

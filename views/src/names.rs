@@ -73,6 +73,62 @@ pub fn full_type_name(name: &str) -> String {
     }
 }
 
+/// Parse a list of lander ids (`lander_node --ids`): comma-separated ids and inclusive ranges
+/// (`0-3,8,10-12`), each below `landers`; the result is ascending and without repeats.
+pub fn parse_ids(spec: &str, landers: u16) -> Result<Vec<LanderId>, String> {
+    let mut ids = Vec::new();
+    for part in spec.split(',').map(str::trim) {
+        let num = |s: &str| -> Result<u32, String> {
+            s.trim().parse::<u32>().map_err(|_| format!("--ids {spec:?}: {s:?} is not a lander id"))
+        };
+        let (a, b) = match part.split_once('-') {
+            Some((a, b)) => (num(a)?, num(b)?),
+            None => (num(part)?, num(part)?),
+        };
+        if a > b {
+            return Err(format!("--ids {spec:?}: range {part} is empty"));
+        }
+        if b >= u32::from(landers) {
+            return Err(format!("--ids {spec:?}: lander {b} is out of range (allowed: 0..={})", landers - 1));
+        }
+        ids.extend((a..=b).map(|i| i as LanderId));
+    }
+    ids.sort_unstable();
+    ids.dedup();
+    Ok(ids)
+}
+
+/// Open swarms beyond this many landers on a host share lander processes by default.
+pub const SHARED_BEYOND: u16 = 64;
+/// Lander processes of an open swarm of more than [`SHARED_BEYOND`] landers on one host.
+pub const SHARED_PROCESSES: u16 = 4;
+/// Lander processes of a secure swarm, at most: every pair of participants authenticates (a
+/// handshake each), which on 2 cores gets through about 12 participants.
+pub const SECURE_PROCESSES: u16 = 10;
+/// About the most DDS participants one host allows per domain (world and mothership included).
+pub const PARTICIPANTS_PER_HOST: usize = 120;
+
+/// The lander processes of a host that runs landers `first..=last` of a swarm of `landers`:
+/// each process's first and last id. `per_process` landers each when given; by default one
+/// each up to [`SHARED_BEYOND`] landers on the host, else [`SHARED_PROCESSES`] processes; a
+/// secure swarm ([`SECURE_PROCESSES`]) `ceil(landers / 10)` each, the ranges `hopswarm keys init`
+/// enrols (a host's first id should be a multiple of it).
+pub fn hosting(landers: u16, first: u16, last: u16, per_process: Option<u16>, secure: bool) -> Vec<(u16, u16)> {
+    if first > last {
+        return Vec::new();
+    }
+    let here = last - first + 1;
+    let per = per_process.unwrap_or(if secure {
+        landers.div_ceil(SECURE_PROCESSES)
+    } else if here > SHARED_BEYOND {
+        here.div_ceil(SHARED_PROCESSES)
+    } else {
+        1
+    });
+    let per = per.max(1);
+    (first..=last).step_by(usize::from(per)).map(|a| (a, a.saturating_add(per - 1).min(last))).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -95,5 +151,30 @@ mod tests {
         assert_eq!(ros_type_of_dds("odd"), "odd");
         assert_eq!(full_type_name("nav_msgs/Odometry"), "nav_msgs/msg/Odometry");
         assert_eq!(full_type_name("nav_msgs/msg/Odometry"), "nav_msgs/msg/Odometry");
+    }
+
+    #[test]
+    fn ids_are_lists_and_ranges_checked_against_the_swarm() {
+        assert_eq!(parse_ids("0-3,8,10-11", 20).unwrap(), vec![0, 1, 2, 3, 8, 10, 11]);
+        assert_eq!(parse_ids("5", 6).unwrap(), vec![5]);
+        assert_eq!(parse_ids("3,1-3", 6).unwrap(), vec![1, 2, 3]);
+        assert!(parse_ids("0-6", 6).unwrap_err().contains("lander 6 is out of range (allowed: 0..=5)"));
+        assert!(parse_ids("4-2", 6).unwrap_err().contains("range 4-2 is empty"));
+        assert!(parse_ids("a", 6).unwrap_err().contains("\"a\" is not a lander id"));
+    }
+
+    #[test]
+    fn hosting_is_one_lander_a_process_up_to_64_then_four_processes_and_at_most_ten_secure() {
+        assert_eq!(hosting(40, 0, 39, None, false).len(), 40);
+        assert_eq!(hosting(64, 0, 63, None, false)[63], (63, 63));
+        assert_eq!(hosting(127, 0, 126, None, false), vec![(0, 31), (32, 63), (64, 95), (96, 126)]);
+        assert_eq!(
+            hosting(40, 0, 39, None, true),
+            vec![(0, 3), (4, 7), (8, 11), (12, 15), (16, 19), (20, 23), (24, 27), (28, 31), (32, 35), (36, 39)]
+        );
+        assert_eq!(hosting(12, 0, 11, Some(5), false), vec![(0, 4), (5, 9), (10, 11)]);
+        // a host's share of the swarm
+        assert_eq!(hosting(160, 80, 159, None, false), vec![(80, 99), (100, 119), (120, 139), (140, 159)]);
+        assert!(hosting(10, 1, 0, None, false).is_empty());
     }
 }

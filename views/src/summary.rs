@@ -35,6 +35,45 @@ pub struct RunEnd<'a> {
     pub last_metrics: Option<SwarmMetrics>,
 }
 
+/// The run's last lines: steps and rate (and where `recorded_to`), the final metrics, and in a
+/// secure run DDS Security's refusals.
+pub fn end_lines(
+    world: &World,
+    end: &RunEnd<'_>,
+    total_steps: u64,
+    recorded_to: Option<&str>,
+    secure: bool,
+) -> Vec<String> {
+    let t = &end.timing;
+    let recorded = match (recorded_to, end.recorded_messages) {
+        (Some(p), Some(m)) => format!("; recorded {m} messages to {p}"),
+        _ => String::new(),
+    };
+    let mut lines = vec![format!(
+        "{}/{total_steps} steps in {:.2} s ({:.0} steps/s) after {:.1} s discovery{recorded}",
+        t.steps,
+        t.loop_s,
+        t.rate(),
+        t.discovery_s,
+    )];
+    if let Some(m) = &end.last_metrics {
+        lines.push(format!(
+            "final coverage {:.3} (±{:.1e}), mean degree {:.2}, min degree {}, {} component(s), {} lost, {} rejected",
+            m.coverage,
+            m.coverage_error,
+            m.mean_degree,
+            m.min_degree,
+            m.components,
+            world.lost_landers().len(),
+            end.counters.rejected_total()
+        ));
+    }
+    if secure {
+        lines.push(format!("secure run; DDS Security refused {} participant(s) or attempt(s)", end.security_refused));
+    }
+    lines
+}
+
 /// `summary.json`.
 pub fn summary(world: &World, end: &RunEnd<'_>) -> serde_json::Value {
     let (c, timing) = (end.counters, &end.timing);

@@ -1,31 +1,22 @@
 //! The world's lockstep loop over ROS 2, with recording.
 
-use crate::recording::Rec;
 use crate::Args;
 use anyhow::Context as _;
-use futures::StreamExt;
 use hopswarm_lockstep::{Answer, Barrier, Join, Mothership, Rejoin};
-use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
-use hopswarm_msgs::lander_msgs::{
-    ImpactEvent, ImpactStatus, LanderAction, LanderStatus, LanderTick, MothershipAction, MothershipTick, SwarmMetrics,
-};
-use hopswarm_msgs::nav_msgs::Odometry;
-use hopswarm_msgs::rosgraph_msgs::Clock;
-use hopswarm_msgs::sensor_msgs::Imu;
-use hopswarm_msgs::tf2_msgs::TFMessage;
-use hopswarm_msgs::visualization_msgs::{Marker, MarkerArray};
-use hopswarm_msgs::RosMessage;
+use hopswarm_msgs::lander_msgs::{LanderAction, MothershipAction};
+use hopswarm_msgs::visualization_msgs::Marker;
 use hopswarm_proto::{LanderId, MothershipAction as DomainMsAction, JOIN_STEP};
-use hopswarm_record::{Channel, Recorder};
+use hopswarm_record::{Background, Recorder};
 use hopswarm_ros::console::{Cadence, Progress};
-use hopswarm_ros::{convert, names, qos, End, QosDesc};
+use hopswarm_ros::events::Events;
+use hopswarm_ros::world_io::{forward, metadata, Endpoints, Inbound};
+use hopswarm_ros::{convert, names, End};
 use hopswarm_scenario::Scenario;
-use hopswarm_views::outbox::{self, Msg, Stamped, Telemetry};
+use hopswarm_views::outbox::{self, Msg, Telemetry};
 use hopswarm_views::summary::{self, Timing};
 use hopswarm_views::world as views;
 use hopswarm_world::{Reject, Standing, World};
-use ros2_client::{Gid, Node, Publisher, Subscription};
-use std::collections::BTreeMap;
+use ros2_client::{Gid, Node};
 
 /// Say a line on stderr and in the log file (`--log`).
 macro_rules! say {
@@ -33,73 +24,6 @@ macro_rules! say {
 }
 use std::time::{Duration, Instant};
 use tokio::sync::mpsc;
-
-enum Inbound {
-    Lander { id: LanderId, msg: LanderAction, writer: Gid },
-    LanderUnreadable { id: LanderId },
-    Mothership { msg: MothershipAction },
-}
-
-/// A publisher paired with its recording channel.
-struct Out<M: RosMessage> {
-    publisher: Publisher<M>,
-    channel: Option<Channel>,
-}
-
-fn out<M: RosMessage>(node: &mut Node, rec: &mut Rec, topic: &str, q: QosDesc) -> anyhow::Result<Out<M>> {
-    Ok(Out { publisher: hopswarm_ros::publisher::<M>(node, topic, q)?, channel: rec.channel::<M>(topic, q)? })
-}
-
-impl<M: RosMessage> Out<M> {
-    /// Publish and record `m` at sim time `t`.
-    fn send(&self, rec: &mut Rec, t: u64, m: M) -> anyhow::Result<()> {
-        rec.write(self.channel, t, &m)?;
-        if let Err(e) = self.publisher.publish(m) {
-            tracing::warn!("publish failed: {e:?}");
-        }
-        Ok(())
-    }
-}
-
-/// The run's metadata record. No paths, hosts or wall-clock times: the same scenario gives the
-/// same recording, byte for byte.
-fn metadata(scenario: &Scenario) -> BTreeMap<String, String> {
-    let mut m = BTreeMap::new();
-    m.insert("scenario_name".to_string(), scenario.name.clone());
-    m.insert("scenario_toml".to_string(), scenario.to_toml());
-    m.insert("seed".to_string(), scenario.seed.to_string());
-    m.insert("landers".to_string(), scenario.landers.to_string());
-    m.insert("steps".to_string(), scenario.steps.to_string());
-    m.insert("hopswarm_version".to_string(), env!("CARGO_PKG_VERSION").to_string());
-    m
-}
-
-/// The world's endpoints, each publisher paired with its recording channel.
-struct Endpoints {
-    ticks: Vec<Out<LanderTick>>,
-    odoms: Vec<Out<Odometry>>,
-    imus: Vec<Out<Imu>>,
-    statuses: Vec<Out<LanderStatus>>,
-    action_channels: Vec<Option<Channel>>,
-    ms_tick: Out<MothershipTick>,
-    ms_channel: Option<Channel>,
-    clock: Out<Clock>,
-    tf: Out<TFMessage>,
-    metrics: Out<SwarmMetrics>,
-    markers: Out<MarkerArray>,
-    diagnostics: Out<DiagnosticArray>,
-    /// The static scene (rigid-body model): `/tf_static` and the terrain's shape, latched,
-    /// published and recorded once when stepping starts.
-    scene: Option<(Out<TFMessage>, Out<Marker>)>,
-    /// The impact (scenario [impact]): the event once (latched), the status and the ejecta.
-    impact: Option<(Out<ImpactEvent>, Out<ImpactStatus>, Out<Marker>)>,
-}
-
-/// The answer topics the world reads.
-struct Answers {
-    landers: Vec<Subscription<LanderAction>>,
-    mothership: Subscription<MothershipAction>,
-}
 
 /// The step's accepted lander answers: the domain action and the wire message recorded.
 type Accepted = (hopswarm_proto::LanderAction, LanderAction);
@@ -112,7 +36,7 @@ pub async fn run(
     launched: Instant,
 ) -> anyhow::Result<End> {
     let domain = hopswarm_ros::domain_id(args.domain)?;
-    let mut rec = Rec::new(match &args.record {
+    let mut rec = Background::new(match &args.record {
         Some(p) => Some(Recorder::create(p, &metadata(&scenario))?),
         None => None,
     });
@@ -123,8 +47,12 @@ pub async fn run(
     // 127 landers matching while the world still creates its endpoints would exceed.
     let spinner = node.spinner().context("node spinner")?;
     let spin = tokio::spawn(spinner.spin());
-    let (eps, answers, scene) = Endpoints::create(&mut node, &mut rec, &world, &scenario, &args).await?;
-    rec.start();
+    let (eps, answers) = Endpoints::create(&mut node, &mut rec, &world).await?;
+    let scene = match world.rigid() {
+        Some(_) => Some(terrain_marker(&world, &scenario, &args)?),
+        None => None,
+    };
+    rec.start()?;
     let (forwarders, mut rx) = forward(answers);
     let mut barrier: Barrier<Gid, Accepted> = Barrier::new(world.lander_count(), scenario.lockstep.lost_after_missed);
     let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
@@ -141,12 +69,15 @@ pub async fn run(
          stepping"
     ));
     eps.write_all(&mut rec, outbox::scene(&world, scene))?;
+    let mut events = Events::create(args.events.as_deref())?;
+    events.emit("stepping", serde_json::json!({ "landers": n }));
 
     let mut stepping = Stepping {
         progress: Some(Progress::new("stepping", "steps", scenario.steps, Cadence::Tenths, true)),
         rejoined: Vec::new(),
         telemetry: Telemetry::default(),
         last_metrics: None,
+        events,
     };
     let loop_started = Instant::now();
     let mut signalled = false;
@@ -161,24 +92,11 @@ pub async fn run(
         bar.finish("");
     }
     eps.shutdown(&world).await;
-    let messages = rec.finish()?;
+    let messages = rec.finish().context("finishing the recording")?;
     let steps_done = world.step();
+    stepping.events.emit("end", serde_json::json!({ "steps": steps_done, "signalled": signalled }));
     let timing = Timing { discovery_s, ready_s, loop_s, steps: steps_done };
-    report_end(&world, &scenario, &args, &barrier, &stepping, &timing, messages, enclave.is_some());
-    if let Some(path) = &args.summary {
-        let end = summary::RunEnd {
-            scenario: &scenario.name,
-            timing,
-            counters: barrier.counters(),
-            recorded_messages: messages,
-            rejoined: &stepping.rejoined,
-            security_refused: hopswarm_ros::security::refusals::count(),
-            last_metrics: stepping.last_metrics,
-        };
-        let summary = summary::summary(&world, &end);
-        std::fs::write(path, serde_json::to_string_pretty(&summary)?)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-    }
+    report(&world, &scenario, &args, &barrier, &stepping, timing, messages, enclave.is_some())?;
     // Let the shutdown ticks go out before the participant says goodbye.
     tokio::time::sleep(Duration::from_millis(300)).await;
     for f in forwarders {
@@ -191,157 +109,6 @@ pub async fn run(
     drop(node);
     drop(ctx);
     Ok(if signalled { End::Signalled } else { End::Complete })
-}
-
-impl Endpoints {
-    /// Every topic the world writes or reads, in the order their recording channels are
-    /// numbered; the terrain's marker for the static scene of a rigid-body run.
-    async fn create(
-        node: &mut Node,
-        rec: &mut Rec,
-        world: &World,
-        scenario: &Scenario,
-        args: &Args,
-    ) -> anyhow::Result<(Endpoints, Answers, Option<Marker>)> {
-        let n = world.lander_count();
-        let (mut ticks, mut odoms, mut imus, mut statuses) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let (mut landers, mut action_channels) = (Vec::new(), Vec::new());
-        for i in 0..n {
-            let id = i as LanderId;
-            ticks.push(out::<LanderTick>(node, rec, &names::tick(id), qos::LOCKSTEP)?);
-            odoms.push(out::<Odometry>(node, rec, &names::odom(id), qos::TELEMETRY)?);
-            if world.rigid().is_some() {
-                imus.push(out::<Imu>(node, rec, &names::imu(id), qos::TELEMETRY)?);
-                statuses.push(out::<LanderStatus>(node, rec, &names::status(id), qos::TELEMETRY)?);
-            }
-            landers.push(hopswarm_ros::subscription::<LanderAction>(node, &names::action(id), qos::LOCKSTEP)?);
-            action_channels.push(rec.channel::<LanderAction>(&names::action(id), qos::LOCKSTEP)?);
-            tokio::task::yield_now().await; // let the spinner drain the status events
-        }
-        let ms_tick = out::<MothershipTick>(node, rec, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
-        let mothership = hopswarm_ros::subscription::<MothershipAction>(node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
-        let ms_channel = rec.channel::<MothershipAction>(names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
-        let clock = out::<Clock>(node, rec, names::CLOCK, qos::CLOCK)?;
-        let tf = out::<TFMessage>(node, rec, names::TF, qos::TF)?;
-        let metrics = out::<SwarmMetrics>(node, rec, names::METRICS, qos::TELEMETRY)?;
-        let markers = out::<MarkerArray>(node, rec, names::MARKERS, qos::TELEMETRY)?;
-        let diagnostics = out::<DiagnosticArray>(node, rec, names::DIAGNOSTICS, qos::TELEMETRY)?;
-        let (scene, marker) = match world.rigid() {
-            Some(_) => (
-                Some((
-                    out::<TFMessage>(node, rec, names::TF_STATIC, qos::TF_STATIC)?,
-                    out::<Marker>(node, rec, names::ASTEROID_MESH, qos::LATCHED)?,
-                )),
-                Some(terrain_marker(world, scenario, args)?),
-            ),
-            None => (None, None),
-        };
-        let impact = match world.impact() {
-            Some(_) => Some((
-                out::<ImpactEvent>(node, rec, names::IMPACT_EVENT, qos::LATCHED)?,
-                out::<ImpactStatus>(node, rec, names::IMPACT_STATUS, qos::TELEMETRY)?,
-                out::<Marker>(node, rec, names::IMPACT_EJECTA, qos::TELEMETRY)?,
-            )),
-            None => None,
-        };
-        let eps = Endpoints {
-            ticks,
-            odoms,
-            imus,
-            statuses,
-            action_channels,
-            ms_tick,
-            ms_channel,
-            clock,
-            tf,
-            metrics,
-            markers,
-            diagnostics,
-            scene,
-            impact,
-        };
-        Ok((eps, Answers { landers, mothership }, marker))
-    }
-
-    /// Publish and record one message of the run (answers are recorded only).
-    fn write(&self, rec: &mut Rec, (t, msg): Stamped) -> anyhow::Result<()> {
-        let missing = |what: &str| anyhow::anyhow!("no {what} endpoints in this run");
-        let lander = |id: LanderId| usize::from(id);
-        match msg {
-            Msg::Clock(m) => self.clock.send(rec, t, m),
-            Msg::Tick(id, m) => self.ticks[lander(id)].send(rec, t, m),
-            Msg::MothershipTick(m) => self.ms_tick.send(rec, t, m),
-            Msg::Action(id, m) => rec.write(self.action_channels[lander(id)], t, &m),
-            Msg::MothershipAction(m) => rec.write(self.ms_channel, t, &m),
-            Msg::Tf(m) => self.tf.send(rec, t, m),
-            Msg::Odom(id, m) => self.odoms[lander(id)].send(rec, t, m),
-            Msg::Imu(id, m) => self.imus[lander(id)].send(rec, t, m),
-            Msg::Status(id, m) => self.statuses[lander(id)].send(rec, t, m),
-            Msg::Metrics(m) => self.metrics.send(rec, t, m),
-            Msg::Markers(m) => self.markers.send(rec, t, m),
-            Msg::Diagnostics(m) => self.diagnostics.send(rec, t, m),
-            Msg::TfStatic(m) => self.scene.as_ref().ok_or_else(|| missing("scene"))?.0.send(rec, t, m),
-            Msg::Mesh(m) => self.scene.as_ref().ok_or_else(|| missing("scene"))?.1.send(rec, t, m),
-            Msg::ImpactEvent(m) => self.impact.as_ref().ok_or_else(|| missing("impact"))?.0.send(rec, t, m),
-            Msg::ImpactStatus(m) => self.impact.as_ref().ok_or_else(|| missing("impact"))?.1.send(rec, t, m),
-            Msg::Ejecta(m) => self.impact.as_ref().ok_or_else(|| missing("impact"))?.2.send(rec, t, m),
-        }
-    }
-
-    fn write_all(&self, rec: &mut Rec, msgs: Vec<Stamped>) -> anyhow::Result<()> {
-        msgs.into_iter().try_for_each(|m| self.write(rec, m))
-    }
-
-    /// Tell lander `id` the run is over for it (not recorded).
-    async fn shutdown_tick(&self, world: &World, id: LanderId) {
-        let mut tick = world.lander_tick(id);
-        tick.shutdown = true;
-        let _ = self.ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
-    }
-
-    /// Tell every node the run is over (also after a signal, so they exit at once).
-    async fn shutdown(&self, world: &World) {
-        for id in world.expected_landers() {
-            self.shutdown_tick(world, id).await;
-        }
-        let mut mt = world.mothership_tick();
-        mt.shutdown = true;
-        let _ = self.ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&mt)).await;
-    }
-}
-
-/// Forward every answer into one queue, from the start: each lander says it is ready with a
-/// JOIN_STEP answer before its first tick.
-fn forward(answers: Answers) -> (Vec<tokio::task::JoinHandle<()>>, mpsc::UnboundedReceiver<Inbound>) {
-    let (tx, rx) = mpsc::unbounded_channel::<Inbound>();
-    let mut forwarders = Vec::new();
-    for (i, sub) in answers.landers.into_iter().enumerate() {
-        let tx = tx.clone();
-        forwarders.push(tokio::spawn(async move {
-            let mut s = Box::pin(sub.async_stream());
-            while let Some(r) = s.next().await {
-                let m = match r {
-                    Ok((msg, info)) => Inbound::Lander { id: i as LanderId, msg, writer: info.publisher_gid() },
-                    Err(_) => Inbound::LanderUnreadable { id: i as LanderId },
-                };
-                if tx.send(m).is_err() {
-                    break;
-                }
-            }
-        }));
-    }
-    let ms_sub = answers.mothership;
-    forwarders.push(tokio::spawn(async move {
-        let mut s = Box::pin(ms_sub.async_stream());
-        while let Some(r) = s.next().await {
-            if let Ok((msg, _)) = r {
-                if tx.send(Inbound::Mothership { msg }).is_err() {
-                    break;
-                }
-            }
-        }
-    }));
-    (forwarders, rx)
 }
 
 /// Wait until every lander and the mothership is matched both ways. The world's side is its
@@ -358,14 +125,12 @@ async fn discover(
     scenario: &Scenario,
     domain: u16,
 ) -> anyhow::Result<Progress> {
-    let n = eps.ticks.len();
+    let n = eps.landers();
     let deadline = Instant::now() + Duration::from_secs(scenario.lockstep.discovery_timeout_s);
     let mut discovery = Progress::new("discovery", "landers matched", n as u64, Cadence::Every5s, false);
     loop {
-        let missing: Vec<usize> = (0..n)
-            .filter(|&i| !barrier.is_ready(i) || eps.ticks[i].publisher.get_subscription_count(node) == 0)
-            .collect();
-        let ms_ok = barrier.mothership_ready() && eps.ms_tick.publisher.get_subscription_count(node) > 0;
+        let missing: Vec<usize> = (0..n).filter(|&i| !barrier.is_ready(i) || !eps.lander_matched(node, i)).collect();
+        let ms_ok = barrier.mothership_ready() && eps.mothership_matched(node);
         let found = n - missing.len();
         discovery.set(found as u64, if ms_ok { ", the mothership" } else { "" });
         if missing.is_empty() && ms_ok {
@@ -396,6 +161,38 @@ async fn discover(
     }
 }
 
+/// The run's last lines, and `summary.json` when asked for.
+#[allow(clippy::too_many_arguments)]
+fn report(
+    world: &World,
+    scenario: &Scenario,
+    args: &Args,
+    barrier: &Barrier<Gid, Accepted>,
+    stepping: &Stepping,
+    timing: Timing,
+    messages: Option<u64>,
+    secure: bool,
+) -> anyhow::Result<()> {
+    let end = summary::RunEnd {
+        scenario: &scenario.name,
+        timing,
+        counters: barrier.counters(),
+        recorded_messages: messages,
+        rejoined: &stepping.rejoined,
+        security_refused: hopswarm_ros::security::refusals::count(),
+        last_metrics: stepping.last_metrics,
+    };
+    let recorded_to = args.record.as_deref().map(|p| p.display().to_string());
+    for line in summary::end_lines(world, &end, scenario.steps, recorded_to.as_deref(), secure) {
+        say!("{line}");
+    }
+    if let Some(path) = &args.summary {
+        std::fs::write(path, serde_json::to_string_pretty(&summary::summary(world, &end))?)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
+}
+
 /// What the stepping loop keeps between steps.
 struct Stepping {
     /// The stepping bar (taken when it is finished).
@@ -403,6 +200,8 @@ struct Stepping {
     rejoined: Vec<serde_json::Value>,
     telemetry: Telemetry,
     last_metrics: Option<hopswarm_world::SwarmMetrics>,
+    /// `--events`: the run's phases as JSON lines.
+    events: Events,
 }
 
 impl Stepping {
@@ -413,7 +212,7 @@ impl Stepping {
         &mut self,
         world: &mut World,
         eps: &Endpoints,
-        rec: &mut Rec,
+        rec: &mut Background,
         barrier: &mut Barrier<Gid, Accepted>,
         rx: &mut mpsc::UnboundedReceiver<Inbound>,
         stop: &mut std::pin::Pin<Box<impl std::future::Future<Output = ()>>>,
@@ -442,12 +241,16 @@ impl Stepping {
         let telemetry = self.telemetry.after_step(world, k, &outcome.metrics, barrier.counters());
         if telemetry.iter().any(|(_, m)| matches!(m, Msg::ImpactEvent(_))) {
             say!("{}", outbox::impact_line(world).unwrap_or_default());
+            self.events.emit("impact", serde_json::json!({ "step": world.impact().map(|i| i.step) }));
         }
         eps.write_all(rec, telemetry)?;
         if k % FLUSH_EVERY == FLUSH_EVERY - 1 {
             rec.flush()?;
         }
         self.last_metrics = Some(outcome.metrics);
+        if (k + 1).is_multiple_of((scenario.steps / 10).max(1)) {
+            self.events.emit("step", serde_json::json!({ "step": k + 1 }));
+        }
         let m = &outcome.metrics;
         if let Some(bar) = &mut self.progress {
             bar.set(
@@ -473,11 +276,14 @@ impl Stepping {
             match world.impact().and_then(|imp| imp.fates[usize::from(*id)].lost) {
                 Some((c, _)) => {
                     say!("lander {id} lost at step {k} to the impact ({})", c.as_str());
+                    let cause = format!("impact: {}", c.as_str());
+                    self.events.emit("lost", serde_json::json!({ "lander": id, "step": k, "cause": cause }));
                     // it is no longer ticked: tell its process the run is over for it
                     eps.shutdown_tick(world, *id).await;
                 }
                 None => {
-                    say!("lander {id} lost at step {k} (no answer for {} steps)", scenario.lockstep.lost_after_missed)
+                    say!("lander {id} lost at step {k} (no answer for {} steps)", scenario.lockstep.lost_after_missed);
+                    self.events.emit("lost", serde_json::json!({ "lander": id, "step": k, "cause": "silent" }));
                 }
             }
         }
@@ -501,6 +307,7 @@ impl Stepping {
                 Rejoin::Taken { id, from_step } => {
                     self.rejoined.push(serde_json::json!({"id": id, "step": from_step}));
                     say!("lander {id} rejoined at step {from_step} (a restarted process)");
+                    self.events.emit("rejoined", serde_json::json!({ "lander": id, "step": from_step }));
                 }
                 Rejoin::Refused { id, why } => say!("lander {id}: rejoin refused at step {k}: {why}"),
             }
@@ -587,50 +394,6 @@ fn answer(world: &World, barrier: &mut Barrier<Gid, Accepted>, id: LanderId, wri
             tracing::warn!("lander {id}: action for step {step} rejected: {}", reason.as_str());
         }
         _ => {}
-    }
-}
-
-/// The run's last lines: steps and rate, the final metrics, DDS Security's refusals.
-#[allow(clippy::too_many_arguments)]
-fn report_end(
-    world: &World,
-    scenario: &Scenario,
-    args: &Args,
-    barrier: &Barrier<Gid, Accepted>,
-    stepping: &Stepping,
-    timing: &Timing,
-    messages: Option<u64>,
-    secure: bool,
-) {
-    say!(
-        "{}/{} steps in {:.2} s ({:.0} steps/s) after {:.1} s discovery{}",
-        timing.steps,
-        scenario.steps,
-        timing.loop_s,
-        timing.rate(),
-        timing.discovery_s,
-        match (&args.record, messages) {
-            (Some(p), Some(m)) => format!("; recorded {m} messages to {}", p.display()),
-            _ => String::new(),
-        }
-    );
-    if let Some(m) = &stepping.last_metrics {
-        say!(
-            "final coverage {:.3} (±{:.1e}), mean degree {:.2}, min degree {}, {} component(s), {} lost, {} rejected",
-            m.coverage,
-            m.coverage_error,
-            m.mean_degree,
-            m.min_degree,
-            m.components,
-            world.lost_landers().len(),
-            barrier.counters().rejected_total()
-        );
-    }
-    if secure {
-        say!(
-            "secure run; DDS Security refused {} participant(s) or attempt(s)",
-            hopswarm_ros::security::refusals::count()
-        );
     }
 }
 

@@ -12,7 +12,6 @@
 //! 2 bad input, 130 stopped by a signal (the recording is still finished and indexed).
 
 mod lockstep;
-mod recording;
 
 use clap::Parser;
 use hopswarm_ros::security::Enclave;
@@ -37,6 +36,10 @@ pub struct Args {
     /// Write a JSON summary of the run (timings, final metrics, counters) to this file.
     #[arg(long)]
     summary: Option<PathBuf>,
+    /// Write the run's phases (stepping, each tenth of the steps, losses, rejoins, the impact,
+    /// the end) to this file as JSON lines, for scripts and tests (`hopswarm_ros::events`).
+    #[arg(long)]
+    events: Option<PathBuf>,
     /// Also write every line and log record to this file (plain text; stderr keeps the
     /// progress bars when it is a terminal).
     #[arg(long)]

@@ -5,6 +5,10 @@
 //! with the recording's format version ([`FORMAT_VERSION`], key [`FORMAT_KEY`]): readers accept
 //! every version up to theirs and refuse a newer one, naming it ([`format_version`]).
 //! [`Recorder::flush`] closes the open chunk, so a crash loses at most what came after it.
+//! [`Background`] writes a recorder's file on its own thread.
+
+mod background;
+pub use background::Background;
 
 use hopswarm_msgs::RosMessage;
 use mcap::records::{MessageHeader, Metadata};
@@ -44,6 +48,10 @@ pub enum RecordError {
     Mcap(#[from] mcap::McapError),
     #[error("recording: topic {0} written before it was declared")]
     UnknownTopic(String),
+    #[error("recording: cannot start the writer thread: {0}")]
+    Thread(std::io::Error),
+    #[error("recording: the writer thread stopped")]
+    Stopped,
     #[error(
         "recording format version {found:?} is not one this hopswarm reads (formats 0..={FORMAT_VERSION}; \
          hopswarm {}): use the hopswarm that made it, or a newer one",

@@ -9,40 +9,22 @@ use crate::console::say;
 use crate::{next_tick, Next};
 use hopswarm_lockstep::{Follower, FollowerConfig, Idle, Tick};
 use hopswarm_msgs::RosMessage;
+use hopswarm_views::roles::{Reply, Role};
 use ros2_client::{Node, Publisher, Subscription};
 use std::future::Future;
 use std::time::Duration;
 
-/// What a follower does with its ticks.
-pub trait Role {
-    /// The tick on the wire.
-    type Wire: RosMessage;
-    /// The tick as the role reads it.
-    type Tick;
-    /// The answer on the wire.
-    type Action: RosMessage;
-
-    /// Who this is in what the loop says (`lander 3`, `mothership`).
-    fn who(&self) -> &str;
-    /// The tick read from the wire, or why it is refused (malformed, addressed to another).
-    fn read(&self, wire: &Self::Wire) -> Result<Self::Tick, String>;
-    /// The tick's step, and whether the world says the run is over.
-    fn step(tick: &Self::Tick) -> (u64, bool);
-    /// The request to join (or rejoin) the run.
-    fn join(&self) -> Self::Action;
-    /// A poll passed without a tick (before the request it may bring goes out).
-    fn idle(&mut self, _idle: &Idle, _follower: &Follower) {}
-    /// The tick is to be answered: `first` tick of this process, or taken back by the world
-    /// after the step `restart_after`.
-    fn ticked(&mut self, _tick: &Self::Tick, _first: bool, _restart_after: Option<u64>) {}
-    /// The world says the run is over.
-    fn over(&mut self, _tick: &Self::Tick) {}
-    /// The answer to a tick; `None` stops this follower (a scenario fault).
-    fn answer(&mut self, tick: &Self::Tick) -> Option<Self::Action>;
+/// How a follower's run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ended {
+    /// The run is over for it (the world said so, a signal came, or a scenario fault stopped it).
+    Over,
+    /// Its crash test hook fired: the caller exits at once, with no goodbye.
+    Crash,
 }
 
-/// Run one follower until the world says the run is over, `stop` resolves (a signal), or the
-/// world is gone (an error). `world_known`: the world's tick writer and answer reader are
+/// Run one follower until the world says the run is over, `stop` resolves (a signal), its role
+/// stops or crashes, or the world is gone (an error). `world_known`: the world's tick writer and answer reader are
 /// discovered, so a join request would be heard.
 pub async fn follow<R: Role>(
     role: &mut R,
@@ -51,8 +33,9 @@ pub async fn follow<R: Role>(
     actions: &Publisher<R::Action>,
     world_known: impl Fn() -> bool,
     stop: impl Future<Output = ()>,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Ended> {
     let mut follower = Follower::new(config);
+    let mut lines = Vec::new();
     let mut stream = Box::pin(ticks.async_stream());
     let mut stop = Box::pin(stop);
     let mut rejected = 0u64;
@@ -65,10 +48,11 @@ pub async fn follow<R: Role>(
                 follower.heard();
                 m
             }
-            Next::Signal => break Ok(()),
+            Next::Signal => break Ok(Ended::Over),
             Next::Idle(_) => {
                 let idle = follower.idle(&world_known);
-                role.idle(&idle, &follower);
+                role.idle(&idle, &follower, &mut lines);
+                say_all(&mut lines);
                 match idle {
                     Idle::Wait => {}
                     Idle::AskToJoin | Idle::AskToRejoin { .. } => {
@@ -77,7 +61,7 @@ pub async fn follow<R: Role>(
                     Idle::Done => {
                         // the run's last step was answered; its shutdown tick was lost (a lossy link)
                         say(format_args!("{}: answered the run's last step; no shutdown tick came; done", role.who()));
-                        break Ok(());
+                        break Ok(Ended::Over);
                     }
                     Idle::GiveUp(e) => break Err(anyhow::anyhow!("{}: {e}; exiting", role.who())),
                 }
@@ -102,13 +86,20 @@ pub async fn follow<R: Role>(
         let (step, shutdown) = R::step(&tick);
         match follower.tick(step, shutdown) {
             Tick::Shutdown => {
-                role.over(&tick);
-                break Ok(());
+                role.over(&tick, &mut lines);
+                say_all(&mut lines);
+                break Ok(Ended::Over);
             }
             Tick::Repeat => continue,
-            Tick::Answer { first, restart_after } => role.ticked(&tick, first, restart_after),
+            Tick::Answer { first, restart_after } => role.ticked(&tick, first, restart_after, &mut lines),
         }
-        let Some(action) = role.answer(&tick) else { break Ok(()) };
+        let reply = role.answer(&tick, &mut lines);
+        say_all(&mut lines);
+        let action = match reply {
+            Reply::Answer(action) => action,
+            Reply::Stop => break Ok(Ended::Over),
+            Reply::Crash => return Ok(Ended::Crash),
+        };
         follower.answered(step);
         publish(actions, action, role.who(), &format!("cannot publish action for step {step}")).await;
     };
@@ -116,6 +107,12 @@ pub async fn follow<R: Role>(
     // let the last action's acknowledgement go out before the endpoints are dropped
     tokio::time::sleep(Duration::from_millis(50)).await;
     outcome
+}
+
+fn say_all(lines: &mut Vec<String>) {
+    for line in lines.drain(..) {
+        say(line);
+    }
 }
 
 async fn publish<M: RosMessage>(actions: &Publisher<M>, m: M, who: &str, what: &str) {

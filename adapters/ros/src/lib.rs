@@ -3,12 +3,14 @@
 //! `lander_msgs` wire types (which reject malformed values instead of panicking).
 
 pub mod console;
+pub mod events;
 pub mod follower;
 pub use hopswarm_views::{convert, names};
 pub mod node_main;
 pub use node_main::{load_scenario, run_node, End, NodeError};
 pub mod qos;
 pub mod security;
+pub mod world_io;
 
 use anyhow::Context as _;
 use hopswarm_msgs::RosMessage;

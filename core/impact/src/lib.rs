@@ -17,12 +17,11 @@
 //! any thread count).
 
 mod crater;
-mod materials;
 mod seismic;
 pub mod tracers;
 
 pub use crater::{crater, Crater, Ejecta, Impactor, Regime};
-pub use materials::{material, Material, MATERIALS};
+pub use hopswarm_materials::{material, Material, UnknownMaterial, MATERIALS};
 pub use seismic::{Seismic, MIN_RANGE_M};
 pub use tracers::{
     radius_at_mass_fraction, Launch, LaunchSite, Outcome, Share, Tally, Target, Tracer, TracerCloud, TracerConfig,
@@ -34,8 +33,8 @@ pub use tracers::{
 pub enum ImpactError {
     #[error("{name} = {value} is out of range (allowed: {allowed})")]
     OutOfRange { name: &'static str, value: f64, allowed: &'static str },
-    #[error("unknown material {0:?} (known: {1})")]
-    UnknownMaterial(String, String),
+    #[error(transparent)]
+    UnknownMaterial(#[from] UnknownMaterial),
     #[error("launch angle {angle_deg} deg +- scatter {scatter_deg} deg leaves 0 < angle < 90 deg")]
     AngleRange { angle_deg: f64, scatter_deg: f64 },
     #[error("launch site basis east {east:?}, north {north:?}, up {up:?} is not right-handed orthonormal and finite")]

@@ -313,8 +313,8 @@ fn validate_impact(c: &Checker, s: &Scenario, imp: &ImpactSpec) -> Result<(), Sc
             "a direction pointing into the ground (z < 0, at least 6 deg below the horizon)",
         ));
     }
-    if let Err(e) = hopswarm_impact::material(&imp.material) {
-        let known: Vec<&str> = hopswarm_impact::MATERIALS.iter().map(|m| m.name).collect();
+    if let Err(e) = hopswarm_materials::material(&imp.material) {
+        let known: Vec<&str> = hopswarm_materials::MATERIALS.iter().map(|m| m.name).collect();
         let _ = e;
         return Err(c.err("impact.material", format!("{:?}", imp.material), &format!("one of {}", known.join(", "))));
     }

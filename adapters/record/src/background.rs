@@ -1,10 +1,10 @@
-//! The world's recorder: channels are declared up front on the world thread, then a writer
-//! thread compresses and writes while the world waits for answers. Messages are encoded on the
-//! world thread, in step order, so the file's order is the world's order.
+//! A recorder that writes on its own thread: channels are declared up front on the caller's
+//! thread, then a writer thread compresses and writes while the caller goes on (the world waits
+//! for answers). Messages are encoded on the caller's thread, in its order, so the file's order
+//! is the caller's.
 
-use anyhow::Context as _;
+use crate::{Channel, QosDesc, RecordError, Recorder};
 use hopswarm_msgs::RosMessage;
-use hopswarm_record::{Channel, QosDesc, Recorder};
 use std::fs::File;
 use std::io::BufWriter;
 use std::sync::mpsc::{sync_channel, SyncSender};
@@ -16,18 +16,21 @@ enum Cmd {
 }
 
 /// Recording of a run (or nothing, when the run is not recorded).
-pub struct Rec {
+pub struct Background {
     recorder: Option<Recorder<BufWriter<File>>>,
-    thread: Option<(SyncSender<Cmd>, JoinHandle<anyhow::Result<u64>>)>,
+    thread: Option<(SyncSender<Cmd>, Writer)>,
 }
 
-impl Rec {
+/// The writer thread: the number of messages written, or why it stopped.
+type Writer = JoinHandle<Result<u64, RecordError>>;
+
+impl Background {
     pub fn new(recorder: Option<Recorder<BufWriter<File>>>) -> Self {
-        Rec { recorder, thread: None }
+        Background { recorder, thread: None }
     }
 
-    /// Declare a channel (before [`Rec::start`]).
-    pub fn channel<M: RosMessage>(&mut self, topic: &str, q: QosDesc) -> anyhow::Result<Option<Channel>> {
+    /// Declare a channel (before [`Background::start`]).
+    pub fn channel<M: RosMessage>(&mut self, topic: &str, q: QosDesc) -> Result<Option<Channel>, RecordError> {
         match &mut self.recorder {
             Some(r) => Ok(Some(r.channel::<M>(topic, q)?)),
             None => Ok(None),
@@ -35,26 +38,28 @@ impl Rec {
     }
 
     /// Hand the file to the writer thread.
-    pub fn start(&mut self) {
+    pub fn start(&mut self) -> Result<(), RecordError> {
         if let Some(mut r) = self.recorder.take() {
             let (tx, rx) = sync_channel::<Cmd>(1 << 16);
             let handle = std::thread::Builder::new()
                 .name("recorder".into())
-                .spawn(move || -> anyhow::Result<u64> {
+                .spawn(move || -> Result<u64, RecordError> {
                     for cmd in rx {
                         match cmd {
                             Cmd::Write(ch, t, bytes) => r.write_encoded(ch, t, &bytes)?,
                             Cmd::Flush => r.flush()?,
                         }
                     }
-                    Ok(r.finish()?)
+                    r.finish()
                 })
-                .expect("recorder thread");
+                .map_err(RecordError::Thread)?;
             self.thread = Some((tx, handle));
         }
+        Ok(())
     }
 
-    pub fn write<M: RosMessage>(&mut self, ch: Option<Channel>, t: u64, m: &M) -> anyhow::Result<()> {
+    /// Record `m` at `t` on `ch` (nothing without a channel: the run is not recorded).
+    pub fn write<M: RosMessage>(&mut self, ch: Option<Channel>, t: u64, m: &M) -> Result<(), RecordError> {
         let Some(ch) = ch else { return Ok(()) };
         if let Some((tx, _)) = &self.thread {
             if tx.send(Cmd::Write(ch, t, hopswarm_msgs::encode(m))).is_err() {
@@ -67,7 +72,7 @@ impl Rec {
     }
 
     /// Close the open chunk so a crash loses at most what follows.
-    pub fn flush(&mut self) -> anyhow::Result<()> {
+    pub fn flush(&mut self) -> Result<(), RecordError> {
         if let Some((tx, _)) = &self.thread {
             if tx.send(Cmd::Flush).is_err() {
                 return self.fail();
@@ -79,29 +84,22 @@ impl Rec {
     }
 
     /// The writer thread stopped early: collect its error.
-    fn fail(&mut self) -> anyhow::Result<()> {
+    fn fail(&mut self) -> Result<(), RecordError> {
         match self.thread.take() {
             Some((_, h)) => match h.join() {
-                Ok(Err(e)) => Err(e.context("recording failed")),
-                _ => anyhow::bail!("recording thread stopped"),
+                Ok(Err(e)) => Err(e),
+                _ => Err(RecordError::Stopped),
             },
             None => Ok(()),
         }
     }
 
     /// Write the summary and indexes; returns the number of messages recorded.
-    pub fn finish(mut self) -> anyhow::Result<Option<u64>> {
+    pub fn finish(mut self) -> Result<Option<u64>, RecordError> {
         if let Some((tx, h)) = self.thread.take() {
             drop(tx);
-            let n = h
-                .join()
-                .map_err(|_| anyhow::anyhow!("recording thread panicked"))?
-                .context("finishing the recording")?;
-            return Ok(Some(n));
+            return Ok(Some(h.join().map_err(|_| RecordError::Stopped)??));
         }
-        match self.recorder.take() {
-            Some(r) => Ok(Some(r.finish().context("finishing the recording")?)),
-            None => Ok(None),
-        }
+        self.recorder.take().map(Recorder::finish).transpose()
     }
 }

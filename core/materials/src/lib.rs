@@ -3,7 +3,18 @@
 //! Icarus 364, 114474, Table B1); nu = 0.4 and n1 = 1.2 for all. Gravity-regime materials
 //! (cohesionless) have H1 and no strength; strength-regime ones have H2 and a strength Y.
 
-use crate::ImpactError;
+//!
+//! Below both the scenario schema (which checks `impact.material` against it) and the impact
+//! models (which scale with it).
+
+/// A material name that is not in the table.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("unknown material {name:?} (known: {known})")]
+pub struct UnknownMaterial {
+    pub name: String,
+    /// The table's names, comma-separated.
+    pub known: String,
+}
 
 /// One target material.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -78,8 +89,9 @@ pub const MATERIALS: [Material; 7] = [
 ];
 
 /// The material called `name`.
-pub fn material(name: &str) -> Result<Material, ImpactError> {
-    MATERIALS.iter().find(|m| m.name == name).copied().ok_or_else(|| {
-        ImpactError::UnknownMaterial(name.to_string(), MATERIALS.iter().map(|m| m.name).collect::<Vec<_>>().join(", "))
+pub fn material(name: &str) -> Result<Material, UnknownMaterial> {
+    MATERIALS.iter().find(|m| m.name == name).copied().ok_or_else(|| UnknownMaterial {
+        name: name.to_string(),
+        known: MATERIALS.iter().map(|m| m.name).collect::<Vec<_>>().join(", "),
     })
 }
