@@ -24,6 +24,20 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 scenario="$root/scenarios/coverage.toml"
 
+# repeat_runs N PER ARG REPS: REPS runs of the script's `run N PER ARG` (which prints "ready_s
+# steps_per_s lost", or "- - failed"): their ready times and rates in the arrays `ready` and
+# `rates`, the most landers a run lost in `lost`, the failed runs in `failed`, and `procs`, the
+# lander processes of N landers PER each.
+repeat_runs() {
+  local n=$1 per=$2 arg=$3 reps=$4 a b c
+  ready=() rates=() lost=0 failed=0 procs=$(( ($1 + $2 - 1) / $2 ))
+  for _ in $(seq 1 "$reps"); do
+    read -r a b c < <(run "$n" "$per" "$arg")
+    if [ "$c" = failed ]; then failed=$((failed + 1)); continue; fi
+    ready+=("$a"); rates+=("$b"); lost=$((lost > c ? lost : c))
+  done
+}
+
 median() { python3 -c "import statistics,sys; print(round(statistics.median(float(x) for x in sys.argv[1:]), 2))" "$@"; }
 
 # publish_table TITLE NOTE TABLE: print the markdown TABLE (escapes as printf %b), write it to

@@ -33,17 +33,12 @@ run() {
 echo "bench_scale.sh: $(nproc) cores, $steps steps per run, $repeats repeats; this takes several minutes" >&2
 table="| landers | hosting | discovery | lander processes | ready (s) | steps/s | lost | target |\n|---|---|---|---|---|---|---|---|\n"
 measure() {
-  local n=$1 per=$2 label=$3 reps=$4 target=$5 disc=${6:-scoped} r=() s=() lost=0 failed=0
-  for _ in $(seq 1 "$reps"); do
-    read -r a b c < <(run "$n" "$per" "$disc")
-    if [ "$c" = failed ]; then failed=$((failed + 1)); continue; fi
-    r+=("$a"); s+=("$b"); lost=$((lost > c ? lost : c))
-  done
-  local procs=$(( (n + per - 1) / per ))
-  if [ ${#r[@]} -eq 0 ]; then
+  local n=$1 per=$2 label=$3 reps=$4 target=$5 disc=${6:-scoped}
+  repeat_runs "$n" "$per" "$disc" "$reps"
+  if [ ${#ready[@]} -eq 0 ]; then
     table+="| $n | $label | $disc | $procs | failed ($failed of $reps) | - | - | $target |\n"
   else
-    table+="| $n | $label | $disc | $procs | $(median "${r[@]}") | $(median "${s[@]}") | $lost | $target |\n"
+    table+="| $n | $label | $disc | $procs | $(median "${ready[@]}") | $(median "${rates[@]}") | $lost | $target |\n"
   fi
   echo "bench_scale.sh: $n landers, $label, $disc discovery: done" >&2
 }

@@ -32,18 +32,13 @@ echo "bench_secure.sh: $(nproc) cores, $steps steps per run, $repeats repeats; t
 table="| landers | lander processes | mode | ready (s) | steps/s | lost | failed runs |\n|---|---|---|---|---|---|---|\n"
 declare -A rate=()
 measure() {
-  local n=$1 per=$2 mode=$3 reps=${4:-$repeats} r=() s=() lost=0 failed=0
-  for _ in $(seq 1 "$reps"); do
-    read -r a b c < <(run "$n" "$per" "$mode")
-    if [ "$c" = failed ]; then failed=$((failed + 1)); continue; fi
-    r+=("$a"); s+=("$b"); lost=$((lost > c ? lost : c))
-  done
-  local procs=$(( (n + per - 1) / per ))
-  if [ ${#r[@]} -eq 0 ]; then
+  local n=$1 per=$2 mode=$3 reps=${4:-$repeats}
+  repeat_runs "$n" "$per" "$mode" "$reps"
+  if [ ${#ready[@]} -eq 0 ]; then
     table+="| $n | $procs | $mode | - | - | - | $failed of $reps |\n"
   else
-    rate["$n-$per-$mode"]="$(median "${r[@]}") $(median "${s[@]}")"
-    table+="| $n | $procs | $mode | $(median "${r[@]}") | $(median "${s[@]}") | $lost | $failed of $reps |\n"
+    rate["$n-$per-$mode"]="$(median "${ready[@]}") $(median "${rates[@]}")"
+    table+="| $n | $procs | $mode | $(median "${ready[@]}") | $(median "${rates[@]}") | $lost | $failed of $reps |\n"
   fi
   echo "bench_secure.sh: $n landers in $procs processes, $mode: done" >&2
 }

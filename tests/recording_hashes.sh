@@ -49,9 +49,10 @@ py="$root/.venv/bin/python"
 cargo build --release --workspace --bins --quiet "${cargo_features[@]}"
 
 renames=()
+renamed="$("${CARGO_TARGET_DIR:-$root/target}/release/hopswarm" scenario renamed)"
 while read -r old new; do
-  renames+=(--rename "$old=$new")
-done < <(target/release/hopswarm scenario renamed)
+  [ -n "$old" ] && renames+=(--rename "$old=$new")
+done <<<"$renamed"
 
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT

@@ -52,6 +52,19 @@ impl Recording {
         )?)
     }
 
+    /// The recorded scenario, checked to have lander `k` (`--lander K`).
+    pub fn scenario_with_lander(&self, k: u16) -> anyhow::Result<hopswarm_scenario::Scenario> {
+        let s = self.scenario()?;
+        if k >= s.landers {
+            anyhow::bail!(
+                "{}: --lander {k} is out of range (the recording has landers 0..={})",
+                self.path.display(),
+                s.landers - 1
+            );
+        }
+        Ok(s)
+    }
+
     /// Call `f(topic, payload)` for every readable message in file order; a cut recording
     /// ends at its last complete chunk.
     pub fn for_each(&self, mut f: impl FnMut(&str, &[u8]) -> anyhow::Result<()>) -> anyhow::Result<()> {

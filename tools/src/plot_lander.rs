@@ -38,14 +38,7 @@ fn stamp_s(sec: i32, nanosec: u32) -> f64 {
 /// Lander `k`'s telemetry from a rigid-body recording.
 pub fn load(path: &Path, k: u16) -> anyhow::Result<LanderSeries> {
     let rec = Recording::open(path)?;
-    let s = rec.scenario()?;
-    if k >= s.landers {
-        anyhow::bail!(
-            "{}: --lander {k} is out of range (the recording has landers 0..={})",
-            path.display(),
-            s.landers - 1
-        );
-    }
+    let s = rec.scenario_with_lander(k)?;
     if s.dynamics.model != Model::RigidBody {
         anyhow::bail!(
             "{}: --kind lander needs a rigid_body recording (this one is planar: no attitude or wheels)",

@@ -9,8 +9,8 @@
 //!
 //! What the network did is taken from the recording, not simulated: a lander expected but absent
 //! from a step's answers is replayed as silent at that step (its software still ran on the
-//! tick); a lander counted lost that answers again is replayed as rejoining (with fresh onboard
-//! software) from that step; a step without the mothership's answer is replayed without it; and
+//! tick); a lander counted lost that the world ticks again is replayed as rejoining (with fresh
+//! onboard software) from that step; a step without the mothership's answer is replayed without it; and
 //! the counts of refused messages (non-finite, impostor, duplicate, ...) in each `/diagnostics`
 //! are the recorded ones. Everything else is re-computed and must match.
 
@@ -18,7 +18,7 @@ use crate::cli::ResimArgs;
 use crate::common::out;
 use crate::fail::{Failure, OrInput as _};
 use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
-use hopswarm_msgs::lander_msgs::{LanderAction, MothershipAction};
+use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick, MothershipAction};
 use hopswarm_proto::LanderId;
 use hopswarm_sim::Sim;
 use hopswarm_views::outbox::{self, Msg, Stamped, Telemetry};
@@ -56,6 +56,8 @@ struct Recorded {
 struct Network {
     /// the landers whose answer each step took
     answered: BTreeMap<u64, BTreeSet<LanderId>>,
+    /// the landers each step ticked
+    ticked: BTreeMap<u64, BTreeSet<LanderId>>,
     /// the steps the mothership's answer was taken
     ms_answered: BTreeSet<u64>,
     /// each recorded `/diagnostics`, in order
@@ -73,6 +75,9 @@ fn read(path: &Path) -> anyhow::Result<(hopswarm_scenario::Scenario, Vec<Recorde
         if topic.starts_with("/lander_") && topic.ends_with("/action") {
             let a: LanderAction = hopswarm_msgs::decode(&m.data)?;
             net.answered.entry(a.step).or_default().insert(a.lander_id);
+        } else if topic.starts_with("/lander_") && topic.ends_with("/tick") {
+            let t: LanderTick = hopswarm_msgs::decode(&m.data)?;
+            net.ticked.entry(t.step).or_default().insert(t.lander_id);
         } else if topic == hopswarm_views::names::MOTHERSHIP_ACTION {
             net.ms_answered.insert(hopswarm_msgs::decode::<MothershipAction>(&m.data)?.step);
         } else if topic == hopswarm_views::names::DIAGNOSTICS {
@@ -174,14 +179,14 @@ fn taken_wire(sim: &Sim, t: u64) -> (Vec<(LanderId, LanderAction)>, Option<Mothe
     (landers.collect(), ms.map(|m| convert::ms_action_to_wire(m, t)))
 }
 
-/// Take back the landers counted lost that answer at `step`.
+/// Take back the landers counted lost that the world ticks at `step`.
 fn rejoin(sim: &mut Sim, net: &Network, step: u64) -> Result<(), Mismatch> {
-    for &id in net.answered.get(&step).into_iter().flatten() {
+    for &id in net.ticked.get(&step).into_iter().flatten() {
         if sim.world().standing().get(usize::from(id)).is_some_and(|s| *s != hopswarm_world::Standing::Active) {
             sim.rejoin(id).map_err(|why| Mismatch {
                 step,
                 what: format!("lander {id}: rejoin"),
-                recorded: "answers again".into(),
+                recorded: "ticked again".into(),
                 resimulated: format!("cannot rejoin: {why}"),
             })?;
         }

@@ -47,14 +47,7 @@ pub fn command(file: &Path, k: u16, with: Option<&Path>) -> Result<(), Failure> 
 
 pub fn run(path: &Path, lander: u16, with: Option<&Path>) -> anyhow::Result<LanderReport> {
     let rec = crate::info::Recording::open(path)?;
-    let recorded = rec.scenario()?;
-    if lander >= recorded.landers {
-        anyhow::bail!(
-            "{}: --lander {lander} is out of range (the recording has landers 0..={})",
-            path.display(),
-            recorded.landers - 1
-        );
-    }
+    let recorded = rec.scenario_with_lander(lander)?;
     let scenario = match with {
         Some(p) => {
             let text = std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?;

@@ -78,7 +78,7 @@ fn hosting(file: &Path, role: &str, ids: Option<&str>, per_process: Option<u16>,
         return Err(Failure::input("--per-process 0 is out of range (allowed: >= 1)"));
     }
     let procs = names::hosting(s.landers, first, last, per_process, secure);
-    if procs.len() + 2 > names::PARTICIPANTS_PER_HOST {
+    if procs.len() > names::LANDER_PROCESSES_WARN {
         tracing::warn!(
             "{} lander processes plus world and mothership is more DDS participants than one host allows per \
              domain (about {}); expect 'Could not find free ParticipantId' (use --per-process)",

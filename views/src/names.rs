@@ -107,6 +107,9 @@ pub const SHARED_PROCESSES: u16 = 4;
 pub const SECURE_PROCESSES: u16 = 10;
 /// About the most DDS participants one host allows per domain (world and mothership included).
 pub const PARTICIPANTS_PER_HOST: usize = 120;
+/// More lander processes than this on one host is said with a warning: with the world, the
+/// mothership and a tool or two they would reach [`PARTICIPANTS_PER_HOST`].
+pub const LANDER_PROCESSES_WARN: usize = 110;
 
 /// The lander processes of a host that runs landers `first..=last` of a swarm of `landers`:
 /// each process's first and last id. `per_process` landers each when given; by default one

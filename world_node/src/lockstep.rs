@@ -36,6 +36,7 @@ pub async fn run(
     launched: Instant,
 ) -> anyhow::Result<End> {
     let domain = hopswarm_ros::domain_id(args.domain)?;
+    let mut events = Events::create(args.events.as_deref())?;
     let mut rec = Background::new(match &args.record {
         Some(p) => Some(Recorder::create(p, &metadata(&scenario))?),
         None => None,
@@ -69,7 +70,6 @@ pub async fn run(
          stepping"
     ));
     eps.write_all(&mut rec, outbox::scene(&world, scene))?;
-    let mut events = Events::create(args.events.as_deref())?;
     events.emit("stepping", serde_json::json!({ "landers": n }));
 
     let mut stepping = Stepping {

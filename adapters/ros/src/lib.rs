@@ -1,6 +1,6 @@
 //! ROS 2 wiring shared by the node binaries: the participant on the chosen domain, the QoS
-//! profiles, the topic names, and the conversions between the cores' domain types and the
-//! `lander_msgs` wire types (which reject malformed values instead of panicking).
+//! profiles, the console, the follower loop, the world's endpoints, the events file, DDS
+//! Security; `convert` and `names` are re-exported from `hopswarm-views`.
 
 pub mod console;
 pub mod events;

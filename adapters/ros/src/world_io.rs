@@ -108,8 +108,8 @@ impl Endpoints {
         self.ms_tick.publisher.get_subscription_count(node) > 0
     }
 
-    /// Every topic the world writes or reads, in the order their recording channels are
-    /// numbered; the terrain's marker for the static scene of a rigid-body run.
+    /// Every topic the world writes or reads, created in the order their recording channels are
+    /// numbered, and the answer topics to forward.
     pub async fn create(node: &mut Node, rec: &mut Background, world: &World) -> anyhow::Result<(Endpoints, Answers)> {
         let n = world.lander_count();
         let (mut ticks, mut odoms, mut imus, mut statuses) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
