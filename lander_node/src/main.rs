@@ -64,10 +64,11 @@ struct Args {
 
 fn main() -> std::process::ExitCode {
     let args = Args::parse();
+    let file = args.scenario.clone();
     hopswarm_ros::run_node(
         None,
-        move || {
-            let scenario = hopswarm_ros::load_scenario(&args.scenario)?;
+        &file,
+        move |scenario| {
             let ids = match (&args.ids, args.id) {
                 (Some(spec), _) => names::parse_ids(spec, scenario.landers),
                 (None, Some(id)) if id < u32::from(scenario.landers) => Ok(vec![id as LanderId]),
@@ -81,8 +82,7 @@ fn main() -> std::process::ExitCode {
             }
             .map_err(|e| NodeError::input(anyhow::anyhow!(e)))?;
             let enclave = Enclave::for_landers(&ids).expect("parse_ids gives at least one id");
-            let enclave =
-                hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &enclave).map_err(NodeError::input)?;
+            let enclave = hopswarm_ros::enclave(args.keystore.as_deref(), &enclave)?;
             Ok((args, Arc::new(scenario), ids, enclave))
         },
         |(args, scenario, ids, enclave)| async move {

@@ -31,12 +31,12 @@ struct Args {
 
 fn main() -> std::process::ExitCode {
     let args = Args::parse();
+    let file = args.scenario.clone();
     hopswarm_ros::run_node(
         None,
-        move || {
-            let scenario = hopswarm_ros::load_scenario(&args.scenario)?;
-            let enclave = hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::Mothership)
-                .map_err(hopswarm_ros::NodeError::input)?;
+        &file,
+        move |scenario| {
+            let enclave = hopswarm_ros::enclave(args.keystore.as_deref(), &Enclave::Mothership)?;
             Ok((args, scenario, enclave))
         },
         |(args, scenario, enclave)| async move {

@@ -48,13 +48,12 @@ pub struct Args {
 
 fn main() -> std::process::ExitCode {
     let args = Args::parse();
-    let log = args.log.clone();
+    let (log, file) = (args.log.clone(), args.scenario.clone());
     hopswarm_ros::run_node(
         log.as_deref(),
-        move || {
-            let scenario = hopswarm_ros::load_scenario(&args.scenario)?;
-            let enclave = hopswarm_ros::security::enclave_dir(args.keystore.as_deref(), &Enclave::World)
-                .map_err(hopswarm_ros::NodeError::input)?;
+        &file,
+        move |scenario| {
+            let enclave = hopswarm_ros::enclave(args.keystore.as_deref(), &Enclave::World)?;
             let launched = std::time::Instant::now(); // `ready_s` counts from here
             let world =
                 hopswarm_terrain_io::load_world(&scenario, &args.scenario).map_err(hopswarm_ros::NodeError::input)?;

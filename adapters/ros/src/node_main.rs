@@ -56,12 +56,13 @@ impl End {
 }
 
 /// Run a node: set up the console (with `log`, a file every line also goes to), check the
-/// environment's discovery mode, `start` (read and check the input: bad input is
-/// [`NodeError::Input`]), then `run` on a single-threaded tokio runtime. Every error is said on
+/// environment's discovery mode, load the `scenario` file, `start` with it (check the rest of
+/// the input: bad input is [`NodeError::Input`]), then `run` on a single-threaded tokio runtime. Every error is said on
 /// one line; the result is the exit code.
 pub fn run_node<S, Fut>(
     log: Option<&Path>,
-    start: impl FnOnce() -> Result<S, NodeError>,
+    scenario: &Path,
+    start: impl FnOnce(hopswarm_scenario::Scenario) -> Result<S, NodeError>,
     run: impl FnOnce(S) -> Fut,
 ) -> ExitCode
 where
@@ -72,13 +73,17 @@ where
         console::say(e);
         return ExitCode::from(code);
     }
-    let outcome = crate::Discovery::from_env().map_err(NodeError::Input).and_then(|_| start()).and_then(|s| {
-        let rt = tokio::runtime::Builder::new_current_thread()
-            .enable_all()
-            .build()
-            .map_err(|e| NodeError::Runtime(anyhow::anyhow!("cannot start the tokio runtime: {e}")))?;
-        rt.block_on(run(s))
-    });
+    let outcome = crate::Discovery::from_env()
+        .map_err(NodeError::Input)
+        .and_then(|_| load_scenario(scenario))
+        .and_then(start)
+        .and_then(|s| {
+            let rt = tokio::runtime::Builder::new_current_thread()
+                .enable_all()
+                .build()
+                .map_err(|e| NodeError::Runtime(anyhow::anyhow!("cannot start the tokio runtime: {e}")))?;
+            rt.block_on(run(s))
+        });
     match outcome {
         Ok(end) => ExitCode::from(end.code()),
         Err(e) => {
@@ -86,6 +91,15 @@ where
             ExitCode::from(e.code())
         }
     }
+}
+
+/// The enclave directory of `enclave` in `keystore` (`--keystore`), or `None` for an open node;
+/// an enclave that is not enrolled (or out of its validity) is bad input.
+pub fn enclave(
+    keystore: Option<&Path>,
+    enclave: &crate::security::Enclave,
+) -> Result<Option<std::path::PathBuf>, NodeError> {
+    crate::security::enclave_dir(keystore, enclave).map_err(NodeError::input)
 }
 
 /// Read and parse a scenario file; any error is bad input, on one line.
