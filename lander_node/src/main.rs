@@ -66,9 +66,13 @@ fn main() -> std::process::ExitCode {
                 .map_err(NodeError::input)?;
             let enclave = Enclave::for_landers(&ids).context("no lander to host").map_err(NodeError::input)?;
             let enclave = hopswarm_ros::enclave(args.node.keystore.as_deref(), &enclave)?;
-            Ok((args, Arc::new(scenario), ids, enclave))
+            let body =
+                hopswarm_terrain_io::load_body_model(&scenario, &args.node.scenario).map_err(NodeError::input)?;
+            Ok((args, Arc::new(scenario), ids, enclave, body))
         },
-        |(args, scenario, ids, enclave)| async move { Ok(run(&args, scenario, &ids, enclave.as_deref()).await?) },
+        |(args, scenario, ids, enclave, body)| async move {
+            Ok(run(&args, scenario, &ids, enclave.as_deref(), body).await?)
+        },
     )
 }
 
@@ -77,6 +81,7 @@ async fn run(
     scenario: Arc<Scenario>,
     ids: &[LanderId],
     enclave: Option<&std::path::Path>,
+    body: Option<Arc<hopswarm_onboard::BodyModel>>,
 ) -> anyhow::Result<End> {
     let domain = hopswarm_ros::domain_id(args.node.domain)?;
     let who = Enclave::for_landers(ids).context("no lander to host")?.to_string();
@@ -98,12 +103,12 @@ async fn run(
     let stop = tokio::sync::watch::channel(false);
     let mut tasks = tokio::task::JoinSet::new();
     for (&id, link) in ids.iter().zip(links) {
-        let (scenario, mut stopped) = (scenario.clone(), stop.1.clone());
+        let (scenario, mut stopped, body) = (scenario.clone(), stop.1.clone(), body.clone());
         let stopped = async move {
             let _ = stopped.wait_for(|s| *s).await;
         };
         tasks.spawn(async move {
-            let mut role = LanderRole::new(id, &scenario, hooks);
+            let mut role = LanderRole::new(id, &scenario, body, hooks);
             link.follow(&mut role, follower_config(&scenario, true), stopped).await
         });
     }

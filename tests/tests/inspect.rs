@@ -25,6 +25,32 @@ fn record(tmp: &Path, scenario: &str, args: &[&str]) -> PathBuf {
     dir.join("run.mcap")
 }
 
+/// Paper Sec. 5.1, read from the recording of `scenarios/hop.toml` (the lander's ticks: its
+/// body state each step): the first touchdown after the burn (a contact after a second in the
+/// air) is 3.8 m +- 2 % (the tolerance) from where the lander stood, and the burn used
+/// the paper's 20 mg of propellant within 10 %.
+fn hop_lands_where_the_paper_says(mcap: &Path) {
+    use hopswarm_msgs::lander_msgs::LanderTick;
+    let bodies: Vec<_> = hopswarm_tests::messages(mcap, "/lander_000/tick")
+        .iter()
+        .filter_map(|(_, data)| hopswarm_msgs::decode::<LanderTick>(data).ok()?.body.first().cloned())
+        .collect();
+    let start = &bodies[0];
+    let (mut air, mut touchdown) = (0, None);
+    for b in &bodies {
+        if b.contacts != 0 && air >= 10 {
+            touchdown = Some(b);
+            break;
+        }
+        air = if b.contacts == 0 { air + 1 } else { 0 };
+    }
+    let t = touchdown.expect("the recorded lander hopped and came down");
+    let hop = (t.position.x - start.position.x).hypot(t.position.y - start.position.y);
+    assert!((hop - 3.8).abs() <= 0.02 * 3.8, "hop.toml's first touchdown {hop} m from the start (3.8 m +- 2 %)");
+    let used = start.propellant_kg - bodies.last().unwrap().propellant_kg;
+    assert!((used - 20e-6).abs() <= 0.1 * 20e-6, "hop.toml burnt {used} kg (the paper's 20 mg +- 10 %)");
+}
+
 fn one_line_error(out: &Output, want: &str) {
     assert_eq!(out.status.code(), Some(2), "{want}");
     let err = String::from_utf8_lossy(&out.stderr);
@@ -66,6 +92,7 @@ fn every_scenario_resims_and_the_rigid_body_pictures_draw() {
 
     // Figs 7-10 from the hop recording, Fig 2 from the castalia one
     let hop = &recordings[2].1;
+    hop_lands_where_the_paper_says(hop);
     let draw = |rec: &Path, kind: &str, extra: &[&str], size: (u32, u32)| {
         let png = tmp.path().join(format!("{kind}.png"));
         let size_arg = format!("{}x{}", size.0, size.1);

@@ -68,7 +68,8 @@ pub fn run(path: &Path, lander: u16, with: Option<&Path>) -> anyhow::Result<Land
         }
         Ok(())
     })?;
-    let mut brain = hopswarm_onboard::Onboard::new(lander, &scenario);
+    let body = hopswarm_terrain_io::load_body_model(&scenario, path)?;
+    let mut brain = hopswarm_onboard::Onboard::new(lander, &scenario, body.as_ref());
     let mut report = LanderReport { ticks: 0, first_difference: None, steps_differing: 0, max_force_change_n: 0.0 };
     for t in &ticks {
         let tick = convert::tick_from_wire(t).map_err(|e| anyhow::anyhow!("recorded tick {}: {e}", t.step))?;

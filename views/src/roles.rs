@@ -8,7 +8,9 @@ use hopswarm_lockstep::{Follower, Idle};
 use hopswarm_mission::Mothership;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick, MothershipAction, MothershipTick};
 use hopswarm_msgs::RosMessage;
-use hopswarm_onboard::Onboard;
+use std::sync::Arc;
+
+use hopswarm_onboard::{BodyModel, Onboard};
 use hopswarm_proto::{LanderId, JOIN_STEP};
 use hopswarm_scenario::Scenario;
 
@@ -69,17 +71,20 @@ pub struct LanderRole<'a> {
     onboard: Onboard,
     killed: Vec<LanderId>,
     scenario: &'a Scenario,
+    /// The onboard model of the body (rigid-body runs), kept for a restart.
+    body: Option<Arc<BodyModel>>,
     hooks: Hooks,
 }
 
 impl<'a> LanderRole<'a> {
-    pub fn new(id: LanderId, scenario: &'a Scenario, hooks: Hooks) -> LanderRole<'a> {
+    pub fn new(id: LanderId, scenario: &'a Scenario, body: Option<Arc<BodyModel>>, hooks: Hooks) -> LanderRole<'a> {
         LanderRole {
             id,
             who: format!("lander {id}"),
-            onboard: Onboard::new(id, scenario),
+            onboard: Onboard::new(id, scenario, body.as_ref()),
             killed: hopswarm_scenario::faults::killed_landers(scenario),
             scenario,
+            body,
             hooks,
         }
     }
@@ -140,7 +145,7 @@ impl Role for LanderRole<'_> {
                 "{}: rejoined at step {} (last tick {last}); onboard software restarted",
                 self.who, tick.step
             ));
-            self.onboard = Onboard::new(self.id, self.scenario);
+            self.onboard = Onboard::new(self.id, self.scenario, self.body.as_ref());
         }
     }
 

@@ -278,7 +278,7 @@ mod tests {
     impl Followers {
         fn new(s: &Scenario) -> Followers {
             Followers {
-                landers: (0..s.landers).map(|id| Onboard::new(id, s)).collect(),
+                landers: (0..s.landers).map(|id| Onboard::new(id, s, None)).collect(),
                 mothership: hopswarm_sim::mothership_of(s),
             }
         }

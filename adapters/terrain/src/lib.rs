@@ -15,6 +15,7 @@ use std::sync::Arc;
 
 use anyhow::{anyhow, Context as _};
 use hopswarm_asteroid::{FastFieldParams, GravityField, Mesh, Polyhedron};
+use hopswarm_onboard::BodyModel;
 use hopswarm_scenario::layout::Layout;
 use hopswarm_scenario::{Model, Scenario, TerrainKind};
 use hopswarm_terrain::{load_castalia_text, two_lobed_mesh, CASTALIA_SOURCE};
@@ -48,6 +49,18 @@ pub fn load_mesh(s: &Scenario, scenario_path: &Path) -> anyhow::Result<Option<Me
             Ok(Some(mesh))
         }
     }
+}
+
+/// A rigid-body lander's onboard model of the body of `s` (read from `scenario_path`: the shape
+/// file, as the world reads it), `None` for the planar model.
+pub fn load_body_model(s: &Scenario, scenario_path: &Path) -> anyhow::Result<Option<Arc<BodyModel>>> {
+    if s.dynamics.model == Model::Planar {
+        return Ok(None);
+    }
+    let mesh = load_mesh(s, scenario_path)?;
+    let model = BodyModel::new(s, mesh.as_ref())
+        .ok_or_else(|| anyhow!("{}: the onboard model of the terrain cannot be built", scenario_path.display()))?;
+    Ok(Some(Arc::new(model)))
 }
 
 /// What a rigid-body terrain is built from, loaded once: the mesh and its gravity field. Many

@@ -18,6 +18,9 @@ pub enum ControlError {
     /// A fixed-propellant hop cannot reach the target even at the best angle.
     #[error("{propellant_kg} kg of propellant gives {delta_v_m_s} m/s, too little to hop {distance_m} m")]
     OutOfRange { propellant_kg: f64, delta_v_m_s: f64, distance_m: f64 },
+    /// The planned flight does not come down (escaped, or still flying after 20,000 s).
+    #[error("a {burn_s} s burn does not come down again in the onboard model")]
+    NoLanding { burn_s: f64 },
     /// A wheel manoeuvre needs a wheel faster than its limit.
     #[error("wheel speed {needed_rad_s} rad/s exceeds the limit {limit_rad_s} rad/s")]
     WheelSpeedLimit { needed_rad_s: f64, limit_rad_s: f64 },

@@ -10,6 +10,8 @@
 //!   rate-damping (detumble) mode.
 //! - [`hop`]: thruster hops in the local uniform field (direction, burn, attitude to hold),
 //!   capped below the local escape speed and by the propellant left.
+//! - [`aim`]: the same hops aimed in the asteroid's rotating frame through an onboard model of
+//!   the field (a shooting method over the uniform-field plan), and the burn trimmed at ignition.
 //! - [`wheel_hop`]: reaction-wheel hops (spin up and brake, eqs (5)-(7)) and tumbles (a steady
 //!   wheel torque above eq (3); eq (4)'s spin-and-brake speed is reported).
 //! - [`manoeuvre`]: the per-tick state machine that flies a plan (orient, burn, coast, settle;
@@ -66,6 +68,7 @@
 //! `i`; the body feels `-tau_i`. Brakes are flags: the brake torque is the hardware's
 //! ([`WheelParams::brake_torque_n_m`]).
 
+pub mod aim;
 pub mod attitude;
 pub mod hop;
 pub mod manoeuvre;
@@ -74,6 +77,7 @@ pub mod wheel_hop;
 mod error;
 mod params;
 
+pub use aim::{aim_thruster_hop, fly, trim_burn, AimedHop, FlightField, Landing, Launch};
 pub use attitude::{attitude_error, AttitudeController, AttitudeMode, PdGains, WheelCommand};
 pub use error::ControlError;
 pub use hop::{plan_thruster_hop, point_body_z, HopLimit, HopSite, LaunchAngle, ThrusterHopPlan, ThrusterHopRequest};

@@ -302,6 +302,31 @@ impl Sequencer {
         Ok(())
     }
 
+    /// Whether an Orient phase would fire the burn on this tick's `input` (on target and still).
+    pub fn ready_to_burn(&self, input: &TickInput) -> bool {
+        match (self.phase, &self.plan) {
+            (Phase::Orient { .. }, Some(Plan::Thruster(plan))) => {
+                attitude_error(&input.terrain_from_body, &plan.terrain_from_body).norm()
+                    < self.params.orient_tolerance_rad
+                    && input.body_rate_rad_s.norm() < self.params.orient_rate_tolerance_rad_s
+            }
+            _ => false,
+        }
+    }
+
+    /// Replaces the thruster plan being oriented for (a hop re-aimed from where the lander is
+    /// now): the Orient phase goes on towards the new attitude, its tick count and timeout
+    /// unchanged. Refused outside Orient.
+    pub fn retarget(&mut self, plan: ThrusterHopPlan) -> Result<(), Busy> {
+        match (self.phase, &self.plan) {
+            (Phase::Orient { .. }, Some(Plan::Thruster(_))) => {
+                self.plan = Some(Plan::Thruster(plan));
+                Ok(())
+            }
+            _ => Err(Busy { phase: self.phase }),
+        }
+    }
+
     /// Stops whatever runs: Idle, thruster off on the next tick.
     pub fn abort(&mut self) {
         self.phase = Phase::Idle;

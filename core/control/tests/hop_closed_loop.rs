@@ -98,7 +98,7 @@ fn fly(
             wheel_torque_nm: a.wheel_torque_n_m.into(),
             brake: a.brake,
             thruster_on: a.thruster_on,
-            ground_accel_m_s2: [0.0; 3],
+            ..Actuation::IDLE
         };
         report = step(&mut state, params, &act, terrain, DT_S, SUBSTEPS);
         max_speed = max_speed.max(state.vel_m_s.norm());

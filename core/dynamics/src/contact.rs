@@ -56,9 +56,10 @@ pub fn point_contact(
 }
 
 /// [`point_contact`] given the point's probe (`terrain.probe(p_m, margin)`, or an equal answer
-/// from a local plane) and its velocity.
+/// from a local plane, or a probe of another body in that body's frame) and its velocity (relative
+/// to the surface probed, in the probe's frame).
 #[inline]
-pub(crate) fn point_contact_probed(
+pub fn point_contact_probed(
     probe: Option<SurfaceProbe>,
     params: &ContactParams,
     memory: &mut ContactMemory,

@@ -429,11 +429,15 @@ impl Working {
     ) -> Vector3<f64> {
         let m = params.dry_mass_kg + self.prop;
         let thrust_accel = params.thruster.thrust_n / m;
+        let external = act.external();
         // The free-flight bound counts every non-contact acceleration the lander may feel.
-        let extra_accel = match self.ground {
+        let mut extra_accel = match self.ground {
             Some(ground) => thrust_accel + ground.norm(),
             None => thrust_accel,
         };
+        if let Some((f, _)) = external {
+            extra_accel += f.norm() / m;
+        }
         let (f_contact, tau_contact) = self.contacts(state, params, terrain, h, extra_accel, report);
         // Thrust, capped by the propellant left.
         let mut f_thrust = Vector3::zeros();
@@ -444,7 +448,10 @@ impl Working {
             report.propellant_used_kg += dm;
             f_thrust = self.q.transform_vector(&Vector3::new(0.0, 0.0, params.thruster.thrust_n * (dm / full)));
         }
-        let f_ng = f_contact + f_thrust;
+        let mut f_ng = f_contact + f_thrust;
+        if let Some((f, _)) = external {
+            f_ng += f;
+        }
         let sf_body = self.q.inverse_transform_vector(&(f_ng / m));
         let w = self.spin;
         // Kick: translation in inertial velocity (expressed in the terrain axes of time t), then
@@ -474,6 +481,9 @@ impl Working {
         // Kick: external torque changes the total momentum; motors and brakes move momentum
         // between the rotors and the body.
         self.h_total += tau_contact * h;
+        if let Some((_, tau)) = external {
+            self.h_total += tau * h;
+        }
         self.wheels(params, act, h, report);
         // Drift: the exact torque-free motion of an isotropic gyrostat with constant rotor momenta,
         // q(t) = exp(H t / I_s) q exp(-h_rotor t / I_s), then the frame's turn.

@@ -128,12 +128,25 @@ pub struct Actuation {
     /// the shaking ground reads zero). A non-finite component counts as 0. Zero leaves every
     /// result as without it, bit for bit; non-zero wakes a sleeping lander and keeps it awake.
     pub ground_accel_m_s2: [f64; 3],
+    /// A force on the body from outside the lander's own contact with the terrain (another
+    /// lander's body pressing on it, applied by the world), terrain frame, N, through the centre
+    /// of mass, and its torque about the centre of mass, N m. Both felt by the accelerometer and
+    /// the gyro like contact. Zero leaves every result as without it, bit for bit; non-zero wakes a
+    /// sleeping lander.
+    pub external_force_n: [f64; 3],
+    pub external_torque_n_m: [f64; 3],
 }
 
 impl Actuation {
     /// Nothing commanded, still ground.
-    pub const IDLE: Actuation =
-        Actuation { wheel_torque_nm: [0.0; 3], brake: [false; 3], thruster_on: false, ground_accel_m_s2: [0.0; 3] };
+    pub const IDLE: Actuation = Actuation {
+        wheel_torque_nm: [0.0; 3],
+        brake: [false; 3],
+        thruster_on: false,
+        ground_accel_m_s2: [0.0; 3],
+        external_force_n: [0.0; 3],
+        external_torque_n_m: [0.0; 3],
+    };
 
     /// Whether this actuation does nothing to a lander in `state`: no motor torque, no thrust
     /// (or no propellant), no brake on a turning wheel, still ground. Idle actuation leaves a
@@ -142,7 +155,15 @@ impl Actuation {
         let torque = self.wheel_torque_nm.iter().zip(&self.brake).any(|(t, b)| !b && t.is_finite() && *t != 0.0);
         let brake = self.brake.iter().zip(&state.wheel_speed_rad_s).any(|(b, w)| *b && *w != 0.0);
         let thrust = self.thruster_on && state.propellant_kg > 0.0;
-        !(torque || brake || thrust || self.ground_accel().is_some())
+        !(torque || brake || thrust || self.ground_accel().is_some() || self.external().is_some())
+    }
+
+    /// The external force and torque ([`Actuation::external_force_n`]) with non-finite components
+    /// as 0, or `None` when both are zero.
+    pub fn external(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        let finite = |v: [f64; 3]| Vector3::from(v).map(|x| if x.is_finite() { x } else { 0.0 });
+        let (f, t) = (finite(self.external_force_n), finite(self.external_torque_n_m));
+        (f != Vector3::zeros() || t != Vector3::zeros()).then_some((f, t))
     }
 
     /// The ground's acceleration with non-finite components as 0, or `None` when it is zero.

@@ -19,18 +19,22 @@
 //! treats as its reference frame. The lander's navigation state (position, velocity, attitude,
 //! gyro, wheel speeds, contacts) comes in the tick's body state.
 
+mod body;
 mod science;
 
+pub use body::{BodyModel, LocalField, EXPANSION_SPACING_M, HEIGHT_CAP_M};
 pub use science::{Payload, QUIET_STEPS};
 
+use std::sync::Arc;
+
 use hopswarm_control::{
-    plan_thruster_hop, plan_tumble, plan_wheel_hop, AttitudeController, BodyParams, Event, HopSite, LaunchAngle,
-    PdGains, Phase, Plan, Sequencer, SequencerParams, ThrusterHopRequest, ThrusterParams, TickInput, WheelHopRequest,
-    WheelParams,
+    aim_thruster_hop, plan_thruster_hop, plan_tumble, plan_wheel_hop, trim_burn, AttitudeController, BodyParams, Event,
+    HopSite, Launch, LaunchAngle, PdGains, Phase, Plan, Sequencer, SequencerParams, ThrusterHopPlan,
+    ThrusterHopRequest, ThrusterParams, TickInput, WheelHopRequest, WheelParams,
 };
-use hopswarm_planner::{plan, Lander, PlannerParams};
+use hopswarm_planner::{keeps_links, plan, Lander, PlanScratch, PlannerParams};
 use hopswarm_proto::{Actuation, Beacon, BodyState, LanderAction, LanderId, LanderReport, LanderTick, V2};
-use hopswarm_scenario::{Mobility, Model, Scenario, ScriptedHop};
+use hopswarm_scenario::{HopAim, Mobility, Model, Scenario, ScriptedHop};
 use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 
 /// One lander's onboard software for the scenario's dynamics model.
@@ -41,11 +45,13 @@ pub enum Onboard {
 }
 
 impl Onboard {
-    /// The onboard software of lander `id` in `scenario`.
-    pub fn new(id: LanderId, scenario: &Scenario) -> Onboard {
+    /// The onboard software of lander `id` in `scenario`; `body` is the onboard model of the body
+    /// a rigid-body lander hops on ([`BodyModel::new`]; unused by the planar model). Without it
+    /// a rigid-body lander aims its hops in the uniform local field.
+    pub fn new(id: LanderId, scenario: &Scenario, body: Option<&Arc<BodyModel>>) -> Onboard {
         match scenario.dynamics.model {
             Model::Planar => Onboard::Planar(Lander::new(id, PlannerParams::from_scenario(scenario))),
-            Model::RigidBody => Onboard::Rigid(Box::new(RigidLander::new(id, scenario))),
+            Model::RigidBody => Onboard::Rigid(Box::new(RigidLander::new(id, scenario, body.cloned()))),
         }
     }
 
@@ -107,10 +113,36 @@ pub struct RigidLander {
     pub hops_refused: u32,
     /// The science payload and data radio.
     pub payload: Payload,
+    /// The onboard model of the body, when hops are aimed in the rotating frame.
+    model: Option<Arc<BodyModel>>,
+    /// The hop being flown, for the burn trim at ignition.
+    aimed: Option<AimedTarget>,
+    /// The link guard's buffers.
+    scratch: PlanScratch,
 }
 
+/// An aimed hop in progress, for the re-aim before the burn and the burn trim: the target and
+/// the predicted landing point (map frame), the hop's direction in the tangent plane, its launch
+/// rule, the re-aims made so far and the attitude it lands in.
+#[derive(Clone, Debug)]
+struct AimedTarget {
+    target_m: Vector3<f64>,
+    landing_m: Vector3<f64>,
+    along: Unit<Vector3<f64>>,
+    launch: LaunchAngle,
+    reaims: u32,
+    /// The onboard field along the hop (for the re-aims and the trim too).
+    field: LocalField,
+}
+
+/// The most re-aims of one hop before its burn (each turns the lander to a new attitude; two
+/// agree within the burn tolerance after one or two).
+const MAX_REAIMS: u32 = 4;
+
 impl RigidLander {
-    pub fn new(id: LanderId, s: &Scenario) -> RigidLander {
+    /// Lander `id` of `s`; `body`: the onboard model its hops are aimed through (with
+    /// `control.hop_aim = "rotating"`; without a model they are aimed in the uniform field).
+    pub fn new(id: LanderId, s: &Scenario, body: Option<Arc<BodyModel>>) -> RigidLander {
         let l = &s.lander;
         let dt_s = s.dynamics.dt_s;
         let wheel = WheelParams {
@@ -155,6 +187,17 @@ impl RigidLander {
             hops_started: 0,
             hops_refused: 0,
             payload: Payload::new(id, s.instruments.clone()),
+            model: body.filter(|_| s.control.hop_aim == HopAim::Rotating),
+            aimed: None,
+            scratch: PlanScratch::default(),
+        }
+    }
+
+    /// The plan of the manoeuvre in progress, if it is a thruster hop.
+    pub fn thruster_plan(&self) -> Option<&ThrusterHopPlan> {
+        match self.sequencer.plan() {
+            Some(Plan::Thruster(h)) => Some(h),
+            _ => None,
         }
     }
 
@@ -183,7 +226,7 @@ impl RigidLander {
                 match self.mobility {
                     Mobility::Thruster => {
                         let launch = LaunchAngle::ElevationRad(h.elevation_deg.to_radians());
-                        self.start_hop(body, &q, h.displacement_m, launch);
+                        self.start_hop(body, &q, h.displacement_m, launch, None);
                     }
                     Mobility::Wheels => self.start_wheel_move(body, &q, h.displacement_m),
                 }
@@ -199,12 +242,16 @@ impl RigidLander {
                 );
                 force_n = p.force_n;
                 degree = p.degree;
-                self.consider_hop(body, &q, force_n);
+                self.consider_hop(body, &q, force_n, tick);
+            }
+            if self.sequencer.ready_to_burn(&input) {
+                self.reaim(body, &input.terrain_from_body);
             }
             let out = self.sequencer.step(&input);
             if out.event == Some(Event::BurnStarted) {
                 if let Some(Plan::Thruster(h)) = self.sequencer.plan() {
                     self.burn_left_s = h.burn_s;
+                    self.trim(body, &q);
                 }
             }
             let a = out.actuation;
@@ -244,16 +291,57 @@ impl RigidLander {
     }
 
     /// Start a thruster hop for the planner's force, if it asks for one.
-    fn consider_hop(&mut self, body: &BodyState, q: &UnitQuaternion<f64>, force_n: V2) {
+    fn consider_hop(&mut self, body: &BodyState, q: &UnitQuaternion<f64>, force_n: V2, tick: &LanderTick) {
         let hop = [force_n[0] * self.planner.dt_s, force_n[1] * self.planner.dt_s];
         let len = hop[0].hypot(hop[1]);
         if len < self.planner.min_force_n * self.planner.dt_s || len == 0.0 || body.contacts == 0 {
             return;
         }
         match self.mobility {
-            Mobility::Thruster => self.start_hop(body, q, hop, self.launch),
+            Mobility::Thruster => self.start_hop(body, q, hop, self.launch, Some(tick)),
             Mobility::Wheels => self.start_wheel_move(body, q, hop),
         }
+    }
+
+    /// On the burn attitude: aim the hop again from where the lander is and how it moves now
+    /// (the turn on its spikes threw it), and orient for that plan instead (the sequencer burns
+    /// this tick only if the lander is on the new attitude too).
+    fn reaim(&mut self, body: &BodyState, q: &UnitQuaternion<f64>) {
+        let Some(aimed) = self.aimed.as_mut() else { return };
+        if aimed.reaims >= MAX_REAIMS {
+            return;
+        }
+        aimed.reaims += 1;
+        let position = Vector3::from(body.position_m);
+        let Some(site) = aimed.field.site(&position) else { return };
+        let mut req = ThrusterHopRequest::new(aimed.target_m - position, body.mass_kg, body.propellant_kg);
+        req.launch = aimed.launch;
+        req.escape_fraction = self.escape_fraction;
+        let velocity = Vector3::from(body.velocity_m_s);
+        if let Ok(hop) = aim_thruster_hop(&aimed.field, &site, &velocity, &self.thruster, &req, q) {
+            if hop.plan.burn_s > 0.0 && self.sequencer.retarget(hop.plan).is_ok() {
+                aimed.landing_m = hop.plan.landing_point_m;
+            }
+        }
+    }
+
+    /// At ignition of an aimed hop: the burn time that lands it at the predicted range from
+    /// where the lander is now and how it moves (turning on its spikes threw it), with the
+    /// thrust axis it actually holds.
+    fn trim(&mut self, body: &BodyState, q: &UnitQuaternion<f64>) {
+        let Some(aimed) = self.aimed.take() else { return };
+        let position = Vector3::from(body.position_m);
+        let launch = Launch {
+            position_m: position,
+            velocity_m_s: Vector3::from(body.velocity_m_s),
+            mass_kg: body.mass_kg,
+            thrust_dir: Unit::new_normalize(q * Vector3::z()),
+            burn_s: self.burn_left_s,
+        };
+        // the valve fires at most one tick past the sequencer's burn ticks
+        let ticks = self.sequencer.burn_ticks(self.burn_left_s) as f64;
+        let max_burn_s = (body.propellant_kg / self.thruster.mass_flow_kg_s()).min((ticks + 1.0) * self.dt_s);
+        self.burn_left_s = trim_burn(&aimed.field, &self.thruster, &launch, &aimed.landing_m, &aimed.along, max_burn_s);
     }
 
     /// Plan a reaction-wheel hop (or, for a short request, a tumble) of `hop` and start it.
@@ -279,8 +367,20 @@ impl RigidLander {
         }
     }
 
-    /// Plan a thruster hop of `hop` (map plane) and hand it to the sequencer.
-    fn start_hop(&mut self, body: &BodyState, q: &UnitQuaternion<f64>, hop: V2, launch: LaunchAngle) {
+    /// Plan a thruster hop of `hop` (map plane) and hand it to the sequencer; with `guard` (the
+    /// planner's tick), an aimed hop whose predicted landing would break a critical link is
+    /// halved, up to three times, or not flown.
+    fn start_hop(
+        &mut self,
+        body: &BodyState,
+        q: &UnitQuaternion<f64>,
+        hop: V2,
+        launch: LaunchAngle,
+        guard: Option<&LanderTick>,
+    ) {
+        if let Some(model) = self.model.clone() {
+            return self.start_aimed_hop(&model, body, q, hop, launch, guard);
+        }
         let g = Vector3::from(body.gravity_m_s2);
         let Some(up) = Unit::try_new(-g, 1e-12) else {
             return;
@@ -304,6 +404,62 @@ impl RigidLander {
             }
             _ => self.hops_refused += 1,
         }
+    }
+}
+
+impl RigidLander {
+    /// [`RigidLander::start_hop`] through the onboard model: the hop aimed in the rotating frame.
+    fn start_aimed_hop(
+        &mut self,
+        model: &Arc<BodyModel>,
+        body: &BodyState,
+        q: &UnitQuaternion<f64>,
+        hop: V2,
+        launch: LaunchAngle,
+        guard: Option<&LanderTick>,
+    ) {
+        let position = Vector3::from(body.position_m);
+        let mut scale = 1.0;
+        for _ in 0..4 {
+            let d = Vector3::new(hop[0] * scale, hop[1] * scale, 0.0);
+            let mut req = ThrusterHopRequest::new(d, body.mass_kg, body.propellant_kg);
+            req.launch = launch;
+            req.escape_fraction = self.escape_fraction;
+            let field = model.local_field(&position, &(position + d), q);
+            let Some(site) = field.site(&position) else { break };
+            let up = site.up;
+            let still = Vector3::zeros();
+            let Ok(aimed) = aim_thruster_hop(&field, &site, &still, &self.thruster, &req, q) else {
+                break;
+            };
+            let plan = aimed.plan;
+            if plan.burn_s <= 0.0 {
+                break;
+            }
+            let landing = [plan.landing_point_m.x, plan.landing_point_m.y];
+            let kept = guard.is_none_or(|t| {
+                keeps_links(&mut self.scratch, &self.planner, self.id, t.position_m, &t.neighbours, landing)
+            });
+            if !kept {
+                scale *= 0.5;
+                continue;
+            }
+            let tangent = d - up.into_inner() * d.dot(&up);
+            self.sequencer.set_landing_attitude(Some(*q));
+            if self.sequencer.start(Plan::Thruster(plan)).is_ok() {
+                self.hops_started += 1;
+                self.aimed = Some(AimedTarget {
+                    target_m: position + tangent,
+                    landing_m: plan.landing_point_m,
+                    along: Unit::new_normalize(tangent),
+                    launch,
+                    reaims: 0,
+                    field,
+                });
+            }
+            return;
+        }
+        self.hops_refused += 1;
     }
 }
 

@@ -340,6 +340,24 @@ pub fn plan_with(
     Plan { force_n: saturate(hold, p.max_force_n), degree: free.degree }
 }
 
+/// Whether a lander at `position_m` that lands at `landing_m` stays linked to its critical
+/// neighbours (the D nearest it hears): within `R_c - max_step` of each, so the link survives the
+/// neighbour's own longest move. The test a hopping lander applies to the landing point its hop
+/// planner predicts for the flight (which a capped hop, or one the field bends, may not make
+/// where [`plan`] aimed).
+pub fn keeps_links(
+    scratch: &mut PlanScratch,
+    p: &PlannerParams,
+    own_id: LanderId,
+    position_m: V2,
+    neighbours: &[Beacon],
+    landing_m: V2,
+) -> bool {
+    let reach = p.comm_range_m - p.max_step_m();
+    select_nearest(usize::from(p.degree), position_m, heard(neighbours, own_id), &mut scratch.critical);
+    scratch.critical.iter().all(|c| dist2(landing_m, c.position_m) <= reach * reach)
+}
+
 /// A neighbour's weight at distance `r_m`: 1 within `comm_range_m - fade_m`, falling as a half
 /// cosine to 0 at `comm_range_m` (1 everywhere without a fade).
 fn fade_weight(p: &PlannerParams, r_m: f64) -> f64 {

@@ -74,6 +74,8 @@ pub enum Before {
     Integer(i64),
     /// This string.
     Str(&'static str),
+    /// This boolean.
+    Bool(bool),
     /// The value of that other key of the same text (its default when the text lacks it).
     Copy(&'static str),
 }
@@ -88,6 +90,10 @@ pub const ADDED_KEYS: &[(&str, Before)] = &[
     ("planner.start_force_n", Before::Copy("planner.min_force_n")),
     // before the settled window: one step's displacement (planar), at rest (rigid body)
     ("metrics.settle_window_steps", Before::Integer(0)),
+    // before hops were aimed in the rotating frame: the uniform-field plan
+    ("control.hop_aim", Before::Str("uniform")),
+    // before lander-lander contact in the rigid-body model: landers passed through each other
+    ("contact.between_landers", Before::Bool(false)),
 ];
 
 /// The default value of the dotted key `path`.
@@ -149,6 +155,7 @@ impl Scenario {
                 Before::Float(v) => Some(toml::Value::Float(v)),
                 Before::Integer(v) => Some(toml::Value::Integer(v)),
                 Before::Str(v) => Some(toml::Value::String(v.to_string())),
+                Before::Bool(v) => Some(toml::Value::Boolean(v)),
                 Before::Copy(other) => {
                     parent(&mut table, other).and_then(|(t, k)| t.get(k).cloned()).or_else(|| default_value(other))
                 }

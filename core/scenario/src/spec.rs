@@ -227,6 +227,9 @@ pub struct ContactSpec {
     pub yield_force_n: f64,
     /// `regolith`: the force's slope once the ground flows, N/m (at most `stiffness_n_per_m`).
     pub hardening_n_per_m: f64,
+    /// Rigid-body landers' bodies collide with each other (elastic: the stiffness, damper and
+    /// friction above without the regolith's yield).
+    pub between_landers: bool,
 }
 
 impl Default for ContactSpec {
@@ -239,6 +242,7 @@ impl Default for ContactSpec {
             friction_mu: c::FRICTION_MU,
             yield_force_n: c::YIELD_FORCE_N,
             hardening_n_per_m: c::HARDENING_N_PER_M,
+            between_landers: true,
         }
     }
 }
@@ -298,6 +302,18 @@ pub enum Mobility {
     Wheels,
 }
 
+/// How a rigid-body lander aims its thruster hops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HopAim {
+    /// Through the onboard model of the body in its rotating frame (gravity varying along the
+    /// path, centrifugal and Coriolis terms, the shape model's surface), by a shooting method,
+    /// the burn trimmed at ignition for how the lander moved while it turned on its spikes.
+    Rotating,
+    /// In the uniform local field over the tangent plane (paper Sec. 5.1), as planned.
+    Uniform,
+}
+
 /// Onboard control of a rigid-body lander.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -316,6 +332,8 @@ pub struct ControlSpec {
     pub mobility: Mobility,
     /// `wheels`: requests shorter than this tumble instead of hopping, m.
     pub tumble_below_m: f64,
+    /// How thruster hops are aimed.
+    pub hop_aim: HopAim,
     /// Scripted thruster hops, flown instead of the planner's decision (e.g. the paper's hop).
     pub script: Vec<ScriptedHop>,
 }
@@ -343,6 +361,7 @@ impl Default for ControlSpec {
             hop_m_per_n: 2.0,
             mobility: Mobility::Thruster,
             tumble_below_m: 0.5,
+            hop_aim: HopAim::Rotating,
             script: Vec::new(),
         }
     }

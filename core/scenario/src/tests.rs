@@ -213,6 +213,8 @@ fn a_renamed_key_is_refused_in_a_file_with_its_new_name_and_read_in_a_recording(
     let mut expected = Scenario::from_toml(new, "new.toml").unwrap();
     (expected.planner.fade_m, expected.planner.start_force_n) = (0.0, expected.planner.min_force_n);
     expected.metrics.settle_window_steps = 0;
+    expected.control.hop_aim = HopAim::Uniform;
+    expected.contact.between_landers = false;
     assert_eq!(recorded, expected);
     assert_eq!((recorded.contact.stiffness_n_per_m, recorded.control.kp_n_m_per_rad), (4000.0, 0.03));
     assert_eq!(recorded.contact.model, ContactModel::SpringDamper);

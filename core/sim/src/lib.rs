@@ -9,7 +9,9 @@
 
 use hopswarm_lockstep::{Barrier, Rejoin};
 use hopswarm_mission::Mothership;
-use hopswarm_onboard::Onboard;
+use std::sync::Arc;
+
+use hopswarm_onboard::{BodyModel, Onboard};
 use hopswarm_proto::{LanderAction, LanderId, LanderTick, MothershipAction, MothershipTick};
 use hopswarm_scenario::{Scenario, ScenarioError};
 use hopswarm_world::{scenario_goal, Standing, StepOutcome, SwarmMetrics, World, WorldError};
@@ -20,11 +22,20 @@ pub fn mothership_of(s: &Scenario) -> Mothership {
     Mothership::new(scenario_goal(s), s.mission.issue_step).with_observation(lead, observe)
 }
 
+/// The landers' onboard model of the body of `world`'s rigid-body run (built from the world's
+/// copy of the shape file), as each lander process builds it from the file.
+pub fn onboard_body(world: &World) -> Option<Arc<BodyModel>> {
+    let rigid = world.rigid()?;
+    BodyModel::new(world.scenario(), rigid.setup.shape.as_ref()).map(Arc::new)
+}
+
 /// The in-process twin of a run.
 #[derive(Clone, Debug)]
 pub struct Sim {
     world: World,
     landers: Vec<Onboard>,
+    /// The landers' onboard model of the body (rigid-body runs), shared by all of them.
+    body: Option<Arc<BodyModel>>,
     mothership: Mothership,
     /// `silenced[i]`: lander i no longer answers (a failed lander, for fault studies).
     silenced: Vec<bool>,
@@ -57,12 +68,14 @@ impl Sim {
     /// The twin around a freshly built `world` (its scenario configures landers and mothership).
     pub fn with_world(world: World) -> Sim {
         let scenario = world.scenario().clone();
-        let landers = (0..scenario.landers).map(|id| Onboard::new(id, &scenario)).collect();
+        let body = onboard_body(&world);
+        let landers = (0..scenario.landers).map(|id| Onboard::new(id, &scenario, body.as_ref())).collect();
         let mothership = mothership_of(&scenario);
         let killed = hopswarm_scenario::faults::killed_landers(&scenario);
         Sim {
             world,
             landers,
+            body,
             mothership,
             silenced: vec![false; usize::from(scenario.landers)],
             dropped: vec![false; usize::from(scenario.landers)],
@@ -115,7 +128,7 @@ impl Sim {
             return Err(why);
         }
         let i = usize::from(id);
-        self.landers[i] = Onboard::new(id, self.world.scenario());
+        self.landers[i] = Onboard::new(id, self.world.scenario(), self.body.as_ref());
         self.silenced[i] = false;
         Ok(())
     }

@@ -38,19 +38,19 @@ fn the_papers_hop_through_the_lockstep() {
     let r = sim.world().rigid().unwrap();
     let (launch, touchdown) = (launch.expect("the lander launched"), touchdown.expect("and landed"));
     assert_eq!(last.unwrap().hops, 1);
-    // Paper Sec. 5.1: a 3.8 m hop burns 20 mg (23.5 deg from vertical, derived from that burn);
-    // the onboard hop planner's burn (1.630 s) is fired exactly by the valve timer (+-1 %).
+    // Paper Sec. 5.1: a 3.8 m hop burns 20 mg (23.5 deg from vertical, derived from that burn).
+    // The lander turns to the burn attitude on its spikes, which pivots it about the two that
+    // stay down and throws it off them at about 2 mm/s; the burn trimmed at ignition cancels
+    // that on the range (measured: 3.807 m, 19.1 mg; the paper's burn, untrimmed, lands 4.13 m
+    // away). First touchdown (centre of mass, from where the lander stood) 3.8 m +- 2 %,
+    // propellant 20 mg +- 10 % (the tolerances). The apex, 2.16 m for the untrimmed burn
+    // (derived from it), is lower for the shorter trimmed one (measured 2.04 m): +-10 %.
     let used = r.logs[0].propellant_used_kg;
-    assert!((used - 20e-6).abs() < 0.01 * 20e-6, "propellant used {used} kg");
-    // First touchdown (centre of mass, from where the lander stood) 3.8 m away within 10 %, apex
-    // 2.16 m above the start (+-5 %). The ideal launch reproduces 3.804 m (core/dynamics tests);
-    // here the lander launches from two spikes after turning on them, and the burn pushes it off
-    // them while they still touch, which tilts the launch about 2 deg further from vertical
-    // (measured 4.12 m, +8.5 %). The planner does not correct for it (noted in the docs).
+    assert!((used - 20e-6).abs() < 0.1 * 20e-6, "propellant used {used} kg");
     let hop = (touchdown.x - start.x).hypot(touchdown.y - start.y);
-    assert!((hop - 3.8).abs() < 0.10 * 3.8, "hop {hop} m");
+    assert!((hop - 3.8).abs() < 0.02 * 3.8, "hop {hop} m");
     let rise = apex - start.z;
-    assert!((rise - 2.16).abs() < 0.05 * 2.16, "apex {rise} m above the start");
+    assert!((rise - 2.16).abs() < 0.10 * 2.16, "apex {rise} m above the start");
     assert!(launch.z > start.z);
     // It comes to rest after a few bounces, and stays on the plate.
     let end = r.states[0].pos_m;

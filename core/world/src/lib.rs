@@ -13,6 +13,7 @@
 //!
 //! Everything here is deterministic: no hash maps, no clocks, answers indexed by lander id.
 
+pub mod collide;
 mod dynamics;
 mod error;
 mod grid;

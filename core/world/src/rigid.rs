@@ -9,8 +9,9 @@
 //!   surface below the disc's centre, sunk by [`BOULDER_SINK_FRACTION`] of their radius.
 //! - [`RigidWorld`] holds every lander's body state and integrates a step: each lander under
 //!   its own actuation (zero-order hold; the thruster fires for the commanded part of the
-//!   step), with the scenario's substeps. Landers do not collide with each other (10 cm bodies
-//!   metres apart; not modelled).
+//!   step), with the scenario's substeps; landers whose bodies could meet within the step are
+//!   integrated together, substep by substep, with the contact between their bodies
+//!   ([`crate::collide`]).
 //!
 //! Frames: dynamics in the terrain frame (body-fixed, rotating); everything a lander is told is
 //! in the `map` frame (east, north, up at the site), relative to the rotating terrain.
@@ -18,13 +19,18 @@
 use std::sync::Arc;
 
 use hopswarm_asteroid::{GravityField, Mesh, Polyhedron};
-use hopswarm_dynamics::{self as dynamics, LanderParams, LanderState, NormalLaw, StepReport};
+use std::collections::BTreeMap;
+
+use hopswarm_dynamics::{
+    self as dynamics, ContactMemory, LanderParams, LanderState, NormalLaw, StepReport, CONTACT_POINT_COUNT,
+};
 use hopswarm_proto::{Actuation, BodyState, V2};
 use hopswarm_scenario::layout::ObstacleDisc;
 use hopswarm_scenario::{ContactModel, Scenario, ScenarioError, TerrainKind};
 use hopswarm_terrain::{two_lobed_mesh, Boulder, Boulders, FlatTerrain, MeshTerrain, SiteFrame, Terrain, TerrainError};
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
+use crate::collide::{self, PairMemory};
 use crate::dynamics::Body;
 use crate::impact::Shake;
 
@@ -38,6 +44,9 @@ pub struct RigidSetup {
     pub site: SiteFrame,
     /// One line for logs: terrain kind, size, gravity model, spin.
     pub description: String,
+    /// The shape model the terrain was built from (mesh terrains): what a lander's onboard
+    /// model is built from (a copy of the scenario's shape file, not the world's field).
+    pub shape: Option<Mesh>,
 }
 
 /// Build the terrain of `s` (`file` names the scenario in errors). `mesh`: the shape model for
@@ -65,7 +74,7 @@ pub fn build_terrain(
             let site = SiteFrame::new(&bare, &direction).map_err(terr)?;
             let boulders = place_boulders(&bare, &site, obstacles).map_err(terr)?;
             let description = format!("flat plate, g = {} m/s^2, {} boulders", t.gravity_m_s2, boulders.len());
-            Ok(RigidSetup { terrain: Arc::new(bare.with_boulders(boulders)), site, description })
+            Ok(RigidSetup { terrain: Arc::new(bare.with_boulders(boulders)), site, description, shape: None })
         }
         TerrainKind::TwoLobed | TerrainKind::Castalia => {
             let (mesh, name) = match t.kind {
@@ -89,6 +98,7 @@ pub fn build_terrain(
             };
             let faces = mesh.faces().len();
             let period_s = t.spin_period_h * 3600.0;
+            let shape = Some(mesh.clone());
             let bare = MeshTerrain::new(mesh, field, period_s).map_err(terr)?;
             let site = SiteFrame::new(&bare, &direction).map_err(terr)?;
             let boulders = place_boulders(&bare, &site, obstacles).map_err(terr)?;
@@ -98,7 +108,7 @@ pub fn build_terrain(
                 t.spin_period_h,
                 boulders.len()
             );
-            Ok(RigidSetup { terrain: Arc::new(bare.with_boulders(boulders)), site, description })
+            Ok(RigidSetup { terrain: Arc::new(bare.with_boulders(boulders)), site, description, shape })
         }
     }
 }
@@ -166,6 +176,8 @@ pub struct LanderLog {
     /// Seismic shaking only (else as `airborne`): no contact at the end of some substep of the
     /// last step (the lofts of a shaken lander can be shorter than a step).
     pub left_ground: bool,
+    /// Steps in which this lander's body touched another lander's.
+    pub lander_contact_steps: u32,
 }
 
 impl LanderLog {
@@ -185,6 +197,10 @@ pub struct RigidWorld {
     substeps: u32,
     /// Rotation taking terrain vectors to map vectors (the site chart's axes).
     map_from_terrain: UnitQuaternion<f64>,
+    /// The contact memories of the pairs of landers close at the last step, by `(a, b)`, `a < b`.
+    pair_memory: BTreeMap<(usize, usize), PairMemory>,
+    /// `contact.between_landers`: the landers' bodies collide.
+    collide: bool,
 }
 
 impl RigidWorld {
@@ -216,7 +232,16 @@ impl RigidWorld {
         }
         let logs = vec![LanderLog::default(); states.len()];
         let map_from_terrain = UnitQuaternion::from_rotation_matrix(&setup.site.terrain_from_map()).inverse();
-        Ok(RigidWorld { setup, params, states, logs, substeps: s.dynamics.substeps, map_from_terrain })
+        Ok(RigidWorld {
+            setup,
+            params,
+            states,
+            logs,
+            substeps: s.dynamics.substeps,
+            map_from_terrain,
+            pair_memory: BTreeMap::new(),
+            collide: s.contact.between_landers,
+        })
     }
 
     /// Lander `i`'s pose in `map`: position (x, y on the chart, height along up) and attitude
@@ -283,14 +308,126 @@ impl RigidWorld {
     /// local vertical (the wave's 10 Hz would alias on the 0.1 s step).
     pub fn advance_shaken(&mut self, acts: &[Actuation], dt_s: f64, shakes: &[Option<Shake>]) {
         use rayon::prelude::*;
+        let pairs = if self.collide { collide::close_pairs(&self.states, &self.params, dt_s) } else { Vec::new() };
+        self.pair_memory.retain(|k, _| pairs.contains(k));
+        let groups = collide::clusters(self.states.len(), &pairs);
+        let mut together = vec![false; self.states.len()];
+        for &i in groups.iter().flatten() {
+            together[i] = true;
+        }
         let terrain = self.setup.terrain.as_ref();
         let (params, substeps) = (&self.params, self.substeps);
         self.states.par_iter_mut().zip(self.logs.par_iter_mut()).zip(acts.par_iter()).enumerate().for_each(
-            |(i, ((st, log), act))| match shakes.get(i).copied().flatten() {
-                Some(shake) => advance_one_shaken(st, log, act, params, terrain, dt_s, substeps, &shake),
-                None => advance_one(st, log, act, params, terrain, dt_s, substeps),
+            |(i, ((st, log), act))| match (together[i], shakes.get(i).copied().flatten()) {
+                (true, _) => {}
+                (false, Some(shake)) => advance_one_shaken(st, log, act, params, terrain, dt_s, substeps, &shake),
+                (false, None) => advance_one(st, log, act, params, terrain, dt_s, substeps),
             },
         );
+        for group in &groups {
+            let group_pairs: Vec<(usize, usize)> = pairs.iter().copied().filter(|(a, _)| group.contains(a)).collect();
+            self.advance_cluster(group, &group_pairs, acts, dt_s, shakes);
+        }
+    }
+
+    /// The landers of `group` (ascending ids), close by `pairs`, integrated together one substep
+    /// at a time with the contact between their bodies ([`crate::collide`]).
+    fn advance_cluster(
+        &mut self,
+        group: &[usize],
+        pairs: &[(usize, usize)],
+        acts: &[Actuation],
+        dt_s: f64,
+        shakes: &[Option<Shake>],
+    ) {
+        let terrain = self.setup.terrain.as_ref();
+        let params = &self.params;
+        let contact = collide::body_contact(params);
+        let idle = Actuation::default();
+        let act_of = |i: usize| acts.get(i).unwrap_or(&idle);
+        let burn_of = |i: usize| act_of(i).thrust_s.clamp(0.0, dt_s);
+        // the step cut where a burn ends, each piece in substeps of at most half the suggested one
+        let n = (self.substeps as f64).max((dt_s / (0.5 * params.suggested_substep_s())).ceil());
+        let mut cuts: Vec<f64> = group.iter().map(|&i| burn_of(i)).filter(|&b| b > 0.0 && b < dt_s).collect();
+        cuts.push(dt_s);
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        let ups: Vec<Vector3<f64>> =
+            group.iter().map(|&i| -terrain.effective_gravity(&self.states[i].pos_m).normalize()).collect();
+        let before: Vec<(bool, f64)> =
+            group.iter().map(|&i| (!self.logs[i].airborne, self.states[i].propellant_kg)).collect();
+        let mut totals: Vec<Option<StepReport>> = vec![None; group.len()];
+        let mut left_ground = vec![false; group.len()];
+        let mut touched = vec![false; group.len()];
+        let mut t0 = 0.0;
+        for &t1 in &cuts {
+            let pieces = ((n * (t1 - t0) / dt_s).ceil() as u32).max(1);
+            let h = (t1 - t0) / f64::from(pieces);
+            for j in 0..pieces {
+                let t = t0 + f64::from(j) * h;
+                let mut ext = vec![(Vector3::zeros(), Vector3::zeros()); group.len()];
+                for &(a, b) in pairs {
+                    let memory =
+                        self.pair_memory.entry((a, b)).or_insert([ContactMemory::default(); 2 * CONTACT_POINT_COUNT]);
+                    let f = collide::pair_force(&self.states[a], &self.states[b], params, &contact, memory);
+                    if f.touching == 0 {
+                        continue;
+                    }
+                    let (ka, kb) = (index_in(group, a), index_in(group, b));
+                    ext[ka].0 += f.force_on_a_n;
+                    ext[ka].1 += f.torque_on_a_n_m;
+                    ext[kb].0 -= f.force_on_a_n;
+                    ext[kb].1 += f.torque_on_b_n_m;
+                    touched[ka] = true;
+                    touched[kb] = true;
+                }
+                for (k, &i) in group.iter().enumerate() {
+                    let mut a = dynamics_actuation(act_of(i));
+                    a.thruster_on = burn_of(i) >= t1;
+                    if let Some(shake) = shakes.get(i).copied().flatten() {
+                        a.ground_accel_m_s2 = (ups[k] * shake.accel_m_s2(t + 0.5 * h)).into();
+                    }
+                    a.external_force_n = ext[k].0.into();
+                    a.external_torque_n_m = ext[k].1.into();
+                    let r = dynamics::step(&mut self.states[i], params, &a, terrain, h, 1);
+                    left_ground[k] |= r.contacts_touching == 0;
+                    totals[k] = Some(merge_substep(totals[k].take(), r));
+                }
+            }
+            t0 = t1;
+        }
+        for (k, &i) in group.iter().enumerate() {
+            let mut report = totals[k].take().expect("at least one substep");
+            let (grounded_before, prop_before) = before[k];
+            report.propellant_used_kg = prop_before - self.states[i].propellant_kg;
+            let log = &mut self.logs[i];
+            log_step(log, report, act_of(i), burn_of(i), grounded_before);
+            if shakes.get(i).copied().flatten().is_some() {
+                log.left_ground = left_ground[k];
+            }
+            log.lander_contact_steps += u32::from(touched[k]);
+        }
+    }
+}
+
+/// The position of `id` in the ascending `group`.
+fn index_in(group: &[usize], id: usize) -> usize {
+    group.binary_search(&id).expect("a pair's landers are in its cluster")
+}
+
+/// A step's report so far (`None` before the first substep) with one more substep's: the last
+/// substep's state, the step's sums and extremes.
+fn merge_substep(total: Option<StepReport>, r: StepReport) -> StepReport {
+    match total {
+        None => r,
+        Some(prev) => {
+            let mut r = r;
+            r.wheel_energy_j += prev.wheel_energy_j;
+            r.touched_during_step |= prev.touched_during_step;
+            r.max_penetration_m = r.max_penetration_m.max(prev.max_penetration_m);
+            r.substeps_run += prev.substeps_run;
+            r
+        }
     }
 }
 
@@ -320,17 +457,7 @@ fn advance_one_shaken(
         a.ground_accel_m_s2 = (up * shake.accel_m_s2(t0 + 0.5 * h)).into();
         let r = dynamics::step(st, params, &a, terrain, h, 1);
         left_ground |= r.contacts_touching == 0;
-        total = Some(match total {
-            None => r,
-            Some(prev) => {
-                let mut r = r;
-                r.wheel_energy_j += prev.wheel_energy_j;
-                r.touched_during_step |= prev.touched_during_step;
-                r.max_penetration_m = r.max_penetration_m.max(prev.max_penetration_m);
-                r.substeps_run += prev.substeps_run;
-                r
-            }
-        });
+        total = Some(merge_substep(total, r));
     }
     let mut report = total.expect("at least one substep");
     report.propellant_used_kg = prop_before - st.propellant_kg;

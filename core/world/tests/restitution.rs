@@ -99,3 +99,146 @@ fn a_lander_dropped_like_mascot_bounces_about_as_long_as_mascot_did() {
     );
     assert!((bouncing_s - 663.0).abs() <= 0.1 * 663.0, "bounced {bouncing_s:.0} s: {b:?}");
 }
+
+mod collisions {
+    //! Issue 20, item 4: two landers collide in the world (`hopswarm_world::collide`), in free
+    //! space above a plate without gravity, head on and glancing.
+
+    use std::sync::Arc;
+
+    use hopswarm_dynamics::{angular_momentum_com, energy, LanderParams, LanderState};
+    use hopswarm_proto::Actuation;
+    use hopswarm_terrain::{FlatTerrain, SiteFrame, Terrain};
+    use hopswarm_world::rigid::{RigidSetup, RigidWorld};
+    use nalgebra::{Point3, UnitQuaternion, Vector3};
+
+    /// Two default landers 5 m above a plate without gravity, at `a` and `b` in attitudes `qa`,
+    /// `qb`, moving at `va`, `vb`, flown until they separate; the world after.
+    fn collide(
+        scenario_extra: &str,
+        (a, qa, va): (Point3<f64>, UnitQuaternion<f64>, Vector3<f64>),
+        (b, qb, vb): (Point3<f64>, UnitQuaternion<f64>, Vector3<f64>),
+    ) -> (RigidWorld, RigidWorld) {
+        let text = format!(
+            "name = \"collide\"\nlanders = 2\nsteps = 1\n[dynamics]\nmodel = \"rigid_body\"\n[terrain]\nkind = \"flat\"\n{scenario_extra}"
+        );
+        let s = hopswarm_scenario::Scenario::from_toml(&text, "collide.toml").unwrap();
+        let plate = FlatTerrain::new(0.0);
+        let site = SiteFrame::new(&plate, &Vector3::z()).unwrap();
+        let setup = RigidSetup { terrain: Arc::new(plate), site, description: "plate, g = 0".into(), shape: None };
+        let mut w = RigidWorld::new(&s, "collide.toml", setup, &[[0.0, 0.0], [1.0, 0.0]]).unwrap();
+        let p = w.params;
+        let place = |pos, q, v| {
+            let mut st = LanderState::new(&p, pos, q);
+            st.vel_m_s = v;
+            st
+        };
+        w.states = vec![place(a, qa, va), place(b, qb, vb)];
+        let before = w.clone();
+        let idle = [Actuation::default(); 2];
+        let mut touched = false;
+        for _ in 0..200 {
+            w.advance(&idle, 0.1);
+            let now = w.logs.iter().all(|l| l.lander_contact_steps > 0);
+            if touched && (w.states[0].pos_m - w.states[1].pos_m).norm() > 0.5 {
+                break;
+            }
+            touched |= now;
+        }
+        assert!(touched, "the landers met");
+        (before, w)
+    }
+
+    /// Linear momentum, angular momentum about the origin (bodies and wheels) and kinetic energy
+    /// of the two landers.
+    fn totals(w: &RigidWorld) -> (Vector3<f64>, Vector3<f64>, f64) {
+        let t: &dyn Terrain = w.setup.terrain.as_ref();
+        let p: &LanderParams = &w.params;
+        let mut out = (Vector3::zeros(), Vector3::zeros(), 0.0);
+        for st in &w.states {
+            let m = st.mass_kg(p);
+            out.0 += st.vel_m_s * m;
+            out.1 += st.pos_m.coords.cross(&(st.vel_m_s * m)) + angular_momentum_com(st, p, t);
+            out.2 += energy(st, p, t).kinetic_j;
+        }
+        out
+    }
+
+    /// Head on, a spike tip of one on the middle of the other's face, along the line of the
+    /// centres: a single linear spring-dashpot (k = 5000 N/m, c = 20 N s/m, the reduced mass
+    /// m/2), which lets go when its force would pull. Its restitution, Schwager & Poeschel 2007
+    /// (Granular Matter 9, 465), `e = exp(-(b/w) (pi - atan(2 b w / (w^2 - b^2))))` with
+    /// `b = c / 2 m_eff`, `w = sqrt(k / m_eff - b^2)`, is 0.572; measured 0.566 (-0.9 %: the
+    /// substeps' discretisation), asserted within 2 %. Momentum is conserved to rounding.
+    #[test]
+    fn a_head_on_collision_rebounds_as_the_dashpot_says_and_conserves_momentum() {
+        let p = hopswarm_world::rigid::lander_params(
+            &hopswarm_scenario::Scenario::from_toml(
+                "name = \"x\"\nlanders = 2\nsteps = 1\n[dynamics]\nmodel = \"rigid_body\"\n",
+                "x.toml",
+            )
+            .unwrap(),
+        );
+        // lander a's spike along (+1, +1, +1) turned onto +x
+        let tip = (0..8).map(|i| p.spike_tip_body_m(i)).find(|t| t.iter().all(|c| *c > 0.0)).unwrap();
+        let qa = UnitQuaternion::rotation_between(&tip, &Vector3::x()).unwrap();
+        let v = 0.05;
+        let (before, after) = collide(
+            "",
+            (Point3::new(-0.3, 0.0, 5.0), qa, Vector3::new(v, 0.0, 0.0)),
+            (Point3::new(0.3, 0.0, 5.0), UnitQuaternion::identity(), Vector3::new(-v, 0.0, 0.0)),
+        );
+        let (p0, l0, _) = totals(&before);
+        let (p1, l1, _) = totals(&after);
+        assert!((p1 - p0).norm() < 1e-14, "momentum {p0:?} -> {p1:?}");
+        assert!((l1 - l0).norm() < 1e-14, "angular momentum {l0:?} -> {l1:?}");
+        let m = after.states[0].mass_kg(&after.params);
+        let m_eff = m * m / (m + m);
+        let (k, c) = (after.params.contact.normal_stiffness_n_per_m, after.params.contact.normal_damping_n_s_per_m);
+        let b = c / (2.0 * m_eff);
+        let w = (k / m_eff - b * b).sqrt();
+        let expected = (-(b / w) * (std::f64::consts::PI - (2.0 * b * w / (w * w - b * b)).atan())).exp();
+        let rel = |s: &RigidWorld| (s.states[1].vel_m_s - s.states[0].vel_m_s).x;
+        let e = -rel(&after) / rel(&before);
+        eprintln!("head-on: e = {e:.4} (Schwager & Poeschel: {expected:.4})");
+        assert!((e - expected).abs() < 0.02 * expected, "restitution {e} against {expected}");
+        // straight along the line of centres: nothing turns, nothing moves sideways
+        for st in &after.states {
+            assert!(st.omega_body_rad_s.norm() < 1e-9 && st.vel_m_s.yz().norm() < 1e-9, "{st:?}");
+        }
+    }
+
+    /// Glancing: the cubes meet edge on, 6 cm off centre, so the contact turns both and friction
+    /// acts. Linear and angular momentum are conserved to rounding; kinetic energy is lost; with
+    /// the damper and friction off the same collision gives back its energy within 1e-3 (the
+    /// springs store and return it, the symplectic integration keeps it bounded), so what is lost
+    /// is what the law's dissipative terms take.
+    #[test]
+    fn a_glancing_collision_conserves_momentum_and_loses_energy_only_to_the_dampers_and_friction() {
+        let approach = |extra: &str| {
+            collide(
+                extra,
+                (Point3::new(-0.3, 0.0, 5.0), UnitQuaternion::identity(), Vector3::new(0.05, 0.0, 0.0)),
+                (
+                    Point3::new(0.3, 0.06, 5.0),
+                    UnitQuaternion::from_euler_angles(0.0, 0.0, 0.3),
+                    Vector3::new(-0.05, 0.0, 0.0),
+                ),
+            )
+        };
+        let (before, after) = approach("");
+        let (p0, l0, e0) = totals(&before);
+        let (p1, l1, e1) = totals(&after);
+        assert!((p1 - p0).norm() < 1e-14, "momentum {p0:?} -> {p1:?}");
+        assert!((l1 - l0).norm() < 1e-14, "angular momentum {l0:?} -> {l1:?}");
+        let spun = after.states.iter().map(|s| s.omega_body_rad_s.norm()).fold(0.0, f64::max);
+        assert!(spun > 1e-3, "an off-centre contact turns the landers ({spun} rad/s)");
+        let lost = 1.0 - e1 / e0;
+        eprintln!("glancing: kinetic energy lost {:.1} %, largest spin {spun:.3} rad/s", 100.0 * lost);
+        assert!(lost > 0.05, "the dampers and friction take energy ({lost})");
+        let (before, after) =
+            approach("[contact]\nmodel = \"spring_damper\"\ndamping_n_s_per_m = 0.0\nfriction_mu = 0.0\n");
+        let (e0, e1) = (totals(&before).2, totals(&after).2);
+        assert!((e1 / e0 - 1.0).abs() < 1e-3, "elastic: kinetic energy {e0} -> {e1}");
+    }
+}
