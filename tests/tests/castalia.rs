@@ -144,10 +144,12 @@ fn aimed_hop(
     let g = Vector3::from(sim.world().rigid().unwrap().body_state(0).gravity_m_s2).norm();
     let target = start + Vector3::new(length_m, 0.0, 0.0);
     // the onboard model along the arc of the hop (apex a quarter of its length) and 1 m off it
-    let model = hopswarm_sim::onboard_body(sim.world()).expect("an onboard model");
-    let field = model.local_field(&start, &target, &nalgebra::UnitQuaternion::identity());
+    // (the uniform-field planner has none)
     let mut model_error = [0.0f64; 2];
-    for k in 0..=32 {
+    let model = hopswarm_sim::onboard_body(sim.world());
+    for k in (0..=32).filter(|_| model.is_some()) {
+        let model = model.as_ref().expect("filtered");
+        let field = model.local_field(&start, &target, &nalgebra::UnitQuaternion::identity());
         let f = k as f64 / 32.0;
         for off in [Vector3::zeros(), Vector3::new(0.0, 1.0, 0.0), Vector3::new(0.0, -1.0, 0.0)] {
             let p = start + (target - start) * f + Vector3::z() * (length_m * f * (1.0 - f)) + off;

@@ -52,9 +52,10 @@ pub fn load_mesh(s: &Scenario, scenario_path: &Path) -> anyhow::Result<Option<Me
 }
 
 /// A rigid-body lander's onboard model of the body of `s` (read from `scenario_path`: the shape
-/// file, as the world reads it), `None` for the planar model.
+/// file, as the world reads it), `None` for the planar model and for hops aimed in the uniform
+/// field (`control.hop_aim = "uniform"`), which need none.
 pub fn load_body_model(s: &Scenario, scenario_path: &Path) -> anyhow::Result<Option<Arc<BodyModel>>> {
-    if s.dynamics.model == Model::Planar {
+    if s.dynamics.model == Model::Planar || s.control.hop_aim == hopswarm_scenario::HopAim::Uniform {
         return Ok(None);
     }
     let mesh = load_mesh(s, scenario_path)?;

@@ -12,10 +12,10 @@
 //! A shooting method. [`fly`] is the forward model: from the start point at rest, the burn (constant
 //! thrust along the planned direction, the mass falling as propellant burns) and the coast, with
 //! `a = g_eff(p) - 2 w x v + F/m` (`g_eff` gravity plus centrifugal), integrated by classical
-//! Runge-Kutta (steps of at most 0.1 s in the burn, which ends on a step, and 1 s in the coast), to
+//! Runge-Kutta (steps of at most 0.1 s in the burn, which ends on a step, and 2 s in the coast), to
 //! the first time a contact point comes down to the surface ([`FlightField::clearance_m`]: the
-//! spike tips in the attitude the lander lands in), located by bisection on the step's cubic
-//! Hermite interpolant. The unknown is the aim point `A` in the tangent plane: the
+//! spike tips in the attitude the lander lands in), located by regula falsi (Illinois) on the
+//! step's cubic Hermite interpolant. The unknown is the aim point `A` in the tangent plane: the
 //! uniform-field planner ([`plan_thruster_hop`]) turns `A` into a thrust direction and burn, and
 //! [`fly`] into a landing point `L(A)`. Newton's method on `P (L(A) - T) = 0` (`P` the
 //! projection on the tangent plane, `T` the target) starts at `A = T`, with the Jacobian by
@@ -46,7 +46,7 @@ pub const AIM_ITERATIONS: usize = 12;
 /// Largest Runge-Kutta step during the burn, s.
 const BURN_STEP_S: f64 = 0.1;
 /// Runge-Kutta step during the coast, s.
-const COAST_STEP_S: f64 = 1.0;
+const COAST_STEP_S: f64 = 2.0;
 /// A flight that has not landed after this long is lost (escaped or in orbit), s.
 const MAX_FLIGHT_S: f64 = 20_000.0;
 
@@ -212,6 +212,15 @@ fn touchdown(
     hi
 }
 
+/// Where a previous aim of the same hop ended: the aim point's offset from the target and the
+/// Jacobian of the landing point by the aim point (tangent plane: along the hop, then across
+/// it), to start a re-aim from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AimWarmStart {
+    pub aim_offset_m: Vector3<f64>,
+    pub jacobian: Matrix2<f64>,
+}
+
 /// A hop aimed in the field.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AimedHop {
@@ -227,11 +236,15 @@ pub struct AimedHop {
     pub miss_m: f64,
     /// Newton iterations used.
     pub iterations: usize,
+    /// What a re-aim of this hop starts from (`None` when the aim did not iterate).
+    pub warm: Option<AimWarmStart>,
 }
 
 /// Aims the thruster hop of `req` (its displacement is the target) in `field`: see the module
 /// docs. `velocity_m_s` is the lander's velocity now (zero at rest; a lander re-aiming after its
-/// turn threw it off the ground moves).
+/// turn threw it off the ground moves); `warm`, a previous aim of the same hop to start from (its
+/// aim offset and Jacobian instead of the target and a finite-difference Jacobian).
+#[allow(clippy::too_many_arguments)]
 pub fn aim_thruster_hop(
     field: &dyn FlightField,
     site: &HopSite,
@@ -239,6 +252,7 @@ pub fn aim_thruster_hop(
     thruster: &ThrusterParams,
     req: &ThrusterHopRequest,
     terrain_from_body: &UnitQuaternion<f64>,
+    warm: Option<&AimWarmStart>,
 ) -> Result<AimedHop, ControlError> {
     let up = site.up.into_inner();
     let target = req.displacement_m - up * req.displacement_m.dot(&up);
@@ -265,13 +279,15 @@ pub fn aim_thruster_hop(
         Ok((to2(&(landing.point_m - site.position_m)), plan, landing))
     };
     let t2 = to2(&target);
-    let (first_l, first_plan, first_landing) = shoot(&t2)?;
-    let uniform_landing_m = first_plan.landing_point_m;
-    let mut best = (t2, first_l, first_plan, first_landing);
+    // the uniform planner's own prediction of the request, for the record
+    let uniform_landing_m = plan_thruster_hop(site, thruster, req, terrain_from_body)?.landing_point_m;
+    let start = t2 + warm.map_or(Vector2::zeros(), |w| to2(&w.aim_offset_m));
+    let (first_l, first_plan, first_landing) = shoot(&start)?;
+    let mut best = (start, first_l, first_plan, first_landing);
     let mut iterations = 0;
+    let mut jac = warm.map(|w| w.jacobian);
     if first_plan.limited_by.is_none() {
-        let (mut a, mut l) = (t2, first_l);
-        let mut jac = None::<Matrix2<f64>>;
+        let (mut a, mut l) = (start, first_l);
         while (l - t2).norm() > AIM_TOLERANCE_M && iterations < AIM_ITERATIONS {
             iterations += 1;
             let j = match jac {
@@ -282,7 +298,8 @@ pub fn aim_thruster_hop(
                     for k in 0..2 {
                         let mut step = Vector2::zeros();
                         step[k] = d;
-                        let (lp, ..) = shoot(&(a + step))?;
+                        // a shot that does not come down ends the search with the best so far
+                        let Ok((lp, ..)) = shoot(&(a + step)) else { break };
                         j.set_column(k, &((lp - l) / d));
                     }
                     j
@@ -290,7 +307,7 @@ pub fn aim_thruster_hop(
             };
             let Some(inv) = j.try_inverse() else { break };
             let da = -(inv * (l - t2));
-            let (l_new, plan, landing) = shoot(&(a + da))?;
+            let Ok((l_new, plan, landing)) = shoot(&(a + da)) else { break };
             // Broyden's update of the Jacobian with the step just taken
             let dl = l_new - l;
             let n2 = da.norm_squared();
@@ -309,7 +326,8 @@ pub fn aim_thruster_hop(
     plan.landing_point_m = landing.point_m;
     plan.flight_time_s = landing.time_s;
     plan.apex_m = landing.apex_m;
-    Ok(AimedHop { plan, uniform_landing_m, aim_m: to3(&a), miss_m: (l - t2).norm(), iterations })
+    let warm = jac.map(|jacobian| AimWarmStart { aim_offset_m: to3(&(a - t2)), jacobian });
+    Ok(AimedHop { plan, uniform_landing_m, aim_m: to3(&a), miss_m: (l - t2).norm(), iterations, warm })
 }
 
 /// The burn time that lands a burn fired now (`launch`, with the planned burn in `burn_s`) at the
@@ -336,7 +354,11 @@ pub fn trim_burn(
         if best.1.abs() < 0.1 * AIM_TOLERANCE_M || f1 == f0 {
             break;
         }
-        let t2 = (t1 - f1 * (t1 - t0) / (f1 - f0)).clamp(0.5 * planned, (1.5 * planned).min(max_burn_s));
+        let lo = (0.5 * planned).min(max_burn_s);
+        let t2 = (t1 - f1 * (t1 - t0) / (f1 - f0)).clamp(lo, (1.5 * planned).min(max_burn_s).max(lo));
+        if !t2.is_finite() {
+            break;
+        }
         let Some(f2) = miss(t2) else { break };
         (t0, f0, t1, f1) = (t1, f1, t2, f2);
         if f2.abs() < best.1.abs() {
@@ -411,7 +433,7 @@ mod tests {
         let (s, thr) = (site(1e-4), ThrusterParams::default());
         let req = ThrusterHopRequest::new(Vector3::new(4.0, 0.0, 0.0), 1.0, 50e-6);
         let q = UnitQuaternion::identity();
-        let aimed = aim_thruster_hop(&field, &s, &Vector3::zeros(), &thr, &req, &q).unwrap();
+        let aimed = aim_thruster_hop(&field, &s, &Vector3::zeros(), &thr, &req, &q, None).unwrap();
         let target = s.position_m + Vector3::new(4.0, 0.0, 0.0);
         // the uniform plan misses by metres, the aimed one lands within the tolerance
         let launch = |p: &ThrusterHopPlan| Launch {

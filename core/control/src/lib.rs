@@ -77,7 +77,7 @@ pub mod wheel_hop;
 mod error;
 mod params;
 
-pub use aim::{aim_thruster_hop, fly, trim_burn, AimedHop, FlightField, Landing, Launch};
+pub use aim::{aim_thruster_hop, fly, trim_burn, AimWarmStart, AimedHop, FlightField, Landing, Launch};
 pub use attitude::{attitude_error, AttitudeController, AttitudeMode, PdGains, WheelCommand};
 pub use error::ControlError;
 pub use hop::{plan_thruster_hop, point_body_z, HopLimit, HopSite, LaunchAngle, ThrusterHopPlan, ThrusterHopRequest};

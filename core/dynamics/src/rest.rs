@@ -30,6 +30,9 @@ pub fn is_at_rest(state: &LanderState, params: &LanderParams) -> bool {
 
 fn idle_for_rest(act: &Actuation, state: &LanderState) -> bool {
     let mut a = *act;
+    // another lander leaning on this one holds it like the ground does
+    a.external_force_n = [0.0; 3];
+    a.external_torque_n_m = [0.0; 3];
     for k in 0..3 {
         if a.brake[k] && state.wheel_speed_rad_s[k].abs() <= HELD_WHEEL_RAD_S {
             a.brake[k] = false;

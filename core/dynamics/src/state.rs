@@ -149,8 +149,9 @@ impl Actuation {
     };
 
     /// Whether this actuation does nothing to a lander in `state`: no motor torque, no thrust
-    /// (or no propellant), no brake on a turning wheel, still ground. Idle actuation leaves a
-    /// sleeping lander asleep.
+    /// (or no propellant), no brake on a turning wheel, still ground, no external force. Idle
+    /// actuation leaves a sleeping lander asleep (the rest timer ignores an external force: a
+    /// lander leaning on another rests as on the ground).
     pub fn is_idle(&self, state: &LanderState) -> bool {
         let torque = self.wheel_torque_nm.iter().zip(&self.brake).any(|(t, b)| !b && t.is_finite() && *t != 0.0);
         let brake = self.brake.iter().zip(&state.wheel_speed_rad_s).any(|(b, w)| *b && *w != 0.0);

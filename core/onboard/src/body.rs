@@ -7,17 +7,18 @@
 //! - **Gravity**: the constant-density polyhedron of that shape (Werner & Scheeres 1997) at the
 //!   scenario's density: about 1 MB for Castalia's 4092 faces, against the 52 MB fast field the
 //!   world integrates. A hop evaluates it (value and gravity-gradient tensor) at a few points along
-//!   its path, one every [`EXPANSION_SPACING_M`] on the arc of a 45 degree hop, and flies through
+//!   its path, on the arc of a 45 degree hop at every [`EXPANSION_SPACING_M`] along its chord, and
+//!   flies through
 //!   the first-order Taylor expansions about them, blended linearly along the hop
 //!   ([`LocalField`]). Against the exact polyhedron on and 1 m either side of the arcs of 1, 4 and
-//!   16 m hops at five Castalia sites (`tests/tests/castalia.rs`), the blend is within 3e-3 of
-//!   `|g_eff|` (typically 3e-4; the largest errors are within a few metres of facet edges, where
-//!   the field bends fastest), which moves a landing by millimetres; the world's fast field is
-//!   within 8e-5 of the exact one.
+//!   16 m hops at five Castalia sites (`tests/tests/castalia.rs`, asserted below 5e-3), the blend
+//!   is within 3.7e-3 of `|g_eff|` (typically 3e-4; the largest errors are within a few metres
+//!   of facet edges, where the field bends fastest), which moves a landing by millimetres; the
+//!   world's fast field is within 8e-5 of the exact one.
 //! - **Spin**: the scenario's period about the shape's maximum-moment axis (as the world's).
 //! - **Chart**: the same `map` chart as the world's (the site frame of `terrain.site_direction`),
-//!   computed on the onboard model: its up is the onboard model's effective gravity at the site,
-//!   within 1e-5 rad of the world's.
+//!   computed on the onboard model: its up is the onboard model's effective gravity at the site
+//!   (the world's is its fast field's, within 8e-5 of it).
 //!
 //! Frames: the model answers in `map` (east, north, up at the site, fixed to the body).
 
@@ -166,8 +167,9 @@ impl BodyModel {
                 self.expansion(&(start + chord * s + up * (4.0 * apex * s * (1.0 - s))))
             })
             .collect();
-        let tips = self.tips_body.iter().map(|t| landing * t).collect();
-        LocalField { model: self.clone(), start: *start, chord, expansions, tips }
+        let tips: Vec<Vector3<f64>> = self.tips_body.iter().map(|t| landing * t).collect();
+        let reach = tips.iter().map(|t| t.norm()).fold(0.0, f64::max);
+        LocalField { model: self.clone(), start: *start, chord, expansions, tips, reach }
     }
 }
 
@@ -183,6 +185,8 @@ pub struct LocalField {
     expansions: Vec<Expansion>,
     /// Spike tips in the landing attitude, map frame, relative to the centre of mass.
     tips: Vec<Vector3<f64>>,
+    /// The farthest tip from the centre of mass, m.
+    reach: f64,
 }
 
 impl LocalField {
@@ -234,12 +238,72 @@ impl FlightField for LocalField {
     }
 
     /// The clearance of the lowest spike tip in the landing attitude: the hop lands when it
-    /// reaches 0.
+    /// reaches 0. Where the shape is one plane under all the tips (`Terrain::local_plane`, the
+    /// common case) from that plane, else from a probe at each tip.
     fn clearance_m(&self, p: &Vector3<f64>) -> f64 {
-        self.tips.iter().map(|t| self.model.height_m(&(p + t))).fold(f64::INFINITY, f64::min)
+        let m = &self.model;
+        let centre = m.to_terrain(p);
+        if let Some(plane) = m.surface.local_plane(&centre, self.reach) {
+            let n_map = m.terrain_from_map.inverse() * plane.normal.into_inner();
+            let d = plane.distance_m(&centre);
+            return self.tips.iter().map(|t| d + t.dot(&n_map)).fold(f64::INFINITY, f64::min);
+        }
+        self.tips.iter().map(|t| m.height_m(&(p + t))).fold(f64::INFINITY, f64::min)
     }
 
     fn reach_m(&self) -> f64 {
-        self.tips.iter().map(|t| t.norm()).fold(0.0, f64::max)
+        self.reach
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plate() -> Arc<BodyModel> {
+        let text = "name = \"p\"\nlanders = 1\nsteps = 1\n[dynamics]\nmodel = \"rigid_body\"\n[terrain]\nkind = \"flat\"\ngravity_m_s2 = 1e-3\n";
+        let s = Scenario::from_toml(text, "p.toml").unwrap();
+        Arc::new(BodyModel::new(&s, None).expect("a plate needs no mesh"))
+    }
+
+    #[test]
+    fn on_the_plate_the_field_is_uniform_and_a_spike_touches_at_the_tip_depth() {
+        let m = plate();
+        let (start, target) = (Vector3::new(0.0, 0.0, 0.2), Vector3::new(5.0, 0.0, 0.2));
+        let f = m.local_field(&start, &target, &UnitQuaternion::identity());
+        for p in [start, target, Vector3::new(2.0, 1.0, 3.0)] {
+            assert_eq!(f.gravity(&p), Vector3::new(0.0, 0.0, -1e-3));
+            assert_eq!(FlightField::spin(&f), Vector3::zeros());
+        }
+        let site = f.site(&start).unwrap();
+        assert_eq!((site.up.into_inner(), site.escape_speed_m_s), (Vector3::z(), 1000.0));
+        // upright: the bottom spike tips are the body's bottom tip depth below the centre of mass
+        let depth = -m.tips_body.iter().map(|t| t.z).fold(f64::INFINITY, f64::min);
+        assert!((f.clearance_m(&Vector3::new(1.0, 2.0, 0.3)) - (0.3 - depth)).abs() < 1e-12);
+        assert!((f.height_m(&Vector3::new(1.0, 2.0, 0.3)) - 0.3).abs() < 1e-12);
+        assert_eq!(f.height_m(&Vector3::new(0.0, 0.0, 50.0)), HEIGHT_CAP_M);
+    }
+
+    #[test]
+    fn on_the_two_lobed_body_the_blend_is_exact_at_its_expansion_points_and_close_between() {
+        let text = "name = \"t\"\nlanders = 1\nsteps = 1\n[dynamics]\nmodel = \"rigid_body\"\n[terrain]\nkind = \"two_lobed\"\n";
+        let s = Scenario::from_toml(text, "t.toml").unwrap();
+        let m = Arc::new(BodyModel::new(&s, None).expect("the two-lobed body is built in"));
+        let start = Vector3::new(0.0, 0.0, 0.1);
+        let target = start + Vector3::new(4.0, 0.0, 0.0);
+        let f = m.local_field(&start, &target, &UnitQuaternion::identity());
+        // at the ends (expansion points) the blend is the model itself
+        for p in [start, target] {
+            let (exact, blended) = (m.effective_gravity(&p), f.effective_gravity(&p));
+            assert!((exact - blended).norm() < 1e-12 * exact.norm(), "{exact:?} vs {blended:?}");
+        }
+        // a metre above the middle of the hop, within 1e-2 of |g| (first order over 1-2 m)
+        let p = start + Vector3::new(2.0, 0.0, 1.0);
+        let (exact, blended) = (m.effective_gravity(&p), f.effective_gravity(&p));
+        assert!((exact - blended).norm() < 1e-2 * exact.norm(), "{exact:?} vs {blended:?}");
+        // the first-order potential gives the model's escape speed at the start
+        let site = f.site(&start).unwrap();
+        assert!(site.escape_speed_m_s > 0.0 && site.escape_speed_m_s < 1.0, "{}", site.escape_speed_m_s);
+        assert!(site.up.dot(&Vector3::z()) > 0.9, "up along the chart's up at the site");
     }
 }

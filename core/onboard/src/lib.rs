@@ -28,8 +28,8 @@ pub use science::{Payload, QUIET_STEPS};
 use std::sync::Arc;
 
 use hopswarm_control::{
-    aim_thruster_hop, plan_thruster_hop, plan_tumble, plan_wheel_hop, trim_burn, AttitudeController, BodyParams, Event,
-    HopSite, Launch, LaunchAngle, PdGains, Phase, Plan, Sequencer, SequencerParams, ThrusterHopPlan,
+    aim_thruster_hop, plan_thruster_hop, plan_tumble, plan_wheel_hop, trim_burn, AimWarmStart, AttitudeController,
+    BodyParams, Event, HopSite, Launch, LaunchAngle, PdGains, Phase, Plan, Sequencer, SequencerParams, ThrusterHopPlan,
     ThrusterHopRequest, ThrusterParams, TickInput, WheelHopRequest, WheelParams,
 };
 use hopswarm_planner::{keeps_links, plan, Lander, PlanScratch, PlannerParams};
@@ -119,6 +119,8 @@ pub struct RigidLander {
     aimed: Option<AimedTarget>,
     /// The link guard's buffers.
     scratch: PlanScratch,
+    /// Ticks left before an aimed hop is planned again after a refusal.
+    refused_wait: u32,
 }
 
 /// An aimed hop in progress, for the re-aim before the burn and the burn trim: the target and
@@ -133,7 +135,13 @@ struct AimedTarget {
     reaims: u32,
     /// The onboard field along the hop (for the re-aims and the trim too).
     field: LocalField,
+    /// Where the last aim ended, for the next re-aim to start from.
+    warm: Option<AimWarmStart>,
 }
+
+/// Ticks a lander waits after the hop planner refused an aimed hop before it plans again (the
+/// planner asks for the same hop while nothing changes; aiming costs a few flights).
+const REFUSED_WAIT_TICKS: u32 = 10;
 
 /// The most re-aims of one hop before its burn (each turns the lander to a new attitude; two
 /// agree within the burn tolerance after one or two).
@@ -190,6 +198,7 @@ impl RigidLander {
             model: body.filter(|_| s.control.hop_aim == HopAim::Rotating),
             aimed: None,
             scratch: PlanScratch::default(),
+            refused_wait: 0,
         }
     }
 
@@ -318,9 +327,11 @@ impl RigidLander {
         req.launch = aimed.launch;
         req.escape_fraction = self.escape_fraction;
         let velocity = Vector3::from(body.velocity_m_s);
-        if let Ok(hop) = aim_thruster_hop(&aimed.field, &site, &velocity, &self.thruster, &req, q) {
+        let warm = aimed.warm;
+        if let Ok(hop) = aim_thruster_hop(&aimed.field, &site, &velocity, &self.thruster, &req, q, warm.as_ref()) {
             if hop.plan.burn_s > 0.0 && self.sequencer.retarget(hop.plan).is_ok() {
                 aimed.landing_m = hop.plan.landing_point_m;
+                aimed.warm = hop.warm.or(warm);
             }
         }
     }
@@ -418,6 +429,10 @@ impl RigidLander {
         launch: LaunchAngle,
         guard: Option<&LanderTick>,
     ) {
+        if guard.is_some() && self.refused_wait > 0 {
+            self.refused_wait -= 1;
+            return;
+        }
         let position = Vector3::from(body.position_m);
         let mut scale = 1.0;
         for _ in 0..4 {
@@ -429,7 +444,7 @@ impl RigidLander {
             let Some(site) = field.site(&position) else { break };
             let up = site.up;
             let still = Vector3::zeros();
-            let Ok(aimed) = aim_thruster_hop(&field, &site, &still, &self.thruster, &req, q) else {
+            let Ok(aimed) = aim_thruster_hop(&field, &site, &still, &self.thruster, &req, q, None) else {
                 break;
             };
             let plan = aimed.plan;
@@ -455,11 +470,13 @@ impl RigidLander {
                     launch,
                     reaims: 0,
                     field,
+                    warm: aimed.warm,
                 });
             }
             return;
         }
         self.hops_refused += 1;
+        self.refused_wait = REFUSED_WAIT_TICKS;
     }
 }
 

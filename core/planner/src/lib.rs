@@ -353,6 +353,10 @@ pub fn keeps_links(
     neighbours: &[Beacon],
     landing_m: V2,
 ) -> bool {
+    // no guard when the planner keeps none (a range too short for its longest step)
+    if p.keep_range_m() <= 0.0 {
+        return true;
+    }
     let reach = p.comm_range_m - p.max_step_m();
     select_nearest(usize::from(p.degree), position_m, heard(neighbours, own_id), &mut scratch.critical);
     scratch.critical.iter().all(|c| dist2(landing_m, c.position_m) <= reach * reach)

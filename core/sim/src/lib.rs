@@ -25,6 +25,9 @@ pub fn mothership_of(s: &Scenario) -> Mothership {
 /// The landers' onboard model of the body of `world`'s rigid-body run (built from the world's
 /// copy of the shape file), as each lander process builds it from the file.
 pub fn onboard_body(world: &World) -> Option<Arc<BodyModel>> {
+    if world.scenario().control.hop_aim == hopswarm_scenario::HopAim::Uniform {
+        return None;
+    }
     let rigid = world.rigid()?;
     BodyModel::new(world.scenario(), rigid.setup.shape.as_ref()).map(Arc::new)
 }

@@ -4,7 +4,8 @@
 //! Each lander's 22 contact points (8 spike tips, 8 cube corners, 6 face centres,
 //! [`LanderParams::contact_point_body_m`]) are tested against the other lander's cube (an
 //! oriented box of side `cube_side_m`; the spikes are thin and touch nothing but a cube), in both
-//! directions. A point inside the other cube presses on the nearest face: the penalty contact of
+//! directions. A point inside the other cube presses on the face its contact began on (for a new
+//! contact, the nearest of the faces it is moving in through): the penalty contact of
 //! the ground ([`hopswarm_dynamics::contact::point_contact_probed`]: a spring-damper on the
 //! penetration along the face normal, a bristle of stick-slip Coulomb friction in its plane) with
 //! the scenario's `[contact]` stiffness, damper and friction, but elastic
@@ -15,8 +16,8 @@
 //! centre of mass), so the pair's linear and angular momentum are conserved by construction.
 //!
 //! # Integration
-//! Landers whose bodies could meet within the step ([`close_pairs`]: centres closer than two
-//! reaches plus the step's travel) form clusters (connected groups of such pairs); the landers of
+//! Landers whose bodies could meet within the step ([`close_pairs`]: a contact point of one
+//! closer to the other's cube than both can travel in the step) form clusters (connected groups of such pairs); the landers of
 //! a cluster are integrated together one substep at a time, the contact forces between them
 //! evaluated at the start of each substep (as the ground's are) and handed to
 //! [`hopswarm_dynamics::step`] as an external force and torque. The substep is at most half the
@@ -31,15 +32,16 @@ use hopswarm_dynamics::{ContactMemory, ContactParams, LanderParams, LanderState,
 use hopswarm_terrain::SurfaceProbe;
 use nalgebra::{Point3, Unit, Vector3};
 
-/// Margin added to the broad phase's reach, m.
-const PAIR_MARGIN_M: f64 = 0.02;
+/// Margin added to what two landers can travel in a step, m.
+const PAIR_MARGIN_M: f64 = 0.005;
 
 /// The contact memories of one close pair `(a, b)`, `a < b`: `a`'s points on `b`'s cube, then
 /// `b`'s on `a`'s.
 pub type PairMemory = [ContactMemory; 2 * CONTACT_POINT_COUNT];
 
-/// The pairs `(a, b)`, `a < b`, of landers whose bodies could touch within a step of `dt_s`:
-/// centres closer than twice the contact reach plus what both can travel in the step.
+/// The pairs `(a, b)`, `a < b`, of landers whose bodies could touch within a step of `dt_s`: a
+/// contact point of one is closer to the other's cube than what both can travel in the step
+/// (checked for centres closer than twice the contact reach plus that travel).
 pub fn close_pairs(states: &[LanderState], params: &LanderParams, dt_s: f64) -> Vec<(usize, usize)> {
     let reach = params.reach_m();
     // thrust and gravity move a lander less than this in a step
@@ -48,13 +50,32 @@ pub fn close_pairs(states: &[LanderState], params: &LanderParams, dt_s: f64) -> 
     let mut pairs = Vec::new();
     for a in 0..states.len() {
         for b in a + 1..states.len() {
-            let gap = 2.0 * reach + travel(&states[a]) + travel(&states[b]) + PAIR_MARGIN_M;
-            if (states[a].pos_m - states[b].pos_m).norm_squared() <= gap * gap {
+            let moves = travel(&states[a]) + travel(&states[b]) + PAIR_MARGIN_M;
+            let centres = 2.0 * reach + moves;
+            if (states[a].pos_m - states[b].pos_m).norm_squared() <= centres * centres
+                && gap_m(&states[a], &states[b], params) <= moves
+            {
                 pairs.push((a, b));
             }
         }
     }
     pairs
+}
+
+/// The smallest distance from a contact point of either lander to the other's cube, m
+/// (negative: inside).
+pub fn gap_m(a: &LanderState, b: &LanderState, params: &LanderParams) -> f64 {
+    let half = 0.5 * params.cube_side_m;
+    let to_cube = |p: &LanderState, c: &LanderState| {
+        (0..CONTACT_POINT_COUNT)
+            .map(|i| {
+                let point = p.pos_m + p.terrain_from_body * params.contact_point_body_m(i);
+                let q = c.terrain_from_body.inverse_transform_vector(&(point - c.pos_m)).map(|x| x.abs() - half);
+                q.map(|x| x.max(0.0)).norm() + q.max().min(0.0)
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    to_cube(a, b).min(to_cube(b, a))
 }
 
 /// The clusters of `n` landers joined by `pairs` (connected components), each ascending, ordered
@@ -158,20 +179,40 @@ fn point_on_cube(
     let local = c.terrain_from_body.inverse_transform_vector(&(point - c.pos_m));
     let half = 0.5 * params.cube_side_m;
     let q = local.map(|x| x.abs() - half);
-    let (k, depth) = (0..3).map(|k| (k, q[k])).fold((0, f64::NEG_INFINITY), |m, x| if x.1 > m.1 { x } else { m });
-    if depth >= 0.0 {
+    if q.max() >= 0.0 {
         memory.forget();
         return None;
     }
-    let mut normal = Vector3::zeros();
-    normal[k] = local[k].signum();
-    let mut surface = local;
-    surface[k] = half * local[k].signum();
-    let probe = SurfaceProbe { distance_m: depth, normal: Unit::new_unchecked(normal), point: Point3::from(surface) };
     // velocities relative to the terrain, then relative to c's surface at the point
     let v_point = p.vel_m_s + (p.terrain_from_body * p.omega_body_rad_s).cross(&r);
     let v_surface = c.vel_m_s + (c.terrain_from_body * c.omega_body_rad_s).cross(&(point - c.pos_m));
     let v_local = c.terrain_from_body.inverse_transform_vector(&(v_point - v_surface));
+    // The face it presses through: the one its contact began on (the friction anchor lies on
+    // that face's plane); for a new contact the nearest of the faces it moves in through, else
+    // the nearest. (The nearest face alone fails for a corner level with the other cube's top:
+    // it is "inside" through the top by a rounding error.)
+    let nearest = |ks: &mut dyn Iterator<Item = usize>| {
+        ks.fold(None, |m: Option<usize>, k| match m {
+            Some(b) if q[b] >= q[k] => Some(b),
+            _ => Some(k),
+        })
+    };
+    let (k, sign) = match memory.anchor_m.and_then(|a| (0..3).find(|&k| a[k].abs() == half).map(|k| (k, a[k].signum())))
+    {
+        Some(face) => face,
+        None => {
+            let k = nearest(&mut (0..3).filter(|&k| v_local[k] * local[k].signum() < 0.0))
+                .or_else(|| nearest(&mut (0..3)))
+                .expect("three axes");
+            (k, local[k].signum())
+        }
+    };
+    let depth = local[k] * sign - half;
+    let mut normal = Vector3::zeros();
+    normal[k] = sign;
+    let mut surface = local;
+    surface[k] = half * sign;
+    let probe = SurfaceProbe { distance_m: depth, normal: Unit::new_unchecked(normal), point: Point3::from(surface) };
     let pc = point_contact_probed(Some(probe), contact, memory, &v_local);
     pc.touching.then(|| (point, c.terrain_from_body * pc.force_n))
 }

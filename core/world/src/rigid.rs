@@ -296,8 +296,10 @@ impl RigidWorld {
     }
 
     /// Integrate one step of `dt_s` for every lander under `acts` (by id; idle for none).
-    /// Landers are independent within a step, so they are integrated in parallel (rayon); each
-    /// lander's arithmetic is the same whatever the thread count, so the result is too.
+    /// Landers out of reach of each other are independent within a step, so they are integrated
+    /// in parallel (rayon); landers that could touch are integrated together, cluster by cluster
+    /// in id order ([`crate::collide`]). Each lander's arithmetic is the same whatever the thread
+    /// count, so the result is too.
     pub fn advance(&mut self, acts: &[Actuation], dt_s: f64) {
         self.advance_shaken(acts, dt_s, &[]);
     }
@@ -310,7 +312,16 @@ impl RigidWorld {
         use rayon::prelude::*;
         let pairs = if self.collide { collide::close_pairs(&self.states, &self.params, dt_s) } else { Vec::new() };
         self.pair_memory.retain(|k, _| pairs.contains(k));
-        let groups = collide::clusters(self.states.len(), &pairs);
+        // a cluster whose landers all sleep under idle commands stays as it is (asleep, as alone)
+        let idle = Actuation::default();
+        let still = |i: usize| {
+            self.states[i].sleep.asleep
+                && dynamics_actuation(acts.get(i).unwrap_or(&idle)).is_idle(&self.states[i])
+                && acts.get(i).is_none_or(|a| a.thrust_s == 0.0)
+                && shakes.get(i).copied().flatten().is_none()
+        };
+        let groups: Vec<Vec<usize>> =
+            collide::clusters(self.states.len(), &pairs).into_iter().filter(|g| !g.iter().all(|&i| still(i))).collect();
         let mut together = vec![false; self.states.len()];
         for &i in groups.iter().flatten() {
             together[i] = true;
@@ -325,7 +336,8 @@ impl RigidWorld {
             },
         );
         for group in &groups {
-            let group_pairs: Vec<(usize, usize)> = pairs.iter().copied().filter(|(a, _)| group.contains(a)).collect();
+            let group_pairs: Vec<(usize, usize)> =
+                pairs.iter().copied().filter(|(a, _)| group.binary_search(a).is_ok()).collect();
             self.advance_cluster(group, &group_pairs, acts, dt_s, shakes);
         }
     }

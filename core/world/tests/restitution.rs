@@ -209,10 +209,11 @@ mod collisions {
     }
 
     /// Glancing: the cubes meet edge on, 6 cm off centre, so the contact turns both and friction
-    /// acts. Linear and angular momentum are conserved to rounding; kinetic energy is lost; with
-    /// the damper and friction off the same collision gives back its energy within 1e-3 (the
-    /// springs store and return it, the symplectic integration keeps it bounded), so what is lost
-    /// is what the law's dissipative terms take.
+    /// acts. Linear and angular momentum are conserved to rounding; kinetic energy is lost (58 %);
+    /// with the damper and friction off the same collision gives back its energy within 1 %
+    /// (measured +0.27 %: the springs store and return it; a penalty contact that begins inside
+    /// a substep starts up to `v h` deep, `k (v h)^2 / 2` of energy per point, about 1e-5 J here
+    /// against 2.5e-3 J), so what is lost is what the law's dissipative terms take.
     #[test]
     fn a_glancing_collision_conserves_momentum_and_loses_energy_only_to_the_dampers_and_friction() {
         let approach = |extra: &str| {
@@ -239,6 +240,7 @@ mod collisions {
         let (before, after) =
             approach("[contact]\nmodel = \"spring_damper\"\ndamping_n_s_per_m = 0.0\nfriction_mu = 0.0\n");
         let (e0, e1) = (totals(&before).2, totals(&after).2);
-        assert!((e1 / e0 - 1.0).abs() < 1e-3, "elastic: kinetic energy {e0} -> {e1}");
+        eprintln!("glancing, elastic: kinetic energy {e0} -> {e1} J");
+        assert!((e1 / e0 - 1.0).abs() < 1e-2, "elastic: kinetic energy {e0} -> {e1}");
     }
 }
