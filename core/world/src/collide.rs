@@ -242,6 +242,14 @@ mod tests {
         assert!(f.force_on_a_n.x < 0.0 && f.force_on_a_n.y.abs() < 1e-12 && f.force_on_a_n.z.abs() < 1e-12);
         // symmetric contact: no net torque on either
         assert!(f.torque_on_a_n_m.norm() < 1e-12 && f.torque_on_b_n_m.norm() < 1e-12, "{f:?}");
+        // a corner level with the other cube's top (the same height: "inside" through the top by a
+        // rounding error) moving in through the side is pushed back through the side, not up
+        let mut c = LanderState::new(&params, Point3::new(0.1 - 1e-3, 0.07, 1e-17), q);
+        c.vel_m_s = Vector3::new(-0.01, 0.0, 0.0);
+        let mut memory = [ContactMemory::default(); 2 * CONTACT_POINT_COUNT];
+        let f = pair_force(&a, &c, &params, &contact, &mut memory);
+        assert!(f.touching > 0 && f.force_on_a_n.x < -1.0, "{f:?}");
+        assert!(f.force_on_a_n.z.abs() < 1e-6 * f.force_on_a_n.x.abs(), "{f:?}");
         // far apart: nothing, and the memory is forgotten
         let far = LanderState::new(&params, Point3::new(1.0, 0.0, 0.0), q);
         assert_eq!(pair_force(&a, &far, &params, &contact, &mut memory), PairForce::default());
