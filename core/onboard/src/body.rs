@@ -128,14 +128,9 @@ impl BodyModel {
     }
 
     /// Local escape speed relative to the rotating surface at a map point where the potential is
-    /// `u`, m/s (as the world's: `sqrt(2 U)` less the spin's speed there; 1000 m/s on the
-    /// unbounded plate).
+    /// `u`, m/s ([`Terrain::escape_speed_m_s`], as the world's).
     fn escape_speed_m_s(&self, p_map: &Vector3<f64>, u: f64) -> f64 {
-        if self.surface.bounds().is_none() {
-            return 1000.0;
-        }
-        let spin_speed = self.surface.spin().cross(&self.to_terrain(p_map).coords).norm();
-        ((2.0 * u.max(0.0)).sqrt() - spin_speed).max(0.0)
+        self.surface.escape_speed_m_s(&self.to_terrain(p_map), u)
     }
 
     /// Signed height of a map point above the shape model's surface, m; [`HEIGHT_CAP_M`] for

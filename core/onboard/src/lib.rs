@@ -323,9 +323,7 @@ impl RigidLander {
         aimed.reaims += 1;
         let position = Vector3::from(body.position_m);
         let Some(site) = aimed.field.site(&position) else { return };
-        let mut req = ThrusterHopRequest::new(aimed.target_m - position, body.mass_kg, body.propellant_kg);
-        req.launch = aimed.launch;
-        req.escape_fraction = self.escape_fraction;
+        let req = hop_request(aimed.target_m - position, body, aimed.launch, self.escape_fraction);
         let velocity = Vector3::from(body.velocity_m_s);
         let warm = aimed.warm;
         if let Ok(hop) = aim_thruster_hop(&aimed.field, &site, &velocity, &self.thruster, &req, q, warm.as_ref()) {
@@ -402,9 +400,7 @@ impl RigidLander {
             position_m: Vector3::from(body.position_m),
             escape_speed_m_s: body.escape_speed_m_s,
         };
-        let mut req = ThrusterHopRequest::new(Vector3::new(hop[0], hop[1], 0.0), body.mass_kg, body.propellant_kg);
-        req.launch = launch;
-        req.escape_fraction = self.escape_fraction;
+        let req = hop_request(Vector3::new(hop[0], hop[1], 0.0), body, launch, self.escape_fraction);
         match plan_thruster_hop(&site, &self.thruster, &req, q) {
             Ok(plan) if plan.burn_s > 0.0 => {
                 // land the way it stands now: upright on its spikes
@@ -437,9 +433,7 @@ impl RigidLander {
         let mut scale = 1.0;
         for _ in 0..4 {
             let d = Vector3::new(hop[0] * scale, hop[1] * scale, 0.0);
-            let mut req = ThrusterHopRequest::new(d, body.mass_kg, body.propellant_kg);
-            req.launch = launch;
-            req.escape_fraction = self.escape_fraction;
+            let req = hop_request(d, body, launch, self.escape_fraction);
             let field = model.local_field(&position, &(position + d), q);
             let Some(site) = field.site(&position) else { break };
             let up = site.up;
@@ -478,6 +472,12 @@ impl RigidLander {
         self.hops_refused += 1;
         self.refused_wait = REFUSED_WAIT_TICKS;
     }
+}
+
+/// A thruster hop request for displacement `d` (map frame) from `body`'s mass and propellant,
+/// with `launch` and the scenario's `escape_fraction`.
+fn hop_request(d: Vector3<f64>, body: &BodyState, launch: LaunchAngle, escape_fraction: f64) -> ThrusterHopRequest {
+    ThrusterHopRequest { launch, escape_fraction, ..ThrusterHopRequest::new(d, body.mass_kg, body.propellant_kg) }
 }
 
 /// The attitude `map_from_body` of a body state (renormalised; the wire checks it is unit).

@@ -141,6 +141,18 @@ pub trait Terrain: Send + Sync + std::fmt::Debug {
         self.gravity(p).accel - w.cross(&w.cross(&p.coords))
     }
 
+    /// Local escape speed relative to the rotating surface at `p` where the gravitational
+    /// potential is `potential_m2_s2`, m/s: `sqrt(2 U)` less the speed the spin already gives
+    /// there (the most it can help); 1000 m/s on an unbounded terrain (`flat`), which nothing
+    /// escapes.
+    fn escape_speed_m_s(&self, p: &Point3<f64>, potential_m2_s2: f64) -> f64 {
+        if self.bounds().is_none() {
+            return 1000.0;
+        }
+        let spin_speed = self.spin().cross(&p.coords).norm();
+        ((2.0 * potential_m2_s2.max(0.0)).sqrt() - spin_speed).max(0.0)
+    }
+
     /// The first point at distance `0..=max_dist_m` along the ray `origin + t dir` where it
     /// crosses the surface (for an origin outside the solid: where it enters), or `None`.
     ///

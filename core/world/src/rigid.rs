@@ -28,7 +28,7 @@ use hopswarm_proto::{Actuation, BodyState, V2};
 use hopswarm_scenario::layout::ObstacleDisc;
 use hopswarm_scenario::{ContactModel, Scenario, ScenarioError, TerrainKind};
 use hopswarm_terrain::{two_lobed_mesh, Boulder, Boulders, FlatTerrain, MeshTerrain, SiteFrame, Terrain, TerrainError};
-use nalgebra::{Point3, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::collide::{self, PairMemory};
 use crate::dynamics::Body;
@@ -281,7 +281,7 @@ impl RigidWorld {
             mass_kg: st.mass_kg(&self.params),
             contacts: log.contact_mask(),
             gravity_m_s2: [g.x, g.y, g.z],
-            escape_speed_m_s: escape_speed_m_s(terrain, &st.pos_m, gravity.potential),
+            escape_speed_m_s: terrain.escape_speed_m_s(&st.pos_m, gravity.potential),
         }
     }
 
@@ -500,17 +500,6 @@ fn log_step(log: &mut LanderLog, report: StepReport, act: &Actuation, burn_s: f6
     }
     log.report = report;
     log.actuation = *act;
-}
-
-/// Local escape speed relative to the rotating surface at `p` where the potential is `u`, m/s:
-/// `sqrt(2 U)` less the speed the spin already gives (the most it can help); 1000 m/s on an
-/// unbounded (flat) terrain, which nothing escapes.
-fn escape_speed_m_s(t: &dyn Terrain, p: &Point3<f64>, u: f64) -> f64 {
-    if t.bounds().is_none() {
-        return 1000.0;
-    }
-    let spin_speed = t.spin().cross(&p.coords).norm();
-    ((2.0 * u.max(0.0)).sqrt() - spin_speed).max(0.0)
 }
 
 /// One lander's step (see [`RigidWorld::advance`]).
