@@ -234,3 +234,28 @@ fn bad_keystore_commands_exit_2_with_one_line() {
         "{err}"
     );
 }
+
+#[test]
+fn ejecta_sizes_that_do_not_integrate_and_bad_damage_thresholds_exit_2_naming_the_key() {
+    let tmp = tempfile::tempdir().unwrap();
+    let base = "name = \"x\"\nsteps = 20\nlanders = 2\n[dynamics]\nmodel = \"rigid_body\"\n\
+                [terrain]\nkind = \"flat\"\n[obstacles]\ncount = 0\n[impact]\ntime_s = 1.0\ntracers = 10\n";
+    for (extra, want) in [
+        (
+            "ejecta_size_max_m = inf\n",
+            "key `impact.ejecta_size_max_m` = inf is out of range (allowed: finite: with ejecta_size_index <= 3 \
+             the mass does not integrate to infinite sizes)",
+        ),
+        ("ejecta_size_min_m = -0.001\n", "key `impact.ejecta_size_min_m` = -0.001 is out of range"),
+        ("ejecta_size_index = 0.0\n", "key `impact.ejecta_size_index` = 0 is out of range"),
+        ("damage_radio_n_s_m2 = -1.0\n", "key `impact.damage_radio_n_s_m2` = -1 is out of range (allowed: 0 < x"),
+        ("damage_camera_transmission = 1.5\n", "key `impact.damage_camera_transmission` = 1.5 is out of range"),
+    ] {
+        let f = write(tmp.path(), "sizes.toml", &format!("{base}{extra}"));
+        let out = Command::new(bin("hopswarm")).arg("sim").arg(&f).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{extra}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(&format!("{}: {want}", f.display())), "{err}");
+    }
+}

@@ -33,8 +33,7 @@ fn the_impact_scenario_runs_distributed_and_deterministic() {
     assert_eq!(imp["landers_lofted"].as_array().unwrap().len(), 0, "{s}");
     // mass conserved over the outcomes
     let m = &imp["mass_kg"];
-    let total: f64 =
-        ["pending", "in_flight", "landed", "escaped", "absorbed"].iter().map(|k| m[k].as_f64().unwrap()).sum();
+    let total: f64 = ["pending", "in_flight", "landed", "escaped"].iter().map(|k| m[k].as_f64().unwrap()).sum();
     assert!(total > 1e5, "{total}");
 
     // the recording: the event once, the status and the ejecta every 10 steps from the impact
@@ -55,9 +54,7 @@ fn the_impact_scenario_runs_distributed_and_deterministic() {
     assert!((0.1..0.5).contains(&event.escape_speed_m_s), "{event:?}");
     assert_eq!(imp["momentum_enhancement_beta"].as_f64(), Some(beta));
     let last: ImpactStatus = hopswarm_msgs::decode(&messages(&mcap, "/impact/status").last().unwrap().1).unwrap();
-    let count = |s: &ImpactStatus| {
-        s.tracers_pending + s.tracers_in_flight + s.tracers_landed + s.tracers_escaped + s.tracers_absorbed
-    };
+    let count = |s: &ImpactStatus| s.tracers_pending + s.tracers_in_flight + s.tracers_landed + s.tracers_escaped;
     assert_eq!(count(&last), 2000);
     // the ejecta leave as the crater grows (Castalia's 1.54e-4 m/s^2 at the site): it reaches its
     // radius after about 130 s and the last ejecta leave after about 470 s, after the run's end

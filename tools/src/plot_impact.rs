@@ -11,7 +11,7 @@
 //!   (the ejecta curtain), with the landers at theirs. The tangent plane, not the map plane: on
 //!   Castalia the chart's up can be tens of degrees off the local normal;
 //! - ejecta fate: the fraction of the tracers (each carries an equal share of the mass) in
-//!   flight, landed, escaped and absorbed against the time since the impact (`/impact/status`);
+//!   flight, landed and escaped against the time since the impact (`/impact/status`);
 //! - seismic: a few resting landers' change of |specific force| (the IMU's accelerometer,
 //!   `/lander_NNN/imu`) from its last value before the impact, with each one's expected P-wave
 //!   arrival r / v_p (r: straight-line range from the site at the impact; v_p from the recorded
@@ -424,12 +424,11 @@ fn fate_panel(area: &Area, run: &ImpactRun) -> anyhow::Result<()> {
         .draw()
         .map_err(err)?;
     type Count = fn(&ImpactStatus) -> u32;
-    let series: [(&str, Count); 5] = [
+    let series: [(&str, Count); 4] = [
         ("not launched yet", |s| s.tracers_pending),
         ("in flight", |s| s.tracers_in_flight),
         ("landed", |s| s.tracers_landed),
         ("escaped", |s| s.tracers_escaped),
-        ("absorbed by a lander", |s| s.tracers_absorbed),
     ];
     for (i, (label, count)) in series.into_iter().enumerate() {
         let last = run.status.last().map_or(0, |s| count(&s.1));

@@ -86,16 +86,18 @@ fn benchmark(s: &Scenario, file: &Path, repeat: u32) -> Result<(), Failure> {
     Ok(())
 }
 
-/// One line on the impact: crater, ejecta by outcome, landers lost and lofted.
+/// One line on the impact: crater, ejecta by outcome, landers lost, lofted and damaged.
 fn impact_line(imp: &hopswarm_world::Impact) -> String {
     let t = imp.tally();
     let (hit, lofted, escaped) = imp.fate_lists();
+    let (camera, radio) = imp.damage_lists();
     format!(
         "impact at step {}: crater {:.2} m across, {:.2} m deep ({} regime, g {:.3e} m/s^2); momentum enhancement \
          beta {:.3} ({:.3} counting the ejecta above the {:.3} m/s escape speed); lofting radius {:.1} m, \
          safe radius {:.1} m; ejecta leave from the impact to {:.0} s (the crater reaches its radius at {:.0} s); \
-         tracers {} pending, {} in flight, {} landed, {} escaped, {} absorbed ({:.4e} kg launched); \
-         landers lost {:?} (crater or hit), escaped {:?}, lofted {:?}",
+         tracers {} pending, {} in flight, {} landed, {} escaped ({:.4e} kg launched); \
+         landers lost {:?} (crater or destroyed), escaped {:?}, lofted {:?}; camera obscured {:?}, radio damaged \
+         {:?}; most ejecta on a lander {:.3e} kg/m^2, {:.3e} N s/m^2",
         imp.step,
         2.0 * imp.crater.radius_m,
         imp.depth_m,
@@ -112,11 +114,14 @@ fn impact_line(imp: &hopswarm_world::Impact) -> String {
         t.in_flight.count,
         t.landed.count,
         t.escaped.count,
-        t.absorbed.count,
         t.total_mass_kg(),
         hit,
         escaped,
-        lofted
+        lofted,
+        camera,
+        radio,
+        imp.fates.iter().map(|f| f.deposit.fluence_kg_m2).fold(0.0, f64::max),
+        imp.fates.iter().map(|f| f.deposit.momentum_n_s_m2).fold(0.0, f64::max),
     )
 }
 

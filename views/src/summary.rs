@@ -109,6 +109,7 @@ fn impact_summary(world: &World) -> Option<serde_json::Value> {
     world.impact().map(|imp| {
         let t = imp.tally();
         let (hit, lofted, escaped) = imp.fate_lists();
+        let (camera, radio) = imp.damage_lists();
         serde_json::json!({
             "step": imp.step,
             "happened": imp.happened(),
@@ -124,12 +125,29 @@ fn impact_summary(world: &World) -> Option<serde_json::Value> {
             "crater_formation_time_s": imp.formation_time_s,
             "ejection_end_s": imp.ejection_end_s,
             "tracers": {"pending": t.pending.count, "in_flight": t.in_flight.count, "landed": t.landed.count,
-                        "escaped": t.escaped.count, "absorbed": t.absorbed.count},
+                        "escaped": t.escaped.count},
             "mass_kg": {"pending": t.pending.mass_kg, "in_flight": t.in_flight.mass_kg, "landed": t.landed.mass_kg,
-                        "escaped": t.escaped.mass_kg, "absorbed": t.absorbed.mass_kg},
+                        "escaped": t.escaped.mass_kg},
             "landers_hit": hit,
             "landers_lofted": lofted,
             "landers_escaped": escaped,
+            "landers_camera_obscured": camera,
+            "landers_radio_damaged": radio,
+            "ejecta_sizes": {"cumulative_index": imp.sizes.cumulative_index, "min_m": imp.sizes.min_m,
+                             "max_m": imp.sizes.max_m, "mass_median_m": imp.sizes.mass_median_m(),
+                             "dust_area_m2_kg": imp.dust_area_m2_kg},
+            "landers": (0..imp.fates.len()).map(|i| {
+                let f = &imp.fates[i];
+                serde_json::json!({
+                    "ejecta_fluence_kg_m2": f.deposit.fluence_kg_m2,
+                    "ejecta_ground_kg_m2": f.deposit.ground_kg_m2,
+                    "ejecta_momentum_n_s_m2": f.deposit.momentum_n_s_m2,
+                    "camera_transmission": imp.camera_transmission(i),
+                    "camera_obscured_at": f.camera_obscured_at,
+                    "radio_damaged_at": f.radio_damaged_at,
+                    "lost": f.lost.map(|(c, k)| serde_json::json!({"cause": c.as_str(), "step": k})),
+                })
+            }).collect::<Vec<_>>(),
         })
     })
 }

@@ -340,11 +340,13 @@ pub fn diagnostics(world: &World, c: &Counters, stamp_ns: u64) -> DiagnosticArra
             });
         }
     }
-    // the scenario's hardware faults acting now (`[[faults.events]]`)
-    let (scenario, k) = (world.scenario(), world.step().saturating_sub(1));
+    // the hardware faults acting now: the scenario's (`[[faults.events]]`) and the impact's damage
+    let k = world.step().saturating_sub(1);
+    let damage = world.damage_faults();
     for i in 0..world.lander_count() {
         let id = i as LanderId;
-        for f in hopswarm_scenario::faults::hardware_faults(scenario, id, k) {
+        for f in world.hardware_faults(id, k) {
+            let source = if damage.iter().any(|d| std::ptr::eq(d, f)) { "impact damage" } else { "scenario fault" };
             let what = match f.kind {
                 hopswarm_scenario::FaultKind::Wheel => format!("wheel {} failed", f.axis),
                 kind => format!("{} failed", kind.as_str()),
@@ -353,7 +355,7 @@ pub fn diagnostics(world: &World, c: &Counters, stamp_ns: u64) -> DiagnosticArra
             status.push(DiagnosticStatus {
                 level: DiagnosticStatus::WARN,
                 name: format!("world_node: {}", names::lander_ns(id)),
-                message: format!("{what} (scenario fault from step {}, {until})", f.step),
+                message: format!("{what} ({source} from step {}, {until})", f.step),
                 hardware_id: names::lander_ns(id),
                 values: vec![kv("fault", f.kind.as_str()), kv("fault_from_step", f.step)],
             });
@@ -398,6 +400,7 @@ pub fn impact_status(world: &World, stamp_ns: u64) -> Option<ImpactStatus> {
     let imp = world.impact().filter(|i| i.happened())?;
     let t = imp.tally();
     let (hit, lofted, escaped) = imp.fate_lists();
+    let (camera, radio) = imp.damage_lists();
     let d = world.science().map(|s| &s.delivered);
     Some(ImpactStatus {
         header: header(stamp_ns),
@@ -405,14 +408,17 @@ pub fn impact_status(world: &World, stamp_ns: u64) -> Option<ImpactStatus> {
         tracers_in_flight: t.in_flight.count as u32,
         tracers_landed: t.landed.count as u32,
         tracers_escaped: t.escaped.count as u32,
-        tracers_absorbed: t.absorbed.count as u32,
         mass_in_flight_kg: t.in_flight.mass_kg,
         mass_landed_kg: t.landed.mass_kg,
         mass_escaped_kg: t.escaped.mass_kg,
-        mass_absorbed_kg: t.absorbed.mass_kg,
         landers_hit: hit,
         landers_lofted: lofted,
         landers_escaped: escaped,
+        landers_camera_obscured: camera,
+        landers_radio_damaged: radio,
+        ejecta_fluence_kg_m2: imp.fates.iter().map(|f| f.deposit.fluence_kg_m2).collect(),
+        ejecta_momentum_n_s_m2: imp.fates.iter().map(|f| f.deposit.momentum_n_s_m2).collect(),
+        camera_transmission: (0..imp.fates.len()).map(|i| imp.camera_transmission(i)).collect(),
         records_delivered: d.map_or(0, |d| d.records),
         camera_records_delivered: d.map_or(0, |d| d.camera_records),
         seismic_records_delivered: d.map_or(0, |d| d.seismic_records),

@@ -64,14 +64,14 @@ fn floor<T: Terrain>(terrain: &T, points: &[Point3<f64>]) -> f64 {
 fn report<T: Terrain>(name: &str, terrain: &T, site: &LaunchSite, e: &Ejecta, config: &TracerConfig, until_s: f64) {
     let run = || {
         let mut cloud = TracerCloud::launch(e, site, terrain, config).unwrap();
-        cloud.advance_to(terrain, until_s, &[]).unwrap();
+        cloud.advance_to(terrain, until_s).unwrap();
         cloud.total_steps()
     };
     // The baseline's points: the tracers' positions at ten times of the same run.
     let mut cloud = TracerCloud::launch(e, site, terrain, config).unwrap();
     let mut points = Vec::new();
     for k in 1..=10 {
-        cloud.advance_to(terrain, until_s.min(3000.0) * k as f64 / 10.0, &[]).unwrap();
+        cloud.advance_to(terrain, until_s.min(3000.0) * k as f64 / 10.0).unwrap();
         points.extend(cloud.tracers().iter().map(|t| t.state().0));
     }
     points.truncate(20_000);

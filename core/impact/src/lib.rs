@@ -9,8 +9,10 @@
 //!   x (eq 4), with the speed capped at 0.1 U (this project's choice, see [`Ejecta`]), and the
 //!   momentum they carry away with the momentum enhancement factor beta ([`Ejecta::momentum`]);
 //! - [`TracerCloud`]: that ejecta as equal-mass tracer particles launched from a site on a
-//!   [`hopswarm_terrain::Terrain`] and integrated in its field and rotating frame until they land,
-//!   escape or hit a target (the contract: [`tracers`]);
+//!   [`hopswarm_terrain::Terrain`] and integrated in its field and rotating frame until they land
+//!   or escape (the contract: [`tracers`]);
+//! - [`SizeDistribution`] and [`FluenceKernel`]: the sizes a tracer's parcel holds and what the
+//!   landed tracers leave on a point of the ground (mass and momentum per area, dust on a lens);
 //! - [`Seismic`]: the seismic shaking at range r (peak and time history) and the radius within
 //!   which resting landers are lofted, with the efficiency fitted to SCI's shaking by default
 //!   and the published efficiencies ([`SEISMIC_EFFICIENCIES`]) to choose instead.
@@ -19,10 +21,12 @@
 //! any thread count).
 
 mod crater;
+mod fluence;
 mod seismic;
 pub mod tracers;
 
 pub use crater::{crater, Crater, Ejecta, Impactor, LaunchClock, Momentum, Regime, LAUNCH_CELLS};
+pub use fluence::{Deposit, FluenceKernel, SizeDistribution, SizeField, MIN_ARRIVAL_DEG};
 pub use hopswarm_materials::{
     material, seismic_efficiency, seismic_efficiency_names, Material, SeismicEfficiency, UnknownMaterial, MATERIALS,
     SCI_FIT, SEISMIC_EFFICIENCIES,
@@ -32,8 +36,7 @@ pub use seismic::{
     SCI_SHAKEN_RADIUS_M, SCI_TARGET_DENSITY_KG_M3,
 };
 pub use tracers::{
-    radius_at_mass_fraction, Launch, LaunchSite, Outcome, Share, Tally, Target, Tracer, TracerCloud, TracerConfig,
-    MAX_TRACERS,
+    radius_at_mass_fraction, Launch, LaunchSite, Outcome, Share, Tally, Tracer, TracerCloud, TracerConfig, MAX_TRACERS,
 };
 
 /// What is wrong with an input (the name, the value and the allowed range).
@@ -51,8 +54,8 @@ pub enum ImpactError {
     BadSite { east: [f64; 3], north: [f64; 3], up: [f64; 3] },
     #[error("no surface below the launch point {radius_m} m from the site at azimuth {azimuth_deg} deg")]
     NoLaunchSurface { radius_m: f64, azimuth_deg: f64 },
-    #[error("target {id}: radius {radius_m} m or centre is not finite and positive")]
-    BadTarget { id: u32, radius_m: f64 },
+    #[error("ejecta size distribution: {field} = {value} is out of range (allowed: {allowed})")]
+    BadSizes { field: SizeField, value: f64, allowed: &'static str },
     #[error("cannot advance tracers to {to_s} s: the time must be finite and not before the cloud's {now_s} s")]
     BadTime { to_s: f64, now_s: f64 },
 }

@@ -106,7 +106,7 @@ fn sci_ejecta_on_castalia_end_conserve_mass_and_sort_by_speed() {
     let mut cloud = TracerCloud::launch(&e, &site, &t, &config).unwrap();
 
     // Jacobi integral after 1000 s, over the tracers still in flight then.
-    cloud.advance_to(&t, 1000.0, &[]).unwrap();
+    cloud.advance_to(&t, 1000.0).unwrap();
     let (mut worst_jacobi, mut flying) = (0.0f64, 0);
     for tr in cloud.tracers().iter().filter(|tr| tr.outcome() == Outcome::InFlight) {
         let l = tr.launch();
@@ -116,7 +116,7 @@ fn sci_ejecta_on_castalia_end_conserve_mass_and_sort_by_speed() {
         flying += 1;
     }
 
-    let left = cloud.run_to_completion(&t, MAX_TIME_S, &[]).unwrap();
+    let left = cloud.run_to_completion(&t, MAX_TIME_S).unwrap();
     let tally = cloud.tally();
     let last = cloud.tracers().iter().filter_map(|tr| tr.outcome().time_s()).fold(0.0, f64::max);
     let (mut fast, mut slow, mut worst_hop, mut worst_no_coriolis) = (0, 0, 0.0f64, 0.0f64);
@@ -157,7 +157,7 @@ fn sci_ejecta_on_castalia_end_conserve_mass_and_sort_by_speed() {
     // Mass: each tracer carries total/count, so the shares add up to the total to rounding.
     let total = e.total_mass_kg();
     assert!((tally.total_mass_kg() - total).abs() <= 1e-9 * total, "{} vs {total}", tally.total_mass_kg());
-    assert_eq!(tally.landed.count + tally.escaped.count + tally.absorbed.count, config.count);
+    assert_eq!(tally.landed.count + tally.escaped.count, config.count);
     // Physics. Above 1.1 times the two-body escape speed sqrt(2U) of the site (inertial launch
     // speed), every tracer escapes; there are a handful (the mass above 0.6 m/s is about 1 %).
     assert!(fast >= 3, "{fast}");
@@ -176,7 +176,7 @@ fn sci_ejecta_on_castalia_end_conserve_mass_and_sort_by_speed() {
     // 100), the same tracers escape, later, and the others end the same way, bit for bit.
     let far = TracerConfig { escape_radius_factor: 40.0, lost_radius_factor: 400.0, ..config };
     let mut farther = TracerCloud::launch(&e, &site, &t, &far).unwrap();
-    assert_eq!(farther.run_to_completion(&t, MAX_TIME_S, &[]).unwrap(), 0);
+    assert_eq!(farther.run_to_completion(&t, MAX_TIME_S).unwrap(), 0);
     for (a, b) in cloud.tracers().iter().zip(farther.tracers()) {
         match (a.outcome(), b.outcome()) {
             (Outcome::Escaped { time_s: ta }, Outcome::Escaped { time_s: tb }) => assert!(tb > ta),
@@ -205,7 +205,7 @@ fn castalia_landings_converge_with_the_step() {
     };
     let run = |c: &TracerConfig| {
         let mut cloud = TracerCloud::launch(&e, &site, &t, c).unwrap();
-        assert_eq!(cloud.run_to_completion(&t, MAX_TIME_S, &[]).unwrap(), 0);
+        assert_eq!(cloud.run_to_completion(&t, MAX_TIME_S).unwrap(), 0);
         cloud
     };
     let (a, b) = (run(&coarse), run(&fine));

@@ -1,7 +1,10 @@
 //! SCI ejecta on flat ground: the integrated tracers against the flat-ground ballistic formula
-//! from the same launches, and against the scaling-law reading of `crater.rs`.
+//! from the same launches, against the scaling-law reading of `crater.rs`, and the blanket their
+//! landings lay against the formula's and McGetchin et al.'s (1973).
 
-use hopswarm_impact::{crater, material, Ejecta, Impactor, LaunchSite, Outcome, TracerCloud, TracerConfig};
+use hopswarm_impact::{
+    crater, material, Ejecta, FluenceKernel, Impactor, LaunchSite, Outcome, TracerCloud, TracerConfig,
+};
 use hopswarm_terrain::FlatTerrain;
 use nalgebra::{Point3, Vector3};
 
@@ -30,7 +33,7 @@ fn integrated_flat_ground_ejecta_match_the_ballistic_formula() {
     // ground without spin the horizontal distance from the site only grows).
     let config = TracerConfig { count: 20_000, seed: 2024, max_range_m: 10.0 * r, ..TracerConfig::default() };
     let mut cloud = TracerCloud::launch(&e, &site, &plate, &config).unwrap();
-    let left = cloud.run_to_completion(&plate, 1e6, &[]).unwrap();
+    let left = cloud.run_to_completion(&plate, 1e6).unwrap();
     assert_eq!(left, 0);
 
     let mass = cloud.mass_per_tracer_kg();
@@ -75,6 +78,78 @@ fn integrated_flat_ground_ejecta_match_the_ballistic_formula() {
     // crater.rs's test reads 8.5 % at exactly 45 deg; the +- 5 deg scatter shortens the mean
     // range by about 1 % (mean of sin 2 theta), so this is a little lower: held to 1 point.
     assert!((f_int - 0.085).abs() < 0.01, "{f_int}");
+    the_landed_tracers_lay_the_blanket_of_the_formula_and_of_mcgetchin(&e, &cloud, &config);
+}
+
+/// The blanket's areal mass at `r` on flat ground from the launches' distribution itself: eq 4's
+/// mass over 4000 log cells of launch radius times 41 elevations uniform in 45 +- 5 deg, each at
+/// its ballistic range, binned over `r +- 5 %`.
+fn formula_blanket_kg_m2(e: &Ejecta, r: f64, lift_m: f64) -> f64 {
+    let (lo, hi) = e.launch_range_m();
+    let (n, m) = (4000, 41);
+    let (lo_r, hi_r) = (0.95 * r, 1.05 * r);
+    let mut mass = 0.0;
+    for i in 0..n {
+        let x0 = lo * (hi / lo).powf(i as f64 / n as f64);
+        let x1 = lo * (hi / lo).powf((i + 1) as f64 / n as f64);
+        let x = (x0 * x1).sqrt();
+        let dm = (e.mass_inside_kg(x1) - e.mass_inside_kg(x0)) / m as f64;
+        for j in 0..m {
+            let th = (40.0 + 10.0 * j as f64 / (m - 1) as f64).to_radians();
+            let at = x + ballistic_range(e.speed_m_s(x), th, lift_m);
+            if (lo_r..hi_r).contains(&at) {
+                mass += dm;
+            }
+        }
+    }
+    mass / (std::f64::consts::PI * (hi_r * hi_r - lo_r * lo_r))
+}
+
+/// The deposit the landed tracers leave ([`FluenceKernel`], a fifth of the range) at 16 points
+/// around each of 2, 3, 4 and 5 crater radii, against the formula's blanket and against the
+/// empirical thinning of ejecta blankets, thickness `t = 0.14 R^0.74 (r/R)^-3.0` (McGetchin,
+/// Settle & Head 1973, EPSL 20, 226-236, fitted to lunar, explosion and laboratory craters; Melosh
+/// 1989, Impact Cratering, s. 6.3, with its exponent's spread of +- 0.5).
+fn the_landed_tracers_lay_the_blanket_of_the_formula_and_of_mcgetchin(
+    e: &Ejecta,
+    cloud: &TracerCloud,
+    config: &TracerConfig,
+) {
+    let r = e.crater.radius_m;
+    let kernel = FluenceKernel { site: Point3::origin(), fraction: 0.2, min_range_m: r };
+    let mass = cloud.mass_per_tracer_kg();
+    let rho = e.crater.target_density_kg_m3;
+    let mut got = Vec::new();
+    for k in [2.0, 3.0, 4.0, 5.0] {
+        let mut sum = 0.0;
+        for a in 0..16 {
+            let az = std::f64::consts::TAU * a as f64 / 16.0;
+            let p = Point3::new(k * r * az.cos(), k * r * az.sin(), 0.0);
+            for t in cloud.tracers() {
+                if let Outcome::Landed { point, .. } = t.outcome() {
+                    sum += kernel.deposit_at(&p, &point, &t.state().1, &Vector3::z(), mass).ground_kg_m2;
+                }
+            }
+        }
+        let deposit = sum / 16.0;
+        let formula = formula_blanket_kg_m2(e, k * r, config.lift_m);
+        let mcgetchin = 0.14 * r.powf(0.74) * k.powf(-3.0) * rho;
+        eprintln!(
+            "blanket at {k} R: tracers {deposit:.3} kg/m^2, formula {formula:.3}, McGetchin {mcgetchin:.3} \
+             (ratio {:.2})",
+            deposit / mcgetchin
+        );
+        // about 20-30 tracers in each point's kernel, 16 points: a few per cent of noise, and
+        // the kernel's bias on an r^-3 profile is about 3 %: held to 15 %
+        assert!((deposit / formula - 1.0).abs() < 0.15, "{k} R: {deposit} vs {formula}");
+        // the model's blanket is 0.3-0.4 of McGetchin's amplitude (its bulk density is the
+        // target's, and the fit's craters are kilometres to metres across in 1 g): an order check
+        assert!((0.25..4.0).contains(&(deposit / mcgetchin)), "{k} R: {deposit} vs McGetchin {mcgetchin}");
+        got.push((k, deposit));
+    }
+    let slope = (got[3].1 / got[0].1).ln() / (got[3].0 / got[0].0).ln();
+    eprintln!("blanket thinning between 2 R and 5 R: r^{slope:.2}");
+    assert!((slope + 3.0).abs() <= 0.5, "{slope}");
 }
 
 #[test]
@@ -86,7 +161,7 @@ fn at_exactly_45_degrees_tracers_land_at_x_plus_v_squared_over_g() {
     let config =
         TracerConfig { count: 5000, seed: 9, angle_scatter_deg: 0.0, max_range_m: 10.0 * r, ..TracerConfig::default() };
     let mut cloud = TracerCloud::launch(&e, &site, &plate, &config).unwrap();
-    assert_eq!(cloud.run_to_completion(&plate, 1e6, &[]).unwrap(), 0);
+    assert_eq!(cloud.run_to_completion(&plate, 1e6).unwrap(), 0);
     let (mut worst, mut beyond) = (0.0f64, 0usize);
     for t in cloud.tracers() {
         let l = t.launch();

@@ -33,9 +33,10 @@ pub fn is_killed(s: &Scenario, killed: &[u16], id: u16, step: u64) -> bool {
         || s.faults.events.iter().any(|e| e.kind == FaultKind::Kill && e.lander == id && e.active_at(step))
 }
 
-/// The hardware faults (`radio`, `thruster`, `wheel`) acting on lander `id` at `step`.
-pub fn hardware_faults(s: &Scenario, id: u16, step: u64) -> impl Iterator<Item = &FaultEvent> {
-    s.faults.events.iter().filter(move |e| e.kind != FaultKind::Kill && e.lander == id && e.active_at(step))
+/// The hardware faults (`radio`, `thruster`, `wheel`, `camera`) of `events` (the scenario's
+/// `faults.events`, or the world's damage) acting on lander `id` at `step`.
+pub fn hardware_faults(events: &[FaultEvent], id: u16, step: u64) -> impl Iterator<Item = &FaultEvent> {
+    events.iter().filter(move |e| e.kind != FaultKind::Kill && e.lander == id && e.active_at(step))
 }
 
 /// The state of one host's link for one kind of network fault: which `faults.network` entry
@@ -145,11 +146,14 @@ mod tests {
                     [[faults.events]]\nkind = \"kill\"\nlander = 2\nstep = 20\n\
                     [[faults.events]]\nkind = \"thruster\"\nlander = 3\nstep = 0\n";
         let s = Scenario::from_toml(text, "f.toml").unwrap();
-        let radio = |k| hardware_faults(&s, 1, k).count();
+        let radio = |k| hardware_faults(&s.faults.events, 1, k).count();
         assert_eq!((radio(9), radio(10), radio(14), radio(15)), (0, 1, 1, 0));
-        assert_eq!(hardware_faults(&s, 3, 99).map(|e| e.kind).collect::<Vec<_>>(), vec![FaultKind::Thruster]);
+        assert_eq!(
+            hardware_faults(&s.faults.events, 3, 99).map(|e| e.kind).collect::<Vec<_>>(),
+            vec![FaultKind::Thruster]
+        );
         assert!(!is_killed(&s, &[], 2, 19) && is_killed(&s, &[], 2, 20) && is_killed(&s, &[], 2, 99));
-        assert_eq!(hardware_faults(&s, 2, 50).count(), 0, "a kill is the lander's own doing");
+        assert_eq!(hardware_faults(&s.faults.events, 2, 50).count(), 0, "a kill is the lander's own doing");
         // round trip through the resolved file
         assert_eq!(Scenario::from_toml(&s.to_toml(), "r.toml").unwrap().faults, s.faults);
     }

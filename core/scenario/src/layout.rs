@@ -3,7 +3,8 @@
 //! Obstacles: `count` discs, radius uniform in [radius_min, radius_max], centre uniform in the
 //! area (drawn from the `Obstacles` stream). Landers: uniform in the deploy square or annulus (the `Deploy`
 //! stream), rejected when closer than `lander_radius + 0.05 m` to an obstacle's edge or closer
-//! than `min_separation_m` to an earlier lander.
+//! than `min_separation_m` to an earlier lander; or at the deploy's points (which must pass the
+//! same tests).
 
 use crate::seeds::{stream, Purpose};
 use crate::{DeployShape, Scenario, ScenarioError};
@@ -55,6 +56,7 @@ impl Layout {
             for _ in 0..MAX_TRIES {
                 let p = match s.deploy.shape {
                     DeployShape::Square => [uniform(&mut rng, dmin[0], dmax[0]), uniform(&mut rng, dmin[1], dmax[1])],
+                    DeployShape::Points => s.deploy.points_m[usize::from(id)],
                     DeployShape::Annulus => {
                         // uniform in area: r^2 uniform between the radii squared
                         let (r0, r1) = (s.deploy.radius_min_m, s.deploy.radius_max_m);
@@ -82,6 +84,7 @@ impl Layout {
                         "annulus {}..{} m around {:?}",
                         s.deploy.radius_min_m, s.deploy.radius_max_m, s.deploy.center_m
                     ),
+                    DeployShape::Points => format!("point {:?}", s.deploy.points_m[usize::from(id)]),
                 };
                 return Err(ScenarioError::Layout {
                     file: file.to_string(),

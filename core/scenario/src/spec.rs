@@ -485,10 +485,12 @@ pub enum DeployShape {
     /// The annulus `radius_min_m`..`radius_max_m` around `center_m` (uniform in area), e.g. a
     /// ring around an impact site.
     Annulus,
+    /// Exactly at `points_m`, lander i at the i-th point (no draw).
+    Points,
 }
 
 /// Where landers start: uniformly at random in a square (or an annulus), clear of obstacles and
-/// of each other.
+/// of each other; or at given points.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Deploy {
@@ -500,6 +502,9 @@ pub struct Deploy {
     pub center_m: [f64; 2],
     pub radius_min_m: f64,
     pub radius_max_m: f64,
+    /// `points`: one position per lander, m.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub points_m: Vec<[f64; 2]>,
     /// Minimum distance between two landers at deployment, m.
     pub min_separation_m: f64,
 }
@@ -513,6 +518,7 @@ impl Default for Deploy {
             center_m: [0.0, 0.0],
             radius_min_m: 0.0,
             radius_max_m: 5.0,
+            points_m: Vec::new(),
             min_separation_m: 0.5,
         }
     }
@@ -642,6 +648,24 @@ pub struct ImpactSpec {
     pub seismic_frequency_hz: f64,
     /// `/impact/ejecta` (the in-flight tracers as a point cloud) every this many steps.
     pub ejecta_every: u64,
+    /// The sizes of the ejecta particles each tracer's parcel holds: the number larger than `d`
+    /// grows as `d^-index` between the smallest and the largest diameter, m (the largest may be
+    /// `inf` when the index is above 3). Defaults: Ryugu's boulders' cumulative index 2.65
+    /// (Michikami & Hagermann 2021), 1 mm to 0.5 m (Wada et al. 2021's SCI ejecta).
+    pub ejecta_size_index: f64,
+    pub ejecta_size_min_m: f64,
+    pub ejecta_size_max_m: f64,
+    /// A landed tracer spreads its mass over a disc of this fraction of its landing range from
+    /// the site (at least one crater radius) when it is laid on the landers around it.
+    pub fluence_kernel_fraction: f64,
+    /// Damage by the ejecta that come down on a lander (assumptions of this project, no
+    /// published thresholds for a 1 kg lander): its camera is obscured when the dust on the lens
+    /// lets less than this share of the light through ...
+    pub damage_camera_transmission: f64,
+    /// ... its radio is damaged at this momentum per area facing the flow, N s/m^2 ...
+    pub damage_radio_n_s_m2: f64,
+    /// ... and it is destroyed at this one.
+    pub damage_destroy_n_s_m2: f64,
 }
 
 /// `impact.seismic_efficiency`: a number in (0, 1], or the name of the SCI fit or of a published
@@ -680,6 +704,13 @@ impl Default for ImpactSpec {
             p_wave_speed_m_s: 150.0,
             seismic_frequency_hz: 10.0,
             ejecta_every: 10,
+            ejecta_size_index: 2.65,
+            ejecta_size_min_m: 1e-3,
+            ejecta_size_max_m: 0.5,
+            fluence_kernel_fraction: 0.2,
+            damage_camera_transmission: 0.1,
+            damage_radio_n_s_m2: 10.0,
+            damage_destroy_n_s_m2: 100.0,
         }
     }
 }
@@ -872,6 +903,8 @@ pub enum FaultKind {
     Thruster,
     /// One reaction wheel (`axis`) gives no torque (rigid-body model).
     Wheel,
+    /// The camera gives no frames (impact runs: dust on its lens).
+    Camera,
     /// The lander stops for good: it gives no answer from `step` on (its process exits), and
     /// the world counts it lost after `lockstep.lost_after_missed` steps.
     Kill,
@@ -883,6 +916,7 @@ impl FaultKind {
             FaultKind::Radio => "radio",
             FaultKind::Thruster => "thruster",
             FaultKind::Wheel => "wheel",
+            FaultKind::Camera => "camera",
             FaultKind::Kill => "kill",
         }
     }

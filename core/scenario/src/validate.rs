@@ -125,6 +125,27 @@ fn validate_area_and_deploy(c: &Checker<'_>, s: &Scenario) -> Result<(), Scenari
     c.finite2("deploy.center_m", dep.center_m)?;
     c.f("deploy.radius_min_m", dep.radius_min_m, 0.0, 1e5, true)?;
     c.f("deploy.radius_max_m", dep.radius_max_m, dep.radius_min_m, 1e5, false)?;
+    if dep.shape != DeployShape::Points && !dep.points_m.is_empty() {
+        return Err(c.err(
+            "deploy.points_m",
+            format!("{} points", dep.points_m.len()),
+            "none unless deploy.shape = \"points\"",
+        ));
+    }
+    if dep.shape == DeployShape::Points {
+        if dep.points_m.len() != usize::from(s.landers) {
+            return Err(c.err(
+                "deploy.points_m",
+                format!("{} points", dep.points_m.len()),
+                &format!("one point per lander ({})", s.landers),
+            ));
+        }
+        for (i, p) in dep.points_m.iter().enumerate() {
+            for k in 0..2 {
+                c.f(&format!("deploy.points_m[{i}][{k}]"), p[k], a.min_m[k], a.max_m[k], true)?;
+            }
+        }
+    }
     if dep.shape == DeployShape::Annulus {
         for i in 0..2 {
             let (lo, hi) = (dep.center_m[i] - dep.radius_max_m, dep.center_m[i] + dep.radius_max_m);
@@ -221,7 +242,7 @@ fn validate_fault_events(c: &Checker<'_>, s: &Scenario) -> Result<(), ScenarioEr
             return Err(c.err(
                 &key("kind"),
                 "\"wheel\"",
-                "radio, thruster or kill (wheels need dynamics.model = \"rigid_body\")",
+                "radio, thruster, camera or kill (wheels need dynamics.model = \"rigid_body\")",
             ));
         }
         if e.kind == crate::FaultKind::Kill && e.steps != 0 {
@@ -340,6 +361,10 @@ fn validate_impact(c: &Checker, s: &Scenario, imp: &ImpactSpec) -> Result<(), Sc
     c.f("impact.p_wave_speed_m_s", imp.p_wave_speed_m_s, 0.0, 1e5, false)?;
     c.f("impact.seismic_frequency_hz", imp.seismic_frequency_hz, 0.0, 1e4, false)?;
     c.i("impact.ejecta_every", imp.ejecta_every, 1, 1_000_000)?;
+    c.f("impact.fluence_kernel_fraction", imp.fluence_kernel_fraction, 0.0, 1.0, false)?;
+    c.f("impact.damage_camera_transmission", imp.damage_camera_transmission, 0.0, 1.0, true)?;
+    c.f("impact.damage_radio_n_s_m2", imp.damage_radio_n_s_m2, 0.0, 1e12, false)?;
+    c.f("impact.damage_destroy_n_s_m2", imp.damage_destroy_n_s_m2, 0.0, 1e12, false)?;
     Ok(())
 }
 

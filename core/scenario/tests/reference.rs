@@ -18,7 +18,8 @@ fn flatten(prefix: &str, v: &toml::Value, out: &mut Vec<String>) {
 #[test]
 fn the_reference_table_lists_exactly_the_scenario_keys() {
     // every optional table present, so its keys are listed too
-    let text = "name = \"t\"\n[dynamics]\nmodel = \"rigid_body\"\n[impact]\n\
+    let text = "name = \"t\"\nlanders = 1\n[dynamics]\nmodel = \"rigid_body\"\n[impact]\n\
+                [deploy]\nshape = \"points\"\npoints_m = [[0.0, 0.0]]\n\
                 [[faults.events]]\nkind = \"radio\"\nlander = 0\nstep = 0\n\
                 [[faults.network]]\nkind = \"partition\"\nhost = 0\nstep = 0\n";
     let canonical = Scenario::from_toml(text, "t.toml").unwrap().to_toml();

@@ -5,6 +5,7 @@
 //! exact; the landers hold still (the mission is issued only at the last step) and rest on the
 //! plate (at rest for more than the dynamics' 1 s rest time) when the impactor strikes at t = 3 s.
 
+use hopswarm_scenario::FaultKind;
 use hopswarm_scenario::Scenario;
 use hopswarm_sim::Sim;
 use hopswarm_world::{LossCause, Standing};
@@ -76,7 +77,7 @@ fn landers_inside_the_rim_are_lost_and_the_ejecta_mass_is_conserved() {
     let t = imp.tally();
     let total = hopswarm_impact::Ejecta::of(imp.crater).total_mass_kg();
     assert!((t.total_mass_kg() - total).abs() <= 1e-9 * total, "{} vs {total}", t.total_mass_kg());
-    assert_eq!(t.pending.count + t.in_flight.count + t.landed.count + t.escaped.count + t.absorbed.count, 200);
+    assert_eq!(t.pending.count + t.in_flight.count + t.landed.count + t.escaped.count, 200);
     // 3 s after the impact the crater is still growing: most tracers are waiting for it
     assert!(t.pending.count > 150 && t.in_flight.count > 0, "{t:?}");
     // the safe radius is derived: 1.2 x max(lofting radius, 5 R)
@@ -150,4 +151,114 @@ fn the_mothership_station_keeps_or_flies_a_keplerian_circle() {
     let inertial_half = to_inertial * sci.mothership_at(t);
     let start = sci.mothership_at(0.0);
     assert!((inertial_half.coords + start.coords).norm() < 0.03 * a, "{inertial_half} vs -{start}");
+}
+
+/// SCI on the plate with two landers, 12 m and 24 m from the site (1.6 and 3.2 crater radii),
+/// 20000 tracers, run 700 s after the impact (the ejecta that land out to 30 m are down), with
+/// `damage` keys appended to the `[impact]` table.
+fn two_landers(damage: &str) -> Scenario {
+    let text = format!(
+        "name = \"dmg\"\nseed = 3\nsteps = 7030\nlanders = 2\n\
+         [dynamics]\nmodel = \"rigid_body\"\ndt_s = 0.1\nsubsteps = 20\n\
+         [terrain]\nkind = \"flat\"\ngravity_m_s2 = 1.3e-4\n\
+         [area]\nmin_m = [-150.0, -150.0]\nmax_m = [150.0, 150.0]\n[obstacles]\ncount = 0\n\
+         [deploy]\nshape = \"points\"\npoints_m = [[12.0, 0.0], [0.0, -24.0]]\n\
+         [mission]\nissue_step = 7029\nsafe_radius_m = 0.0\n\
+         [impact]\ntime_s = 3.0\ntracers = 20000\n{damage}\n"
+    );
+    Scenario::from_toml(&text, "dmg.toml").unwrap()
+}
+
+/// The momentum fluence threshold of the damage test, N s/m^2.
+const THRESHOLD_N_S_M2: f64 = 1.3;
+
+#[test]
+fn the_ejecta_damage_a_lander_at_twice_the_threshold_and_spare_one_at_half_of_it() {
+    // the flux each lander sees, with no damage
+    let off = "damage_radio_n_s_m2 = 1e12\ndamage_destroy_n_s_m2 = 1e12\ndamage_camera_transmission = 0.0";
+    let clean = run(&two_landers(off));
+    let imp = clean.world().impact().unwrap();
+    let seen: Vec<_> = imp.fates.iter().map(|f| f.deposit).collect();
+    let light = [imp.camera_transmission(0), imp.camera_transmission(1)];
+    eprintln!(
+        "12 m: {:.3} kg/m^2, {:.3} N s/m^2, lens {:.2e}; 24 m: {:.3} kg/m^2, {:.3} N s/m^2, lens {:.3}",
+        seen[0].fluence_kg_m2,
+        seen[0].momentum_n_s_m2,
+        light[0],
+        seen[1].fluence_kg_m2,
+        seen[1].momentum_n_s_m2,
+        light[1]
+    );
+    // at 1.6 R the blanket is ten times as thick as at 3.2 R (it thins as about r^-3, see
+    // hopswarm_impact's flat_ejecta tests): the near lander sees more than twice the threshold,
+    // the far one less than half of it
+    assert!(seen[0].momentum_n_s_m2 >= 2.0 * THRESHOLD_N_S_M2, "{:?}", seen[0]);
+    assert!(seen[1].momentum_n_s_m2 <= 0.5 * THRESHOLD_N_S_M2, "{:?}", seen[1]);
+    // the dust: the default threshold (a tenth of the light) between the two lenses
+    assert!(light[0] < 0.1 && light[1] > 0.1, "{light:?}");
+    assert!(imp
+        .fates
+        .iter()
+        .all(|f| f.lost.is_none() && f.radio_damaged_at.is_none() && f.camera_obscured_at.is_none()));
+
+    // the radio threshold there, and the default camera threshold: the near lander's radio and
+    // camera fail, and from the next step on its onboard software has the hardware faults (no
+    // frames, no mothership in view); the far one keeps both
+    let mut sim = Sim::new(&two_landers(&format!("damage_radio_n_s_m2 = {THRESHOLD_N_S_M2}")), "dmg.toml").unwrap();
+    let (mut frames_before, mut frames_after, mut in_view_after) = (0, 0, 0);
+    let (mut dimmed, mut far_frames) = (false, 0);
+    sim.run(|w, _| {
+        let f = &w.impact().unwrap().fates[0];
+        let (near, far) = (w.lander_tick(0).science, w.lander_tick(1).science);
+        match (f.camera_obscured_at, near.camera_in_view) {
+            (None, Some(n)) => {
+                frames_before += 1;
+                dimmed |= n < far.camera_in_view.unwrap_or(0);
+            }
+            (Some(_), Some(_)) => frames_after += 1,
+            _ => {}
+        }
+        far_frames += usize::from(far.camera_in_view.is_some());
+        if f.radio_damaged_at.is_some() && near.mothership_in_view {
+            in_view_after += 1;
+        }
+    })
+    .unwrap();
+    let world = sim.world();
+    let imp = world.impact().unwrap();
+    let (near, far) = (&imp.fates[0], &imp.fates[1]);
+    let (radio_at, camera_at) = (near.radio_damaged_at.unwrap(), near.camera_obscured_at.unwrap());
+    assert!(
+        near.lost.is_none() && far.lost.is_none() && far.radio_damaged_at.is_none() && far.camera_obscured_at.is_none()
+    );
+    assert_eq!(imp.damage_lists(), (vec![0], vec![0]));
+    // damage changes nothing of the physics: the same flux, bit for bit
+    assert_eq!(near.deposit, seen[0]);
+    assert_eq!(far.deposit, seen[1]);
+    assert!(
+        frames_before > 0 && frames_after == 0 && far_frames > frames_before,
+        "{frames_before} {frames_after} {far_frames}"
+    );
+    assert_eq!(in_view_after, 0);
+    assert!(!world.radio_up(0, world.step()) && world.radio_up(1, world.step()));
+    let kinds: Vec<_> = world.hardware_faults(0, world.step()).map(|f| (f.kind, f.step)).collect();
+    assert!(
+        kinds.contains(&(FaultKind::Radio, radio_at + 1)) && kinds.contains(&(FaultKind::Camera, camera_at + 1)),
+        "{kinds:?}"
+    );
+    assert_eq!(world.hardware_faults(1, world.step()).count(), 0);
+    eprintln!("radio damaged after step {radio_at}, camera obscured after step {camera_at}; {frames_before} frames before, dimmed {dimmed}");
+
+    // the destruction threshold there: the near lander is lost when its flux crosses it
+    let sim = run(&two_landers(&format!("damage_destroy_n_s_m2 = {THRESHOLD_N_S_M2}")));
+    let imp = sim.world().impact().unwrap();
+    let Some((LossCause::Hit, k)) = imp.fates[0].lost else { panic!("{:?}", imp.fates[0]) };
+    assert_eq!(sim.world().standing()[0], Standing::Lost { at_step: k });
+    assert!(
+        imp.fates[0].deposit.momentum_n_s_m2 >= THRESHOLD_N_S_M2
+            && imp.fates[0].deposit.momentum_n_s_m2 < seen[0].momentum_n_s_m2
+    );
+    assert_eq!(imp.fates[1].lost, None);
+    assert_eq!(imp.fates[1].deposit, seen[1]);
+    assert_eq!(imp.fate_lists().0, vec![0]);
 }

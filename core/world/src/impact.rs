@@ -13,8 +13,14 @@
 //!   when the growing crater reaches its launch radius ([`hopswarm_impact::LaunchClock`]).
 //! - **After**: every step, the seismic wave's ground acceleration reaches each lander (applied
 //!   through its contacts by the dynamics, see [`Shake`]); the tracers are advanced to the end of
-//!   the step, and a tracer that enters a lander's sphere strikes it (the lander is lost); a
-//!   lander that was resting when the wave reached it and loses contact while it passes is
+//!   the step, and those that landed in it add what they carry to the landers around their
+//!   landing points ([`hopswarm_impact::FluenceKernel`]: mass and momentum per area facing the
+//!   flow). The momentum fluence damages a lander's radio at `impact.damage_radio_n_s_m2` and
+//!   destroys it at `impact.damage_destroy_n_s_m2` (it is lost); the dust on its camera's lens
+//!   (the fluence times the size distribution's area per kg) dims its frames and obscures them
+//!   for good below `impact.damage_camera_transmission`. A damaged radio or camera is a hardware
+//!   fault from the next step on ([`Damage`], applied as the scenario's `[[faults.events]]` are).
+//!   A lander that was resting when the wave reached it and loses contact while it passes is
 //!   counted lofted; a lander that flies beyond [`ESCAPE_BOUNDS_FACTOR`] bounds radii has escaped.
 //!
 //! Deterministic: no randomness besides the tracers' seeded launch, landers in id order.
@@ -22,8 +28,8 @@
 use std::sync::Arc;
 
 use hopswarm_impact::{
-    crater, material, seismic_efficiency, Crater, Ejecta, ImpactError, Impactor, LaunchSite, Momentum, Seismic, Tally,
-    Target, TracerCloud, TracerConfig, SCI_FIT,
+    crater, material, seismic_efficiency, Crater, Deposit, Ejecta, FluenceKernel, ImpactError, Impactor, LaunchSite,
+    Momentum, Outcome, Seismic, SizeDistribution, Tally, TracerCloud, TracerConfig, SCI_FIT,
 };
 use hopswarm_proto::LanderId;
 use hopswarm_scenario::seeds::{stream_seed, Purpose};
@@ -57,7 +63,7 @@ const TRACER_SEED_INDEX: u64 = 0;
 pub enum LossCause {
     /// It stood inside the crater's rim: excavated with the ground.
     Crater,
-    /// An ejecta tracer struck it.
+    /// The ejecta that came down on it carried `impact.damage_destroy_n_s_m2` or more.
     Hit,
     /// It left the body.
     Escaped,
@@ -74,12 +80,34 @@ impl LossCause {
 }
 
 /// What the impact did to one lander.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LanderFate {
     /// Lofted by the seismic wave at this step (it was resting when the wave reached it).
     pub lofted_at: Option<u64>,
     /// Taken by the impact at this step.
     pub lost: Option<(LossCause, u64)>,
+    /// The ejecta that came down on it so far.
+    pub deposit: Deposit,
+    /// Its camera's lens was obscured by dust, its radio damaged, after this step.
+    pub camera_obscured_at: Option<u64>,
+    pub radio_damaged_at: Option<u64>,
+}
+
+/// A part of a lander the ejecta put out of action after a step: from the next step on it is a
+/// hardware fault (`[[faults.events]]` kind `camera` or `radio`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Damage {
+    /// Dust let less than `impact.damage_camera_transmission` of the light through its lens.
+    CameraObscured,
+    /// The momentum fluence reached `impact.damage_radio_n_s_m2`.
+    RadioDamaged,
+}
+
+/// What one step after the impact did (ascending lander ids in each).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepFates {
+    pub lost: Vec<(LanderId, LossCause)>,
+    pub damaged: Vec<(LanderId, Damage)>,
 }
 
 /// The impact before and after it strikes (see the module docs).
@@ -118,6 +146,12 @@ pub struct Impact {
     /// The site's escape speed relative to the rotating ground, m/s
     /// ([`Terrain::escape_speed_m_s`]).
     pub escape_speed_m_s: f64,
+    /// The sizes each tracer's parcel holds, and how landed tracers spread over the ground.
+    pub sizes: SizeDistribution,
+    pub kernel: FluenceKernel,
+    /// The dust's projected area per kg of ejecta fluence on a lens, m^2/kg (grains of the
+    /// target's bulk density).
+    pub dust_area_m2_kg: f64,
     /// The ejecta tracers, once launched.
     pub cloud: Option<TracerCloud>,
     /// The tracers as they will leave and the bowl the strike cuts, made when the impact is
@@ -128,6 +162,8 @@ pub struct Impact {
     pub fates: Vec<LanderFate>,
     /// Whether each lander was resting when the wave reached it (lofting is judged on these).
     resting_at_arrival: Vec<Option<bool>>,
+    /// Whether each landed tracer's ejecta has been laid on the landers.
+    deposited: Vec<bool>,
 }
 
 impl Impact {
@@ -143,29 +179,9 @@ impl Impact {
         };
         let terrain = rigid.setup.terrain.as_ref();
         let chart = &rigid.setup.site;
-        let (point, _) = chart.surface_below(terrain, spec.site_m).ok_or_else(|| {
-            bad(
-                "impact.site_m",
-                format!("{:?}", spec.site_m),
-                "a map point with the surface below it (the site is off the surface)",
-            )
-        })?;
-        let site = SiteFrame::at(terrain, point, 1.0)
-            .map_err(|e| bad("impact.site_m", format!("{:?}", spec.site_m), &e.to_string()))?;
+        let (point, site, velocity_m_s, normal_speed) = resolve_site(&spec, rigid, &bad)?;
         let (xy, h) = chart.to_map(&point);
-        let dir_map = Vector3::from(spec.direction).normalize();
-        let velocity_m_s = chart.terrain_from_map() * dir_map * spec.speed_m_s;
         let up = site.up();
-        // the crater scales with the speed along the surface normal (the vertical component of an
-        // oblique impact, Pierazzo & Melosh 2000)
-        let normal_speed = -velocity_m_s.dot(&up);
-        if normal_speed <= 0.0 {
-            return Err(bad(
-                "impact.direction",
-                format!("{:?}", spec.direction),
-                "a direction into the surface at the site",
-            ));
-        }
         let gravity_m_s2 = terrain.effective_gravity(&point).norm();
         let normal = terrain.probe(&point, 1.0).map(|p| p.normal.into_inner()).unwrap_or(up.into_inner());
         let mat = material(&spec.material)
@@ -187,6 +203,10 @@ impl Impact {
         let escape_speed_m_s = terrain.escape_speed_m_s(&point, terrain.gravity(&point).potential);
         let (momentum, escaping, (formation_time_s, ejection_end_s)) = ejecta_figures(&spec, crater, escape_speed_m_s)
             .map_err(|e| bad("impact", String::from("the ejecta's angles"), &e.to_string()))?;
+        let sizes = sizes_of(&spec).map_err(|(key, value, allowed)| bad(&key, value, &allowed))?;
+        let dust_area_m2_kg = sizes.area_per_mass_m2_kg(spec.target_density_kg_m3);
+        let kernel =
+            FluenceKernel { site: site.origin(), fraction: spec.fluence_kernel_fraction, min_range_m: crater.radius_m };
         let step = spec.step(s.dynamics.dt_s);
         let n = rigid.states.len();
         let prepared = prepare(&spec, &site, normal, crater, rigid, s.seed)
@@ -210,10 +230,14 @@ impl Impact {
             escape_speed_m_s,
             formation_time_s,
             ejection_end_s,
+            sizes,
+            kernel,
+            dust_area_m2_kg,
             cloud: None,
             prepared: Some(prepared),
             fates: vec![LanderFate::default(); n],
             resting_at_arrival: vec![None; n],
+            deposited: Vec::new(),
         })
     }
 
@@ -271,8 +295,8 @@ impl Impact {
     }
 
     /// After the rigid step `k`: judge lofting for the landers the wave passed, advance the
-    /// tracers to the end of the step against the landers still standing, and return the
-    /// landers lost in this step with why (ascending ids).
+    /// tracers to the end of the step, lay the ejecta that landed in it on the landers still
+    /// standing, and return the landers lost and damaged in this step (see the module docs).
     pub fn after_step(
         &mut self,
         rigid: &RigidWorld,
@@ -280,10 +304,12 @@ impl Impact {
         k: u64,
         dt_s: f64,
         shaken_resting: &[Option<(bool, bool)>],
-    ) -> Result<Vec<(LanderId, LossCause)>, ImpactError> {
-        let mut lost = Vec::new();
+    ) -> Result<StepFates, ImpactError> {
+        let mut out = StepFates::default();
         let until_s = self.since_s(k + 1, dt_s);
-        let Some(cloud) = self.cloud.as_mut() else { return Ok(lost) };
+        if self.cloud.is_none() {
+            return Ok(out);
+        }
         // lofting: resting when the wave reached the lander, and airborne while it passed
         for (i, s) in shaken_resting.iter().enumerate() {
             let Some((resting_before, airborne_after)) = *s else { continue };
@@ -292,25 +318,13 @@ impl Impact {
                 self.fates[i].lofted_at = Some(k);
             }
         }
-        let terrain = rigid.setup.terrain.as_ref();
-        let radius_m = lander_radius_m(rigid);
-        let targets: Vec<Target> = (0..rigid.states.len())
-            .filter(|&i| active[i] && self.fates[i].lost.is_none())
-            .map(|i| Target { id: i as u32, centre: rigid.states[i].pos_m, radius_m })
-            .collect();
-        cloud.advance_to(terrain, until_s, &targets)?;
-        let mut hit = vec![false; rigid.states.len()];
-        for t in cloud.tracers() {
-            if let hopswarm_impact::Outcome::Absorbed { target, .. } = t.outcome() {
-                hit[target as usize] = true;
-            }
-        }
-        let bounds = terrain.bounds();
-        for i in 0..rigid.states.len() {
-            if !active[i] || self.fates[i].lost.is_some() {
-                continue;
-            }
-            let cause = if hit[i] {
+        let standing: Vec<usize> =
+            (0..rigid.states.len()).filter(|&i| active[i] && self.fates[i].lost.is_none()).collect();
+        self.deposit(rigid, until_s, &standing)?;
+        let bounds = rigid.setup.terrain.bounds();
+        for &i in &standing {
+            let p = self.fates[i].deposit.momentum_n_s_m2;
+            let cause = if p >= self.spec.damage_destroy_n_s_m2 {
                 Some(LossCause::Hit)
             } else if bounds
                 .is_some_and(|b| (rigid.states[i].pos_m - b.centre).norm() > ESCAPE_BOUNDS_FACTOR * b.radius_m)
@@ -321,10 +335,51 @@ impl Impact {
             };
             if let Some(c) = cause {
                 self.fates[i].lost = Some((c, k));
-                lost.push((i as LanderId, c));
+                out.lost.push((i as LanderId, c));
+                continue;
+            }
+            let dim = self.camera_transmission(i) < self.spec.damage_camera_transmission;
+            let f = &mut self.fates[i];
+            if f.radio_damaged_at.is_none() && p >= self.spec.damage_radio_n_s_m2 {
+                f.radio_damaged_at = Some(k);
+                out.damaged.push((i as LanderId, Damage::RadioDamaged));
+            }
+            if f.camera_obscured_at.is_none() && dim {
+                f.camera_obscured_at = Some(k);
+                out.damaged.push((i as LanderId, Damage::CameraObscured));
             }
         }
-        Ok(lost)
+        Ok(out)
+    }
+
+    /// Advance the tracers to `until_s` and add what each one that landed meanwhile carries to
+    /// the `standing` landers around its landing point (tracers in index order, once each).
+    fn deposit(&mut self, rigid: &RigidWorld, until_s: f64, standing: &[usize]) -> Result<(), ImpactError> {
+        let Some(cloud) = self.cloud.as_mut() else { return Ok(()) };
+        let terrain = rigid.setup.terrain.as_ref();
+        cloud.advance_to(terrain, until_s)?;
+        let mass = cloud.mass_per_tracer_kg();
+        let up = self.site.up().into_inner();
+        self.deposited.resize(cloud.len(), false);
+        for (j, t) in cloud.tracers().iter().enumerate() {
+            let Outcome::Landed { point, .. } = t.outcome() else { continue };
+            if std::mem::replace(&mut self.deposited[j], true) {
+                continue;
+            }
+            let normal = terrain.probe(&point, 1.0).map(|p| p.normal.into_inner()).unwrap_or(up);
+            let velocity = t.state().1;
+            for &i in standing {
+                let d = self.kernel.deposit_at(&rigid.states[i].pos_m, &point, &velocity, &normal, mass);
+                self.fates[i].deposit.add(&d);
+            }
+        }
+        Ok(())
+    }
+
+    /// The share of the light lander `i`'s camera lens still lets through the dust on it:
+    /// `exp(-fluence x dust area per kg)`.
+    pub fn camera_transmission(&self, i: usize) -> f64 {
+        (-self.fates[i].deposit.fluence_kg_m2 * self.dust_area_m2_kg).exp()
     }
 
     /// Landers by what the impact did to them: (hit or in the crater, lofted, escaped), ascending.
@@ -339,11 +394,52 @@ impl Impact {
         )
     }
 
+    /// Landers whose camera the dust obscured, and whose radio the ejecta damaged, ascending.
+    pub fn damage_lists(&self) -> (Vec<LanderId>, Vec<LanderId>) {
+        let ids = |f: &dyn Fn(&LanderFate) -> bool| {
+            self.fates.iter().enumerate().filter(|(_, x)| f(x)).map(|(i, _)| i as LanderId).collect::<Vec<_>>()
+        };
+        (ids(&|x| x.camera_obscured_at.is_some()), ids(&|x| x.radio_damaged_at.is_some()))
+    }
+
     /// The impact point in `map` and the outward normal there (map axes).
     pub fn site_normal_map(&self, chart: &SiteFrame) -> ([f64; 3], [f64; 3]) {
         let n = chart.terrain_from_map().inverse() * self.normal;
         (self.site_map_m, [n.x, n.y, n.z])
     }
+}
+
+/// Where `spec` strikes on `rigid`'s terrain: the surface point, its frame, the impactor's
+/// velocity (terrain frame) and its speed into the surface; `bad` makes the errors.
+fn resolve_site(
+    spec: &ImpactSpec,
+    rigid: &RigidWorld,
+    bad: &dyn Fn(&str, String, &str) -> ScenarioError,
+) -> Result<(Point3<f64>, SiteFrame, Vector3<f64>, f64), ScenarioError> {
+    let terrain = rigid.setup.terrain.as_ref();
+    let chart = &rigid.setup.site;
+    let (point, _) = chart.surface_below(terrain, spec.site_m).ok_or_else(|| {
+        bad(
+            "impact.site_m",
+            format!("{:?}", spec.site_m),
+            "a map point with the surface below it (the site is off the surface)",
+        )
+    })?;
+    let site = SiteFrame::at(terrain, point, 1.0)
+        .map_err(|e| bad("impact.site_m", format!("{:?}", spec.site_m), &e.to_string()))?;
+    let dir_map = Vector3::from(spec.direction).normalize();
+    let velocity_m_s = chart.terrain_from_map() * dir_map * spec.speed_m_s;
+    // the crater scales with the speed along the surface normal (the vertical component of an
+    // oblique impact, Pierazzo & Melosh 2000)
+    let normal_speed = -velocity_m_s.dot(&site.up());
+    if normal_speed <= 0.0 {
+        return Err(bad(
+            "impact.direction",
+            format!("{:?}", spec.direction),
+            "a direction into the surface at the site",
+        ));
+    }
+    Ok((point, site, velocity_m_s, normal_speed))
 }
 
 /// The momentum of the ejecta of `crater` (launched as `spec` says) leaving the crater and of
@@ -358,6 +454,16 @@ fn ejecta_figures(
     let above = |min: f64| ejecta.momentum(spec.ejecta_angle_deg, spec.ejecta_angle_scatter_deg, min);
     let clock = ejecta.launch_clock();
     Ok((above(0.0)?, above(escape_speed_m_s)?, (clock.formation_time_s(), clock.end_s())))
+}
+
+/// The ejecta sizes of an `[impact]` table, or the key, value and allowed range that is wrong.
+fn sizes_of(spec: &ImpactSpec) -> Result<SizeDistribution, (String, String, String)> {
+    SizeDistribution::new(spec.ejecta_size_index, spec.ejecta_size_min_m, spec.ejecta_size_max_m).map_err(|e| match e {
+        ImpactError::BadSizes { field, value, allowed } => {
+            (format!("impact.{}", field.key()), value.to_string(), allowed.to_string())
+        }
+        other => ("impact".to_string(), "the ejecta's sizes".to_string(), other.to_string()),
+    })
 }
 
 /// `impact.seismic_efficiency` of `spec` in `file` could not be resolved (`e`): the error says
@@ -397,12 +503,6 @@ pub fn seismic_of(spec: &ImpactSpec) -> Result<Seismic, ImpactError> {
         }
     };
     Ok(Seismic { efficiency, ..waves })
-}
-
-/// The radius of the sphere around a lander's centre that a tracer must enter to strike it:
-/// the cube's half diagonal plus a spike.
-pub fn lander_radius_m(rigid: &RigidWorld) -> f64 {
-    0.5 * 3f64.sqrt() * rigid.params.cube_side_m + rigid.params.spike_length_m
 }
 
 /// The seismic wave passing one lander during one step (see [`Impact::shake`]).

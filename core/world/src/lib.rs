@@ -24,7 +24,7 @@ pub mod science;
 
 pub use dynamics::{integrate_planar, resolve_contacts, resolve_contacts_with, Body, ContactScratch, PlanarStep};
 pub use error::WorldError;
-pub use impact::{Impact, LanderFate, LossCause};
+pub use impact::{Damage, Impact, LanderFate, LossCause, StepFates};
 pub use rigid::{build_terrain, RigidSetup, RigidWorld};
 pub use science::{Delivered, ScienceWorld};
 
@@ -34,7 +34,7 @@ use hopswarm_proto::{
     MothershipAction, MothershipTick, NO_ROUTE, V2,
 };
 use hopswarm_scenario::layout::{Layout, ObstacleDisc};
-use hopswarm_scenario::{FaultKind, MissionKind, Model, Scenario, ScenarioError};
+use hopswarm_scenario::{FaultEvent, FaultKind, MissionKind, Model, Scenario, ScenarioError};
 
 /// Why an answer was refused (the lockstep's reasons).
 pub use hopswarm_lockstep::{Reject, RejoinRefused};
@@ -113,6 +113,9 @@ pub struct World {
     impact: Option<Impact>,
     /// Instruments, mothership visibility and the data radio (runs with an impact).
     science: Option<ScienceWorld>,
+    /// The hardware faults the impact's ejecta caused, in the order they happened (each for the
+    /// rest of the run; applied as the scenario's `[[faults.events]]` are).
+    damage_faults: Vec<FaultEvent>,
     /// Buffers reused by every step (no state: their contents never outlive a step).
     scratch_step: StepScratch,
 }
@@ -209,6 +212,7 @@ impl World {
             rigid,
             impact,
             science,
+            damage_faults: Vec::new(),
             scratch_step: StepScratch::default(),
         })
     }
@@ -514,7 +518,7 @@ impl World {
             acts[i] = a.actuation;
             let mut radio_up = true;
             // the scenario's hardware faults: what the lander commands, its hardware does not do
-            for f in hopswarm_scenario::faults::hardware_faults(&self.scenario, i as LanderId, self.step) {
+            for f in self.hardware_faults(i as LanderId, self.step) {
                 match f.kind {
                     FaultKind::Radio => radio_up = false,
                     FaultKind::Thruster => {
@@ -522,7 +526,8 @@ impl World {
                         acts[i].thrust_s = 0.0;
                     }
                     FaultKind::Wheel => acts[i].wheel_torque_nm[usize::from(f.axis)] = 0.0,
-                    FaultKind::Kill => {}
+                    // the science instruments: in `deliver_science`
+                    FaultKind::Camera | FaultKind::Kill => {}
                 }
             }
             if radio_up {
@@ -576,8 +581,12 @@ impl World {
         };
         match &mut self.impact {
             None => rigid.advance(acts, dt_s),
-            Some(imp) => impact_step(imp, rigid, &mut self.standing, acts, (self.step, dt_s), lost)
-                .map_err(|source| WorldError::Ejecta { step: self.step, source })?,
+            Some(imp) => {
+                let damaged = impact_step(imp, rigid, &mut self.standing, acts, (self.step, dt_s), lost)
+                    .map_err(|source| WorldError::Ejecta { step: self.step, source })?;
+                let from = self.step + 1;
+                self.damage_faults.extend(damaged.into_iter().map(|(lander, d)| damage_fault(lander, d, from)));
+            }
         }
         for (i, b) in self.bodies.iter_mut().enumerate() {
             *b = rigid.planar_view(i);
@@ -626,11 +635,23 @@ impl World {
 
     /// The science of the step (impact runs): the records sent, relayed and delivered.
     fn deliver_science(&mut self, data_out: &[Option<hopswarm_proto::DataTx>], start: &[[f64; 2]]) {
-        let (Some(sci), Some(rigid)) = (&mut self.science, &self.rigid) else { return };
+        if self.science.is_none() || self.rigid.is_none() {
+            return;
+        }
         let n = self.bodies.len();
         let dt_s = hopswarm_units::seconds_of_ns(self.dt_ns);
         let active: Vec<bool> = self.standing.iter().map(|s| *s == Standing::Active).collect();
-        let radio_up: Vec<bool> = (0..n).map(|i| radio_works(&self.scenario, i, self.step)).collect();
+        let radio_up: Vec<bool> = (0..n).map(|i| self.radio_up(i, self.step)).collect();
+        // the next tick's radio, and its camera: out with a camera fault, else dimmed by the dust
+        // on its lens
+        let next_up: Vec<(bool, Option<f64>)> = (0..n)
+            .map(|i| {
+                let out = self.hardware_faults(i as LanderId, self.step + 1).any(|f| f.kind == FaultKind::Camera);
+                let clear = self.impact.as_ref().map_or(1.0, |imp| imp.camera_transmission(i));
+                (self.radio_up(i, self.step + 1), (!out).then_some(clear))
+            })
+            .collect();
+        let (Some(sci), Some(rigid)) = (&mut self.science, &self.rigid) else { return };
         let cloud = self.impact.as_ref().and_then(|imp| imp.cloud.as_ref());
         let t_next_s = (self.step + 1) as f64 * dt_s;
         sci.after_step(
@@ -638,6 +659,7 @@ impl World {
             data_out,
             &active,
             &radio_up,
+            &next_up,
             start,
             self.scenario.radio.comm_range_m,
             self.mission.goal.site(),
@@ -647,9 +669,21 @@ impl World {
         );
     }
 
-    /// Whether lander `i`'s radio works at `step` (scenario `[[faults.events]]` of kind `radio`).
+    /// Whether lander `i`'s radio works at `step` (no hardware fault of kind `radio`).
     pub fn radio_up(&self, i: usize, step: u64) -> bool {
-        radio_works(&self.scenario, i, step)
+        !self.hardware_faults(i as LanderId, step).any(|f| f.kind == FaultKind::Radio)
+    }
+
+    /// The hardware faults acting on lander `id` at `step`: the scenario's `[[faults.events]]`,
+    /// then the impact's damage ([`World::damage_faults`]).
+    pub fn hardware_faults(&self, id: LanderId, step: u64) -> impl Iterator<Item = &FaultEvent> {
+        use hopswarm_scenario::faults::hardware_faults;
+        hardware_faults(&self.scenario.faults.events, id, step).chain(hardware_faults(&self.damage_faults, id, step))
+    }
+
+    /// The hardware faults the impact's ejecta caused so far, in the order they happened.
+    pub fn damage_faults(&self) -> &[FaultEvent] {
+        &self.damage_faults
     }
 
     /// Ground-truth metrics of the current state (after the last integrated step).
@@ -703,8 +737,8 @@ pub fn scenario_goal(s: &Scenario) -> MissionGoal {
 }
 
 /// One rigid-body step with the impact: the strike at its step (the landers it takes are lost),
-/// the seismic shaking of the active landers, then the ejecta and the landers they hit or loft
-/// (lost too). `lost` ends sorted.
+/// the seismic shaking of the active landers, then the ejecta and the landers they destroy
+/// (lost too) or damage (returned). `lost` ends sorted.
 fn impact_step(
     imp: &mut Impact,
     rigid: &mut RigidWorld,
@@ -712,7 +746,7 @@ fn impact_step(
     acts: &[Actuation],
     (step, dt_s): (u64, f64),
     lost: &mut Vec<LanderId>,
-) -> Result<(), hopswarm_impact::ImpactError> {
+) -> Result<Vec<(LanderId, impact::Damage)>, hopswarm_impact::ImpactError> {
     if step == imp.step && !imp.happened() {
         let taken = imp.strike(rigid, step);
         for id in taken {
@@ -746,19 +780,23 @@ fn impact_step(
     let judged: Vec<Option<(bool, bool)>> =
         resting.iter().enumerate().map(|(i, r)| r.map(|b| (b, rigid.logs[i].left_ground))).collect();
     let active: Vec<bool> = standing.iter().map(|s| *s == Standing::Active).collect();
-    let taken = imp.after_step(rigid, &active, step, dt_s, &judged)?;
-    for (id, _) in taken {
+    let fates = imp.after_step(rigid, &active, step, dt_s, &judged)?;
+    for (id, _) in fates.lost {
         let i = usize::from(id);
         standing[i] = Standing::Lost { at_step: step };
         lost.push(id);
     }
     lost.sort_unstable();
-    Ok(())
+    Ok(fates.damaged)
 }
 
-/// Whether lander `i`'s radio works at `step` in scenario `s`.
-fn radio_works(s: &Scenario, i: usize, step: u64) -> bool {
-    !hopswarm_scenario::faults::hardware_faults(s, i as LanderId, step).any(|f| f.kind == FaultKind::Radio)
+/// The hardware fault a damage is, for the rest of the run from step `from`.
+fn damage_fault(lander: LanderId, damage: impact::Damage, from: u64) -> FaultEvent {
+    let kind = match damage {
+        impact::Damage::CameraObscured => FaultKind::Camera,
+        impact::Damage::RadioDamaged => FaultKind::Radio,
+    };
+    FaultEvent { kind, lander, step: from, steps: 0, axis: 0 }
 }
 
 #[cfg(test)]

@@ -10,7 +10,10 @@
 //! - **Camera** (every `instruments.camera_every` steps after the impact): a stereo camera on a
 //!   pan mount, pointed at the site the lander's mission watches, boresight
 //!   `camera_elevation_deg` above the local horizontal; it sees the in-flight tracers inside its
-//!   cone (`camera_fov_deg`), within `camera_range_m`, with no terrain in between.
+//!   cone (`camera_fov_deg`), within `camera_range_m`, with no terrain in between; dust on its
+//!   lens lets only a share of them through (the count times the lens' transmission, rounded
+//!   down), and a camera fault (`[[faults.events]]` kind `camera`, or the dust obscuring it)
+//!   takes no frames.
 //! - **Data radio**: one record per lander per step. A record for the mothership is delivered
 //!   when the sender saw the mothership in that step's tick; a record for lander j when j is
 //!   active and within R_c of the sender at the start of the step (as beacons are). The sender
@@ -135,7 +138,10 @@ impl ScienceWorld {
     }
 
     /// Route the step's records (`sent[i]`: lander i's accepted record; start-of-step map
-    /// positions) and prepare the next ticks' science after the physics of step `k`: the
+    /// positions) and prepare the next ticks' science after the physics of step `k` (`radio_up`:
+    /// whose radio works in step `k`; `next_up[i]`: whether lander i's radio works in the next
+    /// step, and the share of light its camera lens lets through then, `None` with the camera
+    /// out): the
     /// mothership's visibility at the next step's start, camera frames, acknowledgements and
     /// received records.
     #[allow(clippy::too_many_arguments)]
@@ -145,6 +151,7 @@ impl ScienceWorld {
         sent: &[Option<DataTx>],
         active: &[bool],
         radio_up: &[bool],
+        next_up: &[(bool, Option<f64>)],
         start_xy: &[V2],
         comm_range_m: f64,
         watched: Option<V2>,
@@ -208,9 +215,20 @@ impl ScienceWorld {
                 continue;
             }
             let p = rigid.states[i].pos_m;
-            sci.mothership_in_view = radio_up[i] && self_sees(self.mask_sin, terrain, &p, &ms);
-            sci.camera_in_view = aim.map(|site| {
-                camera_count(terrain, &p, &site, &points, self.fov_cos, self.camera_range_m, self.camera_elevation_rad)
+            let (radio_next, lens) = next_up[i];
+            sci.mothership_in_view = radio_next && self_sees(self.mask_sin, terrain, &p, &ms);
+            // a camera out of action takes no frame; dust on its lens dims what it sees
+            sci.camera_in_view = aim.zip(lens).map(|(site, clear)| {
+                let seen = camera_count(
+                    terrain,
+                    &p,
+                    &site,
+                    &points,
+                    self.fov_cos,
+                    self.camera_range_m,
+                    self.camera_elevation_rad,
+                );
+                (f64::from(seen) * clear).floor() as u32
             });
         }
     }

@@ -29,8 +29,6 @@
 //! - `Landed`: a step ends inside the solid (probe distance <= 0); the crossing is found by
 //!   bisection on the step's cubic Hermite path, the landing point is the surface point closest to
 //!   the first point found inside.
-//! - `Absorbed`: the step's path (its cubic, as chords no longer than a quarter of the target's
-//!   radius) enters a target sphere, before any landing in the same step.
 //! - `Escaped`: bounded terrain: farther than `escape_radius_factor` bounds radii from the bounds'
 //!   centre, moving outwards, with inertial two-body energy `v^2 / 2 - U` above the largest
 //!   non-Keplerian part the potential can have there (`U (R/r)^2 / (1 - R/r)`, the multipole
@@ -211,15 +209,13 @@ pub struct Launch {
 /// What became of a tracer. Times are seconds since the impact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Outcome {
-    /// Not landed, escaped or absorbed yet: in flight once its launch time has come, pending
+    /// Not landed or escaped yet: in flight once its launch time has come, pending
     /// before ([`Tracer::launched_by`]).
     InFlight,
     /// Came down on the surface at `point` (terrain frame).
     Landed { point: Point3<f64>, time_s: f64 },
     /// Left for good (see the module docs).
     Escaped { time_s: f64 },
-    /// Entered the sphere of the target with this id.
-    Absorbed { target: u32, time_s: f64 },
 }
 
 impl Outcome {
@@ -227,19 +223,9 @@ impl Outcome {
     pub fn time_s(&self) -> Option<f64> {
         match *self {
             Outcome::InFlight => None,
-            Outcome::Landed { time_s, .. } | Outcome::Escaped { time_s } | Outcome::Absorbed { time_s, .. } => {
-                Some(time_s)
-            }
+            Outcome::Landed { time_s, .. } | Outcome::Escaped { time_s } => Some(time_s),
         }
     }
-}
-
-/// A sphere that absorbs tracers (a lander), terrain frame; static during one advance.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Target {
-    pub id: u32,
-    pub centre: Point3<f64>,
-    pub radius_m: f64,
 }
 
 /// A tracer's integration state at one time.
@@ -287,7 +273,7 @@ impl Tracer {
         self.now.t_s
     }
     /// Position and velocity (relative to the ground) at [`Tracer::time_s`], terrain frame (once
-    /// landed or absorbed: the event's point, and the velocity at the end of that last step).
+    /// landed: the landing point, and the velocity at the end of that last step).
     pub fn state(&self) -> (Point3<f64>, Vector3<f64>) {
         (self.now.p, self.now.v)
     }
@@ -318,17 +304,12 @@ pub struct Tally {
     pub in_flight: Share,
     pub landed: Share,
     pub escaped: Share,
-    pub absorbed: Share,
 }
 
 impl Tally {
     /// All the mass, kg (pending, in flight and done).
     pub fn total_mass_kg(&self) -> f64 {
-        self.pending.mass_kg
-            + self.in_flight.mass_kg
-            + self.landed.mass_kg
-            + self.escaped.mass_kg
-            + self.absorbed.mass_kg
+        self.pending.mass_kg + self.in_flight.mass_kg + self.landed.mass_kg + self.escaped.mass_kg
     }
 }
 
@@ -369,10 +350,10 @@ impl TracerCloud {
     /// let site = LaunchSite::from_frame(&SiteFrame::new(&plate, &Vector3::z())?);
     /// let config = TracerConfig { count: 100, max_range_m: 100.0, ..TracerConfig::default() };
     /// let mut cloud = TracerCloud::launch(&ejecta, &site, &plate, &config)?;
-    /// cloud.advance_to(&plate, 60.0, &[])?; // one minute after the impact
+    /// cloud.advance_to(&plate, 60.0)?; // one minute after the impact
     /// let tally = cloud.tally();
     /// assert_eq!(tally.pending.count + tally.in_flight.count + tally.landed.count + tally.escaped.count, 100);
-    /// let left = cloud.run_to_completion(&plate, 1e5, &[])?;
+    /// let left = cloud.run_to_completion(&plate, 1e5)?;
     /// assert_eq!(left, 0);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -422,28 +403,16 @@ impl TracerCloud {
     }
 
     /// Advances every tracer in flight to `t_s` (s since the impact; finite, not before the cloud's
-    /// time),
-    /// with `targets` (checked: finite centres, radii > 0) absorbing tracers whose path enters
-    /// them. Each tracer steps until its own time reaches `t_s` (its last step may end after
+    /// time). Each tracer steps until its own time reaches `t_s` (its last step may end after
     /// `t_s`; [`Tracer::position_at`] interpolates back).
-    pub fn advance_to<T: Terrain + ?Sized>(
-        &mut self,
-        terrain: &T,
-        t_s: f64,
-        targets: &[Target],
-    ) -> Result<(), ImpactError> {
+    pub fn advance_to<T: Terrain + ?Sized>(&mut self, terrain: &T, t_s: f64) -> Result<(), ImpactError> {
         if !(t_s.is_finite() && t_s >= self.time_s) {
             return Err(ImpactError::BadTime { to_s: t_s, now_s: self.time_s });
-        }
-        for t in targets {
-            if !(t.centre.coords.iter().all(|x| x.is_finite()) && t.radius_m > 0.0 && t.radius_m.is_finite()) {
-                return Err(ImpactError::BadTarget { id: t.id, radius_m: t.radius_m });
-            }
         }
         let ctx = Ctx::new(terrain, &self.config, &self.site);
         self.tracers.par_iter_mut().for_each(|tr| {
             while tr.outcome == Outcome::InFlight && tr.now.t_s < t_s {
-                ctx.step(terrain, tr, targets);
+                ctx.step(terrain, tr);
             }
         });
         self.time_s = t_s;
@@ -456,9 +425,8 @@ impl TracerCloud {
         &mut self,
         terrain: &T,
         max_time_s: f64,
-        targets: &[Target],
     ) -> Result<usize, ImpactError> {
-        self.advance_to(terrain, max_time_s, targets)?;
+        self.advance_to(terrain, max_time_s)?;
         let t = self.tally();
         Ok(t.pending.count + t.in_flight.count)
     }
@@ -506,7 +474,6 @@ impl TracerCloud {
                 Outcome::InFlight => &mut tally.in_flight,
                 Outcome::Landed { .. } => &mut tally.landed,
                 Outcome::Escaped { .. } => &mut tally.escaped,
-                Outcome::Absorbed { .. } => &mut tally.absorbed,
             };
             share.count += 1;
             share.mass_kg += self.mass_per_tracer_kg;

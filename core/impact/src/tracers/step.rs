@@ -1,5 +1,5 @@
 //! One tracer step: velocity Verlet in the instantaneous inertial frame, the step size, and the
-//! events (landing, absorption, escape) of the step.
+//! events (landing, escape) of the step.
 //!
 //! With `w` the terrain's spin, a tracer at terrain-frame `p`, `v` (relative velocity) has
 //! inertial velocity `V = v + w x p` in the inertial frame that coincides with the terrain frame
@@ -19,7 +19,7 @@
 use hopswarm_terrain::{Bounds, Terrain};
 use nalgebra::{Point3, Vector3};
 
-use super::{Outcome, State, Target, Tracer, TracerConfig};
+use super::{Outcome, State, Tracer, TracerConfig};
 use crate::tracers::LaunchSite;
 
 /// What every step of one advance shares.
@@ -43,22 +43,6 @@ pub(crate) fn hermite(a: &State, b: &State, s: f64) -> Point3<f64> {
     let h01 = -2.0 * s3 + 3.0 * s2;
     let h11 = s3 - s2;
     Point3::from(a.p.coords * h00 + a.v * (h10 * dt) + b.p.coords * h01 + b.v * (h11 * dt))
-}
-
-/// The first `u` in `0..=1` with `|a + u (b - a) - c| <= r`, if any.
-fn segment_enters(a: &Point3<f64>, b: &Point3<f64>, c: &Point3<f64>, r: f64) -> Option<f64> {
-    let (d, m) = (b - a, a - c);
-    let cc = m.norm_squared() - r * r;
-    if cc <= 0.0 {
-        return Some(0.0);
-    }
-    let (aa, bb) = (d.norm_squared(), m.dot(&d));
-    let disc = bb * bb - aa * cc;
-    if aa == 0.0 || bb >= 0.0 || disc < 0.0 {
-        return None;
-    }
-    let u = (-bb - disc.sqrt()) / aa;
-    (u <= 1.0).then_some(u.max(0.0))
 }
 
 /// Bisection stops when the bracket is this short along the path, m.
@@ -143,7 +127,7 @@ impl Ctx {
     }
 
     /// One step of `tr` (in flight), with its events.
-    pub(crate) fn step<T: Terrain + ?Sized>(&self, terrain: &T, tr: &mut Tracer, targets: &[Target]) {
+    pub(crate) fn step<T: Terrain + ?Sized>(&self, terrain: &T, tr: &mut Tracer) {
         let dt = tr.dt_s;
         let a = tr.now;
         let w = &self.spin;
@@ -161,15 +145,8 @@ impl Ctx {
             Some(s) if s.distance_m <= 0.0 => Some(self.landing(terrain, &a, &b, s.point)),
             _ => None,
         };
-        let absorbed = self.absorption(&a, &b, targets, landed.map_or(1.0, |(s, _)| s));
         tr.before = a;
         tr.now = b;
-        if let Some((s, target)) = absorbed {
-            let t_s = a.t_s + s * dt;
-            tr.now = State { t_s, p: hermite(&a, &b, s), ..b };
-            tr.outcome = Outcome::Absorbed { target, time_s: t_s };
-            return;
-        }
         if let Some((s, point)) = landed {
             let t_s = a.t_s + s * dt;
             tr.now = State { t_s, p: point, ..b };
@@ -211,41 +188,6 @@ impl Ctx {
             }
         }
         (hi, hit)
-    }
-
-    /// The first target the step's path enters before fraction `until` of it: (fraction, id).
-    /// The path is the step's cubic as a Bezier curve, inside the hull of its control points;
-    /// targets near that hull are checked on chords of the cubic.
-    fn absorption(&self, a: &State, b: &State, targets: &[Target], until: f64) -> Option<(f64, u32)> {
-        if targets.is_empty() {
-            return None;
-        }
-        let dt = b.t_s - a.t_s;
-        let ctrl = [a.p, a.p + a.v * (dt / 3.0), b.p - b.v * (dt / 3.0), b.p];
-        let centre = Point3::from(ctrl.iter().map(|c| c.coords).sum::<Vector3<f64>>() / 4.0);
-        let radius = ctrl.iter().map(|c| (c - centre).norm()).fold(0.0, f64::max);
-        let hull_len: f64 = ctrl.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
-        let mut best: Option<(f64, u32)> = None;
-        for t in targets {
-            if (t.centre - centre).norm() > radius + t.radius_m {
-                continue;
-            }
-            let n = ((hull_len / (0.25 * t.radius_m)).ceil() as usize).clamp(1, 4096);
-            let mut from = a.p;
-            for k in 0..n {
-                let s1 = (k + 1) as f64 / n as f64;
-                let to = hermite(a, b, s1);
-                if let Some(u) = segment_enters(&from, &to, &t.centre, t.radius_m) {
-                    let s = (k as f64 + u) / n as f64;
-                    if s <= until && best.is_none_or(|(bs, _)| s < bs) {
-                        best = Some((s, t.id));
-                    }
-                    break;
-                }
-                from = to;
-            }
-        }
-        best
     }
 
     /// Whether the tracer at `s` (potential `u` there) has left for good (see the module docs).

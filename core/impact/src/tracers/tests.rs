@@ -97,7 +97,7 @@ fn same_seed_same_bits_other_seed_other_launches() {
     let (e, plate) = (sci(), FlatTerrain::new(G));
     let run = |seed| {
         let mut c = TracerCloud::launch(&e, &flat_site(), &plate, &config(300, seed)).unwrap();
-        c.run_to_completion(&plate, 1e5, &[]).unwrap();
+        c.run_to_completion(&plate, 1e5).unwrap();
         c
     };
     let (a, b, other) = (run(3), run(3), run(4));
@@ -122,10 +122,10 @@ fn slicing_time_does_not_change_the_trajectories() {
     let (e, plate) = (sci(), FlatTerrain::new(G));
     let cfg = config(100, 11);
     let mut once = TracerCloud::launch(&e, &flat_site(), &plate, &cfg).unwrap();
-    once.advance_to(&plate, 300.0, &[]).unwrap();
+    once.advance_to(&plate, 300.0).unwrap();
     let mut sliced = TracerCloud::launch(&e, &flat_site(), &plate, &cfg).unwrap();
     for k in 1..=3000 {
-        sliced.advance_to(&plate, k as f64 * 0.1, &[]).unwrap();
+        sliced.advance_to(&plate, k as f64 * 0.1).unwrap();
     }
     for (a, b) in once.tracers().iter().zip(sliced.tracers()) {
         assert_eq!(a.state(), b.state());
@@ -136,44 +136,6 @@ fn slicing_time_does_not_change_the_trajectories() {
         let t = &sliced.tracers()[i];
         assert!(t.time_s() >= 300.0 && p.z >= 0.0, "{i} {p:?}");
     }
-}
-
-#[test]
-fn a_target_on_a_tracer_path_absorbs_it() {
-    let (e, plate) = (sci(), FlatTerrain::new(G));
-    let cfg = config(200, 5);
-    let mut free = TracerCloud::launch(&e, &flat_site(), &plate, &cfg).unwrap();
-    free.run_to_completion(&plate, 1e5, &[]).unwrap();
-    // a tracer that lands after a flight of a few minutes: put a 10 cm sphere where it is halfway
-    let (i, t_land) = free
-        .tracers()
-        .iter()
-        .enumerate()
-        .find_map(|(i, t)| match t.outcome() {
-            Outcome::Landed { time_s, .. } if time_s > 100.0 => Some((i, time_s)),
-            _ => None,
-        })
-        .unwrap();
-    let mut probe = TracerCloud::launch(&e, &flat_site(), &plate, &cfg).unwrap();
-    probe.advance_to(&plate, 0.5 * t_land, &[]).unwrap();
-    let centre = probe.tracers()[i].position_at(0.5 * t_land);
-    let target = Target { id: 42, centre, radius_m: 0.1 };
-    let mut hit = TracerCloud::launch(&e, &flat_site(), &plate, &cfg).unwrap();
-    hit.run_to_completion(&plate, 1e5, &[target]).unwrap();
-    match hit.tracers()[i].outcome() {
-        Outcome::Absorbed { target: 42, time_s } => {
-            // it enters the sphere just before reaching its centre (radius 0.1 m over its speed)
-            assert!(time_s < 0.5 * t_land && time_s > 0.5 * t_land - 60.0, "{time_s} vs {}", 0.5 * t_land)
-        }
-        other => panic!("{other:?}"),
-    }
-    // the others are unchanged unless they also crossed the sphere
-    for (j, (a, b)) in free.tracers().iter().zip(hit.tracers()).enumerate() {
-        if !matches!(b.outcome(), Outcome::Absorbed { .. }) {
-            assert_eq!(a.outcome(), b.outcome(), "{j}");
-        }
-    }
-    assert!(hit.tally().absorbed.count >= 1);
 }
 
 #[test]
@@ -200,9 +162,7 @@ fn bad_config_and_inputs_name_the_value() {
     let e_bad = LaunchSite::new(Point3::origin(), Vector3::x(), Vector3::x(), Vector3::z()).unwrap_err();
     assert!(matches!(e_bad, ImpactError::BadSite { .. }), "{e_bad}");
     let mut cloud = TracerCloud::launch(&e, &site, &plate, &config(10, 0)).unwrap();
-    cloud.advance_to(&plate, 1.0, &[]).unwrap();
-    assert_eq!(cloud.advance_to(&plate, 0.5, &[]).unwrap_err(), ImpactError::BadTime { to_s: 0.5, now_s: 1.0 });
-    assert!(cloud.advance_to(&plate, f64::INFINITY, &[]).unwrap_err().to_string().contains("must be finite"));
-    let bad = Target { id: 3, centre: Point3::origin(), radius_m: 0.0 };
-    assert_eq!(cloud.advance_to(&plate, 2.0, &[bad]).unwrap_err(), ImpactError::BadTarget { id: 3, radius_m: 0.0 });
+    cloud.advance_to(&plate, 1.0).unwrap();
+    assert_eq!(cloud.advance_to(&plate, 0.5).unwrap_err(), ImpactError::BadTime { to_s: 0.5, now_s: 1.0 });
+    assert!(cloud.advance_to(&plate, f64::INFINITY).unwrap_err().to_string().contains("must be finite"));
 }
