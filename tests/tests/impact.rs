@@ -2,8 +2,8 @@
 //! at its step, the ringed landers outside the derived safe radius survive unlofted, they record
 //! the ejecta from at least 6 viewing sectors and the shaking, their records reach the
 //! mothership through the relay, the recording holds the event, the ejecta, their fate and the
-//! data flow, and `resim` re-simulates every byte in one process; bad `[impact]` input
-//! fails at start with the key.
+//! data flow, and `resim` re-simulates every byte in one process; the DART-like scenario, cut
+//! after its impact, likewise; bad `[impact]` input fails at start with the key.
 
 use hopswarm_msgs::lander_msgs::{ImpactEvent, ImpactStatus, MothershipAction};
 use hopswarm_msgs::visualization_msgs::Marker;
@@ -110,6 +110,26 @@ fn the_impact_scenario_runs_distributed_and_deterministic() {
     for (topic, index) in [("/impact/event", 0), ("/impact/status", 2), ("/impact/ejecta", 2)] {
         check_resim_detects(&mcap, tmp.path(), topic, index);
     }
+}
+
+#[test]
+fn the_dart_scenario_runs_distributed_and_resimulates_byte_for_byte() {
+    // impact_dart.toml cut 10 s after its impact (step 300): a 93 m crater, the shaking lofts
+    // ringed landers 150-170 m out (the SCI fit's lofting radius at 1.1e10 J is over a km), and
+    // the 22 processes record what the in-process twin re-simulates byte for byte
+    let tmp = tempfile::tempdir().unwrap();
+    let a = tmp.path().join("dart");
+    let out = launch(&root().join("scenarios/impact_dart.toml"), domain_for("impact_dart"), &a, &["--steps", "400"]);
+    assert!(out.status.success(), "swarm.sh failed ({}):\n{}", out.status, String::from_utf8_lossy(&out.stderr));
+    let imp = &summary(&a)["impact"];
+    assert_eq!((imp["happened"].as_bool(), imp["step"].as_u64()), (Some(true), Some(300)));
+    let d = imp["crater_diameter_m"].as_f64().unwrap();
+    assert!((85.0..100.0).contains(&d), "{d}");
+    assert!(!imp["landers_lofted"].as_array().unwrap().is_empty(), "{imp}");
+    assert_eq!(imp["landers_hit"].as_array().unwrap().len(), 0, "{imp}");
+    let ok = Command::new(bin("hopswarm")).arg("resim").arg(a.join("run.mcap")).output().unwrap();
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(String::from_utf8_lossy(&ok.stdout).contains("identical"));
 }
 
 #[test]

@@ -26,10 +26,10 @@ mod seismic;
 pub mod tracers;
 
 pub use crater::{crater, Crater, Ejecta, Impactor, LaunchClock, Momentum, Regime, LAUNCH_CELLS};
-pub use fluence::{Deposit, FluenceKernel, SizeDistribution, SizeField, MIN_ARRIVAL_DEG};
+pub use fluence::{Deposit, FluenceKernel, MIN_ARRIVAL_DEG};
 pub use hopswarm_materials::{
-    material, seismic_efficiency, seismic_efficiency_names, Material, SeismicEfficiency, UnknownMaterial, MATERIALS,
-    SCI_FIT, SEISMIC_EFFICIENCIES,
+    material, seismic_efficiency, seismic_efficiency_names, Material, SeismicEfficiency, SizeDistribution, SizeError,
+    SizeField, UnknownMaterial, MATERIALS, SCI_FIT, SEISMIC_EFFICIENCIES,
 };
 pub use seismic::{
     packet_mean_square, Seismic, MIN_RANGE_M, SCI_DISTURBED_RADIUS_M, SCI_ENERGY_J, SCI_GRAVITY_M_S2,
@@ -54,8 +54,8 @@ pub enum ImpactError {
     BadSite { east: [f64; 3], north: [f64; 3], up: [f64; 3] },
     #[error("no surface below the launch point {radius_m} m from the site at azimuth {azimuth_deg} deg")]
     NoLaunchSurface { radius_m: f64, azimuth_deg: f64 },
-    #[error("ejecta size distribution: {field} = {value} is out of range (allowed: {allowed})")]
-    BadSizes { field: SizeField, value: f64, allowed: &'static str },
+    #[error(transparent)]
+    BadSizes(#[from] SizeError),
     #[error("cannot advance tracers to {to_s} s: the time must be finite and not before the cloud's {now_s} s")]
     BadTime { to_s: f64, now_s: f64 },
 }

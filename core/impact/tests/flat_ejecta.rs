@@ -139,8 +139,8 @@ fn the_landed_tracers_lay_the_blanket_of_the_formula_and_of_mcgetchin(
              (ratio {:.2})",
             deposit / mcgetchin
         );
-        // about 20-30 tracers in each point's kernel, 16 points: a few per cent of noise, and
-        // the kernel's bias on an r^-3 profile is about 3 %: held to 15 %
+        // about 60 (at 2 R) to 20 (at 5 R) tracers in each point's kernel, 16 points: a few per
+        // cent of noise, and the kernel's bias on an r^-3 profile is about 3 %: held to 15 %
         assert!((deposit / formula - 1.0).abs() < 0.15, "{k} R: {deposit} vs {formula}");
         // the model's blanket is 0.3-0.4 of McGetchin's amplitude (its bulk density is the
         // target's, and the fit's craters are kilometres to metres across in 1 g): an order check

@@ -7,6 +7,9 @@
 //! Below both the scenario schema (which checks `impact.material` against it) and the impact
 //! models (which scale with it).
 
+mod sizes;
+pub use sizes::{SizeDistribution, SizeError, SizeField};
+
 /// A material name that is not in the table.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("unknown material {name:?} (known: {known})")]

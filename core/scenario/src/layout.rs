@@ -53,7 +53,8 @@ impl Layout {
         let mut positions_m: Vec<[f64; 2]> = Vec::with_capacity(s.landers.into());
         for id in 0..s.landers {
             let mut placed = false;
-            for _ in 0..MAX_TRIES {
+            let tries = if s.deploy.shape == DeployShape::Points { 1 } else { MAX_TRIES };
+            for _ in 0..tries {
                 let p = match s.deploy.shape {
                     DeployShape::Square => [uniform(&mut rng, dmin[0], dmax[0]), uniform(&mut rng, dmin[1], dmax[1])],
                     DeployShape::Points => s.deploy.points_m[usize::from(id)],
@@ -84,16 +85,23 @@ impl Layout {
                         "annulus {}..{} m around {:?}",
                         s.deploy.radius_min_m, s.deploy.radius_max_m, s.deploy.center_m
                     ),
-                    DeployShape::Points => format!("point {:?}", s.deploy.points_m[usize::from(id)]),
+                    DeployShape::Points => {
+                        let message = format!(
+                            "cannot deploy lander {id} of {} at deploy.points_m[{id}] = {:?}: closer than \
+                             deploy.min_separation_m = {} to an earlier lander, or not clear of an obstacle",
+                            s.landers,
+                            s.deploy.points_m[usize::from(id)],
+                            s.deploy.min_separation_m
+                        );
+                        return Err(ScenarioError::Layout { file: file.to_string(), message });
+                    }
                 };
-                return Err(ScenarioError::Layout {
-                    file: file.to_string(),
-                    message: format!(
-                        "cannot deploy lander {id} of {}: the deploy {} has no room at \
-                         deploy.min_separation_m = {} clear of obstacles (enlarge the region or lower the separation)",
-                        s.landers, region, s.deploy.min_separation_m
-                    ),
-                });
+                let message = format!(
+                    "cannot deploy lander {id} of {}: the deploy {} has no room at \
+                     deploy.min_separation_m = {} clear of obstacles (enlarge the region or lower the separation)",
+                    s.landers, region, s.deploy.min_separation_m
+                );
+                return Err(ScenarioError::Layout { file: file.to_string(), message });
             }
         }
         Ok(Layout { obstacles, positions_m })

@@ -656,7 +656,8 @@ pub struct ImpactSpec {
     pub ejecta_size_min_m: f64,
     pub ejecta_size_max_m: f64,
     /// A landed tracer spreads its mass over a disc of this fraction of its landing range from
-    /// the site (at least one crater radius) when it is laid on the landers around it.
+    /// the site (the range taken as at least one crater radius) when it is laid on the landers
+    /// around it.
     pub fluence_kernel_fraction: f64,
     /// Damage by the ejecta that come down on a lander (assumptions of this project, no
     /// published thresholds for a 1 kg lander): its camera is obscured when the dust on the lens

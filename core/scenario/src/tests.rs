@@ -249,3 +249,21 @@ fn a_renamed_key_is_refused_in_a_file_with_its_new_name_and_read_in_a_recording(
         assert!(crate::parent(&mut canonical, new).is_some_and(|(t, k)| t.contains_key(k)), "{new}");
     }
 }
+
+#[test]
+fn landers_deploy_at_given_points_or_the_start_names_the_point() {
+    let base = "name = \"p\"\nlanders = 2\n[obstacles]\ncount = 0\n[deploy]\nshape = \"points\"\n";
+    let s = Scenario::from_toml(&format!("{base}points_m = [[1.0, -2.0], [3.5, 0.0]]\n"), "p.toml").unwrap();
+    assert_eq!(crate::layout::Layout::generate(&s, "p.toml").unwrap().positions_m, vec![[1.0, -2.0], [3.5, 0.0]]);
+    let e = |text: &str| Scenario::from_toml(&format!("{base}{text}"), "p.toml").unwrap_err().to_string();
+    assert!(e("points_m = [[1.0, 0.0]]\n")
+        .contains("key `deploy.points_m` = 1 points is out of range (allowed: one point per lander (2))"));
+    assert!(e("points_m = [[1.0, 0.0], [1.0, 900.0]]\n").contains("key `deploy.points_m[1][1]` = 900"));
+    let square =
+        Scenario::from_toml("name = \"p\"\n[deploy]\npoints_m = [[0.0, 0.0]]\n", "q.toml").unwrap_err().to_string();
+    assert!(square.contains("none unless deploy.shape = \"points\""), "{square}");
+    // two points closer than deploy.min_separation_m: one line naming the point, no retries
+    let close = Scenario::from_toml(&format!("{base}points_m = [[1.0, 0.0], [1.2, 0.0]]\n"), "p.toml").unwrap();
+    let e = crate::layout::Layout::generate(&close, "p.toml").unwrap_err().to_string();
+    assert!(e.contains("at deploy.points_m[1] = [1.2, 0.0]: closer than deploy.min_separation_m = 0.5"), "{e}");
+}

@@ -361,6 +361,11 @@ fn validate_impact(c: &Checker, s: &Scenario, imp: &ImpactSpec) -> Result<(), Sc
     c.f("impact.p_wave_speed_m_s", imp.p_wave_speed_m_s, 0.0, 1e5, false)?;
     c.f("impact.seismic_frequency_hz", imp.seismic_frequency_hz, 0.0, 1e4, false)?;
     c.i("impact.ejecta_every", imp.ejecta_every, 1, 1_000_000)?;
+    if let Err(e) =
+        hopswarm_materials::SizeDistribution::new(imp.ejecta_size_index, imp.ejecta_size_min_m, imp.ejecta_size_max_m)
+    {
+        return Err(c.err(&format!("impact.{}", e.field.key()), e.value, e.allowed));
+    }
     c.f("impact.fluence_kernel_fraction", imp.fluence_kernel_fraction, 0.0, 1.0, false)?;
     c.f("impact.damage_camera_transmission", imp.damage_camera_transmission, 0.0, 1.0, true)?;
     c.f("impact.damage_radio_n_s_m2", imp.damage_radio_n_s_m2, 0.0, 1e12, false)?;

@@ -155,7 +155,8 @@ fn the_mothership_station_keeps_or_flies_a_keplerian_circle() {
 
 /// SCI on the plate with two landers, 12 m and 24 m from the site (1.6 and 3.2 crater radii),
 /// 20000 tracers, run 700 s after the impact (the ejecta that land out to 30 m are down), with
-/// `damage` keys appended to the `[impact]` table.
+/// `damage` keys appended to the `[impact]` table. The shaking is turned down so that the landers
+/// stay where they are (the SCI fit would loft both).
 fn two_landers(damage: &str) -> Scenario {
     let text = format!(
         "name = \"dmg\"\nseed = 3\nsteps = 7030\nlanders = 2\n\
@@ -164,7 +165,7 @@ fn two_landers(damage: &str) -> Scenario {
          [area]\nmin_m = [-150.0, -150.0]\nmax_m = [150.0, 150.0]\n[obstacles]\ncount = 0\n\
          [deploy]\nshape = \"points\"\npoints_m = [[12.0, 0.0], [0.0, -24.0]]\n\
          [mission]\nissue_step = 7029\nsafe_radius_m = 0.0\n\
-         [impact]\ntime_s = 3.0\ntracers = 20000\n{damage}\n"
+         [impact]\ntime_s = 3.0\ntracers = 20000\nseismic_efficiency = 1e-20\n{damage}\n"
     );
     Scenario::from_toml(&text, "dmg.toml").unwrap()
 }
@@ -200,21 +201,18 @@ fn the_ejecta_damage_a_lander_at_twice_the_threshold_and_spare_one_at_half_of_it
         .fates
         .iter()
         .all(|f| f.lost.is_none() && f.radio_damaged_at.is_none() && f.camera_obscured_at.is_none()));
+    assert!(imp.fates.iter().all(|f| f.lofted_at.is_none()), "the landers stay put: {:?}", imp.fates);
 
     // the radio threshold there, and the default camera threshold: the near lander's radio and
     // camera fail, and from the next step on its onboard software has the hardware faults (no
     // frames, no mothership in view); the far one keeps both
     let mut sim = Sim::new(&two_landers(&format!("damage_radio_n_s_m2 = {THRESHOLD_N_S_M2}")), "dmg.toml").unwrap();
-    let (mut frames_before, mut frames_after, mut in_view_after) = (0, 0, 0);
-    let (mut dimmed, mut far_frames) = (false, 0);
+    let (mut frames_before, mut frames_after, mut in_view_after, mut far_frames) = (0, 0, 0, 0);
     sim.run(|w, _| {
         let f = &w.impact().unwrap().fates[0];
         let (near, far) = (w.lander_tick(0).science, w.lander_tick(1).science);
         match (f.camera_obscured_at, near.camera_in_view) {
-            (None, Some(n)) => {
-                frames_before += 1;
-                dimmed |= n < far.camera_in_view.unwrap_or(0);
-            }
+            (None, Some(_)) => frames_before += 1,
             (Some(_), Some(_)) => frames_after += 1,
             _ => {}
         }
@@ -247,7 +245,9 @@ fn the_ejecta_damage_a_lander_at_twice_the_threshold_and_spare_one_at_half_of_it
         "{kinds:?}"
     );
     assert_eq!(world.hardware_faults(1, world.step()).count(), 0);
-    eprintln!("radio damaged after step {radio_at}, camera obscured after step {camera_at}; {frames_before} frames before, dimmed {dimmed}");
+    eprintln!(
+        "radio damaged after step {radio_at}, camera obscured after step {camera_at}; {frames_before} frames before"
+    );
 
     // the destruction threshold there: the near lander is lost when its flux crosses it
     let sim = run(&two_landers(&format!("damage_destroy_n_s_m2 = {THRESHOLD_N_S_M2}")));

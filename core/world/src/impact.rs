@@ -295,12 +295,12 @@ impl Impact {
     }
 
     /// After the rigid step `k`: judge lofting for the landers the wave passed, advance the
-    /// tracers to the end of the step, lay the ejecta that landed in it on the landers still
-    /// standing, and return the landers lost and damaged in this step (see the module docs).
+    /// tracers to the end of the step, lay the ejecta that landed in it on the landers the impact
+    /// has not taken (answering or not), and return the landers lost and damaged in this step
+    /// (see the module docs).
     pub fn after_step(
         &mut self,
         rigid: &RigidWorld,
-        active: &[bool],
         k: u64,
         dt_s: f64,
         shaken_resting: &[Option<(bool, bool)>],
@@ -318,8 +318,9 @@ impl Impact {
                 self.fates[i].lofted_at = Some(k);
             }
         }
-        let standing: Vec<usize> =
-            (0..rigid.states.len()).filter(|&i| active[i] && self.fates[i].lost.is_none()).collect();
+        // every lander the impact has not taken, answering or not (one silent for a while, or
+        // killed, still lies there, and a silent one may rejoin)
+        let standing: Vec<usize> = (0..rigid.states.len()).filter(|&i| self.fates[i].lost.is_none()).collect();
         self.deposit(rigid, until_s, &standing)?;
         let bounds = rigid.setup.terrain.bounds();
         for &i in &standing {
@@ -458,12 +459,8 @@ fn ejecta_figures(
 
 /// The ejecta sizes of an `[impact]` table, or the key, value and allowed range that is wrong.
 fn sizes_of(spec: &ImpactSpec) -> Result<SizeDistribution, (String, String, String)> {
-    SizeDistribution::new(spec.ejecta_size_index, spec.ejecta_size_min_m, spec.ejecta_size_max_m).map_err(|e| match e {
-        ImpactError::BadSizes { field, value, allowed } => {
-            (format!("impact.{}", field.key()), value.to_string(), allowed.to_string())
-        }
-        other => ("impact".to_string(), "the ejecta's sizes".to_string(), other.to_string()),
-    })
+    SizeDistribution::new(spec.ejecta_size_index, spec.ejecta_size_min_m, spec.ejecta_size_max_m)
+        .map_err(|e| (format!("impact.{}", e.field.key()), e.value.to_string(), e.allowed.to_string()))
 }
 
 /// `impact.seismic_efficiency` of `spec` in `file` could not be resolved (`e`): the error says

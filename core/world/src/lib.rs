@@ -181,7 +181,14 @@ impl World {
         let science = match (&rigid, &impact) {
             (Some(r), Some(imp)) => {
                 let mut sci = ScienceWorld::new(scenario, &imp.site, r.setup.terrain.as_ref(), n);
-                sci.prime(r);
+                let radio_up: Vec<bool> = (0..n)
+                    .map(|i| {
+                        let faults =
+                            hopswarm_scenario::faults::hardware_faults(&scenario.faults.events, i as LanderId, 0);
+                        !faults.into_iter().any(|f| f.kind == FaultKind::Radio)
+                    })
+                    .collect();
+                sci.prime(r, &radio_up);
                 Some(sci)
             }
             _ => None,
@@ -779,12 +786,14 @@ fn impact_step(
     rigid.advance_shaken(acts, dt_s, &shakes);
     let judged: Vec<Option<(bool, bool)>> =
         resting.iter().enumerate().map(|(i, r)| r.map(|b| (b, rigid.logs[i].left_ground))).collect();
-    let active: Vec<bool> = standing.iter().map(|s| *s == Standing::Active).collect();
-    let fates = imp.after_step(rigid, &active, step, dt_s, &judged)?;
+    let fates = imp.after_step(rigid, step, dt_s, &judged)?;
     for (id, _) in fates.lost {
+        // (one already counted lost for its silence stays so, and cannot rejoin)
         let i = usize::from(id);
-        standing[i] = Standing::Lost { at_step: step };
-        lost.push(id);
+        if standing[i] == Standing::Active {
+            standing[i] = Standing::Lost { at_step: step };
+            lost.push(id);
+        }
     }
     lost.sort_unstable();
     Ok(fates.damaged)

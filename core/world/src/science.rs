@@ -233,12 +233,13 @@ impl ScienceWorld {
         }
     }
 
-    /// Set the first tick's visibility (before step 0).
-    pub fn prime(&mut self, rigid: &RigidWorld) {
+    /// Set the first tick's visibility (before step 0; `radio_up[i]`: lander i's radio works at
+    /// step 0).
+    pub fn prime(&mut self, rigid: &RigidWorld, radio_up: &[bool]) {
         let ms = self.mothership_at(0.0);
         for (i, sci) in self.next.iter_mut().enumerate() {
             sci.mothership_in_view =
-                self_sees(self.mask_sin, rigid.setup.terrain.as_ref(), &rigid.states[i].pos_m, &ms);
+                radio_up[i] && self_sees(self.mask_sin, rigid.setup.terrain.as_ref(), &rigid.states[i].pos_m, &ms);
         }
     }
 
