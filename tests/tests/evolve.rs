@@ -7,6 +7,7 @@
 //! - same seed, same files, with 1 thread and with 2;
 //! - the best design's scenario runs as a real distributed swarm, with its 10 % kills, bit for
 //!   bit like the in-process twin (`hopswarm resim`);
+//! - the redundancy objectives score the survivors' minimum degree, 0 where they split;
 //! - bad input exits 2 with one line.
 
 use hopswarm_scenario::Scenario;
@@ -135,6 +136,35 @@ fn an_evolved_design_runs_distributed_with_its_kills_bit_for_bit() {
 }
 
 #[test]
+fn the_redundancy_objectives_score_the_weakest_survivor_of_a_connected_swarm() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("red");
+    let small = ["--runs", "1", "--population", "8", "--generations", "2", "--compare-seeds", "3"];
+    let stdout = evolve(&dir, &[&small[..], &["--objectives", "redundancy"]].concat());
+    let sum: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(sum["objectives"], "redundancy");
+    assert!(stdout.contains("redundancy objectives"), "{stdout}");
+    // per seed D_n is the survivors' minimum degree over D_req = 3 (0, 1/3, 2/3 or 1), and 0 on a
+    // seed where they split: the mean over 3 seeds is a whole number of ninths, 0 if never
+    // connected; the minimum degree column is what it counts
+    for design in ["human", "evolved"] {
+        let row = stdout.lines().find(|l| l.starts_with(&format!("| {design} |"))).expect("a row per design");
+        let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+        let d_n: f64 = cells[7].parse().unwrap();
+        let ninths = d_n * 9.0;
+        assert!((ninths - ninths.round()).abs() < 0.02, "{row}");
+        let connected: usize = cells[17].split(' ').next().unwrap().parse().unwrap();
+        assert_eq!(cells[17], format!("{connected} of 3"), "{row}");
+        if connected == 0 {
+            assert_eq!(d_n, 0.0, "{row}");
+        }
+        let min_degree: f64 = cells[16].parse().unwrap();
+        assert!(d_n <= min_degree / 3.0 + 0.01, "{row}");
+    }
+}
+
+#[test]
 fn bad_input_exits_2_with_one_line() {
     let tmp = tempfile::tempdir().unwrap();
     let out_dir = tmp.path().join("x");
@@ -149,6 +179,10 @@ fn bad_input_exits_2_with_one_line() {
             "--model \"newtonian\" is not a model (allowed: planar, rigid_body)",
         ),
         (&["evolve", "--out", o, "--kill-fraction", "2"], "--kill-fraction 2 is out of range"),
+        (
+            &["evolve", "--out", o, "--objectives", "mean"],
+            "--objectives \"mean\" is not an objective set (allowed: paper, redundancy)",
+        ),
         (&["evolve", "--out", o, "--kill-step", "500"], "--kill-step 500 is out of range (allowed: 0..200"),
         (&["score", "scenarios/coverage.toml", "--seeds", "9-3"], "--seeds 9-3: expected A-B with A <= B"),
         (&["score", "nowhere.toml"], "nowhere.toml: cannot read scenario"),

@@ -336,6 +336,11 @@ pub struct SearchArgs {
     /// The energy E_n compares with the 40-lander reference's: the whole swarm's, or per lander.
     #[arg(long, value_enum, default_value = "swarm")]
     pub energy: EnergyArg,
+    /// How designs are scored: the paper's eqs 14-18 (mean degree, time and energy clipped at the
+    /// 40-lander reference), or redundancy (the minimum degree of the survivors, 0 unless they
+    /// stay connected; time and energy as 1 / (1 + ratio), ranking beyond the reference).
+    #[arg(long, default_value = "paper")]
+    pub objectives: String,
     /// Worker threads (default: all cores); results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,

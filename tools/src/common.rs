@@ -75,6 +75,14 @@ pub fn search_base(a: &SearchArgs) -> Result<(Scenario, hopswarm_terrain_io::Ter
             a.degree_required
         )));
     }
+    if hopswarm_design::ObjectiveSet::named(&a.objectives).is_none() {
+        let names: Vec<&str> = hopswarm_design::ObjectiveSet::ALL.iter().map(|o| o.as_str()).collect();
+        return Err(Failure::input(format!(
+            "--objectives {:?} is not an objective set (allowed: {})",
+            a.objectives,
+            names.join(", ")
+        )));
+    }
     let terrain = hopswarm_terrain_io::TerrainSource::load(&s, &path).or_input()?;
     Ok((s, terrain))
 }
@@ -89,6 +97,7 @@ pub fn search_config(a: &SearchArgs) -> hopswarm_design::EvolveConfig {
             EnergyArg::Swarm => hopswarm_design::EnergyMeasure::Swarm,
             EnergyArg::PerLander => hopswarm_design::EnergyMeasure::PerLander,
         },
+        objectives: hopswarm_design::ObjectiveSet::named(&a.objectives).unwrap_or_default(),
         ..hopswarm_design::EvolveConfig::paper()
     }
 }

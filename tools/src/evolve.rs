@@ -124,12 +124,13 @@ fn held_out(
     let named = vec![("human".to_string(), *human), ("evolved".to_string(), evolved)];
     let table = with_threads(a.search.threads, || compare(base, human, &named, &seeds, cfg, terrain))?.or_input()?;
     Ok(format!(
-        "Human versus evolved design on held-out seeds {}..={} ({} % killed at step {}, D_req {}):\n\n{table}",
+        "Human versus evolved design on held-out seeds {}..={} ({} % killed at step {}, D_req {}, {} objectives):\n\n{table}",
         seed + 1000,
         seed + 999 + compare_seeds,
         cfg.kill_fraction * 100.0,
         cfg.kill_step,
-        cfg.degree_required
+        cfg.degree_required,
+        cfg.objectives.as_str()
     ))
 }
 
@@ -138,7 +139,8 @@ fn summary(a: &EvolveArgs, best: &Candidate, evaluations: u64, wall: f64) -> ser
     serde_json::json!({
         "runs": a.runs, "population": a.population, "generations": a.generations,
         "crossover": a.crossover, "mutation": a.mutation, "seed": a.seed,
-        "model": a.search.model, "threads": a.search.threads.unwrap_or_else(rayon::current_num_threads),
+        "model": a.search.model, "objectives": search_config(&a.search).objectives.as_str(),
+        "threads": a.search.threads.unwrap_or_else(rayon::current_num_threads),
         "evaluations": evaluations, "wall_s": wall, "evaluations_per_s": evaluations as f64 / wall,
         "best": {"genome": best.genome.to_string(), "landers": best.design.landers,
                  "required_degree": best.design.degree, "c_cov": best.design.c_cov, "c_com": best.design.c_com,
@@ -260,11 +262,12 @@ pub fn write_outputs(dir: &Path, base: &Scenario, cfg: &EvolveConfig, out: &Evol
     Ok(text)
 }
 
-/// A markdown table of designs scored on seeds: mean objectives and raw measurements.
+/// A markdown table of designs scored on seeds: mean objectives and raw measurements (the
+/// survivors' minimum degree, and on how many seeds they stayed one connected graph).
 pub fn comparison_table(names: &[String], designs: &[Design], scores: &[Vec<(Measurement, Fitness)>]) -> String {
     let mut t = String::from(
-        "| design | N | D | C_cov | C_com | A_n | D_n | T_n | E_n | eq (18) | coverage | mean degree | settle steps | energy (J) | live |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| design | N | D | C_cov | C_com | A_n | D_n | T_n | E_n | eq (18) | coverage | mean degree | settle steps | energy (J) | live | min degree | connected |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for ((name, d), per_seed) in names.iter().zip(designs).zip(scores) {
         let n = per_seed.len() as f64;
@@ -273,7 +276,7 @@ pub fn comparison_table(names: &[String], designs: &[Design], scores: &[Vec<(Mea
         let mean = |g: fn(&Measurement) -> f64| per_seed.iter().map(|(m, _)| g(m)).sum::<f64>() / n;
         let _ = writeln!(
             t,
-            "| {name} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | **{:.3}** | {:.3} | {:.2} | {:.1} | {:.1} | {:.1} |",
+            "| {name} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | **{:.3}** | {:.3} | {:.2} | {:.1} | {:.1} | {:.1} | {:.2} | {} of {} |",
             d.landers,
             d.degree,
             d.c_cov,
@@ -288,6 +291,9 @@ pub fn comparison_table(names: &[String], designs: &[Design], scores: &[Vec<(Mea
             mean(|m| m.settle_steps as f64),
             mean(|m| m.energy_j),
             mean(|m| f64::from(m.live)),
+            mean(|m| f64::from(m.min_degree)),
+            per_seed.iter().filter(|(m, _)| m.live > 0 && m.components == 1).count(),
+            per_seed.len(),
         );
     }
     t

@@ -10,7 +10,9 @@
 //!   settling time T_n = clip(2 - t / t40) and energy E_n = clip(2 - e / e40) against the
 //!   40-lander human design measured on the same seed ([`Reference`]; e is the swarm's energy
 //!   by default, [`EnergyMeasure`]); eq (18) weighs them
-//!   0.5 / 0.25 / 0.125 / 0.125 ([`Fitness::overall`]);
+//!   0.5 / 0.25 / 0.125 / 0.125 ([`Fitness::overall`]). [`ObjectiveSet::Redundancy`] scores
+//!   instead the minimum degree of a connected survivor graph and unclipped time and energy
+//!   ratios, 1 / (1 + t / t40) and 1 / (1 + e / e40);
 //! - [`evolve`]: the paper's protocol: independent NSGA-II runs over the four objectives (eq 18
 //!   only reports and picks the best), each on its own seed, every evaluation killing a seeded
 //!   10 % of the landers before they settle.
@@ -23,7 +25,9 @@ mod objectives;
 mod search;
 
 pub use genotype::{Design, C_COM_STEP, C_COV_STEP, GENOME_BITS, MIN_LANDERS};
-pub use objectives::{measure, EnergyMeasure, Fitness, Measurement, Reference, SETTLE_BAND, TRAJECTORY_ROWS, WEIGHTS};
+pub use objectives::{
+    measure, EnergyMeasure, Fitness, Measurement, ObjectiveSet, Reference, SETTLE_BAND, TRAJECTORY_ROWS, WEIGHTS,
+};
 pub use search::{
     evolve, score, Candidate, DesignProblem, EvolveConfig, EvolveOutcome, GenerationStats, Progress, RunOutcome,
     WorldFactory,

@@ -1,6 +1,13 @@
-//! One evaluation: run a scenario on the twin, measure, normalise (paper eqs 14-18, with the
-//! area of eq 13 taken as the disc union and eqs 15-17 clipped to [0, 1]: as printed, D_n can
-//! exceed 1 and (t40 - (t - t40)) / t40 = 2 - t / t40 is unbounded).
+//! One evaluation: run a scenario on the twin, measure, normalise, by one of two objective sets
+//! ([`ObjectiveSet`]):
+//! - **paper**: eqs 14-18, with the area of eq 13 taken as the disc union and eqs 15-17 clipped
+//!   to [0, 1] (as printed, D_n can exceed 1 and (t40 - (t - t40)) / t40 = 2 - t / t40 is
+//!   unbounded). The mean degree saturates at D_req in any dense swarm, and time and energy clip
+//!   at 1 for every design faster or thriftier than the 40-lander reference, so this set cannot
+//!   tell apart what the paper asks about: redundancy that survives the kills.
+//! - **redundancy**: the same area; D_n the *minimum* degree of the survivors over D_req (clipped
+//!   at 1), and 0 unless the survivors form one connected graph; T_n = 1 / (1 + t / t40) and
+//!   E_n = 1 / (1 + e / e40), which keep ranking designs beyond the reference (0.5 at it).
 
 use hopswarm_metrics::{CoverageGrid, CoverageScratch, Disc, Rect};
 use hopswarm_sim::Sim;
@@ -135,29 +142,69 @@ impl Reference {
     }
 }
 
+/// How a measurement is scored (see the module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ObjectiveSet {
+    /// Kalita et al.'s eqs 14-18 as read here (mean degree, clipped time and energy).
+    #[default]
+    Paper,
+    /// Minimum degree of a connected survivor graph; unclipped time and energy ratios.
+    Redundancy,
+}
+
+impl ObjectiveSet {
+    pub const ALL: [ObjectiveSet; 2] = [ObjectiveSet::Paper, ObjectiveSet::Redundancy];
+
+    /// The set called `name` (`paper`, `redundancy`).
+    pub fn named(name: &str) -> Option<ObjectiveSet> {
+        ObjectiveSet::ALL.into_iter().find(|o| o.as_str() == name)
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ObjectiveSet::Paper => "paper",
+            ObjectiveSet::Redundancy => "redundancy",
+        }
+    }
+}
+
 /// The four normalised objectives, each in [0, 1], 1 best.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fitness {
     /// A_n: coverage of the free area by the union of sensing discs (eq 13-14 as redefined).
     pub area: f64,
-    /// D_n = clip(mean degree / D_req, 0, 1) (eq 15, clipped).
+    /// D_n: paper, clip(mean degree / D_req, 0, 1) (eq 15, clipped); redundancy, clip(minimum
+    /// degree of the survivors / D_req, 0, 1) when they are connected, else 0.
     pub degree: f64,
-    /// T_n = clip(2 - t / t40, 0, 1) (eq 16, clipped).
+    /// T_n: paper, clip(2 - t / t40, 0, 1) (eq 16, clipped); redundancy, 1 / (1 + t / t40).
     pub time: f64,
-    /// E_n = clip(2 - e / e40, 0, 1) (eq 17, clipped).
+    /// E_n: paper, clip(2 - e / e40, 0, 1) (eq 17, clipped); redundancy, 1 / (1 + e / e40).
     pub energy: f64,
 }
 
 impl Fitness {
-    /// Normalise `m` against `r`; `degree_required` is D_req, the mission's required mean
-    /// degree (not the design's own D, which would let a design set its own bar).
-    pub fn of(m: &Measurement, r: &Reference, degree_required: f64) -> Fitness {
+    /// Normalise `m` against `r` by the objective set `set`; `degree_required` is D_req, the
+    /// mission's required degree (not the design's own D, which would let a design set its own
+    /// bar).
+    pub fn of(m: &Measurement, r: &Reference, degree_required: f64, set: ObjectiveSet) -> Fitness {
         let clip = |v: f64| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
-        Fitness {
-            area: clip(m.coverage),
-            degree: clip(m.mean_degree / degree_required),
-            time: clip(2.0 - m.settle_steps as f64 / r.t40_steps),
-            energy: clip(2.0 - r.energy.of(m) / r.e40_j),
+        let (t, e) = (m.settle_steps as f64 / r.t40_steps, r.energy.of(m) / r.e40_j);
+        match set {
+            ObjectiveSet::Paper => Fitness {
+                area: clip(m.coverage),
+                degree: clip(m.mean_degree / degree_required),
+                time: clip(2.0 - t),
+                energy: clip(2.0 - e),
+            },
+            ObjectiveSet::Redundancy => {
+                let connected = m.live > 0 && m.components == 1;
+                Fitness {
+                    area: clip(m.coverage),
+                    degree: if connected { clip(f64::from(m.min_degree) / degree_required) } else { 0.0 },
+                    time: clip(1.0 / (1.0 + t)),
+                    energy: clip(1.0 / (1.0 + e)),
+                }
+            }
         }
     }
 
@@ -201,12 +248,38 @@ mod tests {
     #[test]
     fn normalisation_clips_eqs_15_to_17_to_0_1() {
         let r = Reference { t40_steps: 100.0, e40_j: 2.0, energy: EnergyMeasure::PerLander };
-        let f = Fitness::of(&m(0.6, 4.5, 150, 1.0), &r, 3.0);
+        let f = Fitness::of(&m(0.6, 4.5, 150, 1.0), &r, 3.0, ObjectiveSet::Paper);
         assert_eq!(f, Fitness { area: 0.6, degree: 1.0, time: 0.5, energy: 1.0 });
         assert!((f.overall() - (0.3 + 0.25 + 0.0625 + 0.125)).abs() < 1e-15);
-        let slow = Fitness::of(&m(0.6, 1.5, 250, 5.0), &r, 3.0);
+        let slow = Fitness::of(&m(0.6, 1.5, 250, 5.0), &r, 3.0, ObjectiveSet::Paper);
         assert_eq!((slow.degree, slow.time, slow.energy), (0.5, 0.0, 0.0));
         let swarm = Reference { energy: EnergyMeasure::Swarm, e40_j: 80.0, ..r };
-        assert_eq!(Fitness::of(&m(0.6, 4.5, 150, 3.0), &swarm, 3.0).energy, 0.5);
+        assert_eq!(Fitness::of(&m(0.6, 4.5, 150, 3.0), &swarm, 3.0, ObjectiveSet::Paper).energy, 0.5);
+    }
+
+    #[test]
+    fn redundancy_scores_the_weakest_survivor_of_a_connected_swarm_and_ranks_beyond_the_reference() {
+        let r = Reference { t40_steps: 100.0, e40_j: 2.0, energy: EnergyMeasure::PerLander };
+        let set = ObjectiveSet::Redundancy;
+        // a dense swarm (mean degree 4.5) whose weakest survivor has one neighbour: 1/3, where
+        // the paper's set gives it the full 1
+        let dense = m(0.6, 4.5, 150, 1.0);
+        let f = Fitness::of(&dense, &r, 3.0, set);
+        assert_eq!((f.area, f.degree), (0.6, 1.0 / 3.0));
+        assert_eq!(Fitness::of(&dense, &r, 3.0, ObjectiveSet::Paper).degree, 1.0);
+        // ... 3 or more: the full score; split in two: nothing, whatever its degrees
+        assert_eq!(Fitness::of(&Measurement { min_degree: 4, ..dense }, &r, 3.0, set).degree, 1.0);
+        assert_eq!(Fitness::of(&Measurement { min_degree: 4, components: 2, ..dense }, &r, 3.0, set).degree, 0.0);
+        assert_eq!(Fitness::of(&Measurement { live: 0, components: 0, ..dense }, &r, 3.0, set).degree, 0.0);
+        // time and energy: 0.5 at the reference, still ordered beyond it (the paper's set gives
+        // every design at least as fast as the reference 1)
+        assert_eq!(Fitness::of(&m(0.6, 4.5, 100, 2.0), &r, 3.0, set).time, 0.5);
+        assert_eq!(Fitness::of(&m(0.6, 4.5, 100, 2.0), &r, 3.0, set).energy, 0.5);
+        let (fast, faster) =
+            (Fitness::of(&m(0.6, 4.5, 50, 1.0), &r, 3.0, set), Fitness::of(&m(0.6, 4.5, 25, 0.5), &r, 3.0, set));
+        assert!(faster.time > fast.time && fast.time > 0.5 && faster.energy > fast.energy && fast.energy > 0.5);
+        assert_eq!((fast.time, fast.energy), (1.0 / 1.5, 1.0 / 1.5));
+        let paper = |t, e| Fitness::of(&m(0.6, 4.5, t, e), &r, 3.0, ObjectiveSet::Paper);
+        assert_eq!((paper(50, 1.0).time, paper(25, 0.5).time), (1.0, 1.0));
     }
 }

@@ -1,7 +1,7 @@
 //! The paper's protocol: independent NSGA-II runs over the four objectives, the best design
 //! picked by eq (18) over the runs' seeds, and scoring designs on chosen seeds.
 
-use crate::{measure, Design, EnergyMeasure, Fitness, Measurement, Reference, GENOME_BITS};
+use crate::{measure, Design, EnergyMeasure, Fitness, Measurement, ObjectiveSet, Reference, GENOME_BITS};
 use hopswarm_evolve::{BinaryCrossover, BinaryGenetics, BitMutation, Bits, EvolveError, Nsga2, Nsga2Config, Problem};
 use hopswarm_scenario::seeds::{stream, Purpose};
 use hopswarm_scenario::{Scenario, ScenarioError};
@@ -48,6 +48,8 @@ pub struct EvolveConfig {
     pub degree_required: f64,
     /// The energy E_n compares.
     pub energy: EnergyMeasure,
+    /// How the measurements are scored.
+    pub objectives: ObjectiveSet,
     /// Best members (by eq 18) of each run's final front re-scored on every run's seed to pick
     /// the best design.
     pub finalists_per_run: usize,
@@ -56,7 +58,8 @@ pub struct EvolveConfig {
 impl EvolveConfig {
     /// The paper's protocol: population 50, 40 generations, crossover 0.8, mutation 0.2,
     /// 5 runs, 10 % killed (at step 20 of 200, while the swarm still spreads), D_req 3 (the
-    /// paper's Sec. 6 requirement), the swarm's energy, single-point crossover.
+    /// paper's Sec. 6 requirement), the swarm's energy, single-point crossover, the paper's
+    /// objectives.
     pub fn paper() -> EvolveConfig {
         EvolveConfig {
             population: 50,
@@ -70,6 +73,7 @@ impl EvolveConfig {
             kill_step: 20,
             degree_required: 3.0,
             energy: EnergyMeasure::Swarm,
+            objectives: ObjectiveSet::Paper,
             finalists_per_run: 5,
         }
     }
@@ -101,6 +105,7 @@ pub struct DesignProblem<'a> {
     pub scenario: Scenario,
     pub reference: Reference,
     pub degree_required: f64,
+    pub objectives: ObjectiveSet,
     pub world: &'a WorldFactory<'a>,
     pub progress: &'a Progress<'a>,
 }
@@ -110,7 +115,7 @@ impl DesignProblem<'_> {
     pub fn assess(&self, design: &Design) -> Result<(Measurement, Fitness), DesignError> {
         let s = design.apply(&self.scenario, "the evolution's base scenario")?;
         let m = measure((self.world)(&s)?)?;
-        Ok((m, Fitness::of(&m, &self.reference, self.degree_required)))
+        Ok((m, Fitness::of(&m, &self.reference, self.degree_required, self.objectives)))
     }
 }
 
@@ -221,7 +226,8 @@ pub fn evolve(
             }
             let human_s = human.apply(&scenario, "the human design")?;
             let reference = Reference::from(&measure(world(&human_s)?)?, cfg.energy);
-            Ok(DesignProblem { scenario, reference, degree_required: cfg.degree_required, world, progress })
+            let degree_required = cfg.degree_required;
+            Ok(DesignProblem { scenario, reference, degree_required, objectives: cfg.objectives, world, progress })
         })
         .collect::<Result<_, DesignError>>()?;
 
@@ -302,6 +308,7 @@ pub fn score(
                 scenario,
                 reference,
                 degree_required: cfg.degree_required,
+                objectives: cfg.objectives,
                 world,
                 progress: &no_progress,
             })
