@@ -139,23 +139,29 @@ fn an_evolved_design_runs_distributed_with_its_kills_bit_for_bit() {
 fn the_redundancy_objectives_score_the_weakest_survivor_of_a_connected_swarm() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("red");
-    let small = ["--runs", "1", "--population", "8", "--generations", "2", "--compare-seeds", "3"];
+    // a reduced protocol (2 runs x 16 x 8 generations, 5 held-out seeds; the full one is in
+    // docs/evolution.md)
+    let small = ["--runs", "2", "--population", "16", "--generations", "8", "--compare-seeds", "5"];
     let stdout = evolve(&dir, &[&small[..], &["--objectives", "redundancy"]].concat());
     let sum: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(sum["objectives"], "redundancy");
     assert!(stdout.contains("redundancy objectives"), "{stdout}");
     // per seed D_n is the survivors' minimum degree over D_req = 3 (0, 1/3, 2/3 or 1), and 0 on a
-    // seed where they split: the mean over 3 seeds is a whole number of ninths, 0 if never
-    // connected; the minimum degree column is what it counts
+    // seed where they split: the mean over 5 seeds is a whole number of fifteenths, 0 if never
+    // connected; the minimum degree column is what it counts. The chosen design's survivors stay
+    // connected on every held-out seed.
     for design in ["human", "evolved"] {
         let row = stdout.lines().find(|l| l.starts_with(&format!("| {design} |"))).expect("a row per design");
         let cells: Vec<&str> = row.split('|').map(str::trim).collect();
         let d_n: f64 = cells[7].parse().unwrap();
-        let ninths = d_n * 9.0;
-        assert!((ninths - ninths.round()).abs() < 0.02, "{row}");
+        let fifteenths = d_n * 15.0;
+        assert!((fifteenths - fifteenths.round()).abs() < 0.02, "{row}");
         let connected: usize = cells[17].split(' ').next().unwrap().parse().unwrap();
-        assert_eq!(cells[17], format!("{connected} of 3"), "{row}");
+        assert_eq!(cells[17], format!("{connected} of 5"), "{row}");
+        if design == "evolved" {
+            assert_eq!(connected, 5, "{row}");
+        }
         if connected == 0 {
             assert_eq!(d_n, 0.0, "{row}");
         }

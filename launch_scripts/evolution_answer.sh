@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# What the paper's protocol answers under each objective set, with the kill fraction swept: for
+# `--objectives paper` and `--objectives redundancy`, and 0, 10, 20 and 30 % of the landers
+# killed at step 20, the full protocol (5 runs x population 50 x 40 generations, planar model,
+# seed 1), then the human design (40, D 3), the paper's evolved design (65, D 5, the human
+# constants) and the chosen design scored on the held-out seeds 1001-1010 with the same kills,
+# and the chosen design's constants at the paper's N = 65 (so that a dense swarm does not win by
+# being dense). Writes its tables into docs/evolution.md between its markers (--no-publish: not).
+# About 15 minutes on 2 cores.
+#
+#   launch_scripts/evolution_answer.sh [--kills "0 0.1 0.2 0.3"] [--sets "paper redundancy"] [--no-publish]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+kills="0 0.1 0.2 0.3" sets="paper redundancy" publish=1 args="$*"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --kills) kills="$2"; shift 2 ;;
+    --sets) sets="$2"; shift 2 ;;
+    --no-publish) publish=0; shift ;;
+    *) echo "evolution_answer.sh: unknown option $1 (allowed: --kills LIST, --sets LIST, --no-publish)" >&2; exit 2 ;;
+  esac
+done
+(cd "$root" && cargo build --release --quiet --bin hopswarm)
+hs="${CARGO_TARGET_DIR:-$root/target}/release/hopswarm"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+# a scenario file with the design `landers degree c_cov c_com` on coverage.toml
+design() {
+  python3 - "$root/scenarios/coverage.toml" "$1" "$2" "$3" "$4" "$5" <<'PY'
+import re, sys
+src, out, n, d, cov, com = sys.argv[1:]
+text = open(src).read()
+def put(text, table, key, value):
+    # replace `key = ...` inside [table], or add it at the table's start
+    pat = re.compile(r"(^\[" + re.escape(table) + r"\]\n)((?:(?!^\[).*\n)*)", re.M)
+    m = pat.search(text)
+    if not m:
+        return text + f"\n[{table}]\n{key} = {value}\n"
+    body = m.group(2)
+    line = re.compile(r"^" + re.escape(key) + r"\s*=.*$", re.M)
+    body = line.sub(f"{key} = {value}", body) if line.search(body) else f"{key} = {value}\n" + body
+    return text[:m.start(2)] + body + text[m.end(2):]
+text = re.sub(r"^landers\s*=.*$", f"landers = {n}", text, count=1, flags=re.M)
+for key, value in [("degree", d), ("c_cov", cov), ("c_obs", cov), ("c_com", com)]:
+    text = put(text, "planner", key, value)
+open(out, "w").write(text)
+PY
+}
+
+# the planner constants of a best.toml: "degree c_cov c_com"
+constants() {
+  python3 -c "
+import tomllib, sys
+p = tomllib.load(open(sys.argv[1], 'rb'))['planner']
+print(p['degree'], p['c_cov'], p['c_com'])" "$1"
+}
+
+tables=""
+for set in $sets; do
+  table="| killed | chosen design (N, D, C_cov, C_com) | eq (18): chosen | human (40, D 3) | paper's 65 / D 5 | chosen at N 65 | min degree: chosen / 65 / D 5 | connected seeds: chosen / 65 / D 5 | coverage: chosen / 65 / D 5 |\n|---|---|---|---|---|---|---|---|---|\n"
+  for kf in $kills; do
+    out="$tmp/$set-$kf"
+    echo "evolution_answer.sh: $set objectives, $kf killed: the protocol" >&2
+    "$hs" evolve --objectives "$set" --kill-fraction "$kf" --compare-seeds 10 --out "$out" > /dev/null 2> "$out.log" \
+      || { cat "$out.log" >&2; exit 1; }
+    read -r d cov com < <(constants "$out/best.toml")
+    n=$(python3 -c "import tomllib,sys; print(tomllib.load(open(sys.argv[1],'rb'))['landers'])" "$out/best.toml")
+    design "$tmp/paper65.toml" 65 5 1.0 0.05
+    design "$tmp/chosen65.toml" 65 "$d" "$cov" "$com"
+    echo "evolution_answer.sh: $set objectives, $kf killed: scoring on 1001-1010" >&2
+    "$hs" score "$out/best.toml" "$tmp/paper65.toml" "$tmp/chosen65.toml" --objectives "$set" \
+      --kill-fraction "$kf" --seeds 1001-1010 > "$out/score.md" 2> "$out.log" || { cat "$out.log" >&2; exit 1; }
+    row=$(python3 - "$out/score.md" "$kf" "$n" "$d" "$cov" "$com" <<'PY'
+import sys
+path, kf, n, d, cov, com = sys.argv[1:]
+rows = [l for l in open(path) if l.startswith("| ") and not l.startswith("| design") and not l.startswith("|---")]
+cells = [[c.strip().strip("*") for c in r.split("|")[1:-1]] for r in rows]
+human, chosen, paper, chosen65 = cells[0], cells[1], cells[2], cells[3]
+eq = lambda r: r[9]
+print(f"| {float(kf) * 100:.0f} % | {n}, {d}, {cov}, {com} | **{eq(chosen)}** | {eq(human)} | {eq(paper)} | {eq(chosen65)} | "
+      f"{chosen[15]} / {chosen65[15]} / {paper[15]} | {chosen[16]} / {chosen65[16]} / {paper[16]} | "
+      f"{chosen[10]} / {chosen65[10]} / {paper[10]} |")
+PY
+)
+    table+="$row\n"
+  done
+  tables+="### \`--objectives $set\`\n\n$table\n"
+done
+printf "%b" "$tables"
+[ "$publish" = 1 ] || exit 0
+commit="$(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)"
+python3 - "$root/docs/evolution.md" "$(printf "%b" "$tables")" "$(date -u +%Y-%m-%d)" "$commit" "$args" <<'PY'
+import sys
+path, tables, date, commit, args = sys.argv[1:]
+begin, end = "<!-- evolution_answer.sh: begin -->", "<!-- evolution_answer.sh: end -->"
+section = (f"{begin}\n## What each objective set answers, with the kills swept\n\n"
+           f"The full protocol (5 runs x 50 x 40, seed 1, planar, the kills at step 20) per objective set and kill "
+           f"fraction; every design then scored on the held-out seeds 1001-1010 with the same kills and the same "
+           f"objective set. \"chosen at N 65\" is the chosen design's D and constants with the paper's 65 landers. "
+           f"Min degree is the survivors' mean minimum degree; connected, on how many of the 10 seeds the survivors "
+           f"stayed one graph. Made {date}, commit {commit}, by `launch_scripts/evolution_answer.sh {args}`.\n\n"
+           f"{tables.strip()}\n{end}")
+text = open(path).read()
+if begin in text and end in text:
+    head, rest = text.split(begin, 1)
+    text = head + section + rest.split(end, 1)[1]
+else:
+    text = text.rstrip("\n") + "\n\n" + section + "\n"
+open(path, "w").write(text)
+PY
+echo "evolution_answer.sh: tables written to docs/evolution.md" >&2
