@@ -54,23 +54,9 @@ publish_table() {
   local cpu commit
   cpu="$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -1)"
   commit="$(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)"
-  python3 - "$root/docs/benchmarks.md" "$bench_name" "$title" "$note" "$table" \
-    "$(date -u +%Y-%m-%d)" "$(nproc)" "${cpu:-unknown CPU}" "$commit" "launch_scripts/$bench_name $bench_args" <<'PY'
-import sys
-path, name, title, note, table, date, cores, cpu, commit, command = sys.argv[1:]
-begin, end = f"<!-- {name}: begin -->", f"<!-- {name}: end -->"
-section = (f"{begin}\n## {title}\n\n{note}\n\nMeasured {date} on {cores} cores ({cpu}), commit {commit}, "
-           f"by `{command.strip()}`.\n\n{table}\n{end}")
-try:
-    text = open(path).read()
-except FileNotFoundError:
-    text = "# Benchmarks\n"
-if begin in text and end in text:
-    head, rest = text.split(begin, 1)
-    text = head + section + rest.split(end, 1)[1]
-else:
-    text = text.rstrip("\n") + "\n\n" + section + "\n"
-open(path, "w").write(text)
-PY
+  local command="launch_scripts/$bench_name $bench_args"
+  python3 "$root/launch_scripts/put_section.py" "$root/docs/benchmarks.md" "$bench_name" "$(printf \
+    '## %s\n\n%s\n\nMeasured %s on %s cores (%s), commit %s, by `%s`.\n\n%s' "$title" "$note" \
+    "$(date -u +%Y-%m-%d)" "$(nproc)" "${cpu:-unknown CPU}" "$commit" "${command%"${command##*[! ]}"}" "$table")"
   echo "$bench_name: table written to docs/benchmarks.md" >&2
 }

@@ -90,23 +90,11 @@ done
 printf "%b" "$tables"
 [ "$publish" = 1 ] || exit 0
 commit="$(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)"
-python3 - "$root/docs/evolution.md" "$(printf "%b" "$tables")" "$(date -u +%Y-%m-%d)" "$commit" "$args" <<'PY'
-import sys
-path, tables, date, commit, args = sys.argv[1:]
-begin, end = "<!-- evolution_answer.sh: begin -->", "<!-- evolution_answer.sh: end -->"
-section = (f"{begin}\n## What each objective set answers, with the kills swept\n\n"
-           f"The full protocol (5 runs x 50 x 40, seed 1, planar, the kills at step 20) per objective set and kill "
-           f"fraction; every design then scored on the held-out seeds 1001-1010 with the same kills and the same "
-           f"objective set. \"chosen at N 65\" is the chosen design's D and constants with the paper's 65 landers. "
-           f"Min degree is the survivors' mean minimum degree; connected, on how many of the 10 seeds the survivors "
-           f"stayed one graph. Made {date}, commit {commit}, by `launch_scripts/evolution_answer.sh {args}`.\n\n"
-           f"{tables.strip()}\n{end}")
-text = open(path).read()
-if begin in text and end in text:
-    head, rest = text.split(begin, 1)
-    text = head + section + rest.split(end, 1)[1]
-else:
-    text = text.rstrip("\n") + "\n\n" + section + "\n"
-open(path, "w").write(text)
-PY
+note="The full protocol (5 runs x 50 x 40, seed 1, planar, the kills at step 20) per objective set and kill \
+fraction; every design then scored on the held-out seeds 1001-1010 with the same kills and the same objective set. \
+\"chosen at N 65\" is the chosen design's D and constants with the paper's 65 landers. Min degree is the survivors' \
+mean minimum degree; connected, on how many of the 10 seeds the survivors stayed one graph. Made $(date -u +%Y-%m-%d), \
+commit $commit, by \`launch_scripts/evolution_answer.sh $args\`."
+python3 "$root/launch_scripts/put_section.py" "$root/docs/evolution.md" evolution_answer.sh \
+  "$(printf "## What each objective set answers, with the kills swept\n\n%s\n\n%b" "$note" "$tables")"
 echo "evolution_answer.sh: tables written to docs/evolution.md" >&2
