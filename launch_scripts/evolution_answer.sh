@@ -58,13 +58,14 @@ print(p['degree'], p['c_cov'], p['c_com'])" "$1"
 
 tables=""
 for set in $sets; do
-  table="| killed | chosen design (N, D, C_cov, C_com) | eq (18): chosen | human (40, D 3) | paper's 65 / D 5 | chosen at N 65 | min degree: chosen / 65 / D 5 | connected seeds: chosen / 65 / D 5 | coverage: chosen / 65 / D 5 |\n|---|---|---|---|---|---|---|---|---|\n"
+  table="| killed | chosen design (N, D, C_cov, C_com) | eq (18): chosen | human (40, D 3) | paper's 65 / D 5 | chosen at N 65 | min degree: chosen / chosen at N 65 / 65, D 5 | connected seeds: same order | coverage: same order |\n|---|---|---|---|---|---|---|---|---|\n"
   for kf in $kills; do
     out="$tmp/$set-$kf"
     echo "evolution_answer.sh: $set objectives, $kf killed: the protocol" >&2
     "$hs" evolve --objectives "$set" --kill-fraction "$kf" --compare-seeds 10 --out "$out" > /dev/null 2> "$out.log" \
       || { cat "$out.log" >&2; exit 1; }
-    read -r d cov com < <(constants "$out/best.toml")
+    consts="$(constants "$out/best.toml")"
+    read -r d cov com <<< "$consts"
     n=$(python3 -c "import tomllib,sys; print(tomllib.load(open(sys.argv[1],'rb'))['landers'])" "$out/best.toml")
     design "$tmp/paper65.toml" 65 5 1.0 0.05
     design "$tmp/chosen65.toml" 65 "$d" "$cov" "$com"
@@ -94,7 +95,7 @@ note="The full protocol (5 runs x 50 x 40, seed 1, planar, the kills at step 20)
 fraction; every design then scored on the held-out seeds 1001-1010 with the same kills and the same objective set. \
 \"chosen at N 65\" is the chosen design's D and constants with the paper's 65 landers. Min degree is the survivors' \
 mean minimum degree; connected, on how many of the 10 seeds the survivors stayed one graph. Made $(date -u +%Y-%m-%d), \
-commit $commit, by \`launch_scripts/evolution_answer.sh $args\`."
+commit $commit, by \`launch_scripts/evolution_answer.sh${args:+ $args}\`."
 python3 "$root/launch_scripts/put_section.py" "$root/docs/evolution.md" evolution_answer.sh \
   "$(printf "## What each objective set answers, with the kills swept\n\n%s\n\n%b" "$note" "$tables")"
 echo "evolution_answer.sh: tables written to docs/evolution.md" >&2

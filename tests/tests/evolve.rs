@@ -167,6 +167,10 @@ fn the_redundancy_objectives_score_the_weakest_survivor_of_a_connected_swarm() {
         }
         let min_degree: f64 = cells[16].parse().unwrap();
         assert!(d_n <= min_degree / 3.0 + 0.01, "{row}");
+        // the human design is the reference: 1 / (1 + 1) on every seed
+        if design == "human" {
+            assert_eq!((cells[8], cells[9]), ("0.500", "0.500"), "{row}");
+        }
     }
 }
 
