@@ -342,11 +342,13 @@ pub fn diagnostics(world: &World, c: &Counters, stamp_ns: u64) -> DiagnosticArra
     }
     // the hardware faults acting now: the scenario's (`[[faults.events]]`) and the impact's damage
     let k = world.step().saturating_sub(1);
-    let damage = world.damage_faults();
+    let (scenario, damage) = (&world.scenario().faults.events, world.damage_faults());
     for i in 0..world.lander_count() {
         let id = i as LanderId;
-        for f in world.hardware_faults(id, k) {
-            let source = if damage.iter().any(|d| std::ptr::eq(d, f)) { "impact damage" } else { "scenario fault" };
+        let scenario_faults =
+            hopswarm_scenario::faults::hardware_faults(scenario, id, k).map(|f| (f, "scenario fault"));
+        let damage_faults = hopswarm_scenario::faults::hardware_faults(damage, id, k).map(|f| (f, "impact damage"));
+        for (f, source) in scenario_faults.chain(damage_faults) {
             let what = match f.kind {
                 hopswarm_scenario::FaultKind::Wheel => format!("wheel {} failed", f.axis),
                 kind => format!("{} failed", kind.as_str()),

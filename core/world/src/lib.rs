@@ -179,25 +179,14 @@ impl World {
             _ => None,
         };
         let science = match (&rigid, &impact) {
-            (Some(r), Some(imp)) => {
-                let mut sci = ScienceWorld::new(scenario, &imp.site, r.setup.terrain.as_ref(), n);
-                let radio_up: Vec<bool> = (0..n)
-                    .map(|i| {
-                        let faults =
-                            hopswarm_scenario::faults::hardware_faults(&scenario.faults.events, i as LanderId, 0);
-                        !faults.into_iter().any(|f| f.kind == FaultKind::Radio)
-                    })
-                    .collect();
-                sci.prime(r, &radio_up);
-                Some(sci)
-            }
+            (Some(r), Some(imp)) => Some(ScienceWorld::new(scenario, &imp.site, r.setup.terrain.as_ref(), n)),
             _ => None,
         };
         let bodies = match &rigid {
             Some(r) => (0..n).map(|i| r.planar_view(i)).collect(),
             None => layout.positions_m.iter().map(|&p| Body::at_rest(p)).collect(),
         };
-        Ok(World {
+        let mut world = World {
             scenario: scenario.clone(),
             obstacles: layout.obstacles,
             area,
@@ -221,7 +210,13 @@ impl World {
             science,
             damage_faults: Vec::new(),
             scratch_step: StepScratch::default(),
-        })
+        };
+        // the first tick's visibility, with the radios as step 0 has them
+        let radio_up: Vec<bool> = (0..n).map(|i| world.radio_up(i, 0)).collect();
+        if let (Some(sci), Some(r)) = (&mut world.science, &world.rigid) {
+            sci.prime(r, &radio_up);
+        }
+        Ok(world)
     }
 
     pub fn scenario(&self) -> &Scenario {
