@@ -385,22 +385,21 @@ impl Impact {
 
     /// Landers by what the impact did to them: (hit or in the crater, lofted, escaped), ascending.
     pub fn fate_lists(&self) -> (Vec<LanderId>, Vec<LanderId>, Vec<LanderId>) {
-        let ids = |f: &dyn Fn(&LanderFate) -> bool| {
-            self.fates.iter().enumerate().filter(|(_, x)| f(x)).map(|(i, _)| i as LanderId).collect::<Vec<_>>()
-        };
         (
-            ids(&|x| matches!(x.lost, Some((LossCause::Hit | LossCause::Crater, _)))),
-            ids(&|x| x.lofted_at.is_some()),
-            ids(&|x| matches!(x.lost, Some((LossCause::Escaped, _)))),
+            self.landers_where(|x| matches!(x.lost, Some((LossCause::Hit | LossCause::Crater, _)))),
+            self.landers_where(|x| x.lofted_at.is_some()),
+            self.landers_where(|x| matches!(x.lost, Some((LossCause::Escaped, _)))),
         )
     }
 
     /// Landers whose camera the dust obscured, and whose radio the ejecta damaged, ascending.
     pub fn damage_lists(&self) -> (Vec<LanderId>, Vec<LanderId>) {
-        let ids = |f: &dyn Fn(&LanderFate) -> bool| {
-            self.fates.iter().enumerate().filter(|(_, x)| f(x)).map(|(i, _)| i as LanderId).collect::<Vec<_>>()
-        };
-        (ids(&|x| x.camera_obscured_at.is_some()), ids(&|x| x.radio_damaged_at.is_some()))
+        (self.landers_where(|x| x.camera_obscured_at.is_some()), self.landers_where(|x| x.radio_damaged_at.is_some()))
+    }
+
+    /// The landers whose fate satisfies `f`, ascending.
+    fn landers_where(&self, f: impl Fn(&LanderFate) -> bool) -> Vec<LanderId> {
+        self.fates.iter().enumerate().filter(|(_, x)| f(x)).map(|(i, _)| i as LanderId).collect()
     }
 
     /// The impact point in `map` and the outward normal there (map axes).
