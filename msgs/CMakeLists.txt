@@ -10,6 +10,9 @@ find_package(std_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Beacon.msg"
   "msg/DataRecord.msg"
+  "msg/EvaluationReply.msg"
+  "msg/EvaluationRequest.msg"
+  "msg/EvaluationWorker.msg"
   "msg/ImpactEvent.msg"
   "msg/ImpactStatus.msg"
   "msg/LanderAction.msg"

@@ -271,3 +271,56 @@ pub struct ImpactStatus {
     pub detections_delivered: u64,
     pub sectors_delivered: Vec<u8>,
 }
+
+/// `lander_msgs/msg/EvaluationWorker`: a design-search worker's announcement.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationWorker {
+    pub worker: String,
+    pub build: String,
+    pub experiment: String,
+    pub threads: u32,
+    pub busy: u32,
+    pub served: u64,
+}
+
+/// `lander_msgs/msg/EvaluationRequest`: one evaluation of the design search, to one worker.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationRequest {
+    pub client: String,
+    pub worker: String,
+    pub job: u64,
+    pub build: String,
+    pub experiment: String,
+    pub seed: u64,
+    pub landers: u16,
+    pub required_degree: u16,
+    pub c_cov: f64,
+    pub c_com: f64,
+}
+
+/// `lander_msgs/msg/EvaluationReply`: a worker's measurements of one evaluation, or why none.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationReply {
+    pub client: String,
+    pub job: u64,
+    pub worker: String,
+    /// [`Self::STATUS_MEASURED`], [`Self::STATUS_FAILED`] or [`Self::STATUS_REFUSED`].
+    pub status: u8,
+    pub error: String,
+    pub landers: u16,
+    pub live: u16,
+    pub coverage: f64,
+    pub mean_degree: f64,
+    pub min_degree: u16,
+    pub components: u16,
+    pub settle_steps: u64,
+    pub energy_j: f64,
+    pub energy_per_lander_j: f64,
+    pub hops: u64,
+}
+
+impl EvaluationReply {
+    pub const STATUS_MEASURED: u8 = 0;
+    pub const STATUS_FAILED: u8 = 1;
+    pub const STATUS_REFUSED: u8 = 2;
+}

@@ -78,4 +78,7 @@ ros_messages! {
     lander_msgs::SwarmMetrics => "lander_msgs", "../msg/SwarmMetrics.msg";
     lander_msgs::ImpactEvent => "lander_msgs", "../msg/ImpactEvent.msg";
     lander_msgs::ImpactStatus => "lander_msgs", "../msg/ImpactStatus.msg";
+    lander_msgs::EvaluationWorker => "lander_msgs", "../msg/EvaluationWorker.msg";
+    lander_msgs::EvaluationRequest => "lander_msgs", "../msg/EvaluationRequest.msg";
+    lander_msgs::EvaluationReply => "lander_msgs", "../msg/EvaluationReply.msg";
 }

@@ -11,8 +11,9 @@ use crate::geometry_msgs::{
     Vector3,
 };
 use crate::lander_msgs::{
-    Beacon, DataRecord, ImpactEvent, ImpactStatus, LanderAction, LanderBody, LanderReport, LanderStatus, LanderTick,
-    Mission, MothershipAction, MothershipTick, RangeReading, SwarmMetrics,
+    Beacon, DataRecord, EvaluationReply, EvaluationRequest, EvaluationWorker, ImpactEvent, ImpactStatus, LanderAction,
+    LanderBody, LanderReport, LanderStatus, LanderTick, Mission, MothershipAction, MothershipTick, RangeReading,
+    SwarmMetrics,
 };
 use crate::nav_msgs::Odometry;
 use crate::rosgraph_msgs::Clock;
@@ -32,6 +33,48 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
     visit_standard(visitor);
     visit_lockstep(visitor);
     visit_telemetry(visitor);
+    visit_evaluation(visitor);
+}
+
+/// `lander_msgs` of the design search's workers.
+fn visit_evaluation<V: SampleVisitor>(visitor: &mut V) {
+    visitor.visit(&EvaluationWorker {
+        worker: "host-4242".into(),
+        build: "0.1.0 3f2a".into(),
+        experiment: "9c0e".into(),
+        threads: 2,
+        busy: 3,
+        served: 1025,
+    });
+    visitor.visit(&EvaluationRequest {
+        client: "host-77-1700000000".into(),
+        worker: "host-4242".into(),
+        job: 513,
+        build: "0.1.0 3f2a".into(),
+        experiment: "9c0e".into(),
+        seed: 1003,
+        landers: 65,
+        required_degree: 5,
+        c_cov: 1.125,
+        c_com: 0.0625,
+    });
+    visitor.visit(&EvaluationReply {
+        client: "host-77-1700000000".into(),
+        job: 513,
+        worker: "host-4242".into(),
+        status: EvaluationReply::STATUS_FAILED,
+        error: "no room".into(),
+        landers: 65,
+        live: 59,
+        coverage: 0.8125,
+        mean_degree: 4.25,
+        min_degree: 2,
+        components: 1,
+        settle_steps: 91,
+        energy_j: 120.5,
+        energy_per_lander_j: 1.853515625,
+        hops: 4096,
+    });
 }
 
 /// The standard ROS 2 messages.

@@ -376,6 +376,14 @@ fn constants_match_the_msg_files() {
     assert_constants::<crate::lander_msgs::ImpactEvent>(&[]);
     assert_constants::<crate::lander_msgs::ImpactStatus>(&[]);
     assert_constants::<Beacon>(&[]);
+    assert_constants::<crate::lander_msgs::EvaluationWorker>(&[]);
+    assert_constants::<crate::lander_msgs::EvaluationRequest>(&[]);
+    use crate::lander_msgs::EvaluationReply as R;
+    assert_constants::<R>(&[
+        ("STATUS_MEASURED", R::STATUS_MEASURED.into()),
+        ("STATUS_FAILED", R::STATUS_FAILED.into()),
+        ("STATUS_REFUSED", R::STATUS_REFUSED.into()),
+    ]);
 }
 
 #[test]

@@ -194,8 +194,11 @@ fn bad_input_exits_2_with_one_line() {
             "--objectives \"mean\" is not an objective set (allowed: paper, redundancy)",
         ),
         (&["evolve", "--out", o, "--kill-step", "500"], "--kill-step 500 is out of range (allowed: 0..200"),
+        (&["evolve", "--out", o, "--workers", "mpi"], "--workers \"mpi\" is not an evaluator (allowed: local, ros)"),
+        (&["evolve", "--out", o, "--workers", "ros", "--worker-wait", "0"], "--worker-wait 0 is out of range"),
         (&["score", "scenarios/coverage.toml", "--seeds", "9-3"], "--seeds 9-3: expected A-B with A <= B"),
         (&["score", "nowhere.toml"], "nowhere.toml: cannot read scenario"),
+        (&["worker", "--threads", "0"], "--threads 0: at least one thread is needed"),
     ];
     for (args, want) in cases {
         let out = Command::new(bin("hopswarm")).args(*args).current_dir(hopswarm_tests::root()).output().unwrap();
@@ -205,4 +208,45 @@ fn bad_input_exits_2_with_one_line() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
     assert!(!out_dir.exists(), "nothing written on bad input");
+}
+
+/// `--workers ros` fails with one line naming the domain when no worker answers within
+/// `--worker-wait`, and refuses (naming it) a worker of another executable: a copy of this
+/// one with a byte appended, which runs the same but cannot be trusted to give the same bits.
+#[test]
+fn ros_workers_absent_or_of_another_build_stop_the_search_naming_the_domain_and_the_worker() {
+    let tmp = tempfile::tempdir().unwrap();
+    let domain = domain_for("evolve_workers_bad").to_string();
+    let small = ["--runs", "1", "--population", "4", "--generations", "1", "--compare-seeds", "1"];
+    let search = |wait: &str| {
+        let o = tmp.path().join(format!("evo{wait}"));
+        let mut args = vec!["evolve", "--workers", "ros", "--domain", &domain, "--worker-wait", wait];
+        args.extend(["--out", o.to_str().unwrap()]);
+        args.extend(small);
+        hopswarm(&args)
+    };
+    let out = search("1");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let want = format!("no hopswarm worker of this build and experiment answered on ROS domain {domain} within 1 s");
+    assert!(err.contains(&want), "{err}");
+    assert!(!err.contains("refused"), "{err}");
+
+    let other = tmp.path().join("hopswarm-other");
+    let mut exe = std::fs::read(bin("hopswarm")).unwrap();
+    exe.push(0);
+    std::fs::write(&other, exe).unwrap();
+    std::fs::set_permissions(&other, std::os::unix::fs::PermissionsExt::from_mode(0o755)).unwrap();
+    let mut worker = Command::new(&other)
+        .args(["worker", "--threads", "1", "--name", "foreign", "--domain", &domain])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let out = search("4");
+    let _ = worker.kill();
+    let _ = worker.wait();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("WARN") && err.contains("worker foreign runs build "), "{err}");
+    assert!(err.contains(&want.replace("1 s", "4 s")) && err.contains("refused: foreign runs build"), "{err}");
 }

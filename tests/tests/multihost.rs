@@ -73,6 +73,19 @@ impl Net {
             .unwrap()
     }
 
+    /// Start `hopswarm ARGS` on host `i`, its stdout and stderr piped.
+    fn hopswarm(&self, i: usize, args: &[&str]) -> Child {
+        Command::new(root().join("launch_scripts/testnet.sh"))
+            .args(["exec", &i.to_string(), "--name", &self.name, "--"])
+            .arg(hopswarm_tests::bin("hopswarm"))
+            .args(args)
+            .env("HOPSWARM_CACHE_DIR", cache_dir())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    }
+
     /// Start `swarm.sh SCENARIO ARGS` on host `i`, logging to `log`.
     fn swarm(&self, i: usize, scenario: &Path, args: &[&str], log: &Path) -> Child {
         Command::new(root().join("launch_scripts/testnet.sh"))
@@ -366,4 +379,107 @@ fn a_160_lander_swarm_over_two_lander_hosts_runs_to_completion() {
     let counts = hopswarm_tests::topic_counts(&run("world").join("run.mcap"));
     assert_eq!(counts["/lander_159/action"], 100);
     drop(net);
+}
+
+/// The design search's files that do not hold wall times.
+const EVOLVE_FILES: [&str; 6] =
+    ["generations.csv", "generations_by_run.csv", "pareto.csv", "finalists.csv", "best.toml", "comparison.md"];
+
+/// A worker on its own host, its stderr lines forwarded.
+struct Worker {
+    child: Child,
+    lines: std::sync::mpsc::Receiver<String>,
+}
+
+impl Worker {
+    fn start(net: &Net, host: usize, domain: &str) -> Worker {
+        let name = format!("worker-{host}");
+        let mut child = net.hopswarm(host, &["worker", "--threads", "1", "--name", &name, "--domain", domain]);
+        let (tx, lines) = std::sync::mpsc::channel();
+        let err = child.stderr.take().unwrap();
+        std::thread::spawn(move || {
+            use std::io::BufRead as _;
+            for line in std::io::BufReader::new(err).lines().map_while(Result::ok) {
+                let _ = tx.send(line);
+            }
+        });
+        Worker { child, lines }
+    }
+
+    /// Wait for a stderr line containing `what`.
+    fn wait_for(&self, what: &str) -> String {
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+        loop {
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            match self.lines.recv_timeout(left) {
+                Ok(l) if l.contains(what) => return l,
+                Ok(_) => {}
+                Err(e) => panic!("no worker line with {what:?}: {e}"),
+            }
+        }
+    }
+}
+
+impl Drop for Worker {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// `hopswarm evolve --workers ros` on host 0 with 1, 2 and then 3 `hopswarm worker`s, each on
+/// a host of its own, the third killed (SIGKILL) as soon as it takes its first evaluation: the
+/// search's files are the local run's, byte for byte, every time; the killed worker's
+/// evaluations go to the others.
+#[test]
+fn evolution_on_one_two_and_three_worker_hosts_one_killed_writes_the_local_files_byte_for_byte() {
+    let _turn = one_at_a_time();
+    let tmp = tempfile::tempdir().unwrap();
+    let small = ["--runs", "2", "--population", "12", "--generations", "4", "--seed", "7", "--compare-seeds", "2"];
+    let local = tmp.path().join("local");
+    let out = Command::new(hopswarm_tests::bin("hopswarm"))
+        .args(["evolve", "--out", local.to_str().unwrap()])
+        .args(small)
+        .env("HOPSWARM_CACHE_DIR", cache_dir())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "local search: {}", String::from_utf8_lossy(&out.stderr));
+
+    let net = Net::up("hsmhevo", 4, 15);
+    let domain = domain_for("multihost_evolve").to_string();
+    let mut workers: Vec<Worker> = Vec::new();
+    for n in 1..=3 {
+        workers.push(Worker::start(&net, n, &domain));
+        workers[n - 1].wait_for("serving experiment");
+        let dir = tmp.path().join(format!("ros{n}"));
+        let mut args = vec!["evolve", "--workers", "ros", "--domain", &domain, "--out", dir.to_str().unwrap()];
+        args.extend(small);
+        let searcher = net.hopswarm(0, &args);
+        if n == 3 {
+            workers[2].wait_for("first request from");
+            workers[2].child.kill().unwrap();
+        }
+        let out = searcher.wait_with_output().unwrap();
+        let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        assert!(out.status.success(), "{n} worker(s): {stderr}");
+        for f in EVOLVE_FILES {
+            assert!(
+                std::fs::read(local.join(f)).unwrap() == std::fs::read(dir.join(f)).unwrap(),
+                "{f} differs between the local search and the one on {n} worker host(s)"
+            );
+        }
+        let line = stdout.lines().find(|l| l.starts_with("workers: ")).expect("a workers line");
+        eprintln!("{n} worker host(s): {line}");
+        // (the killed worker may have answered nothing)
+        for w in 1..=n.min(2) {
+            assert!(line.contains(&format!("worker-{w} ")), "worker-{w} answered nothing: {line}");
+        }
+        if n == 3 {
+            assert!(stderr.contains("worker worker-3 silent for 5 s: gone"), "{stderr}");
+            let handed: u64 = line.rsplit(", ").next().unwrap().trim_end_matches(" handed over").parse().unwrap();
+            assert!(handed >= 1, "nothing handed over from the killed worker: {line}");
+        } else {
+            assert!(line.ends_with(", 0 handed over"), "{line}");
+        }
+    }
 }

@@ -61,6 +61,11 @@ pub enum Command {
     /// Score designs (the landers, degree and force constants of scenario files) against the
     /// human design on the same seeds, as a markdown table.
     Score(ScoreArgs),
+    /// Serve the design search's evaluations to `hopswarm evolve --workers ros` (and `score`)
+    /// on any host of the ROS domain, until SIGINT or SIGTERM. Give it the searcher's search
+    /// flags (--scenario, --model, --kill-fraction, --kill-step): a searcher refuses a worker of
+    /// another experiment or another executable.
+    Worker(WorkerArgs),
     /// Apply a scenario's [[faults.network]] to test hosts (launch_scripts/testnet.sh) as the
     /// world's /clock reaches their steps. Run it on the world's host, beside the run.
     Netfaults(NetfaultsArgs),
@@ -246,6 +251,8 @@ pub struct Nsga2Args {
 pub struct EvolveArgs {
     #[command(flatten)]
     pub search: SearchArgs,
+    #[command(flatten)]
+    pub pool: PoolArgs,
     #[arg(long, default_value_t = 50)]
     pub population: usize,
     #[arg(long, default_value_t = 40)]
@@ -279,6 +286,8 @@ pub struct ScoreArgs {
     pub designs: Vec<PathBuf>,
     #[command(flatten)]
     pub search: SearchArgs,
+    #[command(flatten)]
+    pub pool: PoolArgs,
     /// Seeds, e.g. 1001-1010 or 1,2,3.
     #[arg(long, default_value = "1001-1010")]
     pub seeds: String,
@@ -344,6 +353,34 @@ pub struct SearchArgs {
     /// Worker threads (default: all cores); results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+}
+
+/// Where the design search's evaluations run (shared by `evolve` and `score`).
+#[derive(Args, Clone, Debug)]
+pub struct PoolArgs {
+    /// Where evaluations run: local (this process's threads) or ros (`hopswarm worker`
+    /// processes on any host of the ROS domain; the files are the same bytes).
+    #[arg(long, default_value = "local")]
+    pub workers: String,
+    /// ROS domain of the workers (default: ROS_DOMAIN_ID, else 0).
+    #[arg(long)]
+    pub domain: Option<u16>,
+    /// With --workers ros: how long evaluations may wait for a worker of this build and
+    /// experiment before the search stops, s.
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
+    pub worker_wait: f64,
+}
+
+#[derive(Args)]
+pub struct WorkerArgs {
+    #[command(flatten)]
+    pub search: SearchArgs,
+    /// ROS domain id (default: ROS_DOMAIN_ID, else 0).
+    #[arg(long)]
+    pub domain: Option<u16>,
+    /// The worker's name on the domain (default: HOST-PID).
+    #[arg(long)]
+    pub name: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]

@@ -1,11 +1,12 @@
 //! `hopswarm evolve` and `hopswarm score`: the paper's design search (Sec. 7) and the human
 //! versus evolved comparison, with their files.
 
-use crate::cli::{CrossoverKind, EvolveArgs, OverrideArgs, ScoreArgs};
+use crate::cli::{CrossoverKind, EvolveArgs, OverrideArgs, PoolArgs, ScoreArgs};
 use crate::common::{load, out, parse_seeds, progress, search_base, search_config, utc_stamp, with_threads};
 use crate::fail::{Failure, OrInput as _};
 use hopswarm_design::{
-    evolve, score, Candidate, Design, EvolveConfig, EvolveOutcome, Fitness, GenerationStats, Measurement,
+    evolve, score, Candidate, Design, Evaluator, EvolveConfig, EvolveOutcome, Fitness, GenerationStats, Local,
+    Measurement,
 };
 use hopswarm_scenario::Scenario;
 use hopswarm_terrain_io::TerrainSource;
@@ -27,18 +28,22 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
     std::fs::create_dir_all(&dir)
         .map_err(|e| Failure::input(format!("{}: cannot create the output folder: {e}", dir.display())))?;
     let human = Design::of(&base);
-    let (outcome, wall) = search(&a, &dir, &base, &human, &cfg, &terrain)?;
-    write_outputs(&dir, &base, &cfg, &outcome)?;
-    crate::plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
+    let ((outcome, wall, md), pool) = with_evaluator(&a.pool, &base, &cfg, &terrain, |ev| {
+        let (outcome, wall) = search(&a, &dir, &base, &human, &cfg, ev)?;
+        write_outputs(&dir, &base, &cfg, &outcome)?;
+        crate::plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
+        let md = held_out(&a, &base, &human, outcome.best().design, &cfg, ev)?;
+        Ok((outcome, wall, md))
+    })?;
     let best = outcome.best().clone();
-    let md = held_out(&a, &base, &human, best.design, &cfg, &terrain)?;
     std::fs::write(dir.join("comparison.md"), &md).map_err(Failure::runtime)?;
     let evaluations: u64 = outcome.runs.iter().map(|r| r.history.last().map_or(0, |g| g.evaluations)).sum();
     let summary = summary(&a, &best, evaluations, wall);
     let summary = serde_json::to_string_pretty(&summary).map_err(Failure::runtime)? + "\n";
     std::fs::write(dir.join("summary.json"), summary).map_err(Failure::runtime)?;
+    let workers = pool.map_or(String::new(), |p| format!("workers: {p}\n"));
     out(&format!(
-        "evolve: {evaluations} evaluations in {wall:.1} s ({:.0} evaluations/s)\n\
+        "evolve: {evaluations} evaluations in {wall:.1} s ({:.0} evaluations/s)\n{workers}\
          best design: {} (genome {}), eq (18) {:.4} mean over seeds {}..={}\n\n{md}\n\
          files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json,evolution.png}}\n",
         evaluations as f64 / wall,
@@ -49,6 +54,39 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
         a.seed + a.runs as u64 - 1,
         dir.display()
     ))
+}
+
+/// Run `f` with the evaluator `--workers` names: this process's threads, or the workers on the
+/// ROS domain (then also the line on who answered).
+fn with_evaluator<T>(
+    pool: &PoolArgs,
+    base: &Scenario,
+    cfg: &EvolveConfig,
+    terrain: &TerrainSource,
+    f: impl FnOnce(&dyn Evaluator) -> Result<T, Failure>,
+) -> Result<(T, Option<String>), Failure> {
+    if check_pool(pool)? {
+        let domain = hopswarm_ros::domain_id(pool.domain).map_err(Failure::input)?;
+        let wait = std::time::Duration::from_secs_f64(pool.worker_wait);
+        let ros = crate::workers::RosPool::start(domain, base, cfg.kills(), terrain.mesh_hash(), wait)?;
+        let value = f(&ros)?;
+        return Ok((value, Some(ros.report())));
+    }
+    let factory = |s: &Scenario| terrain.world(s, "the evolution's base scenario");
+    Ok((f(&Local { world: &factory })?, None))
+}
+
+/// `--workers` and `--worker-wait` are valid; whether the evaluations go to ROS workers.
+fn check_pool(pool: &PoolArgs) -> Result<bool, Failure> {
+    match pool.workers.as_str() {
+        "local" => Ok(false),
+        "ros" if !(pool.worker_wait.is_finite() && pool.worker_wait > 0.0) => Err(Failure::input(format!(
+            "--worker-wait {} is out of range (allowed: a number of seconds > 0)",
+            pool.worker_wait
+        ))),
+        "ros" => Ok(true),
+        other => Err(Failure::input(format!("--workers {other:?} is not an evaluator (allowed: local, ros)"))),
+    }
 }
 
 /// The search's probabilities, population and runs are in range.
@@ -64,7 +102,7 @@ fn check(a: &EvolveArgs) -> Result<(), Failure> {
     if a.runs == 0 {
         return Err(Failure::input("--runs 0 is out of range (allowed: >= 1)"));
     }
-    Ok(())
+    check_pool(&a.pool).map(|_| ())
 }
 
 /// The search's configuration from its flags.
@@ -91,7 +129,7 @@ fn search(
     base: &Scenario,
     human: &Design,
     cfg: &EvolveConfig,
-    terrain: &TerrainSource,
+    evaluator: &dyn Evaluator,
 ) -> Result<(EvolveOutcome, f64), Failure> {
     let (runs, population, generations) = (a.runs, a.population, a.generations);
     let total = (runs * population * (generations + 1)) as u64;
@@ -104,7 +142,7 @@ fn search(
     ));
     let bar = std::sync::Mutex::new(progress("evolve", "evaluations", total));
     let t0 = Instant::now();
-    let outcome = with_threads(a.search.threads, || run(base, human, cfg, terrain, Some(&bar)))?.or_input()?;
+    let outcome = with_threads(a.search.threads, || run(base, human, cfg, evaluator, Some(&bar)))?.or_input()?;
     let wall = t0.elapsed().as_secs_f64();
     bar.into_inner().unwrap_or_else(|p| p.into_inner()).finish("");
     Ok((outcome, wall))
@@ -117,12 +155,12 @@ fn held_out(
     human: &Design,
     evolved: Design,
     cfg: &EvolveConfig,
-    terrain: &TerrainSource,
+    evaluator: &dyn Evaluator,
 ) -> Result<String, Failure> {
     let (seed, compare_seeds) = (a.seed, a.compare_seeds);
     let seeds: Vec<u64> = (0..compare_seeds).map(|k| seed + 1000 + k).collect();
     let named = vec![("human".to_string(), *human), ("evolved".to_string(), evolved)];
-    let table = with_threads(a.search.threads, || compare(base, human, &named, &seeds, cfg, terrain))?.or_input()?;
+    let table = with_threads(a.search.threads, || compare(base, human, &named, &seeds, cfg, evaluator))?.or_input()?;
     Ok(format!(
         "Human versus evolved design on held-out seeds {}..={} ({} % killed at step {}, D_req {}, {} objectives):\n\n{table}",
         seed + 1000,
@@ -153,6 +191,7 @@ fn summary(a: &EvolveArgs, best: &Candidate, evaluations: u64, wall: f64) -> ser
 /// seeds, scenarios or parameters are bad input.
 pub fn score_command(a: ScoreArgs) -> Result<(), Failure> {
     let seeds = parse_seeds(&a.seeds).map_err(|e| Failure::input(format!("--seeds {}: {e}", a.seeds)))?;
+    check_pool(&a.pool)?;
     let (base, terrain) = search_base(&a.search)?;
     let cfg = search_config(&a.search);
     let human = Design::of(&base);
@@ -161,8 +200,12 @@ pub fn score_command(a: ScoreArgs) -> Result<(), Failure> {
         let s = load(f, &OverrideArgs::default())?;
         named.push((f.display().to_string(), Design::of(&s)));
     }
-    let table =
-        with_threads(a.search.threads, || compare(&base, &human, &named, &seeds, &cfg, &terrain))?.or_input()?;
+    let (table, pool) = with_evaluator(&a.pool, &base, &cfg, &terrain, |ev| {
+        with_threads(a.search.threads, || compare(&base, &human, &named, &seeds, &cfg, ev))?.or_input()
+    })?;
+    if let Some(p) = pool {
+        hopswarm_ros::console::say(format_args!("score: workers: {p}"));
+    }
     out(&table)
 }
 
@@ -306,11 +349,10 @@ pub fn compare(
     named: &[(String, Design)],
     seeds: &[u64],
     cfg: &EvolveConfig,
-    terrain: &TerrainSource,
+    evaluator: &dyn Evaluator,
 ) -> anyhow::Result<String> {
     let designs: Vec<Design> = named.iter().map(|(_, d)| *d).collect();
-    let factory = |s: &Scenario| terrain.world(s, "the evolution's base scenario");
-    let scores = score(base, human, &designs, seeds, cfg, &factory)?;
+    let scores = score(base, human, &designs, seeds, cfg, evaluator)?;
     let names: Vec<String> = named.iter().map(|(n, _)| n.clone()).collect();
     Ok(comparison_table(&names, &designs, &scores))
 }
@@ -320,10 +362,9 @@ pub fn run(
     base: &Scenario,
     human: &Design,
     cfg: &EvolveConfig,
-    terrain: &TerrainSource,
+    evaluator: &dyn Evaluator,
     bar: Option<&std::sync::Mutex<hopswarm_ros::console::Progress>>,
 ) -> anyhow::Result<EvolveOutcome> {
-    let factory = |s: &Scenario| terrain.world(s, "the evolution's base scenario");
     let done = std::sync::atomic::AtomicU64::new(0);
     let tick = || {
         let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
@@ -332,5 +373,5 @@ pub fn run(
             b.set(n, "");
         }
     };
-    Ok(evolve(base, human, cfg, &factory, &tick)?)
+    Ok(evolve(base, human, cfg, evaluator, &tick)?)
 }

@@ -32,6 +32,11 @@ impl Failure {
         Failure::Input(msg.to_string())
     }
 
+    /// A runtime failure said as `msg`.
+    pub fn runtime_msg(msg: impl Display) -> Failure {
+        Failure::Runtime(anyhow::anyhow!("{msg}"))
+    }
+
     /// A runtime failure; a [`Failure`] carried in an [`anyhow::Error`] (e.g. [`Failure::Quiet`]
     /// from [`crate::common::out`] inside a subcommand) is that failure again.
     pub fn runtime(e: impl Into<anyhow::Error>) -> Failure {

@@ -21,6 +21,7 @@
 //!
 //! - `hopswarm evolve [--out DIR]` runs the paper's design search (NSGA-II, Sec. 7) and
 //!   `hopswarm score DESIGN.toml...` scores designs against the human one on the same seeds;
+//!   with `--workers ros` their evaluations run on `hopswarm worker` processes on the ROS domain;
 //! - `hopswarm crater --mass KG --speed M_S --impactor-density --target-density --gravity
 //!   [--material NAME]` prints an impact's crater diameter and regime;
 //! - `hopswarm nsga2 --problem zdt1|zdt2|zdt3|dtlz2` runs NSGA-II alone on a test problem;
@@ -55,6 +56,7 @@ mod scenario_cmd;
 mod seismic;
 mod sim;
 mod topic;
+mod workers;
 
 use clap::Parser as _;
 use cli::{Cli, Command};
@@ -87,6 +89,7 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::Nsga2(a) => nsga2::command(a),
         Command::Evolve(a) => evolve::command(a),
         Command::Score(a) => evolve::score_command(a),
+        Command::Worker(a) => workers::command(a),
         Command::Netfaults(a) => netfaults::command(a),
         Command::Topic(cmd) => topic::command(cmd),
         Command::Sim(a) => sim::command(a),

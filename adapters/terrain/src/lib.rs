@@ -93,6 +93,12 @@ impl TerrainSource {
         Ok(TerrainSource { mesh, field })
     }
 
+    /// [`Mesh::content_hash`] of the mesh (`None` without one): what a scenario's TOML alone
+    /// does not pin down (the shape file it names may differ between hosts).
+    pub fn mesh_hash(&self) -> Option<u64> {
+        self.mesh.as_ref().map(Mesh::content_hash)
+    }
+
     /// The terrain and site frame of `s` (its own seeded boulders) on this source.
     pub fn setup(&self, s: &Scenario, file: &str) -> Result<RigidSetup, hopswarm_scenario::ScenarioError> {
         let layout = Layout::generate(s, file)?;

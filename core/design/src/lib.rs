@@ -17,18 +17,25 @@
 //!   only reports and picks the best), each on its own seed, every evaluation killing a seeded
 //!   10 % of the landers before they settle.
 //!
-//! No I/O: the caller supplies the base scenario, a world factory (the planar model needs
-//! nothing; the rigid-body model needs its terrain) and a progress callback.
+//! - [`Evaluator`]: where the evaluations run, in batches of [`Job`]s (a design on a seed);
+//!   [`Local`] on this process's threads; the search's results are the same bits on any
+//!   evaluator that measures each job with [`run_job`].
+//!
+//! No I/O: the caller supplies the base scenario, an evaluator (the local one takes a world
+//! factory: the planar model needs nothing; the rigid-body model needs its terrain) and a
+//! progress callback.
 
+mod evaluate;
 mod genotype;
 mod objectives;
 mod search;
 
+pub use evaluate::{job_scenario, run_job, Evaluator, Job, Kills, Local};
 pub use genotype::{Design, C_COM_STEP, C_COV_STEP, GENOME_BITS, MIN_LANDERS};
 pub use objectives::{
     measure, EnergyMeasure, Fitness, Measurement, ObjectiveSet, Reference, SETTLE_BAND, TRAJECTORY_ROWS, WEIGHTS,
 };
 pub use search::{
-    evolve, score, Candidate, DesignProblem, EvolveConfig, EvolveOutcome, GenerationStats, Progress, RunOutcome,
-    WorldFactory,
+    evolve, score, Candidate, DesignError, DesignProblem, EvolveConfig, EvolveOutcome, GenerationStats, Progress,
+    RunOutcome, WorldFactory,
 };

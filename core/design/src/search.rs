@@ -1,13 +1,14 @@
 //! The paper's protocol: independent NSGA-II runs over the four objectives, the best design
 //! picked by eq (18) over the runs' seeds, and scoring designs on chosen seeds.
 
-use crate::{measure, Design, EnergyMeasure, Fitness, Measurement, ObjectiveSet, Reference, GENOME_BITS};
+use crate::{Design, EnergyMeasure, Evaluator, Fitness, Job, Kills, Measurement, ObjectiveSet, Reference, GENOME_BITS};
 use hopswarm_evolve::{BinaryCrossover, BinaryGenetics, BitMutation, Bits, EvolveError, Nsga2, Nsga2Config, Problem};
 use hopswarm_scenario::seeds::{stream, Purpose};
 use hopswarm_scenario::{Scenario, ScenarioError};
 use hopswarm_world::{World, WorldError};
 use rand::Rng;
 use rayon::prelude::*;
+use std::sync::Mutex;
 
 /// Builds the world of a scenario (the planar model: [`World::new`]; the rigid-body model: on
 /// its terrain, with the gravity field loaded once by the caller).
@@ -24,6 +25,10 @@ pub enum DesignError {
     Evolve(#[from] EvolveError),
     #[error(transparent)]
     World(#[from] WorldError),
+    /// The evaluator could not measure (every worker gone, a job refused), or a job failed
+    /// elsewhere, said as that evaluator says it.
+    #[error("{0}")]
+    Evaluator(String),
     #[error("evolution setting {key} = {value} is out of range (allowed: {allowed})")]
     OutOfRange { key: &'static str, value: String, allowed: &'static str },
 }
@@ -89,6 +94,11 @@ impl EvolveConfig {
         Ok(())
     }
 
+    /// The protocol's kills.
+    pub fn kills(&self) -> Kills {
+        Kills { fraction: self.kill_fraction, step: self.kill_step }
+    }
+
     /// The scenario a run (or a scoring seed) evaluates on: `base` with `seed` and the kills.
     pub fn scenario(&self, base: &Scenario, seed: u64) -> Result<Scenario, ScenarioError> {
         let mut s = base.clone();
@@ -100,22 +110,50 @@ impl EvolveConfig {
 }
 
 /// The design problem on one seed: genotype in, `-[A_n, D_n, T_n, E_n]` out (NSGA-II
-/// minimises).
+/// minimises). Each generation goes to the evaluator as one batch.
 pub struct DesignProblem<'a> {
-    pub scenario: Scenario,
-    pub reference: Reference,
-    pub degree_required: f64,
-    pub objectives: ObjectiveSet,
-    pub world: &'a WorldFactory<'a>,
-    pub progress: &'a Progress<'a>,
+    base: &'a Scenario,
+    kills: Kills,
+    seed: u64,
+    reference: Reference,
+    degree_required: f64,
+    objectives: ObjectiveSet,
+    evaluator: &'a dyn Evaluator,
+    progress: &'a Progress<'a>,
+    /// The evaluator's first failure: the search stops with it.
+    failure: Mutex<Option<DesignError>>,
 }
 
+/// The fitness of a design that cannot be measured.
+const NO_FITNESS: Fitness = Fitness { area: 0.0, degree: 0.0, time: 0.0, energy: 0.0 };
+
 impl DesignProblem<'_> {
-    /// The measurement and fitness of `design` on this problem's seed.
-    pub fn assess(&self, design: &Design) -> Result<(Measurement, Fitness), DesignError> {
-        let s = design.apply(&self.scenario, "the evolution's base scenario")?;
-        let m = measure((self.world)(&s)?)?;
-        Ok((m, Fitness::of(&m, &self.reference, self.degree_required, self.objectives)))
+    /// The fitness of `m` against this seed's reference.
+    fn fitness(&self, m: &Measurement) -> Fitness {
+        Fitness::of(m, &self.reference, self.degree_required, self.objectives)
+    }
+
+    /// The fitness of every job; a design that cannot be measured (e.g. no room to deploy)
+    /// scores zero everywhere, and a failed evaluator is kept for the search to report.
+    fn fitnesses(&self, jobs: &[Job]) -> Vec<Fitness> {
+        if self.failed() {
+            return vec![NO_FITNESS; jobs.len()];
+        }
+        match self.evaluator.measure(self.base, self.kills, jobs) {
+            Ok(ms) => ms.iter().map(|m| m.as_ref().map_or(NO_FITNESS, |m| self.fitness(m))).collect(),
+            Err(e) => {
+                self.failure.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+                vec![NO_FITNESS; jobs.len()]
+            }
+        }
+    }
+
+    fn failed(&self) -> bool {
+        self.failure.lock().unwrap_or_else(|p| p.into_inner()).is_some()
+    }
+
+    fn take_failure(&self) -> Option<DesignError> {
+        self.failure.lock().unwrap_or_else(|p| p.into_inner()).take()
     }
 }
 
@@ -125,16 +163,15 @@ impl Problem for DesignProblem<'_> {
         4
     }
     fn evaluate(&self, g: &Bits) -> Vec<f64> {
-        // every genotype decodes to a valid design on a valid base (checked before the run);
-        // should one still fail (e.g. no room to deploy), it scores zero everywhere
-        let fit = self.assess(&Design::decode(g)).map(|(_, f)| f).unwrap_or(Fitness {
-            area: 0.0,
-            degree: 0.0,
-            time: 0.0,
-            energy: 0.0,
-        });
-        (self.progress)();
-        fit.as_array().iter().map(|v| -v).collect()
+        self.evaluate_all(std::slice::from_ref(g)).remove(0)
+    }
+    fn evaluate_all(&self, genomes: &[Bits]) -> Vec<Vec<f64>> {
+        let jobs: Vec<Job> = genomes.iter().map(|g| Job { design: Design::decode(g), seed: self.seed }).collect();
+        let fits = self.fitnesses(&jobs);
+        for _ in genomes {
+            (self.progress)();
+        }
+        fits.iter().map(|f| f.as_array().iter().map(|v| -v).collect()).collect()
     }
 }
 
@@ -197,12 +234,70 @@ fn by_overall(a: &Candidate, b: &Candidate) -> std::cmp::Ordering {
     b.overall.total_cmp(&a.overall).then(a.genome.cmp(&b.genome))
 }
 
-/// Run the protocol on `base` (the coverage scenario) against the `human` design.
+/// The measurements of `jobs`, every one required (a failed job fails the whole call).
+fn measure_all(
+    evaluator: &dyn Evaluator,
+    base: &Scenario,
+    kills: Kills,
+    jobs: &[Job],
+) -> Result<Vec<Measurement>, DesignError> {
+    evaluator.measure(base, kills, jobs)?.into_iter().collect()
+}
+
+/// The protocol's scenario on every seed checked, with the extreme designs and the human one
+/// (so that every genotype decodes to a valid scenario), and the human design measured on
+/// each: the references.
+fn references(
+    base: &Scenario,
+    human: &Design,
+    seeds: &[u64],
+    cfg: &EvolveConfig,
+    evaluator: &dyn Evaluator,
+) -> Result<Vec<Measurement>, DesignError> {
+    for &seed in seeds {
+        let scenario = cfg.scenario(base, seed)?;
+        for g in [Bits(vec![false; GENOME_BITS]), Bits(vec![true; GENOME_BITS])] {
+            Design::decode(&g).apply(&scenario, "the evolution's base scenario")?;
+        }
+        human.apply(&scenario, "the human design")?;
+    }
+    let jobs: Vec<Job> = seeds.iter().map(|&seed| Job { design: *human, seed }).collect();
+    measure_all(evaluator, base, cfg.kills(), &jobs)
+}
+
+/// One problem per seed, against the human design's measurement on it.
+fn problems<'a>(
+    base: &'a Scenario,
+    seeds: &[u64],
+    human: &[Measurement],
+    cfg: &EvolveConfig,
+    evaluator: &'a dyn Evaluator,
+    progress: &'a Progress<'a>,
+) -> Vec<DesignProblem<'a>> {
+    seeds
+        .iter()
+        .zip(human)
+        .map(|(&seed, m)| DesignProblem {
+            base,
+            kills: cfg.kills(),
+            seed,
+            reference: Reference::from(m, cfg.energy),
+            degree_required: cfg.degree_required,
+            objectives: cfg.objectives,
+            evaluator,
+            progress,
+            failure: Mutex::new(None),
+        })
+        .collect()
+}
+
+/// Run the protocol on `base` (the coverage scenario) against the `human` design, every
+/// evaluation on `evaluator`.
 pub fn evolve(
     base: &Scenario,
     human: &Design,
     cfg: &EvolveConfig,
-    world: &WorldFactory,
+    evaluator: &dyn Evaluator,
     progress: &Progress,
 ) -> Result<EvolveOutcome, DesignError> {
     cfg.check()?;
@@ -217,25 +312,15 @@ pub fn evolve(
     if nsga.population < 2 {
         return Err(EvolveError::Population(nsga.population).into());
     }
-    // every design must be a valid scenario on every seed: check the extremes up front
-    let problems: Vec<DesignProblem> = (0..cfg.runs)
-        .map(|r| {
-            let scenario = cfg.scenario(base, cfg.seed + r as u64)?;
-            for g in [Bits(vec![false; GENOME_BITS]), Bits(vec![true; GENOME_BITS])] {
-                Design::decode(&g).apply(&scenario, "the evolution's base scenario")?;
-            }
-            let human_s = human.apply(&scenario, "the human design")?;
-            let reference = Reference::from(&measure(world(&human_s)?)?, cfg.energy);
-            let degree_required = cfg.degree_required;
-            Ok(DesignProblem { scenario, reference, degree_required, objectives: cfg.objectives, world, progress })
-        })
-        .collect::<Result<_, DesignError>>()?;
+    let seeds: Vec<u64> = (0..cfg.runs).map(|r| cfg.seed + r as u64).collect();
+    let human_m = references(base, human, &seeds, cfg, evaluator)?;
+    let problems = problems(base, &seeds, &human_m, cfg, evaluator, progress);
 
     let runs: Vec<RunOutcome> = problems
         .par_iter()
+        .zip(&human_m)
         .enumerate()
-        .map(|(r, problem)| -> Result<RunOutcome, DesignError> {
-            let human_fit = problem.assess(human)?.1;
+        .map(|(r, (problem, human_m))| -> Result<RunOutcome, DesignError> {
             let seed = stream(cfg.seed, Purpose::Evolution, r as u64).random::<u64>();
             let mut history = Vec::with_capacity(cfg.generations + 1);
             let last = Nsga2::new(problem, &genetics, Nsga2Config { seed, ..nsga })?.run(|pop| {
@@ -251,12 +336,15 @@ pub fn evolve(
                     front_size: pop.front(0).count(),
                 });
             });
+            if let Some(e) = problem.take_failure() {
+                return Err(e);
+            }
             let mut front: Vec<Candidate> = last.front(0).map(|m| candidate(m.genome.clone(), &m.objectives)).collect();
             front.sort_by(by_overall);
             Ok(RunOutcome {
-                seed: problem.scenario.seed,
+                seed: problem.seed,
                 reference: problem.reference,
-                human: human_fit,
+                human: problem.fitness(human_m),
                 history,
                 front,
             })
@@ -272,15 +360,18 @@ pub fn evolve(
             }
         }
     }
+    let jobs: Vec<Job> =
+        finalists.iter().flat_map(|c| seeds.iter().map(|&seed| Job { design: c.design, seed })).collect();
+    let measured = measure_all(evaluator, base, cfg.kills(), &jobs)?;
     let mut scored: Vec<(Candidate, Vec<Fitness>)> = finalists
-        .par_iter()
-        .map(|c| -> Result<(Candidate, Vec<Fitness>), DesignError> {
-            let per_run: Vec<Fitness> =
-                problems.iter().map(|p| p.assess(&c.design).map(|(_, f)| f)).collect::<Result<_, _>>()?;
+        .iter()
+        .zip(measured.chunks(seeds.len().max(1)))
+        .map(|(c, ms)| {
+            let per_run: Vec<Fitness> = problems.iter().zip(ms).map(|(p, m)| p.fitness(m)).collect();
             let mean = Fitness::mean(&per_run);
-            Ok((Candidate { fitness: mean, overall: mean.overall(), ..c.clone() }, per_run))
+            (Candidate { fitness: mean, overall: mean.overall(), ..c.clone() }, per_run)
         })
-        .collect::<Result<_, _>>()?;
+        .collect();
     scored.sort_by(|a, b| by_overall(&a.0, &b.0));
     Ok(EvolveOutcome { runs, finalists: scored })
 }
@@ -294,25 +385,18 @@ pub fn score(
     designs: &[Design],
     seeds: &[u64],
     cfg: &EvolveConfig,
-    world: &WorldFactory,
+    evaluator: &dyn Evaluator,
 ) -> Result<Vec<Vec<(Measurement, Fitness)>>, DesignError> {
     cfg.check()?;
     let no_progress = || {};
-    let problems: Vec<DesignProblem> = seeds
-        .iter()
-        .map(|&seed| {
-            let scenario = cfg.scenario(base, seed)?;
-            let human_s = human.apply(&scenario, "the human design")?;
-            let reference = Reference::from(&measure(world(&human_s)?)?, cfg.energy);
-            Ok(DesignProblem {
-                scenario,
-                reference,
-                degree_required: cfg.degree_required,
-                objectives: cfg.objectives,
-                world,
-                progress: &no_progress,
-            })
-        })
-        .collect::<Result<_, DesignError>>()?;
-    designs.iter().map(|d| problems.par_iter().map(|p| p.assess(d)).collect()).collect()
+    let human_m = references(base, human, seeds, cfg, evaluator)?;
+    let problems = problems(base, seeds, &human_m, cfg, evaluator, &no_progress);
+    let jobs: Vec<Job> =
+        designs.iter().flat_map(|&design| seeds.iter().map(move |&seed| Job { design, seed })).collect();
+    let measured = measure_all(evaluator, base, cfg.kills(), &jobs)?;
+    Ok(measured
+        .chunks(seeds.len().max(1))
+        .take(designs.len())
+        .map(|ms| problems.iter().zip(ms).map(|(p, m)| (*m, p.fitness(m))).collect())
+        .collect())
 }

@@ -8,7 +8,7 @@
 //! distance (largest first, ties in a seeded random order).
 //!
 //! All random draws happen on the calling thread from one ChaCha8 stream seeded by
-//! [`Nsga2Config::seed`]; only [`Problem::evaluate`] runs on the rayon pool, and its results
+//! [`Nsga2Config::seed`]; only [`Problem::evaluate_all`] runs elsewhere (the rayon pool), and its results
 //! are collected in index order. The run is therefore the same bits on any number of threads,
 //! provided `evaluate` is a pure function of the genome.
 
@@ -26,6 +26,12 @@ pub trait Problem: Sync {
     /// The objective vector of `genome` (length [`Problem::objectives`], finite values). Must be
     /// a pure function of the genome for the run to be reproducible.
     fn evaluate(&self, genome: &Self::Genome) -> Vec<f64>;
+    /// The objective vectors of a whole generation, in order. By default each genome is
+    /// evaluated on the rayon pool; a problem whose evaluations run elsewhere (other
+    /// processes, other hosts) hands the batch on at once.
+    fn evaluate_all(&self, genomes: &[Self::Genome]) -> Vec<Vec<f64>> {
+        genomes.par_iter().map(|g| self.evaluate(g)).collect()
+    }
 }
 
 /// How genomes are created and recombined.
@@ -151,8 +157,7 @@ impl<'a, P: Problem, G: Genetics<Genome = P::Genome>> Nsga2<'a, P, G> {
     }
 
     fn evaluate(&self, genomes: &[P::Genome]) -> Vec<Vec<f64>> {
-        let problem = self.problem;
-        genomes.par_iter().map(|g| problem.evaluate(g)).collect()
+        self.problem.evaluate_all(genomes)
     }
 
     /// `population` children by tournament selection and mating.
