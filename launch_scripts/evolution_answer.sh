@@ -5,8 +5,10 @@
 # seed 1), then the human design (40, D 3), the paper's evolved design (65, D 5, the human
 # constants) and the chosen design scored on the held-out seeds 1001-1010 with the same kills,
 # and the chosen design's constants at the paper's N = 65 (so that a dense swarm does not win by
-# being dense). Writes its tables into docs/evolution.md between its markers (--no-publish: not).
-# About 15 minutes on 2 cores.
+# being dense). Writes its tables into docs/evolution.md between its markers, and its pictures:
+# docs/evolution_front_SET.png (the final fronts at 10 % killed, or the first kill fraction
+# swept) and docs/evolution_designs.png (coverage and minimum degree of the designs against the
+# fraction killed) (--no-publish: neither). About 15 minutes on 2 cores.
 #
 #   launch_scripts/evolution_answer.sh [--kills "0 0.1 0.2 0.3"] [--sets "paper redundancy"] [--no-publish]
 set -euo pipefail
@@ -57,6 +59,9 @@ print(p['degree'], p['c_cov'], p['c_com'])" "$1"
 }
 
 tables=""
+echo "objectives,killed_percent,design,coverage,min_degree" > "$tmp/designs.csv"
+front_kill="$(for kf in $kills; do echo "$kf"; done | grep -x '0.1' || echo "${kills%% *}")"
+front_pct="$(python3 -c "import sys; print(f'{float(sys.argv[1]) * 100:g}')" "$front_kill")"
 for set in $sets; do
   table="| killed | chosen design (N, D, C_cov, C_com) | eq (18): chosen | human (40, D 3) | paper's 65 / D 5 | chosen at N 65 | min degree: chosen / chosen at N 65 / 65, D 5 | connected seeds: same order | coverage: same order |\n|---|---|---|---|---|---|---|---|---|\n"
   for kf in $kills; do
@@ -72,12 +77,15 @@ for set in $sets; do
     echo "evolution_answer.sh: $set objectives, $kf killed: scoring on 1001-1010" >&2
     "$hs" score "$out/best.toml" "$tmp/paper65.toml" "$tmp/chosen65.toml" --objectives "$set" \
       --kill-fraction "$kf" --seeds 1001-1010 > "$out/score.md" 2> "$out.log" || { cat "$out.log" >&2; exit 1; }
-    row=$(python3 - "$out/score.md" "$kf" "$n" "$d" "$cov" "$com" <<'PY'
+    row=$(python3 - "$out/score.md" "$kf" "$n" "$d" "$cov" "$com" "$set" "$tmp/designs.csv" <<'PY'
 import sys
-path, kf, n, d, cov, com = sys.argv[1:]
+path, kf, n, d, cov, com, objectives, csv = sys.argv[1:]
 rows = [l for l in open(path) if l.startswith("| ") and not l.startswith("| design") and not l.startswith("|---")]
 cells = [[c.strip().strip("*") for c in r.split("|")[1:-1]] for r in rows]
 human, chosen, paper, chosen65 = cells[0], cells[1], cells[2], cells[3]
+with open(csv, "a") as f:
+    for name, r in [("human 40 / D 3", human), ("paper's 65 / D 5", paper), ("chosen", chosen), ("chosen at N 65", chosen65)]:
+        f.write(f"{objectives},{float(kf) * 100:g},{name},{r[10]},{r[15]}\n")
 eq = lambda r: r[9]
 print(f"| {float(kf) * 100:.0f} % | {n}, {d}, {cov}, {com} | **{eq(chosen)}** | {eq(human)} | {eq(paper)} | {eq(chosen65)} | "
       f"{chosen[15]} / {chosen65[15]} / {paper[15]} | {chosen[16]} / {chosen65[16]} / {paper[16]} | "
@@ -90,6 +98,14 @@ PY
 done
 printf "%b" "$tables"
 [ "$publish" = 1 ] || exit 0
+pictures=""
+for set in $sets; do
+  "$hs" plot "$tmp/$set-$front_kill/pareto.csv" --kind pareto --size 1400x1000 \
+    --out "$root/docs/evolution_front_$set.png" > /dev/null
+  pictures+="![The final fronts of the 5 runs under --objectives $set, $front_pct % killed](evolution_front_$set.png)\n\n"
+done
+"$hs" plot "$tmp/designs.csv" --kind designs --size 1400x600 --out "$root/docs/evolution_designs.png" > /dev/null
+pictures+="![Coverage and minimum degree of the survivors against the fraction killed, each design on the held-out seeds](evolution_designs.png)\n"
 commit="$(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)"
 note="The full protocol (5 runs x 50 x 40, seed 1, planar, the kills at step 20) per objective set and kill \
 fraction; every design then scored on the held-out seeds 1001-1010 with the same kills and the same objective set. \
@@ -97,5 +113,5 @@ fraction; every design then scored on the held-out seeds 1001-1010 with the same
 mean minimum degree; connected, on how many of the 10 seeds the survivors stayed one graph. Made $(date -u +%Y-%m-%d), \
 commit $commit, by \`launch_scripts/evolution_answer.sh${args:+ $args}\`."
 python3 "$root/launch_scripts/put_section.py" "$root/docs/evolution.md" evolution_answer.sh \
-  "$(printf "## What each objective set answers, with the kills swept\n\n%s\n\n%b" "$note" "$tables")"
+  "$(printf "## What each objective set answers, with the kills swept\n\n%s\n\n%b\n%b" "$note" "$tables" "$pictures")"
 echo "evolution_answer.sh: tables written to docs/evolution.md" >&2

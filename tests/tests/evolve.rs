@@ -44,6 +44,8 @@ fn the_paper_protocol_runs_with_the_defaults_and_beats_the_human_design() {
     }
     // Figs 18-19: a PNG of the default size with lines on it
     hopswarm_tests::assert_png(&dir.join("evolution.png"), (1400, 600), 20_000);
+    // the final fronts, in design and objective space
+    hopswarm_tests::assert_png(&dir.join("pareto.png"), (1400, 1000), 20_000);
     // generation 0..=40, one row each, the run mean
     let gens = std::fs::read_to_string(dir.join("generations.csv")).unwrap();
     assert_eq!(gens.lines().count(), 1 + 41);
@@ -199,6 +201,10 @@ fn bad_input_exits_2_with_one_line() {
         (&["score", "scenarios/coverage.toml", "--seeds", "9-3"], "--seeds 9-3: expected A-B with A <= B"),
         (&["score", "nowhere.toml"], "nowhere.toml: cannot read scenario"),
         (&["worker", "--threads", "0"], "--threads 0: at least one thread is needed"),
+        (
+            &["plot", "scenarios/coverage.toml", "--kind", "pareto", "--out", "x.png"],
+            "no column `run` (expected the pareto.csv of hopswarm evolve)",
+        ),
     ];
     for (args, want) in cases {
         let out = Command::new(bin("hopswarm")).args(*args).current_dir(hopswarm_tests::root()).output().unwrap();
@@ -208,6 +214,39 @@ fn bad_input_exits_2_with_one_line() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
     assert!(!out_dir.exists(), "nothing written on bad input");
+}
+
+/// `hopswarm plot --kind designs` draws coverage and minimum degree against the fraction
+/// killed from the CSV `evolution_answer.sh` writes; a cell that is not a number is named.
+#[test]
+fn the_designs_plot_draws_the_csv_and_names_a_bad_cell() {
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("designs.csv");
+    let mut text = String::from("objectives,killed_percent,design,coverage,min_degree\n");
+    for (set, k, cov, deg) in
+        [("paper", 0, 0.95, 1.5), ("paper", 10, 0.93, 1.2), ("redundancy", 0, 0.9, 2.0), ("redundancy", 10, 0.88, 1.8)]
+    {
+        text += &format!("{set},{k},human 40 / D 3,0.55,3.0\n{set},{k},chosen,{cov},{deg}\n");
+    }
+    std::fs::write(&csv, &text).unwrap();
+    let png = tmp.path().join("d.png");
+    let out = hopswarm(&[
+        "plot",
+        csv.to_str().unwrap(),
+        "--kind",
+        "designs",
+        "--size",
+        "1000x500",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    hopswarm_tests::assert_png(&png, (1000, 500), 10_000);
+    std::fs::write(&csv, text.replace("0.93", "many")).unwrap();
+    let out = hopswarm(&["plot", csv.to_str().unwrap(), "--kind", "designs", "--out", png.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("designs.csv: line 5: column `coverage` is not a number"), "{err}");
 }
 
 /// `--workers ros` fails with one line naming the domain when no worker answers within

@@ -30,7 +30,8 @@ pub enum Command {
     /// lander's trajectory, Euler angles, rates and wheel speeds, Figs 7-10) and `gravity` (the
     /// shape's |g| in its equatorial plane, Fig 2) and `impact` (crater, ejecta, their fate and
     /// the landers' IMU as the seismic wave passes) of recordings; `evolution` (Figs 18-19) of
-    /// `hopswarm evolve`'s generations.csv.
+    /// `hopswarm evolve`'s generations.csv, `pareto` of its pareto.csv (the final fronts), and
+    /// `designs` (coverage and minimum degree against the fraction killed).
     Plot(PlotArgs),
     /// Republish a recording on ROS 2 with its /clock, types and QoS (like `ros2 bag play
     /// --clock`), paced in sim time.
@@ -110,8 +111,10 @@ pub struct InfoArgs {
 
 #[derive(Args)]
 pub struct PlotArgs {
-    /// One recording (`positions`), several (`coverage`, one line each), or one
-    /// generations.csv (`evolution`).
+    /// One recording (`positions`), several (`coverage`, one line each), one generations.csv
+    /// (`evolution`), one pareto.csv of `hopswarm evolve` (`pareto`: the final fronts, the best
+    /// design of the finalists.csv beside it), or one CSV
+    /// `objectives,killed_percent,design,coverage,min_degree` (`designs`).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     #[arg(long, value_enum)]
@@ -409,6 +412,8 @@ pub enum PlotKind {
     Gravity,
     Evolution,
     Impact,
+    Pareto,
+    Designs,
 }
 
 #[derive(Subcommand)]

@@ -32,6 +32,7 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
         let (outcome, wall) = search(&a, &dir, &base, &human, &cfg, ev)?;
         write_outputs(&dir, &base, &cfg, &outcome)?;
         crate::plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
+        crate::plot_evolve::pareto(&dir.join("pareto.csv"), &dir.join("pareto.png"), (1400, 1000))?;
         let md = held_out(&a, &base, &human, outcome.best().design, &cfg, ev)?;
         Ok((outcome, wall, md))
     })?;
@@ -45,7 +46,7 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
     out(&format!(
         "evolve: {evaluations} evaluations in {wall:.1} s ({:.0} evaluations/s)\n{workers}\
          best design: {} (genome {}), eq (18) {:.4} mean over seeds {}..={}\n\n{md}\n\
-         files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json,evolution.png}}\n",
+         files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json,evolution.png,pareto.png}}\n",
         evaluations as f64 / wall,
         best.design,
         best.genome,

@@ -46,6 +46,7 @@ mod keys;
 mod netfaults;
 mod nsga2;
 mod plot;
+mod plot_evolve;
 mod plot_impact;
 mod plot_lander;
 mod replay;

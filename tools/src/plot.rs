@@ -4,7 +4,9 @@
 //!   panel per step (the paper's Figs 15 and 17; the impact site's safe radius is drawn for ring
 //!   missions);
 //! - `coverage`: coverage against step for one or several recordings (Fig 16, e.g. a D sweep),
-//!   labelled by each run's required degree.
+//!   labelled by each run's required degree;
+//! - `evolution` (Figs 18-19), `lander`, `gravity`, `impact`, and the design search's `pareto`
+//!   and `designs` ([`crate::plot_evolve`]).
 
 use crate::cli::{PlotArgs, PlotKind};
 use crate::common::out;
@@ -38,6 +40,8 @@ pub fn command(a: PlotArgs) -> Result<(), Failure> {
     let (files, png) = (&a.files, &a.out);
     match a.kind {
         PlotKind::Evolution => evolution(single(files, "evolution")?, png, size).or_input()?,
+        PlotKind::Pareto => crate::plot_evolve::pareto(single(files, "pareto")?, png, size).or_input()?,
+        PlotKind::Designs => crate::plot_evolve::designs(single(files, "designs")?, png, size).or_input()?,
         PlotKind::Lander => crate::plot_lander::load(single(files, "lander")?, a.lander)
             .and_then(|series| crate::plot_lander::lander(&series, png, size))
             .or_input()?,
