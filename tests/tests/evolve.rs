@@ -216,6 +216,84 @@ fn bad_input_exits_2_with_one_line() {
     assert!(!out_dir.exists(), "nothing written on bad input");
 }
 
+/// A search killed (SIGKILL) after a few generations and continued with `--resume DIR` writes
+/// the files of a search never stopped, byte for byte; a checkpoint of other flags is refused,
+/// naming what differs.
+#[test]
+fn a_killed_search_resumed_from_its_checkpoint_writes_the_files_of_one_never_stopped() {
+    let tmp = tempfile::tempdir().unwrap();
+    let flags = [
+        "--runs",
+        "2",
+        "--population",
+        "16",
+        "--generations",
+        "12",
+        "--seed",
+        "4",
+        "--compare-seeds",
+        "2",
+        "--threads",
+        "2",
+    ];
+    let whole = tmp.path().join("whole");
+    evolve(&whole, &flags);
+    let cut = tmp.path().join("cut");
+    let mut child = Command::new(bin("hopswarm"))
+        .args(["evolve", "--out", cut.to_str().unwrap()])
+        .args(flags)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // kill it once both runs have checkpointed generation 3
+    let generations = |text: &str| -> Vec<u64> {
+        let v: serde_json::Value = serde_json::from_str(text).unwrap();
+        v["runs"].as_array().unwrap().iter().map(|r| r["population"]["generation"].as_u64().unwrap_or(0)).collect()
+    };
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let at_kill = loop {
+        assert!(std::time::Instant::now() < deadline, "no checkpoint of generation 3");
+        assert!(child.try_wait().unwrap().is_none(), "the search ended before it could be killed");
+        if let Ok(text) = std::fs::read_to_string(cut.join("checkpoint.json")) {
+            let g = generations(&text);
+            if g.iter().all(|&g| g >= 3) {
+                child.kill().unwrap();
+                break g;
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    };
+    let _ = child.wait();
+    let text = std::fs::read_to_string(cut.join("checkpoint.json")).unwrap();
+    let left = generations(&text);
+    assert!(
+        left.iter().any(|&g| g < 12),
+        "killed at generations {at_kill:?}, checkpoint {left:?}: nothing left to resume"
+    );
+    assert!(!cut.join("best.toml").exists());
+    let out = hopswarm(&[&["evolve", "--resume", cut.to_str().unwrap()][..], &flags].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("resumed with "));
+    for f in ["generations.csv", "generations_by_run.csv", "pareto.csv", "finalists.csv", "best.toml", "comparison.md"]
+    {
+        assert!(
+            std::fs::read(whole.join(f)).unwrap() == std::fs::read(cut.join(f)).unwrap(),
+            "{f} differs after the resume"
+        );
+    }
+    eprintln!("killed with both runs past generation 3 (checkpoint at {left:?}); resumed to the same files");
+    // other flags: refused, naming what differs
+    let mut other = flags.to_vec();
+    other[3] = "17";
+    let out = hopswarm(&[&["evolve", "--resume", cut.to_str().unwrap()][..], &other].concat());
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("checkpoint.json: a checkpoint of another search (different protocol settings)"), "{err}");
+    let out = hopswarm(&["evolve", "--resume", tmp.path().join("nowhere").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read checkpoint.json"));
+}
+
 /// `hopswarm plot --kind designs` draws coverage and minimum degree against the fraction
 /// killed from the CSV `evolution_answer.sh` writes; a cell that is not a number is named.
 #[test]

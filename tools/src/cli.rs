@@ -280,6 +280,11 @@ pub struct EvolveArgs {
     /// Output folder (default: runs/evolve-YYYYmmdd-HHMMSS).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Continue the search whose checkpoint.json is in DIR (written after every generation),
+    /// with the same executable and flags; the files go to DIR, the same bytes as a search
+    /// never stopped.
+    #[arg(long, value_name = "DIR")]
+    pub resume: Option<PathBuf>,
 }
 
 #[derive(Args)]

@@ -5,8 +5,8 @@ use crate::cli::{CrossoverKind, EvolveArgs, OverrideArgs, PoolArgs, ScoreArgs};
 use crate::common::{load, out, parse_seeds, progress, search_base, search_config, utc_stamp, with_threads};
 use crate::fail::{Failure, OrInput as _};
 use hopswarm_design::{
-    evolve, score, Candidate, Design, Evaluator, EvolveConfig, EvolveOutcome, Fitness, GenerationStats, Local,
-    Measurement,
+    evolve_from, score, Candidate, Design, Evaluator, EvolveConfig, EvolveOutcome, Fitness, GenerationStats, Local,
+    Measurement, RunState,
 };
 use hopswarm_scenario::Scenario;
 use hopswarm_terrain_io::TerrainSource;
@@ -22,14 +22,37 @@ pub const BUILTIN_SCENARIO: &str = include_str!("../../scenarios/coverage.toml")
 /// seeds, `summary.json`) and prints the outcome; bad parameters are bad input.
 pub fn command(a: EvolveArgs) -> Result<(), Failure> {
     check(&a)?;
+    // the checkpoints name this executable: hash it while the base loads
+    std::thread::spawn(crate::workers::build_id);
     let (base, terrain) = search_base(&a.search)?;
     let cfg = config(&a);
-    let dir = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("runs/evolve-{}", utc_stamp())));
+    let dir = match (&a.resume, &a.out) {
+        (Some(r), Some(o)) if r != o => {
+            return Err(Failure::input(format!(
+                "--resume {} writes into that folder: leave --out {} out",
+                r.display(),
+                o.display()
+            )))
+        }
+        (Some(r), _) => r.clone(),
+        (None, Some(o)) => o.clone(),
+        (None, None) => PathBuf::from(format!("runs/evolve-{}", utc_stamp())),
+    };
+    let human = Design::of(&base);
+    let experiment = crate::workers::experiment_id(&base, cfg.kills(), terrain.mesh_hash());
+    let search_id = crate::checkpoint::Search { experiment, cfg, human };
+    let from = match &a.resume {
+        Some(r) => crate::checkpoint::read(r, &search_id)?,
+        None => Vec::new(),
+    };
     std::fs::create_dir_all(&dir)
         .map_err(|e| Failure::input(format!("{}: cannot create the output folder: {e}", dir.display())))?;
-    let human = Design::of(&base);
+    let saver = crate::checkpoint::Writer::new(&dir, search_id, &from);
     let ((outcome, wall, md), pool) = with_evaluator(&a.pool, &base, &cfg, &terrain, |ev| {
-        let (outcome, wall) = search(&a, &dir, &base, &human, &cfg, ev)?;
+        let (outcome, wall) = search(&a, &dir, &base, &human, &cfg, ev, (&from, &saver))?;
+        if let Some(e) = saver.failure() {
+            return Err(Failure::runtime_msg(format!("the checkpoint could not be written: {e}")));
+        }
         write_outputs(&dir, &base, &cfg, &outcome)?;
         crate::plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
         crate::plot_evolve::pareto(&dir.join("pareto.csv"), &dir.join("pareto.png"), (1400, 1000))?;
@@ -46,7 +69,7 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
     out(&format!(
         "evolve: {evaluations} evaluations in {wall:.1} s ({:.0} evaluations/s)\n{workers}\
          best design: {} (genome {}), eq (18) {:.4} mean over seeds {}..={}\n\n{md}\n\
-         files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json,evolution.png,pareto.png}}\n",
+         files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json,evolution.png,pareto.png,checkpoint.json}}\n",
         evaluations as f64 / wall,
         best.design,
         best.genome,
@@ -131,19 +154,27 @@ fn search(
     human: &Design,
     cfg: &EvolveConfig,
     evaluator: &dyn Evaluator,
+    (from, saver): (&[Option<RunState>], &crate::checkpoint::Writer),
 ) -> Result<(EvolveOutcome, f64), Failure> {
     let (runs, population, generations) = (a.runs, a.population, a.generations);
     let total = (runs * population * (generations + 1)) as u64;
+    let done: u64 = from.iter().flatten().map(|s| s.population.evaluations).sum();
+    let resumed = if from.is_empty() { String::new() } else { format!(", resumed with {done} done") };
     hopswarm_ros::console::say(format_args!(
         "evolve: {runs} runs x population {population} x {generations} generations \
-         ({total} evaluations, {} model, {} threads) into {}",
+         ({total} evaluations{resumed}, {} model, {} threads) into {}",
         a.search.model,
         a.search.threads.unwrap_or_else(rayon::current_num_threads),
         dir.display()
     ));
     let bar = std::sync::Mutex::new(progress("evolve", "evaluations", total));
     let t0 = Instant::now();
-    let outcome = with_threads(a.search.threads, || run(base, human, cfg, evaluator, Some(&bar)))?.or_input()?;
+    let save = |r: usize, s: &RunState| saver.save(r, s);
+    let outcome = with_threads(a.search.threads, || {
+        let resume = Resume { from, done, checkpoint: &save };
+        run(base, human, cfg, evaluator, Some(&bar), resume)
+    })?
+    .or_input()?;
     let wall = t0.elapsed().as_secs_f64();
     bar.into_inner().unwrap_or_else(|p| p.into_inner()).finish("");
     Ok((outcome, wall))
@@ -365,8 +396,9 @@ pub fn run(
     cfg: &EvolveConfig,
     evaluator: &dyn Evaluator,
     bar: Option<&std::sync::Mutex<hopswarm_ros::console::Progress>>,
+    resume: Resume,
 ) -> anyhow::Result<EvolveOutcome> {
-    let done = std::sync::atomic::AtomicU64::new(0);
+    let done = std::sync::atomic::AtomicU64::new(resume.done);
     let tick = || {
         let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         // evaluations run on every worker thread: whoever gets the bar moves it
@@ -374,5 +406,13 @@ pub fn run(
             b.set(n, "");
         }
     };
-    Ok(evolve(base, human, cfg, evaluator, &tick)?)
+    Ok(evolve_from(base, human, cfg, evaluator, &tick, resume.from, resume.checkpoint)?)
+}
+
+/// Where a search starts: its runs' states (none: from the start), the evaluations they hold,
+/// and what is called after each generation.
+pub struct Resume<'a> {
+    pub from: &'a [Option<RunState>],
+    pub done: u64,
+    pub checkpoint: &'a hopswarm_design::Checkpoint<'a>,
 }

@@ -34,6 +34,7 @@
 //! holds their flags, and [`fail::Failure`] is how any of them fails, said and turned into the
 //! exit code in `main` only.
 
+mod checkpoint;
 mod cli;
 mod common;
 mod contact;

@@ -24,7 +24,7 @@ pub const C_COM_STEP: f64 = 0.01;
 const FIELDS: [usize; 4] = [7, 3, 4, 5];
 
 /// A swarm design: what the genotype decides; everything else comes from the base scenario.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Design {
     pub landers: u16,
     pub degree: u16,

@@ -36,6 +36,6 @@ pub use objectives::{
     measure, EnergyMeasure, Fitness, Measurement, ObjectiveSet, Reference, SETTLE_BAND, TRAJECTORY_ROWS, WEIGHTS,
 };
 pub use search::{
-    evolve, score, Candidate, DesignError, DesignProblem, EvolveConfig, EvolveOutcome, GenerationStats, Progress,
-    RunOutcome, WorldFactory,
+    evolve, evolve_from, score, Candidate, Checkpoint, DesignError, DesignProblem, EvolveConfig, EvolveOutcome,
+    GenerationStats, Progress, RunOutcome, RunState, WorldFactory,
 };

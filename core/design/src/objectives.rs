@@ -169,7 +169,7 @@ impl ObjectiveSet {
 }
 
 /// The four normalised objectives, each in [0, 1], 1 best.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Fitness {
     /// A_n: coverage of the free area by the union of sensing discs (eq 13-14 as redefined).
     pub area: f64,

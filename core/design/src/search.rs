@@ -2,7 +2,9 @@
 //! picked by eq (18) over the runs' seeds, and scoring designs on chosen seeds.
 
 use crate::{Design, EnergyMeasure, Evaluator, Fitness, Job, Kills, Measurement, ObjectiveSet, Reference, GENOME_BITS};
-use hopswarm_evolve::{BinaryCrossover, BinaryGenetics, BitMutation, Bits, EvolveError, Nsga2, Nsga2Config, Problem};
+use hopswarm_evolve::{
+    BinaryCrossover, BinaryGenetics, BitMutation, Bits, EvolveError, Nsga2, Nsga2Config, Population, Problem,
+};
 use hopswarm_scenario::seeds::{stream, Purpose};
 use hopswarm_scenario::{Scenario, ScenarioError};
 use hopswarm_world::{World, WorldError};
@@ -176,7 +178,7 @@ impl Problem for DesignProblem<'_> {
 }
 
 /// A member of a final front.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Candidate {
     pub genome: Bits,
     pub design: Design,
@@ -185,7 +187,7 @@ pub struct Candidate {
 }
 
 /// Per-generation statistics of one run's population.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GenerationStats {
     pub generation: usize,
     pub evaluations: u64,
@@ -225,9 +227,37 @@ impl EvolveOutcome {
     }
 }
 
+/// One run's state after a generation: what continues it bit for bit ([`evolve_from`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunState {
+    pub population: Population<Bits>,
+    /// The run's random stream position ([`Nsga2::word_pos`]), in decimal.
+    pub rng_word_pos: String,
+    /// The statistics of every generation so far.
+    pub history: Vec<GenerationStats>,
+}
+
+/// Called with a run's index and its state after each of its generations (from any thread):
+/// a checkpoint.
+pub type Checkpoint<'a> = dyn Fn(usize, &RunState) + Sync + 'a;
+
 fn candidate(genome: Bits, objectives: &[f64]) -> Candidate {
     let f = Fitness { area: -objectives[0], degree: -objectives[1], time: -objectives[2], energy: -objectives[3] };
     Candidate { design: Design::decode(&genome), genome, fitness: f, overall: f.overall() }
+}
+
+/// The statistics of one generation's population.
+fn generation_stats(pop: &Population<Bits>) -> GenerationStats {
+    let members: Vec<Candidate> = pop.members.iter().map(|m| candidate(m.genome.clone(), &m.objectives)).collect();
+    let fits: Vec<Fitness> = members.iter().map(|c| c.fitness).collect();
+    let best = members.iter().min_by(|a, b| by_overall(a, b)).expect("a population").clone();
+    GenerationStats {
+        generation: pop.generation,
+        evaluations: pop.evaluations,
+        best,
+        mean: Fitness::mean(&fits),
+        front_size: pop.front(0).count(),
+    }
 }
 
 fn by_overall(a: &Candidate, b: &Candidate) -> std::cmp::Ordering {
@@ -300,6 +330,21 @@ pub fn evolve(
     evaluator: &dyn Evaluator,
     progress: &Progress,
 ) -> Result<EvolveOutcome, DesignError> {
+    evolve_from(base, human, cfg, evaluator, progress, &[], &|_, _| {})
+}
+
+/// [`evolve`], each run continued from its state in `from` (if there: a checkpoint of the same
+/// protocol) and `checkpoint` called after each generation. Continued from any checkpoints,
+/// the outcome is the same bits as a search never stopped.
+pub fn evolve_from(
+    base: &Scenario,
+    human: &Design,
+    cfg: &EvolveConfig,
+    evaluator: &dyn Evaluator,
+    progress: &Progress,
+    from: &[Option<RunState>],
+    checkpoint: &Checkpoint,
+) -> Result<EvolveOutcome, DesignError> {
     cfg.check()?;
     let genetics = BinaryGenetics::new(
         GENOME_BITS,
@@ -322,19 +367,25 @@ pub fn evolve(
         .enumerate()
         .map(|(r, (problem, human_m))| -> Result<RunOutcome, DesignError> {
             let seed = stream(cfg.seed, Purpose::Evolution, r as u64).random::<u64>();
-            let mut history = Vec::with_capacity(cfg.generations + 1);
-            let last = Nsga2::new(problem, &genetics, Nsga2Config { seed, ..nsga })?.run(|pop| {
-                let members: Vec<Candidate> =
-                    pop.members.iter().map(|m| candidate(m.genome.clone(), &m.objectives)).collect();
-                let fits: Vec<Fitness> = members.iter().map(|c| c.fitness).collect();
-                let best = members.iter().min_by(|a, b| by_overall(a, b)).expect("a population").clone();
-                history.push(GenerationStats {
-                    generation: pop.generation,
-                    evaluations: pop.evaluations,
-                    best,
-                    mean: Fitness::mean(&fits),
-                    front_size: pop.front(0).count(),
-                });
+            let start = from.get(r).cloned().flatten();
+            let mut run = Nsga2::new(problem, &genetics, Nsga2Config { seed, ..nsga })?;
+            let (mut history, start) = match start {
+                Some(s) => {
+                    let pos = s.rng_word_pos.parse::<u128>().map_err(|_| {
+                        let value = s.rng_word_pos.clone();
+                        DesignError::OutOfRange { key: "rng_word_pos", value, allowed: "a decimal integer" }
+                    })?;
+                    run = run.resume(pos);
+                    (s.history, Some(s.population))
+                }
+                None => (Vec::with_capacity(cfg.generations + 1), None),
+            };
+            let last = run.run_from(start, |pop, pos| {
+                history.push(generation_stats(pop));
+                checkpoint(
+                    r,
+                    &RunState { population: pop.clone(), rng_word_pos: pos.to_string(), history: history.clone() },
+                );
             });
             if let Some(e) = problem.take_failure() {
                 return Err(e);

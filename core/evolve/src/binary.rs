@@ -33,6 +33,27 @@ impl Bits {
     }
 }
 
+/// Serialised as its string of `0` and `1`, most significant bit first.
+impl serde::Serialize for Bits {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.to_string())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Bits {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Bits, D::Error> {
+        let text = <String as serde::Deserialize>::deserialize(d)?;
+        text.chars()
+            .map(|c| match c {
+                '0' => Ok(false),
+                '1' => Ok(true),
+                _ => Err(serde::de::Error::custom(format!("{text:?} is not a bit string (0 and 1 only)"))),
+            })
+            .collect::<Result<Vec<bool>, _>>()
+            .map(Bits)
+    }
+}
+
 impl std::fmt::Display for Bits {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         for &b in &self.0 {

@@ -61,18 +61,31 @@ pub struct Nsga2Config {
 pub const MATING_ATTEMPTS: usize = 100;
 
 /// One evaluated member of a population.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Member<G> {
     pub genome: G,
     pub objectives: Vec<f64>,
     /// Non-dominated front index (0 = best), within the population it was ranked in.
     pub rank: usize,
-    /// Crowding distance within its front (infinite at the front's extremes).
+    /// Crowding distance within its front (infinite at the front's extremes; kept as its bits
+    /// when serialised, which JSON's numbers cannot hold).
+    #[serde(with = "f64_bits")]
     pub crowding: f64,
 }
 
+/// An `f64` serialised as its IEEE 754 bits, so that infinities survive and every value comes
+/// back exactly.
+mod f64_bits {
+    pub fn serialize<S: serde::Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u64(v.to_bits())
+    }
+    pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        <u64 as serde::Deserialize>::deserialize(d).map(f64::from_bits)
+    }
+}
+
 /// A ranked population after a generation.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Population<G> {
     /// 0 for the initial population.
     pub generation: usize,
@@ -107,14 +120,45 @@ impl<'a, P: Problem, G: Genetics<Genome = P::Genome>> Nsga2<'a, P, G> {
 
     /// Run every generation, calling `observe` with the initial population and after each
     /// generation; the final population.
-    pub fn run(mut self, mut observe: impl FnMut(&Population<P::Genome>)) -> Population<P::Genome> {
-        let mut pop = self.initial();
-        observe(&pop);
-        for _ in 0..self.cfg.generations {
+    pub fn run(self, mut observe: impl FnMut(&Population<P::Genome>)) -> Population<P::Genome> {
+        self.run_from(None, |pop, _| observe(pop))
+    }
+
+    /// Continue from `start` (a population this run reached, with the random stream set back
+    /// by [`Nsga2::resume`]), or from the start, to the last generation, calling `observe` after
+    /// each new generation with the population and the random stream's position
+    /// ([`Nsga2::word_pos`]): what a checkpoint keeps. A run continued from any of its
+    /// checkpoints ends with the same bits as one never stopped.
+    pub fn run_from(
+        mut self,
+        start: Option<Population<P::Genome>>,
+        mut observe: impl FnMut(&Population<P::Genome>, u128),
+    ) -> Population<P::Genome> {
+        let mut pop = match start {
+            Some(pop) => pop,
+            None => {
+                let pop = self.initial();
+                observe(&pop, self.word_pos());
+                pop
+            }
+        };
+        while pop.generation < self.cfg.generations {
             pop = self.next(pop);
-            observe(&pop);
+            observe(&pop, self.word_pos());
         }
         pop
+    }
+
+    /// The random stream's position: 32-bit words drawn so far.
+    pub fn word_pos(&self) -> u128 {
+        self.rng.get_word_pos()
+    }
+
+    /// This run with its random stream at `word_pos` (from [`Nsga2::word_pos`] at a
+    /// checkpoint).
+    pub fn resume(mut self, word_pos: u128) -> Self {
+        self.rng.set_word_pos(word_pos);
+        self
     }
 
     /// The evaluated, ranked initial population.
