@@ -170,7 +170,13 @@ fn search(
     let bar = std::sync::Mutex::new(progress("evolve", "evaluations", total));
     let t0 = Instant::now();
     let save = |r: usize, s: &RunState| saver.save(r, s);
-    let outcome = with_threads(a.search.threads, || {
+    // with the evaluations elsewhere, every run waits on its own thread, so that all runs keep
+    // work queued for the workers (the runs' results do not depend on it)
+    let threads = match a.pool.workers.as_str() {
+        "ros" => Some(a.search.threads.unwrap_or_else(rayon::current_num_threads).max(a.runs)),
+        _ => a.search.threads,
+    };
+    let outcome = with_threads(threads, || {
         let resume = Resume { from, done, checkpoint: &save };
         run(base, human, cfg, evaluator, Some(&bar), resume)
     })?
