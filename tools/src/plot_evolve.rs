@@ -66,7 +66,8 @@ pub fn pareto(csv: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()> {
         ("A_n against E_n", "E_n (energy)", "A_n (coverage)", 5, 2, (0.0..1.05, 0.0..1.05)),
     ];
     let runs = points.iter().map(|p| p.0).max().unwrap_or(0) + 1;
-    for (area, (title, xd, yd, x, y, (xr, yr))) in panels.iter().zip(specs) {
+    // one legend, where the fronts leave room (no good design settles fast with little coverage)
+    for (k, (area, (title, xd, yd, x, y, (xr, yr)))) in panels.iter().zip(specs).enumerate() {
         let mut chart = ChartBuilder::on(area)
             .caption(title, ("sans-serif", 20))
             .margin(12)
@@ -100,7 +101,16 @@ pub fn pareto(csv: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()> {
                 .label("best (finalists.csv)")
                 .legend(|(lx, ly)| Cross::new((lx + 8, ly), 6, BLACK.stroke_width(2)));
         }
-        legend(&mut chart)?;
+        if k == 2 {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .position(SeriesLabelPosition::LowerLeft)
+                .draw()
+                .map_err(err)?;
+        }
     }
     root.present().map_err(err)?;
     Ok(())

@@ -134,6 +134,9 @@ struct Pending {
 struct Known {
     last_seen: Instant,
     threads: u32,
+    /// Evaluations it says it has answered: fewer than before means it restarted under the same
+    /// name, without what it held.
+    served: u64,
     held: BTreeSet<u64>,
 }
 
@@ -190,19 +193,31 @@ impl Dispatch {
             .collect()
     }
 
-    /// A worker's announcement; a line to warn with when it is refused (once per worker).
+    /// A worker's announcement; a line to warn with when it is refused (once per worker) or
+    /// restarted.
     pub fn heard(&mut self, w: &EvaluationWorker, now: Instant) -> Option<String> {
         if let Some(k) = self.workers.get_mut(&w.worker) {
             k.last_seen = now;
-            return None;
+            if w.served >= k.served {
+                k.served = w.served;
+                return None;
+            }
+            k.served = w.served;
+            let back: Vec<u64> = std::mem::take(&mut k.held).into_iter().filter(|id| self.is_waiting(*id)).collect();
+            self.take_back(&back);
+            return Some(format!(
+                "worker {} restarted: {} evaluation(s) it held go to the others",
+                w.worker,
+                back.len()
+            ));
         }
         let why = if w.build != self.build {
             format!("runs build {} (this searcher: {})", w.build, self.build)
         } else if w.experiment != self.experiment {
             format!("serves experiment {} (this searcher: {})", w.experiment, self.experiment)
         } else {
-            self.workers
-                .insert(w.worker.clone(), Known { last_seen: now, threads: w.threads.max(1), held: BTreeSet::new() });
+            let known = Known { last_seen: now, threads: w.threads.max(1), served: w.served, held: BTreeSet::new() };
+            self.workers.insert(w.worker.clone(), known);
             return None;
         };
         (!self.refused.contains_key(&w.worker)).then(|| {
@@ -735,6 +750,21 @@ mod tests {
         let results = d.collect(&ids).expect("all in").expect("no failure");
         assert_eq!(results.len(), 5);
         assert!(results.iter().all(|r| r.as_ref().is_ok_and(|m| m.landers == 40)));
+    }
+
+    #[test]
+    fn a_worker_restarted_under_its_name_gives_back_what_it_held() {
+        let t0 = Instant::now();
+        let mut d = Dispatch::new("b".into(), "e".into(), 7, Duration::from_secs(30));
+        let ids = d.submit(&[job(1), job(2)]);
+        let mut w = announce("w", "b", "e");
+        w.served = 9;
+        d.heard(&w, t0);
+        assert_eq!(d.tick(t0).0.len(), 2);
+        w.served = 0;
+        let line = d.heard(&w, t0).expect("a restart is said");
+        assert!(line.contains("w restarted: 2 evaluation(s)"), "{line}");
+        assert_eq!(d.tick(t0).0.iter().map(|s| s.1).collect::<Vec<_>>(), ids);
     }
 
     #[test]
