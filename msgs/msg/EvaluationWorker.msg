@@ -4,7 +4,7 @@
 # experiment, and takes a worker silent for its liveness timeout as gone.
 # unique on the domain: host name and process id
 string worker
-# the hopswarm version and the SHA-256 of the worker's executable
+# the hopswarm version and a 64-bit digest of the worker's executable
 string build
 # SHA-256 of the experiment the worker evaluates: its base scenario (as TOML, model
 # included), the kills and its terrain

@@ -7,7 +7,7 @@
 //! or another executable is refused, since only the same code continues a run bit for bit.
 
 use crate::fail::Failure;
-use hopswarm_design::{Design, EvolveConfig, RunState};
+use hopswarm_design::{Design, EvolveConfig, RunState, GENOME_BITS};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -120,5 +120,43 @@ pub fn read(dir: &Path, search: &Search) -> Result<Vec<Option<RunState>>, Failur
             differs.join(", ")
         )));
     }
+    check(&path, &file.runs, &search.cfg)?;
     Ok(file.runs)
+}
+
+/// The states fit the protocol (a file edited by hand, or cut, is refused before NSGA-II
+/// meets it).
+fn check(path: &Path, runs: &[Option<RunState>], cfg: &EvolveConfig) -> Result<(), Failure> {
+    let bad = |r: usize, what: String| Failure::input(format!("{}: run {r}: {what}", path.display()));
+    if runs.len() != cfg.runs {
+        return Err(Failure::input(format!("{}: {} runs, the search has {}", path.display(), runs.len(), cfg.runs)));
+    }
+    for (r, s) in runs.iter().enumerate() {
+        let Some(s) = s else { continue };
+        let p = &s.population;
+        if p.members.len() != cfg.population {
+            return Err(bad(r, format!("{} members, the population is {}", p.members.len(), cfg.population)));
+        }
+        if p.generation > cfg.generations || s.history.len() != p.generation + 1 {
+            let (g, h) = (p.generation, s.history.len());
+            return Err(bad(
+                r,
+                format!("generation {g} with {h} generations of statistics (allowed: 0..={})", cfg.generations),
+            ));
+        }
+        if let Some(m) = p.members.iter().find(|m| m.genome.len() != GENOME_BITS || m.objectives.len() != 4) {
+            return Err(bad(
+                r,
+                format!(
+                    "a member {} with {} objectives (a design has {GENOME_BITS} bits, 4 objectives)",
+                    m.genome,
+                    m.objectives.len()
+                ),
+            ));
+        }
+        if s.rng_word_pos.parse::<u128>().is_err() {
+            return Err(bad(r, format!("rng_word_pos {:?} is not a decimal integer", s.rng_word_pos)));
+        }
+    }
+    Ok(())
 }

@@ -51,7 +51,7 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
     let ((outcome, wall, md), pool) = with_evaluator(&a.pool, &base, &cfg, &terrain, |ev| {
         let (outcome, wall) = search(&a, &dir, &base, &human, &cfg, ev, (&from, &saver))?;
         if let Some(e) = saver.failure() {
-            return Err(Failure::runtime_msg(format!("the checkpoint could not be written: {e}")));
+            tracing::warn!("the search ran, but its checkpoint could not be written (no --resume from it): {e}");
         }
         write_outputs(&dir, &base, &cfg, &outcome)?;
         crate::plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
@@ -91,7 +91,9 @@ fn with_evaluator<T>(
 ) -> Result<(T, Option<String>), Failure> {
     if check_pool(pool)? {
         let domain = hopswarm_ros::domain_id(pool.domain).map_err(Failure::input)?;
-        let wait = std::time::Duration::from_secs_f64(pool.worker_wait);
+        let wait = std::time::Duration::try_from_secs_f64(pool.worker_wait).map_err(|_| {
+            Failure::input(format!("--worker-wait {} is out of range (allowed: 0 < x <= 1e9 s)", pool.worker_wait))
+        })?;
         let ros = crate::workers::RosPool::start(domain, base, cfg.kills(), terrain.mesh_hash(), wait)?;
         let value = f(&ros)?;
         return Ok((value, Some(ros.report())));

@@ -3,9 +3,9 @@
 //!
 //! Three topics of `lander_msgs`, on the ROS domain:
 //! - `/evolve/workers` ([`EvaluationWorker`]): every worker announces itself each
-//!   [`ANNOUNCE_EVERY`]: its name, its build (the hopswarm version and the SHA-256 of its
-//!   executable), its experiment (the SHA-256 of its base scenario as TOML, the kills and its
-//!   terrain's mesh), its threads and how many evaluations it holds;
+//!   [`ANNOUNCE_EVERY`]: its name, its build (the hopswarm version and a digest of its
+//!   executable, [`content_digest`]), its experiment (the SHA-256 of its base scenario as TOML,
+//!   the kills and its terrain's mesh), its threads and how many evaluations it holds;
 //! - `/evolve/requests` ([`EvaluationRequest`]): the searcher sends each evaluation (the design,
 //!   the seed, the build and experiment it expects) to one worker of its own build and
 //!   experiment, at most [`PER_THREAD`] per worker thread at a time; a worker of another build
@@ -50,17 +50,35 @@ fn sha256_hex(bytes: &[u8]) -> String {
     openssl::sha::sha256(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// This build: the hopswarm version and the SHA-256 of this executable (two builds of the same
+/// This build: the hopswarm version and a digest of this executable (two builds of the same
 /// source may round differently; only the same executable is trusted to give the same bits).
 pub fn build_id() -> Result<String, Failure> {
     static ID: std::sync::OnceLock<Result<String, String>> = std::sync::OnceLock::new();
     ID.get_or_init(|| {
         let exe = std::env::current_exe().map_err(|e| format!("cannot find this executable: {e}"))?;
         let bytes = std::fs::read(&exe).map_err(|e| format!("{}: cannot read this executable: {e}", exe.display()))?;
-        Ok(format!("{} {}", env!("CARGO_PKG_VERSION"), &sha256_hex(&bytes)[..16]))
+        Ok(format!("{} {:016x}", env!("CARGO_PKG_VERSION"), content_digest(&bytes)))
     })
     .clone()
     .map_err(Failure::runtime_msg)
+}
+
+/// A 64-bit digest of `bytes` that tells executables apart cheaply (about 1 instruction per
+/// byte; SHA-256 cost 30 and doubled a short search's instructions): FxHash's word step
+/// (rotate, xor, multiply by an odd constant) over the 8-byte words, the length first and the
+/// tail bytes last. Each step is a bijection of the state for a fixed word and of the word for a
+/// fixed state, so a file that differs from another in one word always gets another digest;
+/// files that differ in several collide with a chance of about 2^-64. Not a defence against
+/// someone forging an executable (DDS Security is that).
+pub fn content_digest(bytes: &[u8]) -> u64 {
+    const K: u64 = 0x517c_c1b7_2722_0a95;
+    let step = |h: u64, w: u64| (h.rotate_left(5) ^ w).wrapping_mul(K);
+    let mut chunks = bytes.chunks_exact(8);
+    let mut h = step(0, bytes.len() as u64);
+    for c in &mut chunks {
+        h = step(h, u64::from_le_bytes(c.try_into().expect("8 bytes")));
+    }
+    chunks.remainder().iter().fold(h, |h, &b| step(h, u64::from(b)))
 }
 
 /// The experiment's digest: the base scenario (as TOML, its model included), the kills and
@@ -349,7 +367,10 @@ impl Dispatch {
         if ids.iter().any(|id| self.is_waiting(*id)) {
             return None;
         }
-        Some(Ok(ids.iter().filter_map(|id| self.jobs.remove(id)).filter_map(|p| p.result).collect()))
+        Some(Ok(ids
+            .iter()
+            .map(|id| self.jobs.remove(id).and_then(|p| p.result).expect("every job submitted is answered once"))
+            .collect()))
     }
 
     /// One line on who answered.
@@ -600,8 +621,16 @@ impl Worker<'_> {
                 scope.spawn(move || loop {
                     let next = job_rx.lock().unwrap_or_else(|p| p.into_inner()).recv();
                     let Ok(q) = next else { return };
-                    let result = run_job(base, kills, &job_of(&q), &factory)
-                        .map_err(|e| (EvaluationReply::STATUS_FAILED, e.to_string()));
+                    // a panic is this worker's fault, not the design's: refuse, so that the
+                    // searcher hands the evaluation on and stops using this worker
+                    let run = std::panic::AssertUnwindSafe(|| run_job(base, kills, &job_of(&q), &factory));
+                    let result = match std::panic::catch_unwind(run) {
+                        Ok(r) => r.map_err(|e| (EvaluationReply::STATUS_FAILED, e.to_string())),
+                        Err(_) => Err((
+                            EvaluationReply::STATUS_REFUSED,
+                            format!("worker {}: the evaluation panicked (see its log)", self.name),
+                        )),
+                    };
                     if done_tx.send(reply_to(&q, self.name, result)).is_err() {
                         return;
                     }
@@ -780,6 +809,21 @@ mod tests {
         d.tick(t0 + Duration::from_secs(3));
         let e = d.collect(&ids).unwrap().unwrap_err();
         assert!(e.contains("ROS domain 42") && e.contains("within 3 s") && e.contains("old runs build a"), "{e}");
+    }
+
+    #[test]
+    fn the_executable_digest_changes_with_any_one_byte_and_with_the_length() {
+        let base: Vec<u8> = (0..1001u32).map(|i| (i * 7 % 251) as u8).collect();
+        let d = content_digest(&base);
+        for i in [0, 7, 8, 500, 999, 1000] {
+            let mut other = base.clone();
+            other[i] ^= 1;
+            assert_ne!(content_digest(&other), d, "byte {i}");
+        }
+        let mut longer = base.clone();
+        longer.push(0);
+        assert_ne!(content_digest(&longer), d);
+        assert_eq!(content_digest(&base), d);
     }
 
     #[test]

@@ -382,10 +382,12 @@ pub fn evolve_from(
             };
             let last = run.run_from(start, |pop, pos| {
                 history.push(generation_stats(pop));
-                checkpoint(
-                    r,
-                    &RunState { population: pop.clone(), rng_word_pos: pos.to_string(), history: history.clone() },
-                );
+                // a failed evaluator's zero scores are never kept for a resume
+                if !problem.failed() {
+                    let state =
+                        RunState { population: pop.clone(), rng_word_pos: pos.to_string(), history: history.clone() };
+                    checkpoint(r, &state);
+                }
             });
             if let Some(e) = problem.take_failure() {
                 return Err(e);
