@@ -39,6 +39,33 @@ fn num(csv: &Path, rows: &[BTreeMap<String, String>], k: usize, col: &str) -> an
         .ok_or_else(|| anyhow::anyhow!("{}: line {}: column `{col}` is not a number", csv.display(), k + 2))
 }
 
+/// A captioned chart on `area` with these axes, their descriptions and the search pictures'
+/// label sizes.
+fn panel<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
+    title: &str,
+    (xd, yd): (&str, &str),
+    (xr, yr): (std::ops::Range<f64>, std::ops::Range<f64>),
+) -> anyhow::Result<Chart<'a, 'b>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(52)
+        .build_cartesian_2d(xr, yr)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(xd)
+        .y_desc(yd)
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 15))
+        .light_line_style(WHITE)
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
 const PARETO_COLUMNS: [&str; 7] = ["run", "landers", "required_degree", "area", "degree", "time", "energy"];
 
 /// `--kind pareto`: the final fronts of `pareto.csv` (and the best design of the
@@ -68,22 +95,7 @@ pub fn pareto(csv: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()> {
     let runs = points.iter().map(|p| p.0).max().unwrap_or(0) + 1;
     // one legend, where the fronts leave room (no good design settles fast with little coverage)
     for (k, (area, (title, xd, yd, x, y, (xr, yr)))) in panels.iter().zip(specs).enumerate() {
-        let mut chart = ChartBuilder::on(area)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(42)
-            .y_label_area_size(52)
-            .build_cartesian_2d(xr, yr)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc(xd)
-            .y_desc(yd)
-            .label_style(("sans-serif", 15))
-            .axis_desc_style(("sans-serif", 15))
-            .light_line_style(WHITE)
-            .draw()
-            .map_err(err)?;
+        let mut chart = panel(area, title, (xd, yd), (xr, yr))?;
         for r in 0..runs {
             let color = Palette99::pick(r).to_rgba();
             chart
@@ -146,22 +158,7 @@ pub fn designs(csv: &Path, out: &Path, size: (u32, u32)) -> anyhow::Result<()> {
         (right, "Weakest survivor's neighbours", "minimum degree (mean of the seeds)", max_degree, 2),
     ];
     for (area, title, yd, ymax, k) in panels {
-        let mut chart: Chart = ChartBuilder::on(&area)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(42)
-            .y_label_area_size(52)
-            .build_cartesian_2d(0.0..max_kill, 0.0..ymax)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("landers killed at step 20, %")
-            .y_desc(yd)
-            .label_style(("sans-serif", 15))
-            .axis_desc_style(("sans-serif", 15))
-            .light_line_style(WHITE)
-            .draw()
-            .map_err(err)?;
+        let mut chart = panel(&area, title, ("landers killed at step 20, %", yd), (0.0..max_kill, 0.0..ymax))?;
         for (i, (label, pts)) in series.iter().enumerate() {
             let mut pts = pts.clone();
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
