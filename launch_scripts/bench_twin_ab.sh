@@ -17,33 +17,18 @@
 set -euo pipefail
 bench_name=bench_twin_ab.sh
 bench_domain=0
-baseline="" baseline_bin="" scenarios="castalia coverage" rest=()
+scenarios="castalia coverage" rest=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --baseline) baseline="$2"; shift 2 ;;
-    --baseline-bin) baseline_bin="$2"; shift 2 ;;
     --scenarios) scenarios="$2"; shift 2 ;;
     *) rest+=("$1"); shift ;;
   esac
 done
-if [ -z "$baseline" ]; then
-  echo "$bench_name: --baseline REV is required (the commit to compare with)" >&2
-  exit 2
-fi
 set -- "${rest[@]+"${rest[@]}"}"
+bench_needs_baseline=1
 # shellcheck source=bench_common.sh
 . "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh"
-bench_args="--baseline $baseline $bench_args"
 [ "$scenarios" = "castalia coverage" ] || bench_args="--scenarios \"$scenarios\" $bench_args"
-rev="$(git -C "$root" rev-parse --short "$baseline")"
-if [ -z "$baseline_bin" ]; then
-  git clone --quiet --no-checkout "$root" "$tmp/base"
-  git -C "$tmp/base" checkout --quiet "$rev"
-  echo "$bench_name: building the baseline $rev (its own target directory)" >&2
-  (cd "$tmp/base" && CARGO_TARGET_DIR="$tmp/base/target" cargo build --release --quiet --bin hopswarm)
-  baseline_bin="$tmp/base/target/release/hopswarm"
-fi
-[ -x "$baseline_bin" ] || { echo "$bench_name: --baseline-bin $baseline_bin is not an executable" >&2; exit 2; }
 
 # rate BIN SCENARIO: the run's steps per second (the twin's own count: its last line)
 rate() {
