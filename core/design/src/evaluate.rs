@@ -6,7 +6,7 @@
 //! long as each job is measured by the same code.
 
 use crate::{measure, Design, DesignError, Measurement, WorldFactory};
-use hopswarm_scenario::Scenario;
+use hopswarm_scenario::{Scenario, ScenarioError};
 use rayon::prelude::*;
 
 /// The protocol's kills: this fraction of the landers is lost at `step` in every evaluation.
@@ -23,13 +23,18 @@ pub struct Job {
     pub seed: u64,
 }
 
-/// The scenario a job runs: `base` with the job's seed, the kills, then the design.
-pub fn job_scenario(base: &Scenario, kills: Kills, job: &Job) -> Result<Scenario, DesignError> {
+/// The protocol's scenario for `seed`: `base` with that seed and the kills, checked.
+pub fn protocol_scenario(base: &Scenario, kills: Kills, seed: u64) -> Result<Scenario, ScenarioError> {
     let mut s = base.clone();
-    s.seed = job.seed;
+    s.seed = seed;
     s.faults.kill_fraction = kills.fraction;
     s.faults.kill_step = kills.step;
-    let s = s.validated("the evolution's base scenario")?;
+    s.validated("the evolution's base scenario")
+}
+
+/// The scenario a job runs: the protocol's scenario for its seed, then the design.
+pub fn job_scenario(base: &Scenario, kills: Kills, job: &Job) -> Result<Scenario, DesignError> {
+    let s = protocol_scenario(base, kills, job.seed)?;
     Ok(job.design.apply(&s, "the evolution's base scenario")?)
 }
 

@@ -103,11 +103,7 @@ impl EvolveConfig {
 
     /// The scenario a run (or a scoring seed) evaluates on: `base` with `seed` and the kills.
     pub fn scenario(&self, base: &Scenario, seed: u64) -> Result<Scenario, ScenarioError> {
-        let mut s = base.clone();
-        s.seed = seed;
-        s.faults.kill_fraction = self.kill_fraction;
-        s.faults.kill_step = self.kill_step;
-        s.validated("the evolution's base scenario")
+        crate::evaluate::protocol_scenario(base, self.kills(), seed)
     }
 }
 
