@@ -27,36 +27,7 @@ hs="${CARGO_TARGET_DIR:-$root/target}/release/hopswarm"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-# a scenario file with the design `landers degree c_cov c_com` on coverage.toml
-design() {
-  python3 - "$root/scenarios/coverage.toml" "$1" "$2" "$3" "$4" "$5" <<'PY'
-import re, sys
-src, out, n, d, cov, com = sys.argv[1:]
-text = open(src).read()
-def put(text, table, key, value):
-    # replace `key = ...` inside [table], or add it at the table's start
-    pat = re.compile(r"(^\[" + re.escape(table) + r"\]\n)((?:(?!^\[).*\n)*)", re.M)
-    m = pat.search(text)
-    if not m:
-        return text + f"\n[{table}]\n{key} = {value}\n"
-    body = m.group(2)
-    line = re.compile(r"^" + re.escape(key) + r"\s*=.*$", re.M)
-    body = line.sub(f"{key} = {value}", body) if line.search(body) else f"{key} = {value}\n" + body
-    return text[:m.start(2)] + body + text[m.end(2):]
-text = re.sub(r"^landers\s*=.*$", f"landers = {n}", text, count=1, flags=re.M)
-for key, value in [("degree", d), ("c_cov", cov), ("c_obs", cov), ("c_com", com)]:
-    text = put(text, "planner", key, value)
-open(out, "w").write(text)
-PY
-}
-
-# the planner constants of a best.toml: "degree c_cov c_com"
-constants() {
-  python3 -c "
-import tomllib, sys
-p = tomllib.load(open(sys.argv[1], 'rb'))['planner']
-print(p['degree'], p['c_cov'], p['c_com'])" "$1"
-}
+. "$root/launch_scripts/evolution_common.sh"
 
 tables=""
 echo "objectives,killed_percent,design,coverage,min_degree" > "$tmp/designs.csv"
@@ -77,21 +48,7 @@ for set in $sets; do
     echo "evolution_answer.sh: $set objectives, $kf killed: scoring on 1001-1010" >&2
     "$hs" score "$out/best.toml" "$tmp/paper65.toml" "$tmp/chosen65.toml" --objectives "$set" \
       --kill-fraction "$kf" --seeds 1001-1010 > "$out/score.md" 2> "$out.log" || { cat "$out.log" >&2; exit 1; }
-    row=$(python3 - "$out/score.md" "$kf" "$n" "$d" "$cov" "$com" "$set" "$tmp/designs.csv" <<'PY'
-import sys
-path, kf, n, d, cov, com, objectives, csv = sys.argv[1:]
-rows = [l for l in open(path) if l.startswith("| ") and not l.startswith("| design") and not l.startswith("|---")]
-cells = [[c.strip().strip("*") for c in r.split("|")[1:-1]] for r in rows]
-human, chosen, paper, chosen65 = cells[0], cells[1], cells[2], cells[3]
-with open(csv, "a") as f:
-    for name, r in [("human 40 / D 3", human), ("paper's 65 / D 5", paper), ("chosen", chosen), ("chosen at N 65", chosen65)]:
-        f.write(f"{objectives},{float(kf) * 100:g},{name},{r[10]},{r[15]}\n")
-eq = lambda r: r[9]
-print(f"| {float(kf) * 100:.0f} % | {n}, {d}, {cov}, {com} | **{eq(chosen)}** | {eq(human)} | {eq(paper)} | {eq(chosen65)} | "
-      f"{chosen[15]} / {chosen65[15]} / {paper[15]} | {chosen[16]} / {chosen65[16]} / {paper[16]} | "
-      f"{chosen[10]} / {chosen65[10]} / {paper[10]} |")
-PY
-)
+    row=$(score_row "$out/score.md" "$kf" "$n" "$d" "$cov" "$com" "$set" "$tmp/designs.csv")
     table+="$row\n"
   done
   tables+="### \`--objectives $set\`\n\n$table\n"

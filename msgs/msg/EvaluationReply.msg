@@ -22,3 +22,7 @@ uint64 settle_steps
 float64 energy_j
 float64 energy_per_lander_j
 uint64 hops
+# steps integrated (fewer than the scenario's when the run was cut short)
+uint64 steps_run
+# cut short as failed (its survivors stayed split): it scores zero
+bool failed

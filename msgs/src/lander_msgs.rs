@@ -317,6 +317,8 @@ pub struct EvaluationReply {
     pub energy_j: f64,
     pub energy_per_lander_j: f64,
     pub hops: u64,
+    pub steps_run: u64,
+    pub failed: bool,
 }
 
 impl EvaluationReply {

@@ -74,6 +74,8 @@ fn visit_evaluation<V: SampleVisitor>(visitor: &mut V) {
         energy_j: 120.5,
         energy_per_lander_j: 1.853515625,
         hops: 4096,
+        steps_run: 12000,
+        failed: true,
     });
 }
 

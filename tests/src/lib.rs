@@ -344,3 +344,15 @@ pub fn few_steps(scenario: &Path) -> u64 {
     let events = s.faults.events.iter().map(|e| e.step).max().unwrap_or(0);
     (impact.max(script).max(kills).max(events) + 10).max(20).min(s.steps)
 }
+
+/// The rigid-body design search's base on Castalia (`scenarios/castalia.toml` cut to `steps`)
+/// and its terrain, loaded once (the fast field from the tests' cache).
+pub fn castalia_search_base(steps: u64) -> (hopswarm_scenario::Scenario, hopswarm_terrain_io::TerrainSource) {
+    std::env::set_var("HOPSWARM_CACHE_DIR", cache_dir());
+    let path = root().join("scenarios/castalia.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut s = hopswarm_scenario::Scenario::from_toml(&text, "castalia.toml").expect("castalia.toml is valid");
+    s.steps = steps;
+    let source = hopswarm_terrain_io::TerrainSource::load(&s, &path).expect("Castalia's terrain loads");
+    (s, source)
+}

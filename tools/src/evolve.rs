@@ -5,14 +5,15 @@ use crate::cli::{CrossoverKind, EvolveArgs, OverrideArgs, PoolArgs, ScoreArgs};
 use crate::common::{load, out, parse_seeds, progress, search_base, search_config, utc_stamp, with_threads};
 use crate::fail::{Failure, OrInput as _};
 use hopswarm_design::{
-    evolve_from, score, Candidate, Design, Evaluator, EvolveConfig, EvolveOutcome, Fitness, GenerationStats, Local,
-    Measurement, RunState,
+    evolve_from, score, Candidate, Design, Evaluator, EvolveConfig, EvolveOutcome, Fitness, GenerationStats, Job,
+    Kills, Local, Measurement, RunState,
 };
 use hopswarm_scenario::Scenario;
 use hopswarm_terrain_io::TerrainSource;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// The coverage scenario the search evaluates on when none is given (paper Sec. 6).
@@ -48,12 +49,14 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
     std::fs::create_dir_all(&dir)
         .map_err(|e| Failure::input(format!("{}: cannot create the output folder: {e}", dir.display())))?;
     let saver = crate::checkpoint::Writer::new(&dir, search_id, &from);
-    let ((outcome, wall, md), pool) = with_evaluator(&a.pool, &base, &cfg, &terrain, |ev| {
+    let tally = Tally::default();
+    let ((outcome, wall, md), pool) = with_evaluator(&a.pool, &base, &cfg, &terrain, &tally, |ev| {
         let (outcome, wall) = search(&a, &dir, &base, &human, &cfg, ev, (&from, &saver))?;
         if let Some(e) = saver.failure() {
             tracing::warn!("the search ran, but its checkpoint could not be written (no --resume from it): {e}");
         }
-        write_outputs(&dir, &base, &cfg, &outcome)?;
+        let base_path = a.search.scenario.as_deref().unwrap_or(Path::new("scenarios/coverage.toml"));
+        write_outputs(&dir, (&base, base_path), &cfg, &outcome)?;
         crate::plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
         crate::plot_evolve::pareto(&dir.join("pareto.csv"), &dir.join("pareto.png"), (1400, 1000))?;
         let md = held_out(&a, &base, &human, outcome.best().design, &cfg, ev)?;
@@ -62,15 +65,19 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
     let best = outcome.best().clone();
     std::fs::write(dir.join("comparison.md"), &md).map_err(Failure::runtime)?;
     let evaluations: u64 = outcome.runs.iter().map(|r| r.history.last().map_or(0, |g| g.evaluations)).sum();
-    let summary = summary(&a, &best, evaluations, wall);
+    let summary = summary(&a, &best, evaluations, wall, &tally);
     let summary = serde_json::to_string_pretty(&summary).map_err(Failure::runtime)? + "\n";
     std::fs::write(dir.join("summary.json"), summary).map_err(Failure::runtime)?;
     let workers = pool.map_or(String::new(), |p| format!("workers: {p}\n"));
+    let cut = tally.line(&base).unwrap_or_default();
+    let rate = match evaluations as f64 / wall {
+        r if r >= 10.0 => format!("{r:.0}"),
+        r => format!("{r:.3}"),
+    };
     out(&format!(
-        "evolve: {evaluations} evaluations in {wall:.1} s ({:.0} evaluations/s)\n{workers}\
+        "evolve: {evaluations} evaluations in {wall:.1} s ({rate} evaluations/s)\n{workers}{cut}\
          best design: {} (genome {}), eq (18) {:.4} mean over seeds {}..={}\n\n{md}\n\
          files: {}/{{generations.csv,generations_by_run.csv,pareto.csv,finalists.csv,best.toml,comparison.md,summary.json,evolution.png,pareto.png,checkpoint.json}}\n",
-        evaluations as f64 / wall,
         best.design,
         best.genome,
         best.overall,
@@ -80,13 +87,78 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
     ))
 }
 
+/// What the evaluations of this process measured: how many, how many were cut short as failed
+/// ([`hopswarm_design::FRAGMENTED_S_TO_CUT`]) and the steps they integrated against the
+/// scenario's.
+#[derive(Default)]
+struct Tally {
+    evaluations: AtomicU64,
+    failed: AtomicU64,
+    steps_run: AtomicU64,
+    steps_full: AtomicU64,
+}
+
+impl Tally {
+    fn add(&self, ms: &[Result<Measurement, hopswarm_design::DesignError>], steps: u64) {
+        for m in ms.iter().flatten() {
+            self.evaluations.fetch_add(1, Ordering::Relaxed);
+            self.failed.fetch_add(u64::from(m.failed), Ordering::Relaxed);
+            self.steps_run.fetch_add(m.steps_run, Ordering::Relaxed);
+            self.steps_full.fetch_add(steps, Ordering::Relaxed);
+        }
+    }
+
+    /// (evaluations, cut short as failed, fraction of the scenario's steps integrated).
+    fn figures(&self) -> (u64, u64, f64) {
+        let full = self.steps_full.load(Ordering::Relaxed).max(1) as f64;
+        (
+            self.evaluations.load(Ordering::Relaxed),
+            self.failed.load(Ordering::Relaxed),
+            self.steps_run.load(Ordering::Relaxed) as f64 / full,
+        )
+    }
+
+    /// One line on the cut evaluations, for rigid-body searches (planar ones are never cut).
+    fn line(&self, base: &Scenario) -> Option<String> {
+        let (n, failed, fraction) = self.figures();
+        (base.dynamics.model == hopswarm_scenario::Model::RigidBody).then(|| {
+            format!(
+                "cut short as failed (survivors split for {} s): {failed} of {n} evaluations; {:.1} % of the \
+                 scenario's steps integrated\n",
+                hopswarm_design::FRAGMENTED_S_TO_CUT,
+                fraction * 100.0
+            )
+        })
+    }
+}
+
+/// An evaluator that counts what another measures ([`Tally`]).
+struct Counted<'a> {
+    inner: &'a dyn Evaluator,
+    tally: &'a Tally,
+}
+
+impl Evaluator for Counted<'_> {
+    fn measure(
+        &self,
+        base: &Scenario,
+        kills: Kills,
+        jobs: &[Job],
+    ) -> Result<Vec<Result<Measurement, hopswarm_design::DesignError>>, hopswarm_design::DesignError> {
+        let ms = self.inner.measure(base, kills, jobs)?;
+        self.tally.add(&ms, base.steps);
+        Ok(ms)
+    }
+}
+
 /// Run `f` with the evaluator `--workers` names: this process's threads, or the workers on the
-/// ROS domain (then also the line on who answered).
+/// ROS domain (then also the line on who answered), counting what it measures in `tally`.
 fn with_evaluator<T>(
     pool: &PoolArgs,
     base: &Scenario,
     cfg: &EvolveConfig,
     terrain: &TerrainSource,
+    tally: &Tally,
     f: impl FnOnce(&dyn Evaluator) -> Result<T, Failure>,
 ) -> Result<(T, Option<String>), Failure> {
     if check_pool(pool)? {
@@ -95,11 +167,11 @@ fn with_evaluator<T>(
             Failure::input(format!("--worker-wait {} is out of range (allowed: 0 < x <= 1e9 s)", pool.worker_wait))
         })?;
         let ros = crate::workers::RosPool::start(domain, base, cfg.kills(), terrain.mesh_hash(), wait)?;
-        let value = f(&ros)?;
+        let value = f(&Counted { inner: &ros, tally })?;
         return Ok((value, Some(ros.report())));
     }
     let factory = |s: &Scenario| terrain.world(s, "the evolution's base scenario");
-    Ok((f(&Local { world: &factory })?, None))
+    Ok((f(&Counted { inner: &Local { world: &factory }, tally })?, None))
 }
 
 /// `--workers` and `--worker-wait` are valid; whether the evaluations go to ROS workers.
@@ -213,13 +285,15 @@ fn held_out(
 }
 
 /// `summary.json` of a search: its parameters, speed and best design.
-fn summary(a: &EvolveArgs, best: &Candidate, evaluations: u64, wall: f64) -> serde_json::Value {
+fn summary(a: &EvolveArgs, best: &Candidate, evaluations: u64, wall: f64, tally: &Tally) -> serde_json::Value {
+    let (measured, failed, steps_fraction) = tally.figures();
     serde_json::json!({
         "runs": a.runs, "population": a.population, "generations": a.generations,
         "crossover": a.crossover, "mutation": a.mutation, "seed": a.seed,
         "model": a.search.model, "objectives": search_config(&a.search).objectives.as_str(),
         "threads": a.search.threads.unwrap_or_else(rayon::current_num_threads),
         "evaluations": evaluations, "wall_s": wall, "evaluations_per_s": evaluations as f64 / wall,
+        "this_process": {"measured": measured, "failed_cut_short": failed, "steps_integrated_fraction": steps_fraction},
         "best": {"genome": best.genome.to_string(), "landers": best.design.landers,
                  "required_degree": best.design.degree, "c_cov": best.design.c_cov, "c_com": best.design.c_com,
                  "area": best.fitness.area, "degree": best.fitness.degree, "time": best.fitness.time,
@@ -240,11 +314,15 @@ pub fn score_command(a: ScoreArgs) -> Result<(), Failure> {
         let s = load(f, &OverrideArgs::default())?;
         named.push((f.display().to_string(), Design::of(&s)));
     }
-    let (table, pool) = with_evaluator(&a.pool, &base, &cfg, &terrain, |ev| {
+    let tally = Tally::default();
+    let (table, pool) = with_evaluator(&a.pool, &base, &cfg, &terrain, &tally, |ev| {
         with_threads(a.search.threads, || compare(&base, &human, &named, &seeds, &cfg, ev))?.or_input()
     })?;
     if let Some(p) = pool {
         hopswarm_ros::console::say(format_args!("score: workers: {p}"));
+    }
+    if let Some(line) = tally.line(&base) {
+        hopswarm_ros::console::say(format_args!("score: {}", line.trim_end()));
     }
     out(&table)
 }
@@ -277,8 +355,14 @@ fn stats_row(g: &GenerationStats) -> Vec<f64> {
 const STATS_HEADER: &str = "evaluations,best_area,best_degree,best_time,best_energy,best_overall,\
 best_landers,best_required_degree,best_c_cov,best_c_com,mean_area,mean_degree,mean_time,mean_energy,mean_overall,front_size";
 
-/// Write the search's files into `dir`; the best design's scenario text.
-pub fn write_outputs(dir: &Path, base: &Scenario, cfg: &EvolveConfig, out: &EvolveOutcome) -> anyhow::Result<String> {
+/// Write the search's files into `dir` for the base scenario read from `base_path`; the best
+/// design's scenario text.
+pub fn write_outputs(
+    dir: &Path,
+    (base, base_path): (&Scenario, &Path),
+    cfg: &EvolveConfig,
+    out: &EvolveOutcome,
+) -> anyhow::Result<String> {
     // per generation, mean over runs (Figs 18-19)
     let gens = out.runs[0].history.len();
     let mut csv = format!("generation,{STATS_HEADER}\n");
@@ -321,6 +405,12 @@ pub fn write_outputs(dir: &Path, base: &Scenario, cfg: &EvolveConfig, out: &Evol
     let s = cfg.scenario(base, cfg.seed)?;
     let mut s = best.design.apply(&s, "best.toml")?;
     s.name = "evolved".into();
+    // best.toml lives elsewhere than the base: its shape file as an absolute path
+    if !s.terrain.shape_file.is_empty() {
+        let shape = hopswarm_terrain_io::shape_path(&s, base_path);
+        let shape = std::fs::canonicalize(&shape).or_else(|_| std::path::absolute(&shape))?;
+        s.terrain.shape_file = shape.display().to_string();
+    }
     s.description = format!(
         "Evolved by hopswarm evolve (seed {}, {} runs x {} x {} generations): {}",
         cfg.seed, cfg.runs, cfg.population, cfg.generations, best.design

@@ -109,6 +109,8 @@ fn measurement_of(r: &EvaluationReply) -> Measurement {
         energy_j: r.energy_j,
         energy_per_lander_j: r.energy_per_lander_j,
         hops: r.hops,
+        steps_run: r.steps_run,
+        failed: r.failed,
     }
 }
 
@@ -128,6 +130,8 @@ fn reply_to(q: &EvaluationRequest, worker: &str, result: Result<Measurement, (u8
             energy_j: m.energy_j,
             energy_per_lander_j: m.energy_per_lander_j,
             hops: m.hops,
+            steps_run: m.steps_run,
+            failed: m.failed,
             ..head
         },
         Err((status, error)) => EvaluationReply { status, error, ..head },
@@ -839,6 +843,8 @@ mod tests {
             energy_j: 1e-300,
             energy_per_lander_j: f64::MIN_POSITIVE,
             hops: u64::MAX,
+            steps_run: 11_999,
+            failed: true,
         };
         let q = EvaluationRequest { client: "c".into(), job: 3, ..Default::default() };
         let bytes = hopswarm_msgs::encode(&reply_to(&q, "w", Ok(m)));

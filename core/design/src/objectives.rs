@@ -9,7 +9,8 @@
 //!   at 1), and 0 unless the survivors form one connected graph; T_n = 1 / (1 + t / t40) and
 //!   E_n = 1 / (1 + e / e40), which keep ranking designs beyond the reference (0.5 at it).
 
-use hopswarm_metrics::{CoverageGrid, CoverageScratch, Disc, Rect};
+use hopswarm_metrics::{components, CoverageGrid, CoverageScratch, Disc, Rect};
+use hopswarm_scenario::Model;
 use hopswarm_sim::Sim;
 use hopswarm_world::{Standing, World, WorldError};
 
@@ -39,6 +40,11 @@ pub struct Measurement {
     pub energy_per_lander_j: f64,
     /// Hops (planar: lander-steps with motion), all landers.
     pub hops: u64,
+    /// Steps integrated: the scenario's steps, or fewer when the evaluation was cut short.
+    pub steps_run: u64,
+    /// Cut short as failed: the survivors stayed split for [`FRAGMENTED_S_TO_CUT`] (rigid body).
+    /// The other fields are the state at the cut; the objectives are all zero.
+    pub failed: bool,
 }
 
 /// Coverage band of the settling time: the swarm has settled once its coverage stays within
@@ -48,7 +54,19 @@ pub const SETTLE_BAND: f64 = 0.01;
 /// scenario's `metrics.coverage_rows`); its error, about 1e-3, is well inside [`SETTLE_BAND`].
 pub const TRAJECTORY_ROWS: usize = 200;
 
-/// Run `world` (fresh, at step 0) to the end on the twin; the measurement.
+/// A rigid-body evaluation is cut short, and the design counted failed ([`Measurement::failed`]:
+/// it scores zero on every objective, as a design that cannot be deployed), once its survivors
+/// have stayed split, more than one connected group under the radio range R_c or fewer than two
+/// left, for this long after the kills were counted lost. Long enough for every lander to hop
+/// back (a hop's orient, burn, coast and settle take 100-250 s on Castalia): a swarm still
+/// split then has lost what the mission asks of it, a network that relays every lander's data
+/// (the paper's Sec. 6 degree requirement), and measuring the rest of its 1200 s would only
+/// rank failures. The planar model is never cut (its 200 steps cost milliseconds, and its
+/// protocol keeps the paper's reading); see docs/evolution.md for how often the rule cuts.
+pub const FRAGMENTED_S_TO_CUT: f64 = 300.0;
+
+/// Run `world` (fresh, at step 0) to the end on the twin, or, rigid body, until its survivors
+/// have stayed split for [`FRAGMENTED_S_TO_CUT`]; the measurement.
 ///
 /// The settling time is the paper's "time step required for maximum coverage" (Sec. 7) read
 /// as a settling time: the landers of the virtual-force planner never stop dithering by a
@@ -59,6 +77,14 @@ pub const TRAJECTORY_ROWS: usize = 200;
 /// backwards from the end until that step is found (each value is the one a forward pass
 /// computes, so the result is the same).
 pub fn measure(world: World) -> Result<Measurement, WorldError> {
+    let cut = (world.scenario().dynamics.model == Model::RigidBody)
+        .then(|| (FRAGMENTED_S_TO_CUT / world.scenario().dynamics.dt_s).ceil() as u64);
+    measure_cut(world, cut)
+}
+
+/// [`measure`], cut after its survivors stayed split for `fragmented_steps` steps (`None`:
+/// never cut, the whole run).
+pub fn measure_cut(world: World, fragmented_steps: Option<u64>) -> Result<Measurement, WorldError> {
     let grid = {
         let area = world.area();
         let discs: Vec<Disc> =
@@ -72,13 +98,34 @@ pub fn measure(world: World) -> Result<Measurement, WorldError> {
     let steps = sim.world().scenario().steps as usize;
     let mut live = Vec::with_capacity(steps * sim.world().lander_count());
     let mut ends = Vec::with_capacity(steps);
+    let comm_range = sim.world().scenario().radio.comm_range_m;
+    // the kills are counted lost `lost_after_missed` steps after they stop answering
+    let counted_from = {
+        let s = sim.world().scenario();
+        if s.faults.kill_fraction > 0.0 {
+            s.faults.kill_step + u64::from(s.lockstep.lost_after_missed) + 1
+        } else {
+            0
+        }
+    };
+    let (mut split_for, mut failed) = (0u64, false);
     while !sim.is_done() {
         sim.step_fast()?;
         let w = sim.world();
+        let from = live.len();
         live.extend(
             w.bodies().iter().zip(w.standing()).filter(|(_, s)| **s == Standing::Active).map(|(b, _)| b.position_m),
         );
         ends.push(live.len());
+        if let Some(limit) = fragmented_steps {
+            let survivors = &live[from..];
+            let split = w.step() > counted_from && (survivors.len() < 2 || components(survivors, comm_range) > 1);
+            split_for = if split { split_for + 1 } else { 0 };
+            if split_for >= limit {
+                failed = true;
+                break;
+            }
+        }
     }
     let mut coverage = |k: usize| {
         let from = if k == 0 { 0 } else { ends[k - 1] };
@@ -104,6 +151,8 @@ pub fn measure(world: World) -> Result<Measurement, WorldError> {
         energy_j: m.cumulative_energy_j,
         energy_per_lander_j: m.cumulative_energy_j / f64::from(landers.max(1)),
         hops: m.hops,
+        steps_run: sim.world().step(),
+        failed,
     })
 }
 
@@ -187,6 +236,9 @@ impl Fitness {
     /// mission's required degree (not the design's own D, which would let a design set its own
     /// bar).
     pub fn of(m: &Measurement, r: &Reference, degree_required: f64, set: ObjectiveSet) -> Fitness {
+        if m.failed {
+            return Fitness { area: 0.0, degree: 0.0, time: 0.0, energy: 0.0 };
+        }
         let clip = |v: f64| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
         let (t, e) = (m.settle_steps as f64 / r.t40_steps, r.energy.of(m) / r.e40_j);
         match set {
@@ -242,6 +294,8 @@ mod tests {
             energy_j: 40.0 * e,
             energy_per_lander_j: e,
             hops: 0,
+            steps_run: 200,
+            failed: false,
         }
     }
 
