@@ -42,7 +42,7 @@ for set in $sets; do
       || { cat "$out.log" >&2; exit 1; }
     consts="$(constants "$out/best.toml")"
     read -r d cov com <<< "$consts"
-    n=$(python3 -c "import tomllib,sys; print(tomllib.load(open(sys.argv[1],'rb'))['landers'])" "$out/best.toml")
+    n=$(landers_of "$out/best.toml")
     design "$tmp/paper65.toml" 65 5 1.0 0.05
     design "$tmp/chosen65.toml" 65 "$d" "$cov" "$com"
     echo "evolution_answer.sh: $set objectives, $kf killed: scoring on 1001-1010" >&2

@@ -1,7 +1,8 @@
 # Helpers of the evolution scripts (evolution_answer.sh, evolution_rigid.sh), sourced with
 # $root set to the workspace.
 
-# a scenario file with the design `landers degree c_cov c_com` on coverage.toml
+# a scenario file with the design `landers degree c_cov c_com` on coverage.toml (`hopswarm score`
+# takes only the design from it, whatever the base)
 design() {
   python3 - "$root/scenarios/coverage.toml" "$1" "$2" "$3" "$4" "$5" <<'PY'
 import re, sys
@@ -50,4 +51,9 @@ print(f"| {float(kf) * 100:.0f} % | {n}, {d}, {cov}, {com} | **{eq(chosen)}** | 
       f"{chosen[15]} / {chosen65[15]} / {paper[15]} | {chosen[16]} / {chosen65[16]} / {paper[16]} | "
       f"{chosen[10]} / {chosen65[10]} / {paper[10]} |")
 PY
+}
+
+# the number of landers of a scenario file (a search's best.toml)
+landers_of() {
+  python3 -c "import tomllib, sys; print(tomllib.load(open(sys.argv[1], 'rb'))['landers'])" "$1"
 }

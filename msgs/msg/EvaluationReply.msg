@@ -25,4 +25,4 @@ uint64 hops
 # steps integrated (fewer than the scenario's when the run was cut short)
 uint64 steps_run
 # cut short as failed (its survivors stayed split): it scores zero
-bool failed
+bool cut_short

@@ -11,6 +11,8 @@ uint64 job
 string build
 string experiment
 uint64 seed
+# measured to the end, never cut short (a reference of the search)
+bool whole
 # the design: landers N, required degree D, C_cov (= C_obs, N m) and C_com (N/m)
 uint16 landers
 uint16 required_degree

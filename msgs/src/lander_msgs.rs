@@ -292,6 +292,7 @@ pub struct EvaluationRequest {
     pub build: String,
     pub experiment: String,
     pub seed: u64,
+    pub whole: bool,
     pub landers: u16,
     pub required_degree: u16,
     pub c_cov: f64,
@@ -318,7 +319,7 @@ pub struct EvaluationReply {
     pub energy_per_lander_j: f64,
     pub hops: u64,
     pub steps_run: u64,
-    pub failed: bool,
+    pub cut_short: bool,
 }
 
 impl EvaluationReply {

@@ -53,6 +53,7 @@ fn visit_evaluation<V: SampleVisitor>(visitor: &mut V) {
         build: "0.1.0 3f2a".into(),
         experiment: "9c0e".into(),
         seed: 1003,
+        whole: true,
         landers: 65,
         required_degree: 5,
         c_cov: 1.125,
@@ -75,7 +76,7 @@ fn visit_evaluation<V: SampleVisitor>(visitor: &mut V) {
         energy_per_lander_j: 1.853515625,
         hops: 4096,
         steps_run: 12000,
-        failed: true,
+        cut_short: true,
     });
 }
 

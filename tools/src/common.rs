@@ -41,9 +41,10 @@ pub fn twin(s: &Scenario, path: &Path) -> Result<hopswarm_sim::Sim, Failure> {
     Ok(hopswarm_sim::Sim::with_world(hopswarm_terrain_io::load_world(s, path).or_input()?))
 }
 
-/// The base scenario of a design search and its terrain (loaded once for all evaluations);
-/// a bad scenario, model or search parameter is bad input.
-pub fn search_base(a: &SearchArgs) -> Result<(Scenario, hopswarm_terrain_io::TerrainSource), Failure> {
+/// The base scenario of a design search, the path it is read from (its shape file's is relative
+/// to it) and its terrain (loaded once for all evaluations); a bad scenario, model or search
+/// parameter is bad input.
+pub fn search_base(a: &SearchArgs) -> Result<(Scenario, PathBuf, hopswarm_terrain_io::TerrainSource), Failure> {
     let (mut s, path) = match &a.scenario {
         Some(p) => (load(p, &OverrideArgs::default())?, p.clone()),
         None => (
@@ -84,7 +85,7 @@ pub fn search_base(a: &SearchArgs) -> Result<(Scenario, hopswarm_terrain_io::Ter
         )));
     }
     let terrain = hopswarm_terrain_io::TerrainSource::load(&s, &path).or_input()?;
-    Ok((s, terrain))
+    Ok((s, path, terrain))
 }
 
 /// The design search's configuration from its flags (the paper's otherwise).

@@ -25,7 +25,7 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
     check(&a)?;
     // the checkpoints name this executable: hash it while the base loads
     std::thread::spawn(crate::workers::build_id);
-    let (base, terrain) = search_base(&a.search)?;
+    let (base, base_path, terrain) = search_base(&a.search)?;
     let cfg = config(&a);
     let dir = match (&a.resume, &a.out) {
         (Some(r), Some(o)) if r != o => {
@@ -55,8 +55,7 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
         if let Some(e) = saver.failure() {
             tracing::warn!("the search ran, but its checkpoint could not be written (no --resume from it): {e}");
         }
-        let base_path = a.search.scenario.as_deref().unwrap_or(Path::new("scenarios/coverage.toml"));
-        write_outputs(&dir, (&base, base_path), &cfg, &outcome)?;
+        write_outputs(&dir, (&base, &base_path), &cfg, &outcome)?;
         crate::plot::evolution(&dir.join("generations.csv"), &dir.join("evolution.png"), (1400, 600))?;
         crate::plot_evolve::pareto(&dir.join("pareto.csv"), &dir.join("pareto.png"), (1400, 1000))?;
         let md = held_out(&a, &base, &human, outcome.best().design, &cfg, ev)?;
@@ -102,7 +101,7 @@ impl Tally {
     fn add(&self, ms: &[Result<Measurement, hopswarm_design::DesignError>], steps: u64) {
         for m in ms.iter().flatten() {
             self.evaluations.fetch_add(1, Ordering::Relaxed);
-            self.failed.fetch_add(u64::from(m.failed), Ordering::Relaxed);
+            self.failed.fetch_add(u64::from(m.cut_short), Ordering::Relaxed);
             self.steps_run.fetch_add(m.steps_run, Ordering::Relaxed);
             self.steps_full.fetch_add(steps, Ordering::Relaxed);
         }
@@ -121,10 +120,10 @@ impl Tally {
     /// One line on the cut evaluations, for rigid-body searches (planar ones are never cut).
     fn line(&self, base: &Scenario) -> Option<String> {
         let (n, failed, fraction) = self.figures();
-        (base.dynamics.model == hopswarm_scenario::Model::RigidBody).then(|| {
+        hopswarm_design::cut_steps(base).map(|_| {
             format!(
-                "cut short as failed (survivors split for {} s): {failed} of {n} evaluations; {:.1} % of the \
-                 scenario's steps integrated\n",
+                "cut short as failed (survivors split for {} s): {failed} of {n} evaluations measured here \
+                 (references and held-out ones included); {:.1} % of their scenario steps integrated\n",
                 hopswarm_design::FRAGMENTED_S_TO_CUT,
                 fraction * 100.0
             )
@@ -306,7 +305,7 @@ fn summary(a: &EvolveArgs, best: &Candidate, evaluations: u64, wall: f64, tally:
 pub fn score_command(a: ScoreArgs) -> Result<(), Failure> {
     let seeds = parse_seeds(&a.seeds).map_err(|e| Failure::input(format!("--seeds {}: {e}", a.seeds)))?;
     check_pool(&a.pool)?;
-    let (base, terrain) = search_base(&a.search)?;
+    let (base, _, terrain) = search_base(&a.search)?;
     let cfg = search_config(&a.search);
     let human = Design::of(&base);
     let mut named = vec![("human".to_string(), human)];
@@ -403,14 +402,9 @@ pub fn write_outputs(
     // the best design as a scenario the launcher runs
     let best = out.best();
     let s = cfg.scenario(base, cfg.seed)?;
-    let mut s = best.design.apply(&s, "best.toml")?;
+    // best.toml lives elsewhere than the base: its shape file absolute
+    let mut s = hopswarm_terrain_io::with_absolute_shape(best.design.apply(&s, "best.toml")?, base_path);
     s.name = "evolved".into();
-    // best.toml lives elsewhere than the base: its shape file as an absolute path
-    if !s.terrain.shape_file.is_empty() {
-        let shape = hopswarm_terrain_io::shape_path(&s, base_path);
-        let shape = std::fs::canonicalize(&shape).or_else(|_| std::path::absolute(&shape))?;
-        s.terrain.shape_file = shape.display().to_string();
-    }
     s.description = format!(
         "Evolved by hopswarm evolve (seed {}, {} runs x {} x {} generations): {}",
         cfg.seed, cfg.runs, cfg.population, cfg.generations, best.design
@@ -437,10 +431,18 @@ pub fn write_outputs(
 
 /// A markdown table of designs scored on seeds: mean objectives and raw measurements (the
 /// survivors' minimum degree, and on how many seeds they stayed one connected graph).
-pub fn comparison_table(names: &[String], designs: &[Design], scores: &[Vec<(Measurement, Fitness)>]) -> String {
-    let mut t = String::from(
-        "| design | N | D | C_cov | C_com | A_n | D_n | T_n | E_n | eq (18) | coverage | mean degree | settle steps | energy (J) | live | min degree | connected |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+/// With `cuts` (a rigid-body base, whose evaluations may be cut short) a last column says on how
+/// many seeds each design was cut short; the measurement columns average those at the cut.
+pub fn comparison_table(
+    names: &[String],
+    designs: &[Design],
+    scores: &[Vec<(Measurement, Fitness)>],
+    cuts: bool,
+) -> String {
+    let (head, rule) = if cuts { (" cut short |", "---|") } else { ("", "") };
+    let mut t = format!(
+        "| design | N | D | C_cov | C_com | A_n | D_n | T_n | E_n | eq (18) | coverage | mean degree | settle steps | energy (J) | live | min degree | connected |{head}\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|{rule}\n",
     );
     for ((name, d), per_seed) in names.iter().zip(designs).zip(scores) {
         let n = per_seed.len() as f64;
@@ -449,7 +451,7 @@ pub fn comparison_table(names: &[String], designs: &[Design], scores: &[Vec<(Mea
         let mean = |g: fn(&Measurement) -> f64| per_seed.iter().map(|(m, _)| g(m)).sum::<f64>() / n;
         let _ = writeln!(
             t,
-            "| {name} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | **{:.3}** | {:.3} | {:.2} | {:.1} | {:.1} | {:.1} | {:.2} | {} of {} |",
+            "| {name} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | **{:.3}** | {:.3} | {:.2} | {:.1} | {:.1} | {:.1} | {:.2} | {} of {} |{}",
             d.landers,
             d.degree,
             d.c_cov,
@@ -467,6 +469,11 @@ pub fn comparison_table(names: &[String], designs: &[Design], scores: &[Vec<(Mea
             mean(|m| f64::from(m.min_degree)),
             per_seed.iter().filter(|(m, _)| m.live > 0 && m.components == 1).count(),
             per_seed.len(),
+            if cuts {
+                format!(" {} of {} |", per_seed.iter().filter(|(m, _)| m.cut_short).count(), per_seed.len())
+            } else {
+                String::new()
+            },
         );
     }
     t
@@ -484,7 +491,7 @@ pub fn compare(
     let designs: Vec<Design> = named.iter().map(|(_, d)| *d).collect();
     let scores = score(base, human, &designs, seeds, cfg, evaluator)?;
     let names: Vec<String> = named.iter().map(|(n, _)| n.clone()).collect();
-    Ok(comparison_table(&names, &designs, &scores))
+    Ok(comparison_table(&names, &designs, &scores, hopswarm_design::cut_steps(base).is_some()))
 }
 
 /// Run the search with a progress bar on stderr.

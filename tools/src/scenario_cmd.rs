@@ -25,13 +25,8 @@ pub fn command(cmd: ScenarioCmd) -> Result<(), Failure> {
             );
         }
         ScenarioCmd::Resolve { file, overrides, out } => {
-            let mut s = load(&file, &overrides)?;
-            if !s.terrain.shape_file.is_empty() {
-                // the resolved copy lives elsewhere (a run folder): make the shape file absolute
-                let p = hopswarm_terrain_io::shape_path(&s, &file);
-                let abs = std::fs::canonicalize(&p).or_else(|_| std::path::absolute(&p)).unwrap_or(p);
-                s.terrain.shape_file = abs.display().to_string();
-            }
+            // the resolved copy lives elsewhere (a run folder): its shape file absolute
+            let s = hopswarm_terrain_io::with_absolute_shape(load(&file, &overrides)?, &file);
             let text = format!(
                 "# Resolved from {} by `hopswarm scenario resolve`: every key spelled out.\n{}",
                 file.display(),

@@ -110,7 +110,7 @@ fn measurement_of(r: &EvaluationReply) -> Measurement {
         energy_per_lander_j: r.energy_per_lander_j,
         hops: r.hops,
         steps_run: r.steps_run,
-        failed: r.failed,
+        cut_short: r.cut_short,
     }
 }
 
@@ -131,7 +131,7 @@ fn reply_to(q: &EvaluationRequest, worker: &str, result: Result<Measurement, (u8
             energy_per_lander_j: m.energy_per_lander_j,
             hops: m.hops,
             steps_run: m.steps_run,
-            failed: m.failed,
+            cut_short: m.cut_short,
             ..head
         },
         Err((status, error)) => EvaluationReply { status, error, ..head },
@@ -141,7 +141,7 @@ fn reply_to(q: &EvaluationRequest, worker: &str, result: Result<Measurement, (u8
 fn job_of(q: &EvaluationRequest) -> Job {
     let design =
         hopswarm_design::Design { landers: q.landers, degree: q.required_degree, c_cov: q.c_cov, c_com: q.c_com };
-    Job { design, seed: q.seed }
+    Job { design, seed: q.seed, whole: q.whole }
 }
 
 /// One evaluation the searcher waits for.
@@ -543,6 +543,7 @@ fn searcher_loop(
                 build: build.to_string(),
                 experiment: experiment.to_string(),
                 seed: j.seed,
+                whole: j.whole,
                 landers: j.design.landers,
                 required_degree: j.design.degree,
                 c_cov: j.design.c_cov,
@@ -564,7 +565,7 @@ fn searcher_loop(
 /// `hopswarm worker`: serve evaluations of the experiment its search flags name until SIGINT
 /// or SIGTERM.
 pub fn command(a: WorkerArgs) -> Result<(), Failure> {
-    let (base, terrain) = search_base(&a.search)?;
+    let (base, _, terrain) = search_base(&a.search)?;
     let kills = crate::common::search_config(&a.search).kills();
     let experiment = experiment_id(&base, kills, terrain.mesh_hash());
     let build = build_id()?;
@@ -733,7 +734,7 @@ mod tests {
     }
 
     fn job(seed: u64) -> Job {
-        Job { design: Design { landers: 40, degree: 3, c_cov: 1.0, c_com: 0.05 }, seed }
+        Job { design: Design { landers: 40, degree: 3, c_cov: 1.0, c_com: 0.05 }, seed, whole: false }
     }
 
     fn measured(to: &str, job: u64) -> EvaluationReply {
@@ -844,7 +845,7 @@ mod tests {
             energy_per_lander_j: f64::MIN_POSITIVE,
             hops: u64::MAX,
             steps_run: 11_999,
-            failed: true,
+            cut_short: true,
         };
         let q = EvaluationRequest { client: "c".into(), job: 3, ..Default::default() };
         let bytes = hopswarm_msgs::encode(&reply_to(&q, "w", Ok(m)));

@@ -30,6 +30,17 @@ pub fn shape_path(s: &Scenario, scenario_path: &Path) -> PathBuf {
     scenario_path.parent().unwrap_or(Path::new(".")).join(p)
 }
 
+/// `s` (read from `scenario_path`) with its shape file named by absolute path, for a copy written
+/// elsewhere (a run folder, a search's `best.toml`); unchanged without a shape file.
+pub fn with_absolute_shape(mut s: Scenario, scenario_path: &Path) -> Scenario {
+    if !s.terrain.shape_file.is_empty() {
+        let p = shape_path(&s, scenario_path);
+        let abs = std::fs::canonicalize(&p).or_else(|_| std::path::absolute(&p)).unwrap_or(p);
+        s.terrain.shape_file = abs.display().to_string();
+    }
+    s
+}
+
 /// The mesh of a mesh terrain (`None` for `flat`).
 pub fn load_mesh(s: &Scenario, scenario_path: &Path) -> anyhow::Result<Option<Mesh>> {
     match s.terrain.kind {

@@ -5,7 +5,7 @@
 //! them in other processes or on other hosts, and the search's results are the same bits as
 //! long as each job is measured by the same code.
 
-use crate::{measure, Design, DesignError, Measurement, WorldFactory};
+use crate::{measure, measure_cut, Design, DesignError, Measurement, WorldFactory};
 use hopswarm_scenario::{Scenario, ScenarioError};
 use rayon::prelude::*;
 
@@ -21,6 +21,9 @@ pub struct Kills {
 pub struct Job {
     pub design: Design,
     pub seed: u64,
+    /// Measured to the end, never cut short ([`crate::FRAGMENTED_S_TO_CUT`]): the references,
+    /// whose settling time and energy normalise every design on their seed.
+    pub whole: bool,
 }
 
 /// The protocol's scenario for `seed`: `base` with that seed and the kills, checked.
@@ -41,7 +44,8 @@ pub fn job_scenario(base: &Scenario, kills: Kills, job: &Job) -> Result<Scenario
 /// Measure one job on this thread, its world made by `world`.
 pub fn run_job(base: &Scenario, kills: Kills, job: &Job, world: &WorldFactory) -> Result<Measurement, DesignError> {
     let s = job_scenario(base, kills, job)?;
-    Ok(measure(world(&s)?)?)
+    let w = world(&s)?;
+    Ok(if job.whole { measure_cut(w, None) } else { measure(w) }?)
 }
 
 /// Where the jobs of a search run.

@@ -33,8 +33,8 @@ mod search;
 pub use evaluate::{job_scenario, run_job, Evaluator, Job, Kills, Local};
 pub use genotype::{Design, C_COM_STEP, C_COV_STEP, GENOME_BITS, MIN_LANDERS};
 pub use objectives::{
-    measure, measure_cut, EnergyMeasure, Fitness, Measurement, ObjectiveSet, Reference, FRAGMENTED_S_TO_CUT,
-    SETTLE_BAND, TRAJECTORY_ROWS, WEIGHTS,
+    cut_steps, measure, measure_cut, EnergyMeasure, Fitness, Measurement, ObjectiveSet, Reference, SplitWatch,
+    FRAGMENTED_S_TO_CUT, SETTLE_BAND, TRAJECTORY_ROWS, WEIGHTS,
 };
 pub use search::{
     evolve, evolve_from, score, Candidate, Checkpoint, DesignError, DesignProblem, EvolveConfig, EvolveOutcome,

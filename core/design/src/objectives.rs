@@ -10,7 +10,7 @@
 //!   E_n = 1 / (1 + e / e40), which keep ranking designs beyond the reference (0.5 at it).
 
 use hopswarm_metrics::{components, CoverageGrid, CoverageScratch, Disc, Rect};
-use hopswarm_scenario::Model;
+use hopswarm_scenario::{Model, Scenario};
 use hopswarm_sim::Sim;
 use hopswarm_world::{Standing, World, WorldError};
 
@@ -44,7 +44,7 @@ pub struct Measurement {
     pub steps_run: u64,
     /// Cut short as failed: the survivors stayed split for [`FRAGMENTED_S_TO_CUT`] (rigid body).
     /// The other fields are the state at the cut; the objectives are all zero.
-    pub failed: bool,
+    pub cut_short: bool,
 }
 
 /// Coverage band of the settling time: the swarm has settled once its coverage stays within
@@ -54,19 +54,58 @@ pub const SETTLE_BAND: f64 = 0.01;
 /// scenario's `metrics.coverage_rows`); its error, about 1e-3, is well inside [`SETTLE_BAND`].
 pub const TRAJECTORY_ROWS: usize = 200;
 
-/// A rigid-body evaluation is cut short, and the design counted failed ([`Measurement::failed`]:
-/// it scores zero on every objective, as a design that cannot be deployed), once its survivors
-/// have stayed split, more than one connected group under the radio range R_c or fewer than two
-/// left, for this long after the kills were counted lost. Long enough for every lander to hop
-/// back (a hop's orient, burn, coast and settle take 100-250 s on Castalia): a swarm still
-/// split then has lost what the mission asks of it, a network that relays every lander's data
-/// (the paper's Sec. 6 degree requirement), and measuring the rest of its 1200 s would only
-/// rank failures. The planar model is never cut (its 200 steps cost milliseconds, and its
-/// protocol keeps the paper's reading); see docs/evolution.md for how often the rule cuts.
-pub const FRAGMENTED_S_TO_CUT: f64 = 300.0;
+/// A rigid-body evaluation is cut short, and the design scores zero on every objective as one
+/// that cannot be deployed ([`Measurement::cut_short`]), once its survivors have stayed split
+/// (more than one connected group under the radio range R_c, or fewer than two left) for this
+/// long after the kills were counted lost: twice the manoeuvre sequencer's orient timeout
+/// (300 s, the longest the first phase of a hop may take), so every lander had the time for a
+/// hop back. A swarm still split has lost what the mission asks of it, a network that relays
+/// every lander's data (the paper's Sec. 6 degree requirement), and the rest of its run would
+/// only rank failures. The references (the human design measured for t40 and e40,
+/// [`crate::Job::whole`]) are never cut, and neither is the planar model (its 200 steps cost
+/// milliseconds, and its protocol keeps the paper's reading).
+pub const FRAGMENTED_S_TO_CUT: f64 = 600.0;
+
+/// The steps after which an evaluation of `s` whose survivors stay split is cut
+/// ([`FRAGMENTED_S_TO_CUT`] in control steps, at least one), or `None` when `s` is never cut
+/// (the planar model).
+pub fn cut_steps(s: &Scenario) -> Option<u64> {
+    (s.dynamics.model == Model::RigidBody).then(|| ((FRAGMENTED_S_TO_CUT / s.dynamics.dt_s).ceil() as u64).max(1))
+}
+
+/// Counts the consecutive states in which the survivors are split, from the first state after
+/// the kills were counted lost (`faults.kill_step + lockstep.lost_after_missed`: the world's
+/// step then, the killed landers out of the survivors).
+#[derive(Clone, Copy, Debug)]
+pub struct SplitWatch {
+    counted_from: u64,
+    limit: u64,
+    run: u64,
+}
+
+impl SplitWatch {
+    /// For scenario `s` (its kills), cut after `limit` split states.
+    pub fn of(s: &Scenario, limit: u64) -> SplitWatch {
+        let counted_from =
+            if s.faults.kill_fraction > 0.0 { s.faults.kill_step + u64::from(s.lockstep.lost_after_missed) } else { 0 };
+        SplitWatch::new(counted_from, limit)
+    }
+
+    /// Counting the states from world step `counted_from` on, cut after `limit` split states.
+    pub fn new(counted_from: u64, limit: u64) -> SplitWatch {
+        SplitWatch { counted_from, limit, run: 0 }
+    }
+
+    /// The state after world step `step` (the world's [`World::step`] then) is `split` or not;
+    /// whether the evaluation is cut here.
+    pub fn observe(&mut self, step: u64, split: bool) -> bool {
+        self.run = if split && step >= self.counted_from { self.run + 1 } else { 0 };
+        self.run > 0 && self.run >= self.limit
+    }
+}
 
 /// Run `world` (fresh, at step 0) to the end on the twin, or, rigid body, until its survivors
-/// have stayed split for [`FRAGMENTED_S_TO_CUT`]; the measurement.
+/// have stayed split for [`FRAGMENTED_S_TO_CUT`] ([`cut_steps`]); the measurement.
 ///
 /// The settling time is the paper's "time step required for maximum coverage" (Sec. 7) read
 /// as a settling time: the landers of the virtual-force planner never stop dithering by a
@@ -77,12 +116,11 @@ pub const FRAGMENTED_S_TO_CUT: f64 = 300.0;
 /// backwards from the end until that step is found (each value is the one a forward pass
 /// computes, so the result is the same).
 pub fn measure(world: World) -> Result<Measurement, WorldError> {
-    let cut = (world.scenario().dynamics.model == Model::RigidBody)
-        .then(|| (FRAGMENTED_S_TO_CUT / world.scenario().dynamics.dt_s).ceil() as u64);
+    let cut = cut_steps(world.scenario());
     measure_cut(world, cut)
 }
 
-/// [`measure`], cut after its survivors stayed split for `fragmented_steps` steps (`None`:
+/// [`measure`], cut after its survivors stayed split for `fragmented_steps` states (`None`:
 /// never cut, the whole run).
 pub fn measure_cut(world: World, fragmented_steps: Option<u64>) -> Result<Measurement, WorldError> {
     let grid = {
@@ -99,16 +137,8 @@ pub fn measure_cut(world: World, fragmented_steps: Option<u64>) -> Result<Measur
     let mut live = Vec::with_capacity(steps * sim.world().lander_count());
     let mut ends = Vec::with_capacity(steps);
     let comm_range = sim.world().scenario().radio.comm_range_m;
-    // the kills are counted lost `lost_after_missed` steps after they stop answering
-    let counted_from = {
-        let s = sim.world().scenario();
-        if s.faults.kill_fraction > 0.0 {
-            s.faults.kill_step + u64::from(s.lockstep.lost_after_missed) + 1
-        } else {
-            0
-        }
-    };
-    let (mut split_for, mut failed) = (0u64, false);
+    let mut watch = fragmented_steps.map(|limit| SplitWatch::of(sim.world().scenario(), limit));
+    let mut cut_short = false;
     while !sim.is_done() {
         sim.step_fast()?;
         let w = sim.world();
@@ -117,12 +147,10 @@ pub fn measure_cut(world: World, fragmented_steps: Option<u64>) -> Result<Measur
             w.bodies().iter().zip(w.standing()).filter(|(_, s)| **s == Standing::Active).map(|(b, _)| b.position_m),
         );
         ends.push(live.len());
-        if let Some(limit) = fragmented_steps {
+        if let Some(watch) = &mut watch {
             let survivors = &live[from..];
-            let split = w.step() > counted_from && (survivors.len() < 2 || components(survivors, comm_range) > 1);
-            split_for = if split { split_for + 1 } else { 0 };
-            if split_for >= limit {
-                failed = true;
+            if watch.observe(w.step(), survivors.len() < 2 || components(survivors, comm_range) > 1) {
+                cut_short = true;
                 break;
             }
         }
@@ -152,7 +180,7 @@ pub fn measure_cut(world: World, fragmented_steps: Option<u64>) -> Result<Measur
         energy_per_lander_j: m.cumulative_energy_j / f64::from(landers.max(1)),
         hops: m.hops,
         steps_run: sim.world().step(),
-        failed,
+        cut_short,
     })
 }
 
@@ -232,12 +260,15 @@ pub struct Fitness {
 }
 
 impl Fitness {
+    /// Zero on every objective: a design that cannot be measured or was cut short as failed.
+    pub const ZERO: Fitness = Fitness { area: 0.0, degree: 0.0, time: 0.0, energy: 0.0 };
+
     /// Normalise `m` against `r` by the objective set `set`; `degree_required` is D_req, the
     /// mission's required degree (not the design's own D, which would let a design set its own
     /// bar).
     pub fn of(m: &Measurement, r: &Reference, degree_required: f64, set: ObjectiveSet) -> Fitness {
-        if m.failed {
-            return Fitness { area: 0.0, degree: 0.0, time: 0.0, energy: 0.0 };
+        if m.cut_short {
+            return Fitness::ZERO;
         }
         let clip = |v: f64| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
         let (t, e) = (m.settle_steps as f64 / r.t40_steps, r.energy.of(m) / r.e40_j);
@@ -295,8 +326,24 @@ mod tests {
             energy_per_lander_j: e,
             hops: 0,
             steps_run: 200,
-            failed: false,
+            cut_short: false,
         }
+    }
+
+    #[test]
+    fn a_split_is_cut_after_exactly_its_limit_of_states_from_the_counted_kills() {
+        // kills at step 20 counted lost 3 steps later
+        let mut w = SplitWatch::new(23, 5);
+        // split before the kills are counted (states up to step 22) does not count
+        assert!((0..23).all(|k| !w.observe(k, true)));
+        // split for 4 states, then one group again: not cut, and the count starts over
+        assert!((23..27).all(|k| !w.observe(k, true)));
+        assert!(!w.observe(27, false));
+        assert!((28..32).all(|k| !w.observe(k, true)));
+        assert!(w.observe(32, true), "the 5th split state in a row is cut");
+        // a limit of 0 is treated as 1: a connected state is never cut
+        assert!(SplitWatch::new(0, 0).observe(0, true));
+        assert!(!SplitWatch::new(0, 0).observe(0, false));
     }
 
     #[test]

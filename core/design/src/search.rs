@@ -122,9 +122,6 @@ pub struct DesignProblem<'a> {
     failure: Mutex<Option<DesignError>>,
 }
 
-/// The fitness of a design that cannot be measured.
-const NO_FITNESS: Fitness = Fitness { area: 0.0, degree: 0.0, time: 0.0, energy: 0.0 };
-
 impl DesignProblem<'_> {
     /// The fitness of `m` against this seed's reference.
     fn fitness(&self, m: &Measurement) -> Fitness {
@@ -135,13 +132,13 @@ impl DesignProblem<'_> {
     /// scores zero everywhere, and a failed evaluator is kept for the search to report.
     fn fitnesses(&self, jobs: &[Job]) -> Vec<Fitness> {
         if self.failed() {
-            return vec![NO_FITNESS; jobs.len()];
+            return vec![Fitness::ZERO; jobs.len()];
         }
         match self.evaluator.measure(self.base, self.kills, jobs) {
-            Ok(ms) => ms.iter().map(|m| m.as_ref().map_or(NO_FITNESS, |m| self.fitness(m))).collect(),
+            Ok(ms) => ms.iter().map(|m| m.as_ref().map_or(Fitness::ZERO, |m| self.fitness(m))).collect(),
             Err(e) => {
                 self.failure.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
-                vec![NO_FITNESS; jobs.len()]
+                vec![Fitness::ZERO; jobs.len()]
             }
         }
     }
@@ -164,7 +161,8 @@ impl Problem for DesignProblem<'_> {
         self.evaluate_all(std::slice::from_ref(g)).remove(0)
     }
     fn evaluate_all(&self, genomes: &[Bits]) -> Vec<Vec<f64>> {
-        let jobs: Vec<Job> = genomes.iter().map(|g| Job { design: Design::decode(g), seed: self.seed }).collect();
+        let jobs: Vec<Job> =
+            genomes.iter().map(|g| Job { design: Design::decode(g), seed: self.seed, whole: false }).collect();
         let fits = self.fitnesses(&jobs);
         for _ in genomes {
             (self.progress)();
@@ -287,7 +285,7 @@ fn references(
         }
         human.apply(&scenario, "the human design")?;
     }
-    let jobs: Vec<Job> = seeds.iter().map(|&seed| Job { design: *human, seed }).collect();
+    let jobs: Vec<Job> = seeds.iter().map(|&seed| Job { design: *human, seed, whole: true }).collect();
     measure_all(evaluator, base, cfg.kills(), &jobs)
 }
 
@@ -410,7 +408,7 @@ pub fn evolve_from(
         }
     }
     let jobs: Vec<Job> =
-        finalists.iter().flat_map(|c| seeds.iter().map(|&seed| Job { design: c.design, seed })).collect();
+        finalists.iter().flat_map(|c| seeds.iter().map(|&seed| Job { design: c.design, seed, whole: false })).collect();
     let measured = measure_all(evaluator, base, cfg.kills(), &jobs)?;
     let mut scored: Vec<(Candidate, Vec<Fitness>)> = finalists
         .iter()
@@ -441,7 +439,7 @@ pub fn score(
     let human_m = references(base, human, seeds, cfg, evaluator)?;
     let problems = problems(base, seeds, &human_m, cfg, evaluator, &no_progress);
     let jobs: Vec<Job> =
-        designs.iter().flat_map(|&design| seeds.iter().map(move |&seed| Job { design, seed })).collect();
+        designs.iter().flat_map(|&design| seeds.iter().map(move |&seed| Job { design, seed, whole: false })).collect();
     let measured = measure_all(evaluator, base, cfg.kills(), &jobs)?;
     Ok(measured
         .chunks(seeds.len().max(1))
