@@ -236,52 +236,7 @@ fn a_killed_search_resumed_from_its_checkpoint_writes_the_files_of_one_never_sto
         "--threads",
         "2",
     ];
-    let whole = tmp.path().join("whole");
-    evolve(&whole, &flags);
-    let cut = tmp.path().join("cut");
-    let mut child = Command::new(bin("hopswarm"))
-        .args(["evolve", "--out", cut.to_str().unwrap()])
-        .args(flags)
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    // kill it once both runs have checkpointed generation 3
-    let generations = |text: &str| -> Vec<u64> {
-        let v: serde_json::Value = serde_json::from_str(text).unwrap();
-        v["runs"].as_array().unwrap().iter().map(|r| r["population"]["generation"].as_u64().unwrap_or(0)).collect()
-    };
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
-    let at_kill = loop {
-        assert!(std::time::Instant::now() < deadline, "no checkpoint of generation 3");
-        assert!(child.try_wait().unwrap().is_none(), "the search ended before it could be killed");
-        if let Ok(text) = std::fs::read_to_string(cut.join("checkpoint.json")) {
-            let g = generations(&text);
-            if g.iter().all(|&g| g >= 3) {
-                child.kill().unwrap();
-                break g;
-            }
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    };
-    let _ = child.wait();
-    let text = std::fs::read_to_string(cut.join("checkpoint.json")).unwrap();
-    let left = generations(&text);
-    assert!(
-        left.iter().any(|&g| g < 12),
-        "killed at generations {at_kill:?}, checkpoint {left:?}: nothing left to resume"
-    );
-    assert!(!cut.join("best.toml").exists());
-    let out = hopswarm(&[&["evolve", "--resume", cut.to_str().unwrap()][..], &flags].concat());
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("resumed with "));
-    for f in ["generations.csv", "generations_by_run.csv", "pareto.csv", "finalists.csv", "best.toml", "comparison.md"]
-    {
-        assert!(
-            std::fs::read(whole.join(f)).unwrap() == std::fs::read(cut.join(f)).unwrap(),
-            "{f} differs after the resume"
-        );
-    }
-    eprintln!("killed with both runs past generation 3 (checkpoint at {left:?}); resumed to the same files");
+    let cut = kill_and_resume(tmp.path(), &flags, 3);
     // other flags: refused, naming what differs
     let mut other = flags.to_vec();
     other[3] = "17";
@@ -292,6 +247,95 @@ fn a_killed_search_resumed_from_its_checkpoint_writes_the_files_of_one_never_sto
     let out = hopswarm(&["evolve", "--resume", tmp.path().join("nowhere").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read checkpoint.json"));
+}
+
+/// Run the search of `flags` whole, and again killed (SIGKILL) once every run has checkpointed
+/// generation `kill_at`, then continued with `--resume`: the same files, byte for byte. The
+/// folder of the resumed search.
+fn kill_and_resume(tmp: &Path, flags: &[&str], kill_at: u64) -> std::path::PathBuf {
+    let whole = tmp.join("whole");
+    evolve(&whole, flags);
+    let cut = tmp.join("cut");
+    let mut child = Command::new(bin("hopswarm"))
+        .args(["evolve", "--out", cut.to_str().unwrap()])
+        .args(flags)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let generations = |text: &str| -> Vec<u64> {
+        let v: serde_json::Value = serde_json::from_str(text).unwrap();
+        v["runs"].as_array().unwrap().iter().map(|r| r["population"]["generation"].as_u64().unwrap_or(0)).collect()
+    };
+    let last: u64 = flags.iter().position(|f| *f == "--generations").map(|i| flags[i + 1].parse().unwrap()).unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let at_kill = loop {
+        assert!(std::time::Instant::now() < deadline, "no checkpoint of generation {kill_at}");
+        assert!(child.try_wait().unwrap().is_none(), "the search ended before it could be killed");
+        if let Ok(text) = std::fs::read_to_string(cut.join("checkpoint.json")) {
+            let g = generations(&text);
+            if g.iter().all(|&g| g >= kill_at) {
+                child.kill().unwrap();
+                break g;
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    };
+    let _ = child.wait();
+    let text = std::fs::read_to_string(cut.join("checkpoint.json")).unwrap();
+    let left = generations(&text);
+    assert!(
+        left.iter().any(|&g| g < last),
+        "killed at generations {at_kill:?}, checkpoint {left:?}: nothing left to resume"
+    );
+    assert!(!cut.join("best.toml").exists());
+    let out = hopswarm(&[&["evolve", "--resume", cut.to_str().unwrap()][..], flags].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("resumed with "));
+    for f in ["generations.csv", "generations_by_run.csv", "pareto.csv", "finalists.csv", "best.toml", "comparison.md"]
+    {
+        assert!(
+            std::fs::read(whole.join(f)).unwrap() == std::fs::read(cut.join(f)).unwrap(),
+            "{f} differs after the resume"
+        );
+    }
+    eprintln!("killed with every run past generation {kill_at} (checkpoint at {left:?}); resumed to the same files");
+    cut
+}
+
+/// The rigid-body search on Castalia (the base cut to 150 steps, so that an evaluation costs
+/// tenths of a second) continues from its checkpoint to the files of a search never stopped.
+#[test]
+fn a_killed_rigid_body_search_resumes_to_the_files_of_one_never_stopped() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = hopswarm_tests::root();
+    let text = std::fs::read_to_string(root.join("scenarios/castalia.toml")).unwrap();
+    let shape = root.join("data/castalia/castalia.obj");
+    let text = text.replace("steps = 12000", "steps = 150").replace(
+        "shape_file = \"../data/castalia/castalia.obj\"",
+        &format!("shape_file = \"{}\"", shape.display()),
+    );
+    let base = tmp.path().join("castalia150.toml");
+    std::fs::write(&base, text).unwrap();
+    std::env::set_var("HOPSWARM_CACHE_DIR", hopswarm_tests::cache_dir());
+    let flags = [
+        "--model",
+        "rigid_body",
+        "--scenario",
+        base.to_str().unwrap(),
+        "--runs",
+        "1",
+        "--population",
+        "4",
+        "--generations",
+        "3",
+        "--compare-seeds",
+        "1",
+        "--threads",
+        "2",
+    ];
+    let cut = kill_and_resume(tmp.path(), &flags, 1);
+    let best = std::fs::read_to_string(cut.join("best.toml")).unwrap();
+    assert!(best.contains(&format!("shape_file = \"{}\"", shape.canonicalize().unwrap().display())), "{best}");
 }
 
 /// `hopswarm plot --kind designs` draws coverage and minimum degree against the fraction
