@@ -310,10 +310,9 @@ fn a_killed_rigid_body_search_resumes_to_the_files_of_one_never_stopped() {
     let root = hopswarm_tests::root();
     let text = std::fs::read_to_string(root.join("scenarios/castalia.toml")).unwrap();
     let shape = root.join("data/castalia/castalia.obj");
-    let text = text.replace("steps = 12000", "steps = 150").replace(
-        "shape_file = \"../data/castalia/castalia.obj\"",
-        &format!("shape_file = \"{}\"", shape.display()),
-    );
+    let text = text
+        .replace("steps = 12000", "steps = 150")
+        .replace("shape_file = \"../data/castalia/castalia.obj\"", &format!("shape_file = \"{}\"", shape.display()));
     let base = tmp.path().join("castalia150.toml");
     std::fs::write(&base, text).unwrap();
     std::env::set_var("HOPSWARM_CACHE_DIR", hopswarm_tests::cache_dir());
