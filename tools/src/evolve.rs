@@ -92,7 +92,7 @@ pub fn command(a: EvolveArgs) -> Result<(), Failure> {
 #[derive(Default)]
 struct Tally {
     evaluations: AtomicU64,
-    failed: AtomicU64,
+    cut_short: AtomicU64,
     steps_run: AtomicU64,
     steps_full: AtomicU64,
 }
@@ -101,7 +101,7 @@ impl Tally {
     fn add(&self, ms: &[Result<Measurement, hopswarm_design::DesignError>], steps: u64) {
         for m in ms.iter().flatten() {
             self.evaluations.fetch_add(1, Ordering::Relaxed);
-            self.failed.fetch_add(u64::from(m.cut_short), Ordering::Relaxed);
+            self.cut_short.fetch_add(u64::from(m.cut_short), Ordering::Relaxed);
             self.steps_run.fetch_add(m.steps_run, Ordering::Relaxed);
             self.steps_full.fetch_add(steps, Ordering::Relaxed);
         }
@@ -112,17 +112,17 @@ impl Tally {
         let full = self.steps_full.load(Ordering::Relaxed).max(1) as f64;
         (
             self.evaluations.load(Ordering::Relaxed),
-            self.failed.load(Ordering::Relaxed),
+            self.cut_short.load(Ordering::Relaxed),
             self.steps_run.load(Ordering::Relaxed) as f64 / full,
         )
     }
 
     /// One line on the cut evaluations, for rigid-body searches (planar ones are never cut).
     fn line(&self, base: &Scenario) -> Option<String> {
-        let (n, failed, fraction) = self.figures();
+        let (n, cut, fraction) = self.figures();
         hopswarm_design::cut_steps(base).map(|_| {
             format!(
-                "cut short as failed (survivors split for {} s): {failed} of {n} evaluations measured here \
+                "cut short as failed (survivors split for {} s): {cut} of {n} evaluations measured here \
                  (references and held-out ones included); {:.1} % of their scenario steps integrated\n",
                 hopswarm_design::FRAGMENTED_S_TO_CUT,
                 fraction * 100.0
@@ -285,14 +285,14 @@ fn held_out(
 
 /// `summary.json` of a search: its parameters, speed and best design.
 fn summary(a: &EvolveArgs, best: &Candidate, evaluations: u64, wall: f64, tally: &Tally) -> serde_json::Value {
-    let (measured, failed, steps_fraction) = tally.figures();
+    let (measured, cut_short, steps_fraction) = tally.figures();
     serde_json::json!({
         "runs": a.runs, "population": a.population, "generations": a.generations,
         "crossover": a.crossover, "mutation": a.mutation, "seed": a.seed,
         "model": a.search.model, "objectives": search_config(&a.search).objectives.as_str(),
         "threads": a.search.threads.unwrap_or_else(rayon::current_num_threads),
         "evaluations": evaluations, "wall_s": wall, "evaluations_per_s": evaluations as f64 / wall,
-        "this_process": {"measured": measured, "failed_cut_short": failed, "steps_integrated_fraction": steps_fraction},
+        "this_process": {"measured": measured, "cut_short": cut_short, "steps_integrated_fraction": steps_fraction},
         "best": {"genome": best.genome.to_string(), "landers": best.design.landers,
                  "required_degree": best.design.degree, "c_cov": best.design.c_cov, "c_com": best.design.c_com,
                  "area": best.fitness.area, "degree": best.fitness.degree, "time": best.fitness.time,

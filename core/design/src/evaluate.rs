@@ -5,7 +5,7 @@
 //! them in other processes or on other hosts, and the search's results are the same bits as
 //! long as each job is measured by the same code.
 
-use crate::{measure, measure_cut, Design, DesignError, Measurement, WorldFactory};
+use crate::{cut_steps, measure_cut, Design, DesignError, Measurement, WorldFactory};
 use hopswarm_scenario::{Scenario, ScenarioError};
 use rayon::prelude::*;
 
@@ -44,8 +44,8 @@ pub fn job_scenario(base: &Scenario, kills: Kills, job: &Job) -> Result<Scenario
 /// Measure one job on this thread, its world made by `world`.
 pub fn run_job(base: &Scenario, kills: Kills, job: &Job, world: &WorldFactory) -> Result<Measurement, DesignError> {
     let s = job_scenario(base, kills, job)?;
-    let w = world(&s)?;
-    Ok(if job.whole { measure_cut(w, None) } else { measure(w) }?)
+    let cut = if job.whole { None } else { cut_steps(&s) };
+    Ok(measure_cut(world(&s)?, cut)?)
 }
 
 /// Where the jobs of a search run.
