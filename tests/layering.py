@@ -25,9 +25,11 @@ LAYERS = {
 # the only external crates a pure layer may name (pure computation: no I/O, clock or network)
 EXTERNAL = {
     "core": {"thiserror", "rayon", "nalgebra", "parry3d-f64", "rand", "rand_chacha", "serde", "toml", "serde_path_to_error"},
-    "wire": {"serde", "cdr-encoding", "thiserror", "byteorder", "serde_bytes"},
+    # sha2: the ROS 2 type hashes (REP-2011) of the message definitions
+    "wire": {"serde", "cdr-encoding", "thiserror", "byteorder", "serde_bytes", "sha2"},
     # the views build JSON values (summary.json) but write nothing
-    "views": {"thiserror", "serde_json"},
+    # and nalgebra: frames (odometry's twist in the body's axes)
+    "views": {"thiserror", "serde_json", "nalgebra"},
 }
 # never anywhere in a core crate's closure
 IO_CRATES = {

@@ -3,7 +3,8 @@
 //!
 //! * `<Type>.cdr`: the serialized payload (encapsulation header + CDR body),
 //! * `<Type>.schema`: the type's full `ros2msg` schema text,
-//! * `expected.json`: `{ "<Type>": { "ros_name": "pkg/msg/Type", "value": {...} } }`.
+//! * `expected.json`: `{ "<Type>": { "ros_name": "pkg/msg/Type", "type_hash": "RIHS01_...",
+//!   "value": {...} } }`.
 //!
 //! Usage: `cargo run -p hopswarm-msgs --example dump_samples -- DIR`
 
@@ -31,7 +32,10 @@ pub fn dump(dir: &Path) -> io::Result<usize> {
                 std::fs::write(base.with_extension("cdr"), encode(sample))?;
                 std::fs::write(base.with_extension("schema"), M::schema_text())?;
                 let value = serde_json::to_value(sample).map_err(io::Error::other)?;
-                self.expected.insert(M::TYPE_NAME, serde_json::json!({ "ros_name": M::ROS_NAME, "value": value }));
+                self.expected.insert(
+                    M::TYPE_NAME,
+                    serde_json::json!({ "ros_name": M::ROS_NAME, "type_hash": M::type_hash(), "value": value }),
+                );
                 Ok(())
             })();
             if let Err(e) = result {

@@ -14,6 +14,7 @@ mod cdr;
 mod fixed_array;
 mod registry;
 pub mod schema;
+pub mod type_hash;
 
 pub mod builtin_interfaces;
 pub mod diagnostic_msgs;
@@ -57,6 +58,16 @@ pub trait RosMessage:
     /// rosbag2's order) a line of 80 `=`, a line `MSG: pkg/Type` and its text.
     fn schema_text() -> String {
         schema::full_text(Self::ROS_NAME).unwrap_or_else(|e| panic!("schema of {}: {e}", Self::ROS_NAME))
+    }
+
+    /// The type's hash, `RIHS01_...` (REP-2011; [`type_hash`]).
+    fn type_hash() -> String {
+        type_hash::type_hash(Self::ROS_NAME).unwrap_or_else(|e| panic!("type hash of {}: {e}", Self::ROS_NAME))
+    }
+
+    /// The `USER_DATA` of an rmw endpoint of this type, `typehash=RIHS01_...;`.
+    fn user_data() -> String {
+        format!("typehash={};", Self::type_hash())
     }
 
     /// `(package, type)` as `ros2_client::MessageTypeName::new` wants them,

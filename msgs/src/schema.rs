@@ -99,6 +99,8 @@ pub struct Field {
     pub array: ArrayKind,
     /// Field name.
     pub name: String,
+    /// `N` of a bounded string element (`string<=N`), else 0.
+    pub string_capacity: usize,
 }
 
 impl Field {
@@ -136,6 +138,10 @@ impl ParsedMsg {
 }
 
 /// `"pkg/Type"` or `"pkg/msg/Type"` to `"pkg/Type"`.
+pub(crate) fn normalize_name(name: &str) -> Option<String> {
+    normalize(name)
+}
+
 fn normalize(name: &str) -> Option<String> {
     let parts: Vec<&str> = name.split('/').collect();
     let ok = |s: &str| !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
@@ -161,9 +167,9 @@ fn resolve(base: &str, package: &str) -> Option<String> {
     }
 }
 
-/// Splits `Type[...]` into the base type and its array kind; drops a string
-/// bound (`string<=10`).
-fn split_type(token: &str) -> Option<(&str, ArrayKind)> {
+/// Splits `Type[...]` into the base type, its array kind and a string bound
+/// (`string<=10`: 10; 0 without one).
+fn split_type(token: &str) -> Option<(&str, ArrayKind, usize)> {
     let (base, array) = match token.find('[') {
         None => (token, ArrayKind::Scalar),
         Some(i) => {
@@ -178,12 +184,12 @@ fn split_type(token: &str) -> Option<(&str, ArrayKind)> {
             (&token[..i], kind)
         }
     };
-    let base = match base.find("<=") {
-        Some(i) if matches!(&base[..i], "string" | "wstring") => &base[..i],
+    let (base, bound) = match base.find("<=") {
+        Some(i) if matches!(&base[..i], "string" | "wstring") => (&base[..i], base[i + 2..].parse().ok()?),
         Some(_) => return None,
-        None => base,
+        None => (base, 0),
     };
-    (!base.is_empty()).then_some((base, array))
+    (!base.is_empty()).then_some((base, array, bound))
 }
 
 /// Parses a `.msg` text of package `package`.
@@ -197,7 +203,7 @@ pub fn parse_msg(text: &str, package: &str, type_name: &str) -> Result<ParsedMsg
         let bad = || SchemaError::BadLine { type_name: format!("{package}/{type_name}"), line: raw.to_string() };
         let (type_token, rest) = line.split_once(char::is_whitespace).ok_or_else(bad)?;
         let rest = rest.trim_start();
-        let (base, array) = split_type(type_token).ok_or_else(bad)?;
+        let (base, array, string_capacity) = split_type(type_token).ok_or_else(bad)?;
         let resolved = resolve(base, package).ok_or_else(bad)?;
         let uncommented = rest.split('#').next().unwrap_or("").trim();
         let constant = uncommented.split_once('=').filter(|(name, _)| !name.trim().contains(char::is_whitespace));
@@ -216,7 +222,7 @@ pub fn parse_msg(text: &str, package: &str, type_name: &str) -> Result<ParsedMsg
         } else {
             // A field, possibly with a default value after its name.
             let name = uncommented.split_whitespace().next().ok_or_else(bad)?;
-            parsed.fields.push(Field { type_name: resolved, array, name: name.to_string() });
+            parsed.fields.push(Field { type_name: resolved, array, name: name.to_string(), string_capacity });
         }
     }
     Ok(parsed)

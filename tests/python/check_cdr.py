@@ -14,7 +14,9 @@ For every sample this script
   2. re-serializes with rosbags and requires the identical bytes,
   3. decodes with mcap_ros2 (the MCAP ROS 2 decoder) from the same schema text,
   4. for standard types, requires every definition in the schema to match
-     rosbags' built-in ROS 2 Jazzy definitions field for field.
+     rosbags' built-in ROS 2 Jazzy definitions field for field,
+  5. requires our type hash (REP-2011 RIHS01) to be the one rosbags computes from
+     the schema text, and for standard types the one of rosbags' Jazzy store.
 
 Exit status 0 only if every sample passes.
 """
@@ -125,6 +127,14 @@ def check_sample(type_name: str, entry: dict, directory: Path, jazzy: Any) -> li
     # 3. mcap_ros2 from the same schema text.
     decoders = generate_dynamic(ros_name, schema)
     compare(expected, to_plain(decoders[ros_name](payload)), "mcap_ros2", errors)
+
+    # 5. The type hash, from our schema text and (standard types) from Jazzy's definitions.
+    ours = entry["type_hash"]
+    theirs = store.hash_rihs01(ros_name)
+    if ours != theirs:
+        errors.append(f"type hash {ours} != rosbags' {theirs}")
+    if not ros_name.startswith(f"{CUSTOM_PACKAGE}/") and jazzy.hash_rihs01(ros_name) != ours:
+        errors.append(f"type hash {ours} != Jazzy's {jazzy.hash_rihs01(ros_name)}")
 
     # 4. Standard definitions are the Jazzy ones.
     for name, definition in types.items():

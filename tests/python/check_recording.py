@@ -5,9 +5,13 @@ usage: check_recording.py RUN.mcap OUT.json
 1. Foxglove's `mcap` + `mcap-ros2-support`: decodes each message from the ros2msg schema
    stored in the file.
 2. `rosbags` (AnyReader on the bare .mcap): parses the stored .msg definitions itself and
-   deserializes each CDR payload.
+   deserializes each CDR payload; it also parses each channel's `offered_qos_profiles`
+   (rosbag2's two forms) and computes each type's RIHS01 hash from the stored definitions,
+   which must be the channel's `topic_type_hash`.
 
-Writes {"mcap_ros2": {topic: count}, "rosbags": {topic: count}, "profile": ..., "first": {...}}
+Writes {"mcap_ros2": {topic: count}, "rosbags": {topic: count}, "profile": ..., "first": {...},
+        "qos": {topic: [history, depth, reliability, durability] as rosbags reads them},
+        "type_hash_mismatches": [topic, ...]}
 and exits non-zero on the first message either reader cannot decode.
 """
 
@@ -39,19 +43,37 @@ def with_mcap(path):
 def with_rosbags(path):
     from rosbags.highlevel import AnyReader
 
-    counts = {}
+    counts, qos = {}, {}
     with AnyReader([Path(path)]) as reader:
+        for conn in reader.connections:
+            q = conn.ext.offered_qos_profiles[0]
+            qos[conn.topic] = [q.history.name, q.depth, q.reliability.name, q.durability.name]
         for conn, _t, raw in reader.messages():
             reader.deserialize(raw, conn.msgtype)
             counts[conn.topic] = counts.get(conn.topic, 0) + 1
-    return counts
+        hashes = {conn.msgtype: reader.typestore.hash_rihs01(conn.msgtype) for conn in reader.connections}
+    return counts, qos, hashes
+
+
+def type_hash_mismatches(path, hashes):
+    """Channels whose `topic_type_hash` is not the hash rosbags computes for their type."""
+    bad = []
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    for channel in summary.channels.values():
+        schema = summary.schemas[channel.schema_id]
+        if channel.metadata.get("topic_type_hash") != hashes[schema.name]:
+            bad.append(f"{channel.topic}: {channel.metadata.get('topic_type_hash')!r} != {hashes[schema.name]}")
+    return bad
 
 
 def main():
     path, out = sys.argv[1], sys.argv[2]
     profile, m_counts, first = with_mcap(path)
-    r_counts = with_rosbags(path)
-    json.dump({"profile": profile, "mcap_ros2": m_counts, "rosbags": r_counts, "first": first}, open(out, "w"), indent=1)
+    r_counts, qos, hashes = with_rosbags(path)
+    bad = type_hash_mismatches(path, hashes)
+    json.dump({"profile": profile, "mcap_ros2": m_counts, "rosbags": r_counts, "first": first, "qos": qos,
+               "type_hash_mismatches": bad}, open(out, "w"), indent=1)
     print(f"decoded {sum(m_counts.values())} messages on {len(m_counts)} topics with mcap-ros2 and "
           f"{sum(r_counts.values())} with rosbags")
 

@@ -30,6 +30,7 @@ It then writes OUT.json:
      "dds_topics": {"rt/clock": "rosgraph_msgs::msg::dds_::Clock_", ...},
      "dds_reader_topics": {...the same for remote readers, for diagnostics...},
      "clock_ns": [...],
+     "type_hashes": {"/clock": ["RIHS01_..."], ...},
      "odom": [{"stamp_ns": ..., "frame_id": ..., "child_frame_id": ..., "x": ..., "y": ...,
                "x_bits": ..., "y_bits": ...}, ...],
      "graph": {"<participant key>": {
@@ -40,6 +41,10 @@ It then writes OUT.json:
          "infrastructure_reads": []}, ...}}
 
 (each list sorted, without duplicates; ROS names for `rt/` topics, DDS names otherwise).
+"type_hashes" lists, per ROS topic, the type hashes its remote writers and readers announce in
+their USER_DATA QoS as rmw does ("typehash=RIHS01_...;", parsed the way
+rmw_dds_common::parse_type_hash_from_user_data does: `key=value;` pairs, key "typehash"); an
+endpoint without one adds "none".
 
 Exit status: 0 with samples of both topics; 1 if no remote writer was discovered at all;
 3 if writers were discovered but a topic delivered no sample (OUT.json is still written);
@@ -189,6 +194,18 @@ def add_to_graph(graph: dict, participant: str, kind: str, dds_topic: str, dds_t
     return True
 
 
+def user_data_type_hash(qos) -> str:
+    """The `typehash` value of an endpoint's USER_DATA (`key=value;` pairs), or "none"."""
+    if Policy.Userdata not in qos:
+        return "none"
+    text = bytes(qos[Policy.Userdata].data).decode("utf-8", "replace")
+    for pair in text.split(";"):
+        key, _, value = pair.partition("=")
+        if key == "typehash" and value:
+            return value
+    return "none"
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("domain", type=int)
@@ -235,6 +252,7 @@ def main() -> int:
     graph: dict[str, dict[str, set[tuple[str, str]]]] = {}
     last_endpoint = time.monotonic()
     clock_ns: list[int] = []
+    type_hashes: dict[str, set[str]] = {}
     odom: list[dict] = []
     started = time.monotonic()
     last_sample = None
@@ -245,12 +263,16 @@ def main() -> int:
             if not ep.sample_info.valid_data or ep.topic_name is None or ep.participant_key == own:
                 continue
             writer_types.setdefault(ep.topic_name, set()).add(ep.type_name)
+            if ros_topic_name(ep.topic_name) is not None:
+                type_hashes.setdefault(ros_topic_name(ep.topic_name), set()).add(user_data_type_hash(ep.qos))
             if add_to_graph(graph, str(ep.participant_key), "writes", ep.topic_name, ep.type_name):
                 last_endpoint = time.monotonic()
         for ep in subscriptions.take(N=256):
             if not ep.sample_info.valid_data or ep.topic_name is None or ep.participant_key == own:
                 continue
             reader_types.setdefault(ep.topic_name, set()).add(ep.type_name)
+            if ros_topic_name(ep.topic_name) is not None:
+                type_hashes.setdefault(ros_topic_name(ep.topic_name), set()).add(user_data_type_hash(ep.qos))
             if add_to_graph(graph, str(ep.participant_key), "reads", ep.topic_name, ep.type_name):
                 last_endpoint = time.monotonic()
         participants = set(graph)
@@ -308,6 +330,7 @@ def main() -> int:
                 "dds_topics": dict(sorted(dds_topics.items())),
                 "dds_reader_topics": {k: " | ".join(sorted(v)) for k, v in sorted(reader_types.items())},
                 "clock_ns": clock_ns,
+                "type_hashes": {k: sorted(v) for k, v in sorted(type_hashes.items())},
                 "odom": odom,
                 "graph": {
                     key: {kind: sorted(pairs) for kind, pairs in sorted(lists.items())}

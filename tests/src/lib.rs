@@ -69,6 +69,34 @@ pub fn messages(mcap_path: &Path, topic: &str) -> Vec<(u64, Vec<u8>)> {
     out
 }
 
+/// rclcpp's `TimeSource` rule, checked on a recording in file order (the order the world
+/// published): the first message is a `/clock` at [`hopswarm_world::SIM_EPOCH_NS`] (a zero ROS
+/// time is a clock "not started"), every `/clock` carries its log time and advances, and no
+/// message is logged after a `/clock` with a later time than it; the last `/clock` is the
+/// recording's end. Returns how many `/clock`s there were.
+pub fn assert_clock_leads(mcap_path: &Path) -> u64 {
+    use hopswarm_msgs::rosgraph_msgs::Clock;
+    let bytes = std::fs::read(mcap_path).expect("recording readable");
+    let (mut clock, mut clocks, mut end) = (None::<u64>, 0, 0);
+    for m in mcap::MessageStream::new(&bytes).expect("valid MCAP") {
+        let m = m.expect("valid message");
+        end = end.max(m.log_time);
+        if m.channel.topic == "/clock" {
+            let c = hopswarm_msgs::decode::<Clock>(&m.data).expect("a /clock decodes").clock.to_nanos();
+            assert_eq!(c, m.log_time, "a /clock is logged at its own time");
+            assert!(clock.is_none_or(|last| c > last), "/clock {c} after {clock:?}");
+            (clock, clocks) = (Some(c), clocks + 1);
+            continue;
+        }
+        let Some(now) = clock else { panic!("{} logged at {} before any /clock", m.channel.topic, m.log_time) };
+        assert!(m.log_time <= now, "{} logged at {} ahead of the /clock of {now}", m.channel.topic, m.log_time);
+    }
+    assert_eq!(clock, Some(end), "the recording's last time has its /clock");
+    let first = mcap::MessageStream::new(&bytes).unwrap().next().unwrap().unwrap();
+    assert_eq!((first.channel.topic.as_str(), first.log_time), ("/clock", hopswarm_world::SIM_EPOCH_NS));
+    clocks
+}
+
 /// Every message of a recording by topic, as (log time, raw CDR payload) in file order: one
 /// pass over the file (where [`messages`] makes one per topic).
 pub fn by_topic(mcap_path: &Path) -> BTreeMap<String, Vec<(u64, Vec<u8>)>> {

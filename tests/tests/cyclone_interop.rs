@@ -21,7 +21,7 @@ use std::time::{Duration, Instant};
 
 use hopswarm_msgs::nav_msgs::Odometry;
 use hopswarm_msgs::rosgraph_msgs::Clock;
-use hopswarm_tests::{bin, domain_for, messages, root, venv_python};
+use hopswarm_tests::{assert_clock_leads, bin, domain_for, messages, root, venv_python};
 use serde_json::Value;
 
 const LANDERS: u32 = 10;
@@ -201,6 +201,22 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
         );
     }
 
+    // Every swarm topic's writers and readers announce its type hash in USER_DATA, as rmw does
+    // (`typehash=RIHS01_...;`, rmw_dds_common), with the hash of the type Cyclone DDS saw;
+    // ros2-client's own infrastructure endpoints have none.
+    let hashes: BTreeMap<String, Vec<String>> = serde_json::from_value(field(&report, "type_hashes").clone())
+        .unwrap_or_else(|e| panic!("peer report: \"type_hashes\" is not a map of lists: {e}"));
+    let mut hashed = 0;
+    for (topic, ty) in &topics {
+        if [DISCOVERY_INFO.0, PARAMETER_EVENTS.0].contains(&topic.as_str()) {
+            continue;
+        }
+        let want = hopswarm_msgs::type_hash::type_hash(ty).unwrap_or_else(|e| panic!("{topic}: {ty}: {e}"));
+        assert_eq!(hashes.get(topic), Some(&vec![want]), "{topic} ({ty}): the type hashes its endpoints announce");
+        hashed += 1;
+    }
+    assert!(hashed >= EXPECTED_TOPICS.len(), "{hashed} topics with type hashes");
+
     let scenario_text = read_text(&run_dir.join("scenario.toml"));
     let dt_ns =
         hopswarm_scenario::Scenario::from_toml(&scenario_text, "scenario.toml").expect("resolved scenario").dt_ns();
@@ -247,6 +263,9 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
         assert!(last_stamp < Some(stamp), "odom stamps not strictly increasing at {stamp} ns");
         last_stamp = Some(stamp);
     }
+
+    // The recording keeps rclcpp's clock rule (nothing stamped ahead of the last /clock).
+    assert_clock_leads(&mcap);
 
     // 5. The ROS graph.
     let graph = parse_graph(field(&report, "graph"));

@@ -83,7 +83,7 @@ fn four_of_forty_lander_processes_killed_mid_run_are_lost_at_the_right_steps_and
     let bytes = std::fs::read(&mcap).unwrap();
     assert!(mcap::Summary::read(&bytes).unwrap().is_some(), "a finished recording");
     let counts = topic_counts(&mcap);
-    assert_eq!(counts["/clock"], steps);
+    assert_eq!(counts["/clock"], steps + 1, "one at the start and one after each step");
     assert_eq!(counts["/tf"], steps);
     let resim = Command::new(bin("hopswarm")).arg("resim").arg(&mcap).output().unwrap();
     assert!(resim.status.success(), "{}", String::from_utf8_lossy(&resim.stderr));
@@ -124,9 +124,11 @@ fn a_killed_world_leaves_a_readable_partial_recording_and_no_process_behind() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let last_step = r["last_clock_ns"].as_u64().expect("some /clock recovered") / 1_000_000_000;
+    // the /clock after step k says 1 s (the epoch) + (k + 1) dt, dt = 1 s here: steps 0..last_step done
+    let last_clock = r["last_clock_ns"].as_u64().expect("some /clock recovered");
+    let last_step = (last_clock - hopswarm_world::SIM_EPOCH_NS) / 1_000_000_000;
     assert!(last_step + 50 >= kill_after && last_step < steps, "recovered up to step {last_step}: {r}");
-    assert_eq!(r["topics"]["/clock"].as_u64().unwrap(), last_step + 1, "every step up to there: {r}");
+    assert_eq!(r["topics"]["/clock"].as_u64().unwrap(), last_step + 1, "the start and every step up to there: {r}");
     assert!(r["stopped"].is_string(), "the file was unfinished: {r}");
 }
 

@@ -110,7 +110,7 @@ fn a_castalia_recording_shows_the_body_under_the_landers_and_the_layout_matches_
     assert_eq!(counts.get("/tf_static"), Some(&1), "{counts:?}");
     let recorded = messages(&rec, "/asteroid/mesh");
     let marker: Marker = hopswarm_msgs::decode(&recorded[0].1).unwrap();
-    assert_eq!(recorded[0].0, 0, "published at the start of the run");
+    assert_eq!(recorded[0].0, hopswarm_world::SIM_EPOCH_NS, "published at the start of the run");
     assert_eq!(marker.r#type, Marker::TRIANGLE_LIST);
     assert_eq!(marker.action, Marker::ADD);
     assert_eq!(marker.header.frame_id, "asteroid");
@@ -124,8 +124,8 @@ fn a_castalia_recording_shows_the_body_under_the_landers_and_the_layout_matches_
     }
     let meta = channels(&rec);
     for topic in ["/asteroid/mesh", "/tf_static"] {
-        let qos = &meta[topic].2["offered_qos_profiles"];
-        assert!(qos.contains("durability: 1") && qos.contains("reliability: 1"), "{topic} latched: {qos}");
+        let q = hopswarm_record::QosDesc::from_offered_yaml(&meta[topic].2["offered_qos_profiles"]);
+        assert!(q.is_some_and(|q| q.transient_local && q.reliable), "{topic} latched: {q:?}");
     }
     assert_eq!(meta["/asteroid/mesh"].0, "visualization_msgs/msg/Marker");
     assert_eq!(meta["/tf_static"].0, "tf2_msgs/msg/TFMessage");

@@ -30,6 +30,11 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
     assert!(py.status.success(), "python readers failed:\n{}", String::from_utf8_lossy(&py.stderr));
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v["profile"], "ros2");
+    // what rosbag2 on Jazzy writes, as rosbags reads it: string QoS policies, the type hashes
+    assert_eq!(v["type_hash_mismatches"], serde_json::json!([]), "topic_type_hash as rosbags computes it");
+    assert_eq!(v["qos"]["/clock"], serde_json::json!(["KEEP_LAST", 1, "BEST_EFFORT", "VOLATILE"]));
+    assert_eq!(v["qos"]["/lander_007/tick"], serde_json::json!(["KEEP_LAST", 16, "RELIABLE", "VOLATILE"]));
+    assert_eq!(hopswarm_tests::assert_clock_leads(&mcap), 201, "rclcpp's clock rule, a /clock per step and one first");
     let rust: BTreeMap<String, u64> = topic_counts(&mcap);
     for reader in ["mcap_ros2", "rosbags"] {
         let got: BTreeMap<String, u64> = serde_json::from_value(v[reader].clone()).unwrap();
@@ -49,7 +54,7 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
     ] {
         assert!(rust.contains_key(topic), "{topic} missing from the recording");
     }
-    assert_eq!(rust["/clock"], 200);
+    assert_eq!(rust["/clock"], 201, "one at the start and one after each of the 200 steps");
 
     // `hopswarm info` lists the same topics and counts as the Python mcap reader, with types
     let info = Command::new(bin("hopswarm")).args(["info", "--json"]).arg(&mcap).output().unwrap();

@@ -1,5 +1,6 @@
-//! Recordings of a released format (`tests/data/recordings/`, made by the code of 2026-12-20)
-//! still read with today's `hopswarm info`, `resim` and `replay`; a recording that says it is
+//! Recordings of each released format (`tests/data/recordings/`: format 1 made by the code of
+//! 2026-12-20, format 2 by that of 2026-12-21) still read with today's `hopswarm info`, `resim`
+//! and `replay`, each re-simulated in its own format's layout; a recording that says it is
 //! of a newer format is refused by each of them with one line naming the version (exit 2);
 //! an unversioned recording (format 0, before the key existed) still reads.
 
@@ -7,8 +8,12 @@ use hopswarm_tests::{bin, domain_for, rewrite_mcap_with, root};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn fixtures() -> Vec<PathBuf> {
-    ["coverage-format1.mcap", "hop-format1.mcap"].iter().map(|f| root().join("tests/data/recordings").join(f)).collect()
+/// (file, format)
+fn fixtures() -> Vec<(PathBuf, u32)> {
+    [("coverage-format1.mcap", 1), ("hop-format1.mcap", 1), ("coverage-format2.mcap", 2), ("hop-format2.mcap", 2)]
+        .iter()
+        .map(|(f, v)| (root().join("tests/data/recordings").join(f), *v))
+        .collect()
 }
 
 fn hopswarm(args: &[&str], file: &Path) -> Output {
@@ -20,12 +25,12 @@ fn text(o: &Output) -> String {
 }
 
 #[test]
-fn recordings_of_format_1_still_read_with_info_resim_and_replay() {
-    for (i, f) in fixtures().iter().enumerate() {
+fn recordings_of_every_format_still_read_with_info_resim_and_replay() {
+    for (i, (f, format)) in fixtures().iter().enumerate() {
         let info = hopswarm(&["info"], f);
         assert!(info.status.success(), "info {}: {}", f.display(), text(&info));
         let t = text(&info);
-        assert!(t.contains("(recording format 1)") && t.contains("Steps:             30"), "{t}");
+        assert!(t.contains(&format!("(recording format {format})")) && t.contains("Steps:             30"), "{t}");
         // the model has not changed since these were made: re-simulated bit for bit
         let resim = hopswarm(&["resim"], f);
         assert!(resim.status.success() && text(&resim).contains("identical, bit for bit"), "{}", text(&resim));
@@ -39,14 +44,14 @@ fn recordings_of_format_1_still_read_with_info_resim_and_replay() {
 #[test]
 fn a_newer_format_is_refused_by_name_and_an_unversioned_one_reads() {
     let tmp = tempfile::tempdir().unwrap();
-    let src = &fixtures()[0];
+    let src = &fixtures()[0].0;
     let newer = tmp.path().join("newer.mcap");
     rewrite_mcap_with(src, &newer, |m| drop(m.insert("format_version".into(), "99".into())), |_, _, _| {});
     for verb in [&["info"][..], &["resim"], &["replay", "--delay", "0", "--domain", "231"]] {
         let o = hopswarm(verb, &newer);
         assert_eq!(o.status.code(), Some(2), "{verb:?}: {}", text(&o));
         let t = text(&o);
-        assert!(t.contains("recording format version \"99\"") && t.contains("formats 0..=1"), "{verb:?}: {t}");
+        assert!(t.contains("recording format version \"99\"") && t.contains("formats 0..=2"), "{verb:?}: {t}");
         assert_eq!(t.trim().lines().count(), 1, "one line: {t}");
     }
     let unversioned = tmp.path().join("unversioned.mcap");

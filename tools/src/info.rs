@@ -52,6 +52,12 @@ impl Recording {
         )?)
     }
 
+    /// How the recording lays out sim time (its format's [`Layout`](hopswarm_views::outbox::Layout)).
+    pub fn layout(&self) -> hopswarm_views::outbox::Layout {
+        let format = hopswarm_record::format_version(&self.info.metadata).unwrap_or(hopswarm_record::FORMAT_VERSION);
+        hopswarm_views::outbox::Layout::of_format(format)
+    }
+
     /// The recorded scenario, checked to have lander `k` (`--lander K`).
     pub fn scenario_with_lander(&self, k: u16) -> anyhow::Result<hopswarm_scenario::Scenario> {
         let s = self.scenario()?;
@@ -166,9 +172,14 @@ fn info_of(path: &Path, bytes: &[u8]) -> anyhow::Result<Info> {
             info.end_ns = end;
         }
     }
-    info.steps = info.topics.get("/clock").map(|t| t.count).unwrap_or(0);
+    let clocks = info.topics.get("/clock").map(|t| t.count).unwrap_or(0);
+    info.steps = clocks;
     if !info.metadata.is_empty() {
-        hopswarm_record::format_version(&info.metadata).with_context(|| path.display().to_string())?;
+        let format = hopswarm_record::format_version(&info.metadata).with_context(|| path.display().to_string())?;
+        // format 2 has a `/clock` at the start of the run and one after each step
+        if hopswarm_views::outbox::Layout::of_format(format).clock_after_step {
+            info.steps = clocks.saturating_sub(1);
+        }
     }
     Ok(info)
 }

@@ -138,7 +138,7 @@ fn drive(s: &Scenario, o: &Options, applied: &mut LinkStates, out: &mut Outcome)
     ));
     loop {
         while let Some((c, _)) = clock.take().context("reading /clock")? {
-            let step = c.clock.to_nanos() / dt_ns;
+            let step = c.clock.to_nanos().saturating_sub(hopswarm_world::SIM_EPOCH_NS) / dt_ns;
             if first {
                 hopswarm_ros::console::say(format_args!("netfaults: hearing the world at step {step}"));
                 first = false;

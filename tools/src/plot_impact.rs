@@ -76,8 +76,9 @@ impl MapFrom {
     }
 }
 
-fn stamp_s(t: &hopswarm_msgs::builtin_interfaces::Time) -> f64 {
-    hopswarm_units::seconds_of_ns(t.to_nanos())
+/// A stamp as seconds since step 0 (sim time less the recording's epoch).
+fn stamp_s(t: &hopswarm_msgs::builtin_interfaces::Time, epoch_ns: u64) -> f64 {
+    hopswarm_units::seconds_of_ns(t.to_nanos().saturating_sub(epoch_ns))
 }
 
 fn norm(v: [f64; 3]) -> f64 {
@@ -89,6 +90,7 @@ fn norm(v: [f64; 3]) -> f64 {
 pub fn load(path: &Path) -> anyhow::Result<ImpactRun> {
     let rec = Recording::open(path)?;
     let s = rec.scenario()?;
+    let epoch = rec.layout().epoch_ns;
     let n = usize::from(s.landers);
     let imu_topics: Vec<String> = (0..n).map(|k| format!("/lander_{k:03}/imu")).collect();
     let mut event: Option<ImpactEvent> = None;
@@ -102,14 +104,14 @@ pub fn load(path: &Path) -> anyhow::Result<ImpactRun> {
             "/impact/event" => event = Some(hopswarm_msgs::decode(data)?),
             "/impact/status" => {
                 let m: ImpactStatus = hopswarm_msgs::decode(data)?;
-                status.push((stamp_s(&m.header.stamp), m));
+                status.push((stamp_s(&m.header.stamp, epoch), m));
             }
             "/impact/ejecta" => {
                 let m: Marker = hopswarm_msgs::decode(data)?;
                 if m.header.frame_id != "asteroid" {
                     anyhow::bail!("ejecta in frame {:?} (expected \"asteroid\")", m.header.frame_id);
                 }
-                raw_ejecta.push((stamp_s(&m.header.stamp), m.points.iter().map(|p| [p.x, p.y, p.z]).collect()));
+                raw_ejecta.push((stamp_s(&m.header.stamp, epoch), m.points.iter().map(|p| [p.x, p.y, p.z]).collect()));
             }
             "/tf_static" => {
                 let m: TFMessage = hopswarm_msgs::decode(data)?;
@@ -120,7 +122,7 @@ pub fn load(path: &Path) -> anyhow::Result<ImpactRun> {
             }
             "/tf" => {
                 let m: TFMessage = hopswarm_msgs::decode(data)?;
-                let stamp = m.transforms.first().map_or(0.0, |t| stamp_s(&t.header.stamp));
+                let stamp = m.transforms.first().map_or(0.0, |t| stamp_s(&t.header.stamp, epoch));
                 let p = m.transforms.iter().map(|t| t.transform.translation).map(|v| [v.x, v.y, v.z]).collect();
                 tf.push((stamp, p));
             }
@@ -128,7 +130,7 @@ pub fn load(path: &Path) -> anyhow::Result<ImpactRun> {
                 if let Some(k) = imu_topics.iter().position(|t| t == topic) {
                     let m: Imu = hopswarm_msgs::decode(data)?;
                     let f = &m.linear_acceleration;
-                    imu[k].push((stamp_s(&m.header.stamp), [f.x, f.y, f.z]));
+                    imu[k].push((stamp_s(&m.header.stamp, epoch), [f.x, f.y, f.z]));
                 }
             }
         }

@@ -75,19 +75,6 @@ impl TypeVisitor for Maker<'_> {
     }
 }
 
-/// The QoS in a channel's `offered_qos_profiles` YAML (as rosbag2 and our recorder write it:
-/// integer enums; reliability 1 = reliable, durability 1 = transient local).
-pub fn parse_qos(yaml: &str) -> Option<QosDesc> {
-    let key = |name: &str| -> Option<u32> {
-        yaml.lines().find_map(|l| l.trim().trim_start_matches("- ").strip_prefix(name)?.trim().parse().ok())
-    };
-    Some(QosDesc {
-        reliable: key("reliability:")? == 1,
-        transient_local: key("durability:")? == 1,
-        depth: key("depth:")?,
-    })
-}
-
 /// One message to send.
 struct Entry {
     log_time: u64,
@@ -204,7 +191,7 @@ fn window(rec: &Recording, opts: &Options) -> anyhow::Result<(Vec<Channel>, Vec<
                     .channel
                     .metadata
                     .get("offered_qos_profiles")
-                    .and_then(|y| parse_qos(y))
+                    .and_then(|y| QosDesc::from_offered_yaml(y))
                     .unwrap_or(hopswarm_ros::qos::TELEMETRY);
                 channels.push((m.channel.topic.clone(), ros_type, qos));
                 index.insert(m.channel.topic.clone(), channels.len() - 1);
@@ -277,17 +264,4 @@ fn pace(
     }
     bar.finish("");
     Ok(Outcome { messages, passes, achieved_rate: achieved, max_lag_s: max_lag })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn qos_round_trips_through_the_recorders_yaml() {
-        for q in [hopswarm_ros::qos::LOCKSTEP, hopswarm_ros::qos::CLOCK, hopswarm_ros::qos::TF_STATIC] {
-            assert_eq!(parse_qos(&q.offered_yaml()), Some(q));
-        }
-        assert_eq!(parse_qos("nonsense"), None);
-    }
 }

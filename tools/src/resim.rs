@@ -21,7 +21,7 @@ use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
 use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick, MothershipAction};
 use hopswarm_proto::LanderId;
 use hopswarm_sim::Sim;
-use hopswarm_views::outbox::{self, Msg, Stamped, Telemetry};
+use hopswarm_views::outbox::{self, Layout, Msg, Stamped, Telemetry};
 use hopswarm_views::{convert, world as views};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -64,9 +64,10 @@ struct Network {
     diagnostics: Vec<DiagnosticArray>,
 }
 
-fn read(path: &Path) -> anyhow::Result<(hopswarm_scenario::Scenario, Vec<Recorded>, Network)> {
+fn read(path: &Path) -> anyhow::Result<(hopswarm_scenario::Scenario, Vec<Recorded>, Network, Layout)> {
     let rec = crate::info::Recording::open(path)?;
     let scenario = rec.scenario()?;
+    let layout = rec.layout();
     let mut all = Vec::new();
     let mut net = Network::default();
     // a cut recording: compare what is there
@@ -86,7 +87,7 @@ fn read(path: &Path) -> anyhow::Result<(hopswarm_scenario::Scenario, Vec<Recorde
         all.push(Recorded { topic: topic.to_string(), log_time: m.log_time, data: m.data.to_vec() });
         Ok(())
     })?;
-    Ok((scenario, all, net))
+    Ok((scenario, all, net, layout))
 }
 
 /// `hopswarm resim`: the whole run, or with `--lander` one lander's planner
@@ -112,29 +113,31 @@ pub fn command(a: ResimArgs) -> Result<(), Failure> {
 }
 
 pub fn run(path: &Path) -> anyhow::Result<Report> {
-    let (scenario, recorded, net) = read(path)?;
+    let (scenario, recorded, net, layout) = read(path)?;
     let landers = usize::from(scenario.landers);
     let mesh = hopswarm_terrain_io::load_mesh(&scenario, path)?;
-    let mut sim = Sim::with_world(hopswarm_terrain_io::load_world(&scenario, path)?);
+    let mut world = hopswarm_terrain_io::load_world(&scenario, path)?;
+    world.set_epoch_ns(layout.epoch_ns); // sim time as the recording's format has it
+    let mut sim = Sim::with_world(world);
     let mut cmp = Compare { recorded: &recorded, next: 0, step: 0 };
     let mesh = mesh.map(|m| views::asteroid_mesh(m.vertices(), m.faces(), sim.world().time_ns()));
     let mesh = mesh.or_else(|| sim.world().rigid().map(|_| views::flat_plate(sim.world(), sim.world().time_ns())));
     let mut steps = 0;
     let mismatch = 'run: {
-        if let Some(m) = cmp.all(outbox::scene(sim.world(), mesh)) {
+        if let Some(m) = cmp.all(outbox::scene(sim.world(), mesh, layout)) {
             break 'run Some(m);
         }
         // rejoins before the first step (none in a recording of a whole run)
         if let Err(m) = rejoin(&mut sim, &net, 0) {
             break 'run Some(m);
         }
-        let mut telemetry = Telemetry::default();
+        let mut telemetry = Telemetry::new(layout);
         let mut diagnostics = net.diagnostics.iter();
         while !sim.is_done() && !cmp.exhausted() {
             let k = sim.world().step();
             cmp.step = k;
             let expected = sim.world().expected_landers();
-            if let Some(m) = cmp.all(outbox::ticks(sim.world(), &expected)) {
+            if let Some(m) = cmp.all(outbox::ticks(sim.world(), &expected, layout)) {
                 break 'run Some(m);
             }
             let heard = net.answered.get(&k).cloned().unwrap_or_default();

@@ -206,12 +206,57 @@ fn from_json_as<M: RosMessage>(_like: &M, json: serde_json::Value) -> Result<M, 
     serde_json::from_value(json)
 }
 
-/// The static scene of a rigid-body run, once when stepping starts: `/tf_static` and the
-/// terrain's shape `mesh` (none in the planar model).
-pub fn scene(world: &World, mesh: Option<Marker>) -> Vec<Stamped> {
-    let (Some(mesh), Some(_)) = (mesh, world.rigid()) else { return Vec::new() };
+/// How a run lays out sim time, by recording format (`docs/recording.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    /// Sim time at step 0 ([`hopswarm_world::SIM_EPOCH_NS`]; 0 in format 1).
+    pub epoch_ns: u64,
+    /// Format 2: a step's `/clock` goes out after its integration, before the telemetry stamped
+    /// with it, and one at the start of the run; no message is stamped ahead of the last
+    /// `/clock`. Format 1: the `/clock` of each step's start went out with its ticks, so the
+    /// telemetry (stamped with the step's end) led it by one step and the final state had none.
+    pub clock_after_step: bool,
+    /// Format 2: odometry's twist in the lander's own axes (`child_frame_id`), as
+    /// `nav_msgs/Odometry` says; format 1 had the linear part in `map` axes.
+    pub twist_in_body: bool,
+}
+
+impl Layout {
+    /// What this build writes.
+    pub const CURRENT: Layout =
+        Layout { epoch_ns: hopswarm_world::SIM_EPOCH_NS, clock_after_step: true, twist_in_body: true };
+    /// Recording formats 0 and 1.
+    pub const FORMAT_1: Layout = Layout { epoch_ns: 0, clock_after_step: false, twist_in_body: false };
+
+    /// The layout of a recording of format `version`.
+    pub fn of_format(version: u32) -> Layout {
+        if version >= 2 {
+            Layout::CURRENT
+        } else {
+            Layout::FORMAT_1
+        }
+    }
+}
+
+impl Default for Layout {
+    fn default() -> Layout {
+        Layout::CURRENT
+    }
+}
+
+fn clock(t: u64) -> Stamped {
+    (t, Msg::Clock(Clock { clock: Time::from_nanos(t) }))
+}
+
+/// The start of the run, once when stepping starts: the first `/clock` (format 2), then in the
+/// rigid-body model the static scene, `/tf_static` and the terrain's shape `mesh`.
+pub fn scene(world: &World, mesh: Option<Marker>, layout: Layout) -> Vec<Stamped> {
     let t0 = world.time_ns();
-    let mut out = Vec::with_capacity(2);
+    let mut out = Vec::with_capacity(3);
+    if layout.clock_after_step {
+        out.push(clock(t0));
+    }
+    let (Some(mesh), Some(_)) = (mesh, world.rigid()) else { return out };
     if let Some(m) = views::tf_static(world, t0) {
         out.push((t0, Msg::TfStatic(m)));
     }
@@ -219,11 +264,14 @@ pub fn scene(world: &World, mesh: Option<Marker>) -> Vec<Stamped> {
     out
 }
 
-/// The start of the step: `/clock`, the ticks of the `expected` landers and the mothership's.
-pub fn ticks(world: &World, expected: &[LanderId]) -> Vec<Stamped> {
+/// The start of the step: the ticks of the `expected` landers and the mothership's (after the
+/// step's `/clock` in format 1).
+pub fn ticks(world: &World, expected: &[LanderId], layout: Layout) -> Vec<Stamped> {
     let t = world.time_ns();
     let mut out = Vec::with_capacity(expected.len() + 2);
-    out.push((t, Msg::Clock(Clock { clock: Time::from_nanos(t) })));
+    if !layout.clock_after_step {
+        out.push(clock(t));
+    }
     out.extend(expected.iter().map(|&id| (t, Msg::Tick(id, convert::tick_to_wire(&world.lander_tick(id))))));
     out.push((t, Msg::MothershipTick(convert::ms_tick_to_wire(&world.mothership_tick()))));
     out
@@ -243,12 +291,18 @@ pub fn answers<'a>(
 /// The telemetry cadence and what it has written once (the impact event).
 #[derive(Debug, Clone, Default)]
 pub struct Telemetry {
+    layout: Layout,
     impact_out: bool,
 }
 
 impl Telemetry {
+    /// The telemetry of a run laid out as `layout`.
+    pub fn new(layout: Layout) -> Telemetry {
+        Telemetry { layout, impact_out: false }
+    }
+
     /// The telemetry of step `k` after its integration, with the step's `metrics` and the
-    /// lockstep's `counters` at its end: `/tf`; odometry (with IMU and status in the rigid-body
+    /// lockstep's `counters` at its end: the `/clock` of the step's end (format 2), `/tf`; odometry (with IMU and status in the rigid-body
     /// model) every `telemetry.odom_every` steps; the metrics; the markers every
     /// `markers_every` steps and at the end; once the impact happened, its event once and its
     /// status and ejecta every `ejecta_every` steps after it and at the end; `/diagnostics`
@@ -262,18 +316,22 @@ impl Telemetry {
     ) -> Vec<Stamped> {
         let t = &world.scenario().telemetry;
         let now = world.time_ns();
-        let mut out = vec![(now, Msg::Tf(views::tf(world, now)))];
+        let mut out = Vec::new();
+        if self.layout.clock_after_step {
+            out.push(clock(now));
+        }
+        out.push((now, Msg::Tf(views::tf(world, now))));
         if k.is_multiple_of(t.odom_every) {
             for (i, b) in world.bodies().iter().enumerate() {
                 let id = i as LanderId;
                 match world.rigid() {
                     Some(r) => {
                         let s = r.body_state(i);
-                        out.push((now, Msg::Odom(id, views::odom_3d(id, &s, now))));
+                        out.push((now, Msg::Odom(id, views::odom_3d(id, &s, now, self.layout.twist_in_body))));
                         out.push((now, Msg::Imu(id, views::imu(id, &s, now))));
                         out.extend(views::status(world, i, now).map(|st| (now, Msg::Status(id, st))));
                     }
-                    None => out.push((now, Msg::Odom(id, views::odom(id, b, now)))),
+                    None => out.push((now, Msg::Odom(id, views::odom(id, b, now, self.layout.twist_in_body)))),
                 }
             }
         }

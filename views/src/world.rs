@@ -27,6 +27,13 @@ fn quat(b: &BodyState) -> Quaternion {
     Quaternion { x, y, z, w }
 }
 
+/// `v` (in `map` axes) in the axes of a body whose attitude is `map_from_body`.
+fn in_body_axes(map_from_body_xyzw: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+    let [x, y, z, w] = map_from_body_xyzw;
+    let q = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, x, y, z));
+    q.inverse_transform_vector(&nalgebra::Vector3::from(v)).into()
+}
+
 fn v3(v: [f64; 3]) -> Vector3 {
     Vector3 { x: v[0], y: v[1], z: v[2] }
 }
@@ -57,7 +64,8 @@ pub fn tf(world: &World, stamp_ns: u64) -> TFMessage {
 
 /// Rigid-body model: lander `id`'s odometry in `map` (pose, velocity relative to the terrain in
 /// `map` axes, body rates).
-pub fn odom_3d(id: LanderId, s: &BodyState, stamp_ns: u64) -> Odometry {
+pub fn odom_3d(id: LanderId, s: &BodyState, stamp_ns: u64, twist_in_body: bool) -> Odometry {
+    let v = if twist_in_body { in_body_axes(s.attitude_xyzw, s.velocity_m_s) } else { s.velocity_m_s };
     Odometry {
         header: header(stamp_ns),
         child_frame_id: names::base_link(id),
@@ -69,7 +77,9 @@ pub fn odom_3d(id: LanderId, s: &BodyState, stamp_ns: u64) -> Odometry {
             ..Default::default()
         },
         twist: TwistWithCovariance {
-            twist: Twist { linear: v3(s.velocity_m_s), angular: v3(s.angular_velocity_rad_s) },
+            // nav_msgs/Odometry: "the twist in this message should be specified in the
+            // coordinate frame given by the child_frame_id", the body's axes (REP-105)
+            twist: Twist { linear: v3(v), angular: v3(s.angular_velocity_rad_s) },
             ..Default::default()
         },
     }
@@ -109,8 +119,12 @@ pub fn status(world: &World, i: usize, stamp_ns: u64) -> Option<LanderStatus> {
     })
 }
 
-/// Lander `id`'s odometry in `map`.
-pub fn odom(id: LanderId, b: &Body, stamp_ns: u64) -> Odometry {
+/// Lander `id`'s odometry: its pose in `map`, its velocity in its own axes (`base_link`
+/// heads along the heading; the planar model has no rotational dynamics: the heading follows
+/// the velocity, so the angular velocity is left 0).
+pub fn odom(id: LanderId, b: &Body, stamp_ns: u64, twist_in_body: bool) -> Odometry {
+    let (sin, cos) = if twist_in_body { b.heading_rad.sin_cos() } else { (0.0, 1.0) };
+    let [vx, vy] = b.velocity_m_s;
     Odometry {
         header: header(stamp_ns),
         child_frame_id: names::base_link(id),
@@ -120,7 +134,7 @@ pub fn odom(id: LanderId, b: &Body, stamp_ns: u64) -> Odometry {
         },
         twist: TwistWithCovariance {
             twist: Twist {
-                linear: Vector3 { x: b.velocity_m_s[0], y: b.velocity_m_s[1], z: 0.0 },
+                linear: Vector3 { x: cos * vx + sin * vy, y: -sin * vx + cos * vy, z: 0.0 },
                 ..Default::default()
             },
             ..Default::default()
@@ -531,5 +545,28 @@ mod tests {
     fn the_planar_model_has_no_static_scene() {
         let s = hopswarm_scenario::Scenario::from_toml("name = \"t\"\nlanders = 2\nsteps = 1\n", "t.toml").unwrap();
         assert_eq!(tf_static(&World::new(&s, "t.toml").unwrap(), 0), None);
+    }
+
+    /// nav_msgs/Odometry.msg: "The twist in this message should be specified in the coordinate
+    /// frame given by the child_frame_id" (the lander's `base_link`): a lander yawed +90 deg
+    /// about map z moving along map +x moves along its own -y, and one rolled 90 deg about map
+    /// x moving up map z moves along its own +y; a planar lander moves along its own +x.
+    #[test]
+    fn odometry_twists_are_in_the_landers_own_axes() {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let yawed = BodyState { attitude_xyzw: [0.0, 0.0, h, h], velocity_m_s: [2.0, 0.0, 0.0], ..Default::default() };
+        let rolled = BodyState { attitude_xyzw: [h, 0.0, 0.0, h], velocity_m_s: [0.0, 0.0, 3.0], ..Default::default() };
+        for (s, want) in [(yawed, [0.0, -2.0, 0.0]), (rolled, [0.0, 3.0, 0.0])] {
+            let l = odom_3d(0, &s, 0, true).twist.twist.linear;
+            for (got, want) in [l.x, l.y, l.z].into_iter().zip(want) {
+                assert!((got - want).abs() < 1e-12, "{:?} in body axes: {:?}, want {want:?}", s.velocity_m_s, l);
+            }
+        }
+        let b = Body { position_m: [0.0, 0.0], velocity_m_s: [-0.3, 0.4], heading_rad: 0.4f64.atan2(-0.3) };
+        let o = odom(0, &b, 0, true);
+        assert_eq!(odom(0, &b, 0, false).twist.twist.linear.x, -0.3, "format 1: map axes");
+        let l = o.twist.twist.linear;
+        assert!((l.x - 0.5).abs() < 1e-12 && l.y.abs() < 1e-12 && l.z == 0.0, "{l:?}");
+        assert_eq!(o.child_frame_id, "lander_000/base_link");
     }
 }

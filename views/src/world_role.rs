@@ -84,13 +84,13 @@ impl<W: Copy + PartialEq> WorldRole<W> {
         self.barrier.mothership_ready()
     }
 
-    /// The start of the world's step: `/clock` and the ticks of the landers it expects and of
+    /// The start of the world's step: the ticks of the landers it expects and of
     /// the mothership, to publish and record; the barrier waits for their answers.
     pub fn begin_step(&mut self, world: &World) -> Vec<Stamped> {
         let expected = world.expected_landers();
         self.barrier.begin_step(world.step(), &expected);
         self.ms_answer = None;
-        outbox::ticks(world, &expected)
+        outbox::ticks(world, &expected, outbox::Layout::CURRENT)
     }
 
     /// Whether an expected lander or the mothership has not answered yet.
@@ -322,9 +322,18 @@ mod tests {
         let mut twin = Sim::new(&s, "t.toml").unwrap();
         let mut role = joined(&world);
         let mut followers = Followers::new(&s);
+        // rclcpp's TimeSource: a node's time is the last /clock it heard; nothing may be stamped
+        // ahead of it, and the clock starts non-zero (a zero ROS time is "not started")
+        let start = outbox::scene(&world, None, outbox::Layout::CURRENT);
+        let mut clock = match start.as_slice() {
+            [(t, Msg::Clock(c))] => c.clock.to_nanos().max(*t),
+            other => panic!("the run starts with its /clock alone: {other:?}"),
+        };
+        assert_eq!(clock, hopswarm_world::SIM_EPOCH_NS);
+        let mut clocks = 1;
         while !world.is_done() {
             let ticks = role.begin_step(&world);
-            assert_eq!(ticks.len(), 2 + usize::from(s.landers), "/clock, three ticks, the mothership's");
+            assert_eq!(ticks.len(), 1 + usize::from(s.landers), "three ticks, the mothership's");
             let mut notes = Vec::new();
             for id in [2, 0, 1] {
                 let msg = followers.lander(&world, id);
@@ -334,6 +343,14 @@ mod tests {
             role.inbound(&world, Inbound::Mothership { msg: followers.mothership(&world) }, &mut notes);
             assert!(!role.waiting());
             let out = role.end_step(&mut world, &mut notes).unwrap();
+            for (t, m) in ticks.iter().chain(&out) {
+                if let Msg::Clock(c) = m {
+                    assert!(c.clock.to_nanos() == *t && *t > clock, "the clock advances: {t} after {clock}");
+                    (clock, clocks) = (*t, clocks + 1);
+                }
+                assert!(*t <= clock, "{} stamped {t}, ahead of the /clock of {clock}", m.topic());
+            }
+            assert_eq!(clock, world.time_ns(), "the step's end has its /clock");
             assert_eq!(actions_recorded(&out), vec![0, 1, 2]);
             assert!(out.iter().any(|(_, m)| matches!(m, Msg::MothershipAction(_))), "the mothership's answer recorded");
             assert!(notes.is_empty(), "{notes:?}");
@@ -344,6 +361,7 @@ mod tests {
         }
         assert_eq!(role.counters(), twin.counters());
         assert_eq!(role.last_metrics(), Some(world.metrics()));
+        assert_eq!(clocks, s.steps + 1, "one /clock at the start and one after each step");
     }
 
     #[test]

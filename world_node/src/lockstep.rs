@@ -55,7 +55,7 @@ pub async fn run(
         "all {n} landers and the mothership matched in {discovery_s:.1} s ({ready_s:.1} s after the world started); \
          stepping"
     ));
-    eps.write_all(&mut rec, outbox::scene(&world, scene))?;
+    eps.write_all(&mut rec, outbox::scene(&world, scene, outbox::Layout::CURRENT))?;
     stepping.events.emit("stepping", serde_json::json!({ "landers": n }));
     stepping.progress = Some(Progress::new("stepping", "steps", world.scenario().steps, Cadence::Tenths, true));
     let loop_started = Instant::now();

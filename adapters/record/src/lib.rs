@@ -27,8 +27,12 @@ pub const FORMAT_KEY: &str = "format_version";
 
 /// The format this build writes and the newest it reads. History (`docs/recording.md`):
 /// - 0: no `format_version` key (hopswarm 0.1.0 up to 2026-12-20);
-/// - 1: the same topics, types, QoS metadata and run metadata as 0, plus `format_version`.
-pub const FORMAT_VERSION: u32 = 1;
+/// - 1: the same topics, types, QoS metadata and run metadata as 0, plus `format_version`;
+/// - 2: what rosbag2 on ROS 2 Jazzy writes: `offered_qos_profiles` with string policies and
+///   infinite durations, `topic_type_hash` filled (RIHS01); sim time starts at
+///   [`hopswarm_msgs::builtin_interfaces::SIM_EPOCH_NS`] and every step's `/clock` comes before
+///   the messages stamped with its time.
+pub const FORMAT_VERSION: u32 = 2;
 
 /// The format version of a recording with this `hopswarm` metadata record: 0 without the key,
 /// an error for a version newer than [`FORMAT_VERSION`] or one that is not a number.
@@ -69,16 +73,41 @@ pub struct QosDesc {
 }
 
 impl QosDesc {
-    /// The YAML rosbag2 writes for one offered profile (integer enums, all nine keys).
+    /// The YAML rosbag2 on ROS 2 Jazzy writes for one offered profile: metadata version 9, the
+    /// policies as rmw's strings (`rmw_qos_*_policy_to_str`), every duration infinite
+    /// (`RMW_DURATION_INFINITE`: no deadline, lifespan or lease is set), all nine keys in
+    /// `rosbag2_storage`'s order (ros2/rosbag2 `jazzy`, `rosbag2_storage/src/rosbag2_storage/qos.cpp`).
     pub fn offered_yaml(&self) -> String {
+        const INFINITE: &str = "\n    sec: 9223372036\n    nsec: 854775807";
         format!(
-            "- history: 1\n  depth: {}\n  reliability: {}\n  durability: {}\n  deadline:\n    sec: 0\n    nsec: 0\n  \
-             lifespan:\n    sec: 0\n    nsec: 0\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 0\n    nsec: 0\n  \
+            "- history: keep_last\n  depth: {}\n  reliability: {}\n  durability: {}\n  deadline:{INFINITE}\n  \
+             lifespan:{INFINITE}\n  liveliness: automatic\n  liveliness_lease_duration:{INFINITE}\n  \
              avoid_ros_namespace_conventions: false",
             self.depth,
-            if self.reliable { 1 } else { 2 },
-            if self.transient_local { 1 } else { 2 },
+            if self.reliable { "reliable" } else { "best_effort" },
+            if self.transient_local { "transient_local" } else { "volatile" },
         )
+    }
+
+    /// The first profile of an `offered_qos_profiles` YAML, in either form rosbag2 reads:
+    /// Jazzy's strings (version 9, what [`QosDesc::offered_yaml`] writes) or the integer enums
+    /// of earlier versions (recording formats 0 and 1: reliability 1 reliable, durability 1
+    /// transient local), which `rosbag2_storage` tells apart by the type of `history`.
+    pub fn from_offered_yaml(yaml: &str) -> Option<QosDesc> {
+        let key = |name: &str| -> Option<&str> {
+            yaml.lines().find_map(|l| Some(l.trim().trim_start_matches("- ").strip_prefix(name)?.trim()))
+        };
+        let policy = |name: &str, yes: [&str; 2], no: [&str; 2]| -> Option<bool> {
+            let v = key(name)?;
+            if yes.contains(&v) {
+                Some(true)
+            } else {
+                no.contains(&v).then_some(false)
+            }
+        };
+        let reliable = policy("reliability:", ["reliable", "1"], ["best_effort", "2"])?;
+        let transient_local = policy("durability:", ["transient_local", "1"], ["volatile", "2"])?;
+        Some(QosDesc { reliable, transient_local, depth: key("depth:")?.parse().ok()? })
     }
 }
 
@@ -143,7 +172,7 @@ impl<W: Write + Seek> Recorder<W> {
         };
         let mut meta = BTreeMap::new();
         meta.insert("offered_qos_profiles".to_string(), qos.offered_yaml());
-        meta.insert("topic_type_hash".to_string(), String::new());
+        meta.insert("topic_type_hash".to_string(), M::type_hash());
         let id = self.writer.add_channel(schema, topic, "cdr", &meta)?;
         self.topics.insert(topic.to_string(), id);
         Ok(Channel(id))
@@ -198,10 +227,31 @@ mod tests {
         };
         assert_eq!(format_version(&meta(None)).unwrap(), 0, "before versioning");
         assert_eq!(format_version(&meta(Some("1"))).unwrap(), 1);
-        for bad in ["2", "99", "one", "-1"] {
+        assert_eq!(format_version(&meta(Some("2"))).unwrap(), 2);
+        for bad in ["3", "99", "one", "-1"] {
             let e = format_version(&meta(Some(bad))).unwrap_err().to_string();
-            assert!(e.contains(&format!("recording format version \"{bad}\"")) && e.contains("formats 0..=1"), "{e}");
+            assert!(e.contains(&format!("recording format version \"{bad}\"")) && e.contains("formats 0..=2"), "{e}");
         }
+    }
+
+    /// Every QoS the nodes offer survives the YAML in the form this build writes, and the
+    /// integer form of formats 0 and 1 (a line of a format-1 recording) still reads.
+    #[test]
+    fn offered_qos_reads_back_in_both_of_rosbag2s_forms() {
+        for reliable in [false, true] {
+            for transient_local in [false, true] {
+                let q = QosDesc { reliable, transient_local, depth: 7 };
+                assert_eq!(QosDesc::from_offered_yaml(&q.offered_yaml()), Some(q));
+            }
+        }
+        let format_1 = "- history: 1\n  depth: 1\n  reliability: 2\n  durability: 2\n  deadline:\n    sec: 0\n    \
+                        nsec: 0\n  liveliness: 1";
+        assert_eq!(
+            QosDesc::from_offered_yaml(format_1),
+            Some(QosDesc { reliable: false, transient_local: false, depth: 1 })
+        );
+        assert_eq!(QosDesc::from_offered_yaml("nonsense"), None);
+        assert_eq!(QosDesc::from_offered_yaml("- reliability: sometimes\n  durability: 1\n  depth: 1"), None);
     }
 
     #[test]

@@ -178,7 +178,7 @@ fn topic_name(full: &str) -> anyhow::Result<Name> {
 
 /// A publisher of `M` on the absolute topic `full` with `qos`.
 pub fn publisher<M: RosMessage>(node: &mut Node, full: &str, q: QosDesc) -> anyhow::Result<Publisher<M>> {
-    let qos = &qos::profile(&q);
+    let qos = &qos::profile_of::<M>(&q);
     let (pkg, ty) = M::package_and_type();
     let topic = node
         .create_topic(&topic_name(full)?, MessageTypeName::new(pkg, ty), qos)
@@ -188,7 +188,7 @@ pub fn publisher<M: RosMessage>(node: &mut Node, full: &str, q: QosDesc) -> anyh
 
 /// A subscription to `M` on the absolute topic `full` with `qos`.
 pub fn subscription<M: RosMessage>(node: &mut Node, full: &str, q: QosDesc) -> anyhow::Result<Subscription<M>> {
-    let qos = &qos::profile(&q);
+    let qos = &qos::profile_of::<M>(&q);
     let (pkg, ty) = M::package_and_type();
     let topic = node
         .create_topic(&topic_name(full)?, MessageTypeName::new(pkg, ty), qos)

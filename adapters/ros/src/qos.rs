@@ -19,8 +19,16 @@ pub fn profile(q: &QosDesc) -> QosProfile {
             lifespan: None,
             liveliness: Liveliness::Automatic,
             liveliness_lease: None,
+            user_data: None,
         }
     }
+}
+
+/// `q` for an endpoint of `M`: with the `USER_DATA` rmw gives every endpoint since ROS 2 Iron,
+/// `typehash=RIHS01_...;` (`rmw_dds_common::encode_type_hash_for_user_data_qos`), so that rmw
+/// peers see the type's hash (`ros2 topic info -v`) and can tell versions of a type apart.
+pub fn profile_of<M: hopswarm_msgs::RosMessage>(q: &QosDesc) -> QosProfile {
+    QosProfile { user_data: Some(M::user_data().into_bytes()), ..profile(q) }
 }
 
 /// The lockstep pair (`tick`, `action`): reliable, keeping a few steps of history.
@@ -35,3 +43,21 @@ pub const TF_STATIC: QosDesc = QosDesc { reliable: true, transient_local: true, 
 pub const LATCHED: QosDesc = QosDesc { reliable: true, transient_local: true, depth: 1 };
 /// `/clock`.
 pub const CLOCK: QosDesc = QosDesc { reliable: false, transient_local: false, depth: 1 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hopswarm_msgs::rosgraph_msgs::Clock;
+    use hopswarm_msgs::RosMessage;
+
+    /// Every endpoint of a type announces its hash; the vendored ros2-client's own `/clock`
+    /// reader announces the same one as the world's `/clock` writer.
+    #[test]
+    fn endpoints_carry_their_types_hash_as_rmw_writes_it() {
+        let p = profile_of::<Clock>(&CLOCK);
+        let text = String::from_utf8(p.user_data.clone().unwrap()).unwrap();
+        assert_eq!(text, format!("typehash={};", Clock::type_hash()));
+        assert_eq!(ros2_client::CLOCK_TYPE_HASH, Clock::type_hash());
+        assert_eq!(QosProfile { user_data: None, ..p }, profile(&CLOCK), "the rest of the profile unchanged");
+    }
+}

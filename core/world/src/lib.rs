@@ -80,6 +80,13 @@ pub enum Standing {
     },
 }
 
+/// Sim time at step 0: 1 s. ROS 2 takes a zero time as a clock that has not started (rclcpp's
+/// `TimeSource` and `Clock::started`, `rcl_clock_time_started`: a ROS-time clock counts as
+/// started once its time is non-zero), so a `/clock` of 0 would leave `use_sim_time` nodes
+/// waiting; one second is the smallest round epoch that is not, and keeps times readable
+/// (step k is at 1 s + k dt).
+pub const SIM_EPOCH_NS: u64 = 1_000_000_000;
+
 /// The whole simulated world of one run.
 #[derive(Clone, Debug)]
 pub struct World {
@@ -87,6 +94,8 @@ pub struct World {
     obstacles: Vec<ObstacleDisc>,
     area: Area,
     dt_ns: u64,
+    /// Sim time at step 0, ns ([`SIM_EPOCH_NS`]; 0 when re-simulating a recording of format 1).
+    epoch_ns: u64,
     step: u64,
     bodies: Vec<Body>,
     standing: Vec<Standing>,
@@ -191,6 +200,7 @@ impl World {
             obstacles: layout.obstacles,
             area,
             dt_ns: scenario.dt_ns(),
+            epoch_ns: SIM_EPOCH_NS,
             step: 0,
             bodies,
             standing: vec![Standing::Active; n],
@@ -226,9 +236,19 @@ impl World {
     pub fn step(&self) -> u64 {
         self.step
     }
-    /// Sim time at the start of the step in progress, ns.
+    /// Sim time at the start of the step in progress, ns: the epoch plus `step` steps. It only
+    /// stamps what the world says (ticks, telemetry, `/clock`); no model reads it.
     pub fn time_ns(&self) -> u64 {
-        self.step * self.dt_ns
+        self.epoch_ns + self.step * self.dt_ns
+    }
+    /// Sim time at step 0, ns.
+    pub fn epoch_ns(&self) -> u64 {
+        self.epoch_ns
+    }
+    /// Start sim time at `epoch_ns` instead of [`SIM_EPOCH_NS`] (re-simulating a recording
+    /// made before the epoch existed, which started at 0).
+    pub fn set_epoch_ns(&mut self, epoch_ns: u64) {
+        self.epoch_ns = epoch_ns;
     }
     pub fn dt_ns(&self) -> u64 {
         self.dt_ns
