@@ -15,6 +15,8 @@ Joins DDS domain DOMAIN, and until it is done
     `ros_discovery_info` and `/parameter_events` endpoints are listed apart, as
     "infrastructure"; any other DDS-level name (services `rq/...`, `rr/...`, plain DDS
     topics) is kept as it is in the user lists;
+  * subscribes to `rt/rosout` (rcl_interfaces/msg/Log, reliable, transient local) and keeps
+    every record it reads;
   * subscribes to `rt/clock` (rosgraph_msgs/msg/Clock, best effort, keep last 1) and to
     `rt/lander_000/odom` (nav_msgs/msg/Odometry, reliable, volatile, keep last 10) with IDL
     types defined here, independently of the Rust message definitions.
@@ -31,6 +33,7 @@ It then writes OUT.json:
      "dds_reader_topics": {...the same for remote readers, for diagnostics...},
      "clock_ns": [...],
      "type_hashes": {"/clock": ["RIHS01_..."], ...},
+     "rosout": [{"name": "world", "level": 20, "msg": "..."}, ...],
      "odom": [{"stamp_ns": ..., "frame_id": ..., "child_frame_id": ..., "x": ..., "y": ...,
                "x_bits": ..., "y_bits": ...}, ...],
      "graph": {"<participant key>": {
@@ -81,6 +84,17 @@ class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
 @dataclass
 class Clock(IdlStruct, typename="rosgraph_msgs::msg::dds_::Clock_"):
     clock: Time
+
+
+@dataclass
+class Log(IdlStruct, typename="rcl_interfaces::msg::dds_::Log_"):
+    stamp: Time
+    level: types.uint8
+    name: str
+    msg: str
+    file: str
+    function: str
+    line: types.uint32
 
 
 @dataclass
@@ -230,6 +244,16 @@ def main() -> int:
         Topic(dp, "rt/clock", Clock),
         qos=Qos(Policy.Reliability.BestEffort, Policy.Durability.Volatile, Policy.History.KeepLast(1)),
     )
+    # rclcpp's /rosout QoS (rcl's default: reliable, transient local, keep last 1000)
+    rosout_reader = DataReader(
+        dp,
+        Topic(dp, "rt/rosout", Log),
+        qos=Qos(
+            Policy.Reliability.Reliable(duration(seconds=1)),
+            Policy.Durability.TransientLocal,
+            Policy.History.KeepLast(1000),
+        ),
+    )
     odom_dds = "rt/" + args.odom_topic.lstrip("/")
     odom_reader = DataReader(
         dp,
@@ -253,6 +277,7 @@ def main() -> int:
     last_endpoint = time.monotonic()
     clock_ns: list[int] = []
     type_hashes: dict[str, set[str]] = {}
+    rosout: list[dict] = []
     odom: list[dict] = []
     started = time.monotonic()
     last_sample = None
@@ -282,6 +307,9 @@ def main() -> int:
             for k, v in writer_types.items()
             if ros_topic_name(k) is not None
         }
+        for s in rosout_reader.take(N=256):
+            if isinstance(s, Log):
+                rosout.append({"name": s.name, "level": s.level, "msg": s.msg})
         got = False
         for s in clock_reader.take(N=256):
             if isinstance(s, Clock):  # invalid samples (instance state changes) are skipped
@@ -331,6 +359,7 @@ def main() -> int:
                 "dds_reader_topics": {k: " | ".join(sorted(v)) for k, v in sorted(reader_types.items())},
                 "clock_ns": clock_ns,
                 "type_hashes": {k: sorted(v) for k, v in sorted(type_hashes.items())},
+                "rosout": rosout,
                 "odom": odom,
                 "graph": {
                     key: {kind: sorted(pairs) for kind, pairs in sorted(lists.items())}

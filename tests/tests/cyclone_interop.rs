@@ -211,7 +211,11 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
         if [DISCOVERY_INFO.0, PARAMETER_EVENTS.0].contains(&topic.as_str()) {
             continue;
         }
-        let want = hopswarm_msgs::type_hash::type_hash(ty).unwrap_or_else(|e| panic!("{topic}: {ty}: {e}"));
+        // /rosout is ros2-client's writer (patched to announce rcl_interfaces/msg/Log's Jazzy hash)
+        let want = match topic.as_str() {
+            "/rosout" => ros2_client::LOG_TYPE_HASH.to_string(),
+            _ => hopswarm_msgs::type_hash::type_hash(ty).unwrap_or_else(|e| panic!("{topic}: {ty}: {e}")),
+        };
         assert_eq!(hashes.get(topic), Some(&vec![want]), "{topic} ({ty}): the type hashes its endpoints announce");
         hashed += 1;
     }
@@ -263,6 +267,16 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
         assert!(last_stamp < Some(stamp), "odom stamps not strictly increasing at {stamp} ns");
         last_stamp = Some(stamp);
     }
+
+    // The world's log on /rosout, as an rclcpp node's logger publishes it (`rcl_interfaces/msg/Log`,
+    // INFO = 20): the line it says when discovery is done.
+    let rosout = field(&report, "rosout").as_array().unwrap_or_else(|| panic!("peer report: \"rosout\" is not a list"));
+    assert!(
+        rosout.iter().any(|r| r["name"] == "world"
+            && r["level"] == 20
+            && r["msg"].as_str().is_some_and(|m| m.contains("landers and the mothership matched"))),
+        "the world's discovery line on /rosout: {rosout:?}"
+    );
 
     // The recording keeps rclcpp's clock rule (nothing stamped ahead of the last /clock).
     assert_clock_leads(&mcap);

@@ -45,7 +45,7 @@ fn the_impact_scenario_runs_distributed_and_deterministic() {
     let (t_event, payload) = &messages(&mcap, "/impact/event")[0];
     let event: ImpactEvent = hopswarm_msgs::decode(payload).unwrap();
     assert_eq!((event.step, event.tracers, event.material.as_str()), (300, 2000, "sand"));
-    assert_eq!(*t_event, 301 * 100_000_000, "published after the impact step");
+    assert_eq!(*t_event, hopswarm_world::SIM_EPOCH_NS + 301 * 100_000_000, "published after the impact step");
     assert_eq!(event.safe_radius_m, safe);
     // the momentum enhancement: SCI's 3.4 over all the ejecta (hopswarm_impact's crater tests),
     // less over those that escape Castalia (0.24 m/s at the site)

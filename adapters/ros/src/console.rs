@@ -10,6 +10,10 @@
 //!   plain lines (one per tenth, or one every few seconds for counts that grow slowly); the log
 //!   file always gets the plain lines. Lines said while a bar is drawn go above it.
 //!
+//! - [`rosout`]: from then on, the lines said (INFO) and the warnings and errors logged are also
+//!   published on `/rosout` (`rcl_interfaces/msg/Log`) as the given node's, as an rclcpp node's
+//!   logger does, for `rqt_console` and `ros2 topic echo /rosout`.
+//!
 //! Before [`init`] (or without it) lines go to stderr only and progress is plain lines.
 
 use std::fmt::Display;
@@ -78,11 +82,90 @@ fn line(msg: impl Display) -> String {
     format!("{program}: {msg}\n")
 }
 
-/// Say `msg` as one line (`program: msg`) on stderr and in the log file.
+/// Say `msg` as one line (`program: msg`) on stderr and in the log file (and `/rosout`).
 pub fn say(msg: impl Display) {
-    let line = line(msg);
+    let msg = msg.to_string();
+    let line = line(&msg);
     to_stderr(&line);
     to_log(&line);
+    to_rosout(ros2_client::log::Log::INFO, msg, "", 0);
+}
+
+/// The node whose `/rosout` writer carries this process's log ([`rosout`]).
+static ROSOUT: Mutex<Option<ros2_client::rosout::NodeLoggingHandle>> = Mutex::new(None);
+
+thread_local! {
+    /// Set while a record is being published on `/rosout`: what the publishing logs itself is
+    /// not published again.
+    static IN_ROSOUT: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// From now on, publish the lines this process says and its warnings and errors on `/rosout`
+/// as `node`'s (a node made with rosout on, [`crate::node_with_rosout`]), until
+/// [`rosout_stop`].
+pub fn rosout(node: &ros2_client::Node) {
+    *ROSOUT.lock().unwrap_or_else(|p| p.into_inner()) = Some(node.logging_handle());
+}
+
+/// Stop publishing on `/rosout` and let go of the node's writer (before the node is dropped,
+/// so that the writer goes with it).
+pub fn rosout_stop() {
+    ROSOUT.lock().unwrap_or_else(|p| p.into_inner()).take();
+}
+
+fn to_rosout(level: u8, msg: String, file: &str, line: u32) {
+    use ros2_client::rosout::RosoutRaw as _;
+    if IN_ROSOUT.with(|f| f.replace(true)) {
+        return;
+    }
+    let guard = ROSOUT.lock().unwrap_or_else(|p| p.into_inner());
+    let Some(handle) = guard.as_ref() else {
+        IN_ROSOUT.with(|f| f.set(false));
+        return;
+    };
+    if let Some(writer) = handle.rosout_writer().as_ref() {
+        let record = ros2_client::log::Log {
+            // rclcpp stamps with the node's clock, the system's unless use_sim_time
+            stamp: ros2_client::builtin_interfaces::Time::now(),
+            level,
+            name: handle.base_name().to_string(),
+            msg,
+            file: file.to_string(),
+            function: String::new(),
+            line,
+        };
+        let _ = writer.publish(record); // the log of the log is not logged
+    }
+    IN_ROSOUT.with(|f| f.set(false));
+}
+
+/// Warnings and errors of this process's own code on `/rosout` (not the middleware's, which
+/// publishing would feed back into).
+struct RosoutLayer;
+
+impl<S: tracing::Subscriber> tracing_subscriber::Layer<S> for RosoutLayer {
+    fn on_event(&self, event: &tracing::Event<'_>, _: tracing_subscriber::layer::Context<'_, S>) {
+        let meta = event.metadata();
+        let level = match *meta.level() {
+            tracing::Level::ERROR => ros2_client::log::Log::ERROR,
+            tracing::Level::WARN => ros2_client::log::Log::WARN,
+            _ => return,
+        };
+        if ["rustdds", "ros2_client", "mio"].iter().any(|t| meta.target().starts_with(t)) {
+            return;
+        }
+        struct Message(String);
+        impl tracing::field::Visit for Message {
+            fn record_debug(&mut self, field: &tracing::field::Field, value: &dyn std::fmt::Debug) {
+                if field.name() == "message" {
+                    self.0 = format!("{value:?}");
+                }
+            }
+        }
+        let mut m = Message(String::new());
+        event.record(&mut m);
+        to_rosout(level, m.0, meta.file().unwrap_or(""), meta.line().unwrap_or(0));
+    }
 }
 
 /// A writer for tracing's fmt layer: stderr above the bars.
@@ -162,6 +245,7 @@ pub fn init(log: Option<&Path>) -> Result<(), ConsoleError> {
         )
         .with(to_file)
         .with(refusals)
+        .with(RosoutLayer.with_filter(tracing_subscriber::filter::LevelFilter::WARN))
         .with(
             ProgressLayer::default().with_filter(
                 tracing_subscriber::filter::Targets::new().with_target(PROGRESS_TARGET, tracing::Level::INFO),

@@ -164,9 +164,19 @@ pub fn participant(
 
 /// A node with rosout and parameter services off (they multiply discovery traffic).
 pub fn node(ctx: &Context, namespace: &str, name: &str) -> anyhow::Result<Node> {
+    node_with(ctx, namespace, name, false)
+}
+
+/// A node with a `/rosout` writer (what it logs goes there once [`console::rosout`] is given
+/// it), parameter services off. The world's: one writer more for its whole run.
+pub fn node_with_rosout(ctx: &Context, namespace: &str, name: &str) -> anyhow::Result<Node> {
+    node_with(ctx, namespace, name, true)
+}
+
+fn node_with(ctx: &Context, namespace: &str, name: &str, rosout: bool) -> anyhow::Result<Node> {
     let node_name =
         NodeName::new(namespace, name).map_err(|e| anyhow::anyhow!("bad node name {namespace}/{name}: {e:?}"))?;
-    ctx.new_node(node_name, NodeOptions::new().enable_rosout(false).start_parameter_services(false))
+    ctx.new_node(node_name, NodeOptions::new().enable_rosout(rosout).start_parameter_services(false))
         .with_context(|| format!("cannot create node {namespace}/{name}"))
 }
 
