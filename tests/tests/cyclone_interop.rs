@@ -231,7 +231,9 @@ fn cyclone_dds_discovers_and_decodes_the_swarm() {
         .unwrap_or_else(|e| panic!("peer report: \"clock_ns\" is not a list of u64: {e}"));
     assert!(clock_ns.len() >= MIN_SAMPLES, "only {} /clock samples: {clock_ns:?}", clock_ns.len());
     for c in &clock_ns {
-        assert_eq!(c % dt_ns, 0, "/clock {c} ns is not a whole multiple of dt = {dt_ns} ns: {clock_ns:?}");
+        let since =
+            c.checked_sub(hopswarm_world::SIM_EPOCH_NS).unwrap_or_else(|| panic!("/clock {c} before the epoch"));
+        assert_eq!(since % dt_ns, 0, "/clock {c} ns is not the epoch plus whole steps of {dt_ns} ns: {clock_ns:?}");
     }
     assert!(clock_ns.windows(2).all(|w| w[0] < w[1]), "/clock not strictly increasing: {clock_ns:?}");
     let recorded_clock: BTreeSet<u64> = messages(&mcap, "/clock")

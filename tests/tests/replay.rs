@@ -74,7 +74,7 @@ fn a_cyclone_subscriber_receives_the_replay_in_order_with_recorded_stamps_at_the
         .iter()
         .map(|c| (c[0].as_u64().unwrap() as f64 * 1e-9, c[1].as_f64().unwrap()))
         .collect();
-    assert!(clock.len() >= 90, "{} of 100 clock messages", clock.len());
+    assert!(clock.len() >= 90, "{} of 101 clock messages", clock.len());
     assert!(clock.windows(2).all(|w| w[1].0 > w[0].0), "clock stamps increase");
     let (first, last) = (clock[0], clock[clock.len() - 1]);
     let rate = (last.0 - first.0) / (last.1 - first.1);

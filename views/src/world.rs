@@ -62,8 +62,9 @@ pub fn tf(world: &World, stamp_ns: u64) -> TFMessage {
     TFMessage { transforms }
 }
 
-/// Rigid-body model: lander `id`'s odometry in `map` (pose, velocity relative to the terrain in
-/// `map` axes, body rates).
+/// Rigid-body model: lander `id`'s odometry: pose in `map`; twist in its own axes (the
+/// message's `child_frame_id`): velocity relative to the terrain and body rates (with
+/// `twist_in_body` false, recording format 1, the velocity in `map` axes).
 pub fn odom_3d(id: LanderId, s: &BodyState, stamp_ns: u64, twist_in_body: bool) -> Odometry {
     let v = if twist_in_body { in_body_axes(s.attitude_xyzw, s.velocity_m_s) } else { s.velocity_m_s };
     Odometry {

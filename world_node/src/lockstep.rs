@@ -34,10 +34,11 @@ pub async fn run(
     });
     let ctx = hopswarm_ros::secure_context(domain, enclave.as_deref(), hopswarm_ros::Role::World)?;
     let mut node = hopswarm_ros::node_with_rosout(&ctx, "/", "world")?;
-    hopswarm_ros::console::rosout(&node); // what the world says and warns, on /rosout too
-                                          // Spin from the start: the spinner drains the participant's status events (the matches the
-                                          // discovery wait counts), and RustDDS drops them once 2048 are queued, which a swarm of
-                                          // 127 landers matching while the world still creates its endpoints would exceed.
+    // what the world says and warns goes to /rosout too, until this is dropped (before the node)
+    let rosout = hopswarm_ros::console::rosout(&node);
+    // Spin from the start: the spinner drains the participant's status events (the matches the
+    // discovery wait counts), and RustDDS drops them once 2048 are queued, which a swarm of
+    // 127 landers matching while the world still creates its endpoints would exceed.
     let spinner = node.spinner().context("node spinner")?;
     let spin = tokio::spawn(spinner.spin());
     let (eps, answers) = Endpoints::create(&mut node, &mut rec, &world).await?;
@@ -95,7 +96,7 @@ pub async fn run(
     spin.abort();
     let _ = spin.await; // its readers and writers drop with it, before the participant
     drop(eps);
-    hopswarm_ros::console::rosout_stop();
+    drop(rosout);
     drop(node);
     drop(ctx);
     Ok(if signalled { End::Signalled } else { End::Complete })

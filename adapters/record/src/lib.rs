@@ -30,7 +30,7 @@ pub const FORMAT_KEY: &str = "format_version";
 /// - 1: the same topics, types, QoS metadata and run metadata as 0, plus `format_version`;
 /// - 2: what rosbag2 on ROS 2 Jazzy writes: `offered_qos_profiles` with string policies and
 ///   infinite durations, `topic_type_hash` filled (RIHS01); sim time starts at
-///   [`hopswarm_msgs::builtin_interfaces::SIM_EPOCH_NS`] and every step's `/clock` comes before
+///   `hopswarm_world::SIM_EPOCH_NS` (1 s) and every step's `/clock` comes before
 ///   the messages stamped with its time.
 pub const FORMAT_VERSION: u32 = 2;
 

@@ -101,16 +101,22 @@ thread_local! {
 }
 
 /// From now on, publish the lines this process says and its warnings and errors on `/rosout`
-/// as `node`'s (a node made with rosout on, [`crate::node_with_rosout`]), until
-/// [`rosout_stop`].
-pub fn rosout(node: &ros2_client::Node) {
+/// as `node`'s (a node made with rosout on, [`crate::node_with_rosout`]), until the returned
+/// guard is dropped: keep it after the node, so that it goes first (on every return path)
+/// and the writer goes with the node.
+#[must_use = "publishing on /rosout stops when the guard is dropped"]
+pub fn rosout(node: &ros2_client::Node) -> Rosout {
     *ROSOUT.lock().unwrap_or_else(|p| p.into_inner()) = Some(node.logging_handle());
+    Rosout(())
 }
 
-/// Stop publishing on `/rosout` and let go of the node's writer (before the node is dropped,
-/// so that the writer goes with it).
-pub fn rosout_stop() {
-    ROSOUT.lock().unwrap_or_else(|p| p.into_inner()).take();
+/// Publishing on `/rosout` until dropped ([`rosout`]).
+pub struct Rosout(());
+
+impl Drop for Rosout {
+    fn drop(&mut self) {
+        ROSOUT.lock().unwrap_or_else(|p| p.into_inner()).take();
+    }
 }
 
 fn to_rosout(level: u8, msg: String, file: &str, line: u32) {
@@ -139,6 +145,9 @@ fn to_rosout(level: u8, msg: String, file: &str, line: u32) {
     IN_ROSOUT.with(|f| f.set(false));
 }
 
+/// The tracing targets of this project's own code (module paths of its crates).
+const OWN_TARGETS: [&str; 4] = ["hopswarm", "world_node", "lander_node", "mothership_node"];
+
 /// Warnings and errors of this process's own code on `/rosout` (not the middleware's, which
 /// publishing would feed back into).
 struct RosoutLayer;
@@ -151,7 +160,9 @@ impl<S: tracing::Subscriber> tracing_subscriber::Layer<S> for RosoutLayer {
             tracing::Level::WARN => ros2_client::log::Log::WARN,
             _ => return,
         };
-        if ["rustdds", "ros2_client", "mio"].iter().any(|t| meta.target().starts_with(t)) {
+        // our own crates' records only: the middleware logs through the `log` crate, whose
+        // records arrive with target "log", and publishing feeds back into it
+        if !OWN_TARGETS.iter().any(|t| meta.target().starts_with(t)) {
             return;
         }
         struct Message(String);

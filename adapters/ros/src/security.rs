@@ -93,7 +93,7 @@ impl fmt::Display for Enclave {
 }
 
 /// ros2-client's own topics, which every node creates: the ROS graph, parameter events and
-/// rosout (off in hopswarm's nodes, allowed so that a ROS 2 tool's default node works).
+/// rosout (on in the world's node only; allowed so that a ROS 2 tool's default node works).
 const INFRASTRUCTURE: [&str; 3] = ["ros_discovery_info", "rt/parameter_events", "rt/rosout"];
 
 /// The domain ids a keystore's documents cover (every ROS domain id).

@@ -241,10 +241,6 @@ impl World {
     pub fn time_ns(&self) -> u64 {
         self.epoch_ns + self.step * self.dt_ns
     }
-    /// Sim time at step 0, ns.
-    pub fn epoch_ns(&self) -> u64 {
-        self.epoch_ns
-    }
     /// Start sim time at `epoch_ns` instead of [`SIM_EPOCH_NS`] (re-simulating a recording
     /// made before the epoch existed, which started at 0).
     pub fn set_epoch_ns(&mut self, epoch_ns: u64) {
