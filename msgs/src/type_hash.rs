@@ -18,6 +18,7 @@ use crate::schema::{lookup, normalize_name, parse_def, ArrayKind, Field, SchemaE
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
+use std::sync::Mutex;
 
 /// The prefix of a version-1 ROS interface hash string.
 pub const RIHS01_PREFIX: &str = "RIHS01_";
@@ -126,8 +127,19 @@ pub fn hashable_description(root: &str) -> Result<String, SchemaError> {
     Ok(format!("{{\"type_description\": {root_json}, \"referenced_type_descriptions\": [{}]}}", refs.join(", ")))
 }
 
-/// The type hash of `root`, `"RIHS01_"` and 64 lower-case hex digits.
+/// The type hash of `root`, `"RIHS01_"` and 64 lower-case hex digits; computed once per type
+/// and process (every endpoint and recording channel of a type asks for it).
 pub fn type_hash(root: &str) -> Result<String, SchemaError> {
+    static CACHE: Mutex<BTreeMap<String, String>> = Mutex::new(BTreeMap::new());
+    if let Some(h) = CACHE.lock().unwrap_or_else(|p| p.into_inner()).get(root) {
+        return Ok(h.clone());
+    }
+    let h = compute(root)?;
+    CACHE.lock().unwrap_or_else(|p| p.into_inner()).insert(root.to_string(), h.clone());
+    Ok(h)
+}
+
+fn compute(root: &str) -> Result<String, SchemaError> {
     let digest = Sha256::digest(hashable_description(root)?.as_bytes());
     let mut out = String::with_capacity(RIHS01_PREFIX.len() + 64);
     out.push_str(RIHS01_PREFIX);

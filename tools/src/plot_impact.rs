@@ -76,11 +76,6 @@ impl MapFrom {
     }
 }
 
-/// A stamp as seconds since step 0 (sim time less the recording's epoch).
-fn stamp_s(t: &hopswarm_msgs::builtin_interfaces::Time, epoch_ns: u64) -> f64 {
-    hopswarm_units::seconds_of_ns(t.to_nanos().saturating_sub(epoch_ns))
-}
-
 fn norm(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
@@ -90,7 +85,7 @@ fn norm(v: [f64; 3]) -> f64 {
 pub fn load(path: &Path) -> anyhow::Result<ImpactRun> {
     let rec = Recording::open(path)?;
     let s = rec.scenario()?;
-    let epoch = rec.layout().epoch_ns;
+    let layout = rec.layout();
     let n = usize::from(s.landers);
     let imu_topics: Vec<String> = (0..n).map(|k| format!("/lander_{k:03}/imu")).collect();
     let mut event: Option<ImpactEvent> = None;
@@ -104,14 +99,15 @@ pub fn load(path: &Path) -> anyhow::Result<ImpactRun> {
             "/impact/event" => event = Some(hopswarm_msgs::decode(data)?),
             "/impact/status" => {
                 let m: ImpactStatus = hopswarm_msgs::decode(data)?;
-                status.push((stamp_s(&m.header.stamp, epoch), m));
+                status.push((layout.elapsed_s(&m.header.stamp), m));
             }
             "/impact/ejecta" => {
                 let m: Marker = hopswarm_msgs::decode(data)?;
                 if m.header.frame_id != "asteroid" {
                     anyhow::bail!("ejecta in frame {:?} (expected \"asteroid\")", m.header.frame_id);
                 }
-                raw_ejecta.push((stamp_s(&m.header.stamp, epoch), m.points.iter().map(|p| [p.x, p.y, p.z]).collect()));
+                raw_ejecta
+                    .push((layout.elapsed_s(&m.header.stamp), m.points.iter().map(|p| [p.x, p.y, p.z]).collect()));
             }
             "/tf_static" => {
                 let m: TFMessage = hopswarm_msgs::decode(data)?;
@@ -122,7 +118,7 @@ pub fn load(path: &Path) -> anyhow::Result<ImpactRun> {
             }
             "/tf" => {
                 let m: TFMessage = hopswarm_msgs::decode(data)?;
-                let stamp = m.transforms.first().map_or(0.0, |t| stamp_s(&t.header.stamp, epoch));
+                let stamp = m.transforms.first().map_or(0.0, |t| layout.elapsed_s(&t.header.stamp));
                 let p = m.transforms.iter().map(|t| t.transform.translation).map(|v| [v.x, v.y, v.z]).collect();
                 tf.push((stamp, p));
             }
@@ -130,7 +126,7 @@ pub fn load(path: &Path) -> anyhow::Result<ImpactRun> {
                 if let Some(k) = imu_topics.iter().position(|t| t == topic) {
                     let m: Imu = hopswarm_msgs::decode(data)?;
                     let f = &m.linear_acceleration;
-                    imu[k].push((stamp_s(&m.header.stamp, epoch), [f.x, f.y, f.z]));
+                    imu[k].push((layout.elapsed_s(&m.header.stamp), [f.x, f.y, f.z]));
                 }
             }
         }

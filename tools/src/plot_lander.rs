@@ -31,16 +31,11 @@ pub struct LanderSeries {
     pub wheels: Vec<(f64, [f64; 3])>,
 }
 
-/// A stamp as seconds since step 0 (sim time less the recording's epoch).
-fn stamp_s(t: &hopswarm_msgs::builtin_interfaces::Time, epoch_ns: u64) -> f64 {
-    hopswarm_units::seconds_of_ns(t.to_nanos().saturating_sub(epoch_ns))
-}
-
 /// Lander `k`'s telemetry from a rigid-body recording.
 pub fn load(path: &Path, k: u16) -> anyhow::Result<LanderSeries> {
     let rec = Recording::open(path)?;
     let s = rec.scenario_with_lander(k)?;
-    let epoch = rec.layout().epoch_ns;
+    let layout = rec.layout();
     if s.dynamics.model != Model::RigidBody {
         anyhow::bail!(
             "{}: --kind lander needs a rigid_body recording (this one is planar: no attitude or wheels)",
@@ -54,15 +49,15 @@ pub fn load(path: &Path, k: u16) -> anyhow::Result<LanderSeries> {
         if topic == odom {
             let m: Odometry = hopswarm_msgs::decode(data)?;
             let (p, q) = (&m.pose.pose.position, &m.pose.pose.orientation);
-            out.pose.push((stamp_s(&m.header.stamp, epoch), [p.x, p.y, p.z], [q.x, q.y, q.z, q.w]));
+            out.pose.push((layout.elapsed_s(&m.header.stamp), [p.x, p.y, p.z], [q.x, q.y, q.z, q.w]));
         } else if topic == imu {
             let m: Imu = hopswarm_msgs::decode(data)?;
             let w = &m.angular_velocity;
-            out.gyro.push((stamp_s(&m.header.stamp, epoch), [w.x, w.y, w.z]));
+            out.gyro.push((layout.elapsed_s(&m.header.stamp), [w.x, w.y, w.z]));
         } else if topic == status {
             let m: LanderStatus = hopswarm_msgs::decode(data)?;
             let w = m.wheel_speed_rad_s;
-            out.wheels.push((stamp_s(&m.header.stamp, epoch), [w[0], w[1], w[2]]));
+            out.wheels.push((layout.elapsed_s(&m.header.stamp), [w[0], w[1], w[2]]));
         }
         Ok(())
     })?;

@@ -228,6 +228,11 @@ impl Layout {
     /// Recording formats 0 and 1.
     pub const FORMAT_1: Layout = Layout { epoch_ns: 0, clock_after_step: false, twist_in_body: false };
 
+    /// A stamp (sim time) as seconds since step 0.
+    pub fn elapsed_s(&self, stamp: &Time) -> f64 {
+        hopswarm_units::seconds_of_ns(stamp.to_nanos().saturating_sub(self.epoch_ns))
+    }
+
     /// The layout of a recording of format `version`.
     pub fn of_format(version: u32) -> Layout {
         if version >= 2 {
