@@ -7,7 +7,7 @@
 #                                [--record FILE.mcap] [--domain ID] [--run-dir DIR]
 #                                [--per-process K] [--batch N] [--batch-interval S] [--no-build]
 #                                [--role all|world|mothership|landers] [--ids A-B]
-#                                [--keystore DIR]
+#                                [--keystore DIR] [--start-paused]
 #
 #   --record FILE   MCAP recording (default: RUN_DIR/run.mcap)
 #   --no-record     do not record (for benchmarks)
@@ -32,6 +32,9 @@
 #                   needs its range enrolled (`hopswarm keys enrol DIR --landers A-B`).
 #   --batch N       start lander processes N at a time (default 10) ...
 #   --batch-interval S  ... S seconds apart (default 0.3): staggering avoids a discovery storm
+#   --start-paused  the world waits at step 0 once every node has joined, until a
+#                   simulation_interfaces call plays or steps it (/world/set_simulation_state,
+#                   /world/step_simulation; docs/topics.md)
 #   --no-build      do not run `cargo build --release` first
 #   --lander-args ID:ARGS  extra arguments for the process of lander ID (test hooks)
 #
@@ -47,7 +50,7 @@ usage() { sed -n '2,40p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2;
 scenario="$1"; shift
 case "$scenario" in -h|--help) usage ;; esac
 declare -A lander_extra=()
-overrides=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1 per_process="" role=all ids="" keystore=""
+overrides=() world_extra=() record="" domain="" run_dir="" batch=10 interval=0.3 build=1 per_process="" role=all ids="" keystore=""
 
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -63,6 +66,7 @@ while [ $# -gt 0 ]; do
     --batch-interval) [ $# -ge 2 ] || usage; interval="$2"; shift 2 ;;
     --lander-args) [ $# -ge 2 ] || usage; lander_extra["${2%%:*}"]="${2#*:}"; shift 2 ;;
     --no-build) build=0; shift ;;
+    --start-paused) world_extra+=(--start-paused); shift ;;
     --no-record) record="-"; shift ;;
     -h|--help) usage ;;
     *) echo "swarm.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
@@ -173,7 +177,8 @@ case "$role" in
 esac
 if [ "$role" = all ] || [ "$role" = world ]; then
   "$bin/world_node" --scenario "$resolved" --domain "$domain" "${record_args[@]}" "${sec[@]}" \
-    --summary "$run_dir/summary.json" --events "$run_dir/events.jsonl" --log "$run_dir/logs/world.log" &
+    --summary "$run_dir/summary.json" --events "$run_dir/events.jsonl" --log "$run_dir/logs/world.log" \
+    "${world_extra[@]}" &
   world_pid=$!; pids+=("$world_pid")
 fi
 if [ "$role" = all ] || [ "$role" = mothership ]; then

@@ -28,8 +28,9 @@ EXTERNAL = {
     # sha2: the ROS 2 type hashes (REP-2011) of the message definitions
     "wire": {"serde", "cdr-encoding", "thiserror", "byteorder", "serde_bytes", "sha2"},
     # the views build JSON values (summary.json) but write nothing
-    # and nalgebra: frames (odometry's twist in the body's axes)
-    "views": {"thiserror", "serde_json", "nalgebra"},
+    # and nalgebra: frames (odometry's twist in the body's axes); regex: the entity name filter
+    # of simulation_interfaces' GetEntities
+    "views": {"thiserror", "serde_json", "nalgebra", "regex"},
 }
 # never anywhere in a core crate's closure
 IO_CRATES = {

@@ -1,4 +1,4 @@
-//! `geometry_msgs`: points, vectors, poses, twists and transforms.
+//! `geometry_msgs`: points, vectors, poses, twists, accelerations and transforms.
 
 use serde::{Deserialize, Serialize};
 
@@ -87,6 +87,13 @@ pub struct PoseStamped {
 /// `geometry_msgs/msg/Twist`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Twist {
+    pub linear: Vector3,
+    pub angular: Vector3,
+}
+
+/// `geometry_msgs/msg/Accel`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Accel {
     pub linear: Vector3,
     pub angular: Vector3,
 }

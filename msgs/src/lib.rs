@@ -1,4 +1,5 @@
-//! ROS 2 wire types (standard and `lander_msgs`) with their ros2msg schema text.
+//! ROS 2 wire types (standard, `simulation_interfaces` and `lander_msgs`) with their ros2msg
+//! schema text.
 //!
 //! Every message type is a plain serde struct whose fields mirror its `.msg`
 //! definition one to one and in the same order (CDR is positional). The `.msg`
@@ -24,6 +25,7 @@ pub mod nav_msgs;
 pub mod rosgraph_msgs;
 pub mod samples;
 pub mod sensor_msgs;
+pub mod simulation_interfaces;
 pub mod std_msgs;
 pub mod tf2_msgs;
 pub mod visualization_msgs;
@@ -75,4 +77,19 @@ pub trait RosMessage:
     fn package_and_type() -> (&'static str, &'static str) {
         (Self::PACKAGE, Self::TYPE_NAME)
     }
+}
+
+/// A ROS 2 service type with a known `.srv` definition, implemented on its request type: the
+/// request and the response are [`RosMessage`]s of their own (`pkg/srv/Type_Request`,
+/// `pkg/srv/Type_Response`).
+pub trait RosService: RosMessage {
+    type Response: RosMessage;
+    /// `"pkg/srv/Type"`, e.g. `"simulation_interfaces/srv/StepSimulation"`.
+    const ROS_NAME: &'static str;
+    /// The ROS package.
+    const PACKAGE: &'static str;
+    /// The bare service name, e.g. `"StepSimulation"`.
+    const TYPE_NAME: &'static str;
+    /// The `.srv` text, byte for byte as in the file.
+    const SRV_TEXT: &'static str;
 }

@@ -1,9 +1,10 @@
-//! The single list binding each Rust type to its package, name and `.msg` file.
+//! The single list binding each Rust type to its package, name and `.msg` file, and each
+//! service to its request and response types and `.srv` file.
 
 use crate::schema::MsgDef;
 use crate::{
-    builtin_interfaces, diagnostic_msgs, geometry_msgs, lander_msgs, nav_msgs, rosgraph_msgs, sensor_msgs, std_msgs,
-    tf2_msgs, visualization_msgs, RosMessage,
+    builtin_interfaces, diagnostic_msgs, geometry_msgs, lander_msgs, nav_msgs, rosgraph_msgs, sensor_msgs,
+    simulation_interfaces, std_msgs, tf2_msgs, visualization_msgs, RosMessage, RosService,
 };
 
 /// Calls `visit::<T>()` for every message type of the crate.
@@ -11,8 +12,33 @@ pub trait TypeVisitor {
     fn visit<M: RosMessage>(&mut self);
 }
 
+/// The part of a `.srv` text before its `---` line (the request), or after it (the response),
+/// as `rosidl_adapter` splits a service: at the line that is exactly `---`.
+const fn srv_part(text: &'static str, response: bool) -> &'static str {
+    let b = text.as_bytes();
+    let mut i = 0;
+    while i + 3 <= b.len() {
+        let line_start = i == 0 || b[i - 1] == b'\n';
+        let line_end = i + 3 == b.len() || b[i + 3] == b'\n';
+        if line_start && line_end && b[i] == b'-' && b[i + 1] == b'-' && b[i + 2] == b'-' {
+            let (request, rest) = b.split_at(i);
+            let skip = if rest.len() > 3 { 4 } else { 3 };
+            let part = if response { rest.split_at(skip).1 } else { request };
+            return match core::str::from_utf8(part) {
+                Ok(s) => s,
+                Err(_) => panic!("a .srv text is not UTF-8"),
+            };
+        }
+        i += 1;
+    }
+    panic!("a .srv text has no --- line")
+}
+
 macro_rules! ros_messages {
-    ($($module:ident :: $ty:ident => $pkg:literal, $file:literal;)*) => {
+    (
+        messages { $($module:ident :: $ty:ident => $pkg:literal, $file:literal;)* }
+        services { $($smodule:ident :: $srv:ident ($req:ident, $resp:ident) => $spkg:literal, $sfile:literal;)* }
+    ) => {
         $(
             impl RosMessage for $module::$ty {
                 const ROS_NAME: &'static str = concat!($pkg, "/msg/", stringify!($ty));
@@ -21,23 +47,60 @@ macro_rules! ros_messages {
                 const MSG_TEXT: &'static str = include_str!($file);
             }
         )*
+        $(
+            impl RosMessage for $smodule::$req {
+                const ROS_NAME: &'static str = concat!($spkg, "/srv/", stringify!($srv), "_Request");
+                const PACKAGE: &'static str = $spkg;
+                const TYPE_NAME: &'static str = concat!(stringify!($srv), "_Request");
+                const MSG_TEXT: &'static str = srv_part(include_str!($sfile), false);
+            }
+            impl RosMessage for $smodule::$resp {
+                const ROS_NAME: &'static str = concat!($spkg, "/srv/", stringify!($srv), "_Response");
+                const PACKAGE: &'static str = $spkg;
+                const TYPE_NAME: &'static str = concat!(stringify!($srv), "_Response");
+                const MSG_TEXT: &'static str = srv_part(include_str!($sfile), true);
+            }
+            impl RosService for $smodule::$req {
+                type Response = $smodule::$resp;
+                const ROS_NAME: &'static str = concat!($spkg, "/srv/", stringify!($srv));
+                const PACKAGE: &'static str = $spkg;
+                const TYPE_NAME: &'static str = stringify!($srv);
+                const SRV_TEXT: &'static str = include_str!($sfile);
+            }
+        )*
 
         pub(crate) static REGISTRY: &[MsgDef] = &[
             $(MsgDef {
                 package: $pkg,
+                kind: "msg",
                 name: stringify!($ty),
                 text: <$module::$ty as RosMessage>::MSG_TEXT,
             },)*
+            $(MsgDef {
+                package: $spkg,
+                kind: "srv",
+                name: <$smodule::$req as RosMessage>::TYPE_NAME,
+                text: <$smodule::$req as RosMessage>::MSG_TEXT,
+            },
+            MsgDef {
+                package: $spkg,
+                kind: "srv",
+                name: <$smodule::$resp as RosMessage>::TYPE_NAME,
+                text: <$smodule::$resp as RosMessage>::MSG_TEXT,
+            },)*
         ];
 
-        /// Visits every message type of the crate, in registry order.
+        /// Visits every message type of the crate (services' requests and responses
+        /// included), in registry order.
         pub fn visit_types<V: TypeVisitor>(visitor: &mut V) {
             $(visitor.visit::<$module::$ty>();)*
+            $(visitor.visit::<$smodule::$req>(); visitor.visit::<$smodule::$resp>();)*
         }
     };
 }
 
 ros_messages! {
+  messages {
     builtin_interfaces::Time => "builtin_interfaces", "../ros_std/builtin_interfaces/msg/Time.msg";
     builtin_interfaces::Duration => "builtin_interfaces", "../ros_std/builtin_interfaces/msg/Duration.msg";
     std_msgs::Header => "std_msgs", "../ros_std/std_msgs/msg/Header.msg";
@@ -49,6 +112,7 @@ ros_messages! {
     geometry_msgs::PoseWithCovariance => "geometry_msgs", "../ros_std/geometry_msgs/msg/PoseWithCovariance.msg";
     geometry_msgs::PoseStamped => "geometry_msgs", "../ros_std/geometry_msgs/msg/PoseStamped.msg";
     geometry_msgs::Twist => "geometry_msgs", "../ros_std/geometry_msgs/msg/Twist.msg";
+    geometry_msgs::Accel => "geometry_msgs", "../ros_std/geometry_msgs/msg/Accel.msg";
     geometry_msgs::TwistWithCovariance => "geometry_msgs", "../ros_std/geometry_msgs/msg/TwistWithCovariance.msg";
     geometry_msgs::Transform => "geometry_msgs", "../ros_std/geometry_msgs/msg/Transform.msg";
     geometry_msgs::TransformStamped => "geometry_msgs", "../ros_std/geometry_msgs/msg/TransformStamped.msg";
@@ -81,4 +145,31 @@ ros_messages! {
     lander_msgs::EvaluationWorker => "lander_msgs", "../msg/EvaluationWorker.msg";
     lander_msgs::EvaluationRequest => "lander_msgs", "../msg/EvaluationRequest.msg";
     lander_msgs::EvaluationReply => "lander_msgs", "../msg/EvaluationReply.msg";
+    simulation_interfaces::Result => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/Result.msg";
+    simulation_interfaces::SimulationState => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/SimulationState.msg";
+    simulation_interfaces::SimulatorFeatures => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/SimulatorFeatures.msg";
+    simulation_interfaces::EntityCategory => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/EntityCategory.msg";
+    simulation_interfaces::TagsFilter => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/TagsFilter.msg";
+    simulation_interfaces::Bounds => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/Bounds.msg";
+    simulation_interfaces::EntityFilters => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/EntityFilters.msg";
+    simulation_interfaces::EntityState => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/EntityState.msg";
+  }
+  services {
+    simulation_interfaces::GetSimulatorFeatures(GetSimulatorFeaturesRequest, GetSimulatorFeaturesResponse)
+        => "simulation_interfaces", "../ros_std/simulation_interfaces/srv/GetSimulatorFeatures.srv";
+    simulation_interfaces::GetSimulationState(GetSimulationStateRequest, GetSimulationStateResponse)
+        => "simulation_interfaces", "../ros_std/simulation_interfaces/srv/GetSimulationState.srv";
+    simulation_interfaces::SetSimulationState(SetSimulationStateRequest, SetSimulationStateResponse)
+        => "simulation_interfaces", "../ros_std/simulation_interfaces/srv/SetSimulationState.srv";
+    simulation_interfaces::StepSimulation(StepSimulationRequest, StepSimulationResponse)
+        => "simulation_interfaces", "../ros_std/simulation_interfaces/srv/StepSimulation.srv";
+    simulation_interfaces::GetEntities(GetEntitiesRequest, GetEntitiesResponse)
+        => "simulation_interfaces", "../ros_std/simulation_interfaces/srv/GetEntities.srv";
+    simulation_interfaces::GetEntityState(GetEntityStateRequest, GetEntityStateResponse)
+        => "simulation_interfaces", "../ros_std/simulation_interfaces/srv/GetEntityState.srv";
+    simulation_interfaces::GetEntitiesStates(GetEntitiesStatesRequest, GetEntitiesStatesResponse)
+        => "simulation_interfaces", "../ros_std/simulation_interfaces/srv/GetEntitiesStates.srv";
+    simulation_interfaces::SetEntityState(SetEntityStateRequest, SetEntityStateResponse)
+        => "simulation_interfaces", "../ros_std/simulation_interfaces/srv/SetEntityState.srv";
+  }
 }

@@ -7,8 +7,8 @@
 use crate::builtin_interfaces::{Duration, Time};
 use crate::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
 use crate::geometry_msgs::{
-    Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist, TwistWithCovariance,
-    Vector3,
+    Accel, Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
+    TwistWithCovariance, Vector3,
 };
 use crate::lander_msgs::{
     Beacon, DataRecord, EvaluationReply, EvaluationRequest, EvaluationWorker, ImpactEvent, ImpactStatus, LanderAction,
@@ -18,6 +18,14 @@ use crate::lander_msgs::{
 use crate::nav_msgs::Odometry;
 use crate::rosgraph_msgs::Clock;
 use crate::sensor_msgs::{CompressedImage, Imu};
+use crate::simulation_interfaces::{
+    Bounds, EntityCategory, EntityFilters, EntityState, GetEntitiesRequest, GetEntitiesResponse,
+    GetEntitiesStatesRequest, GetEntitiesStatesResponse, GetEntityStateRequest, GetEntityStateResponse,
+    GetSimulationStateRequest, GetSimulationStateResponse, GetSimulatorFeaturesRequest, GetSimulatorFeaturesResponse,
+    Result as SimResult, SetEntityStateRequest, SetEntityStateResponse, SetSimulationStateRequest,
+    SetSimulationStateResponse, SimulationState, SimulatorFeatures, StepSimulationRequest, StepSimulationResponse,
+    TagsFilter,
+};
 use crate::std_msgs::{ColorRGBA, Header};
 use crate::tf2_msgs::TFMessage;
 use crate::visualization_msgs::{Marker, MarkerArray, MeshFile, UVCoordinate};
@@ -34,6 +42,74 @@ pub fn visit_samples<V: SampleVisitor>(visitor: &mut V) {
     visit_lockstep(visitor);
     visit_telemetry(visitor);
     visit_evaluation(visitor);
+    visit_simulation(visitor);
+}
+
+/// `simulation_interfaces`: its messages, and each service's request and response.
+fn visit_simulation<V: SampleVisitor>(visitor: &mut V) {
+    let result = SimResult::err(SimResult::RESULT_NOT_FOUND, "no entity named \"lander_999\"");
+    let state = SimulationState { state: SimulationState::STATE_PAUSED };
+    let features = SimulatorFeatures {
+        features: vec![SimulatorFeatures::SIMULATION_STATE_GETTING.into(), 33, 1000],
+        spawn_formats: vec!["toml".into()],
+        custom_info: "hopswarm".into(),
+    };
+    visitor.visit(&result);
+    visitor.visit(&state);
+    visitor.visit(&features);
+    let category = EntityCategory { category: EntityCategory::CATEGORY_ROBOT };
+    let tags = TagsFilter { tags: vec!["lander".into(), "odd".into()], filter_mode: TagsFilter::FILTER_MODE_ALL };
+    let bounds = Bounds {
+        r#type: Bounds::TYPE_SPHERE,
+        points: vec![Vector3::new(1.5, -2.0, 0.25), Vector3::new(3.0, 0.0, 0.0)],
+    };
+    let filters = EntityFilters {
+        filter: "^lander_0[0-9]+$".into(),
+        categories: vec![category],
+        tags: tags.clone(),
+        bounds: bounds.clone(),
+    };
+    let entity_state = EntityState {
+        header: header("map"),
+        pose: pose(),
+        twist: twist(),
+        acceleration: Accel { linear: Vector3::new(0.0, -1.5e-4, 2.0), angular: Vector3::new(0.125, 0.0, -3.0) },
+    };
+    visitor.visit(&category);
+    visitor.visit(&tags);
+    visitor.visit(&bounds);
+    visitor.visit(&filters);
+    visitor.visit(&entity_state);
+    visitor.visit(&entity_state.acceleration);
+    visitor.visit(&GetSimulatorFeaturesRequest::default());
+    visitor.visit(&GetSimulatorFeaturesResponse { features });
+    visitor.visit(&GetSimulationStateRequest::default());
+    visitor.visit(&GetSimulationStateResponse { state, result: SimResult::ok() });
+    visitor.visit(&SetSimulationStateRequest { state: SimulationState { state: SimulationState::STATE_QUITTING } });
+    visitor.visit(&SetSimulationStateResponse { result: result.clone() });
+    visitor.visit(&StepSimulationRequest { steps: 10_000_000_007 });
+    visitor.visit(&StepSimulationResponse { result: result.clone() });
+    visitor.visit(&GetEntitiesRequest { filters: filters.clone() });
+    visitor.visit(&GetEntitiesResponse {
+        result: SimResult::ok(),
+        entities: vec!["asteroid".into(), "lander_007".into()],
+    });
+    visitor.visit(&GetEntityStateRequest { entity: "lander_007".into() });
+    visitor.visit(&GetEntityStateResponse { result: SimResult::ok(), state: entity_state.clone() });
+    visitor.visit(&GetEntitiesStatesRequest { filters });
+    visitor.visit(&GetEntitiesStatesResponse {
+        result: SimResult::ok(),
+        entities: vec!["mothership".into(), "lander_000".into()],
+        states: vec![entity_state.clone(), EntityState::default()],
+    });
+    visitor.visit(&SetEntityStateRequest {
+        entity: "lander_003".into(),
+        state: entity_state,
+        set_pose: true,
+        set_twist: false,
+        set_acceleration: true,
+    });
+    visitor.visit(&SetEntityStateResponse { result });
 }
 
 /// `lander_msgs` of the design search's workers.

@@ -26,7 +26,9 @@ const MAX_DEPTH: usize = 50;
 pub struct MsgDef {
     /// ROS package, e.g. `"geometry_msgs"`.
     pub package: &'static str,
-    /// Type name, e.g. `"Pose"`.
+    /// `"msg"`, or `"srv"` for a service's request or response.
+    pub kind: &'static str,
+    /// Type name, e.g. `"Pose"`, `"StepSimulation_Request"`.
     pub name: &'static str,
     /// The `.msg` file's text.
     pub text: &'static str,
@@ -38,9 +40,9 @@ impl MsgDef {
         format!("{}/{}", self.package, self.name)
     }
 
-    /// `"pkg/msg/Type"`.
+    /// `"pkg/msg/Type"` (`"pkg/srv/Type_Request"` for a service's request).
     pub fn ros_name(&self) -> String {
-        format!("{}/msg/{}", self.package, self.name)
+        format!("{}/{}/{}", self.package, self.kind, self.name)
     }
 }
 
@@ -49,7 +51,7 @@ pub fn registry() -> &'static [MsgDef] {
     crate::registry::REGISTRY
 }
 
-/// Finds a definition by `"pkg/Type"` or `"pkg/msg/Type"`.
+/// Finds a definition by `"pkg/Type"`, `"pkg/msg/Type"` or `"pkg/srv/Type"`.
 pub fn lookup(name: &str) -> Option<&'static MsgDef> {
     let short = normalize(name)?;
     registry().iter().find(|d| d.short_name() == short)
@@ -104,6 +106,17 @@ pub struct Field {
 }
 
 impl Field {
+    /// The member rosidl gives a message with no field (CDR has no empty structure):
+    /// `uint8 structure_needs_at_least_one_member`.
+    pub fn placeholder() -> Field {
+        Field {
+            type_name: "uint8".into(),
+            array: ArrayKind::Scalar,
+            name: "structure_needs_at_least_one_member".into(),
+            string_capacity: 0,
+        }
+    }
+
     /// Whether the element type is a primitive.
     pub fn is_primitive(&self) -> bool {
         PRIMITIVE_TYPES.contains(&self.type_name.as_str())
@@ -147,7 +160,7 @@ fn normalize(name: &str) -> Option<String> {
     let ok = |s: &str| !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
     match parts.as_slice() {
         [pkg, ty] if ok(pkg) && ok(ty) => Some(format!("{pkg}/{ty}")),
-        [pkg, "msg", ty] if ok(pkg) && ok(ty) => Some(format!("{pkg}/{ty}")),
+        [pkg, "msg" | "srv", ty] if ok(pkg) && ok(ty) => Some(format!("{pkg}/{ty}")),
         _ => None,
     }
 }

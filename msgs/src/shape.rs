@@ -29,7 +29,10 @@ fn expand(name: &str, prefix: &str, out: &mut Shape, depth: usize) -> Result<(),
         return Err(format!("{name} nests too deeply"));
     }
     let def = schema::lookup(name).ok_or_else(|| format!("unknown type {name}"))?;
-    let parsed = schema::parse_def(def).map_err(|e| e.to_string())?;
+    let mut parsed = schema::parse_def(def).map_err(|e| e.to_string())?;
+    if parsed.fields.is_empty() {
+        parsed.fields.push(schema::Field::placeholder());
+    }
     for field in parsed.fields {
         let suffix = match field.array {
             ArrayKind::Scalar => String::new(),

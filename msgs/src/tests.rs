@@ -60,7 +60,7 @@ fn check_sample<M: RosMessage>(sample: &M) -> Result<(), String> {
     }
     // The serialized field shape is exactly the one the .msg describes.
     let got = shape::of_value(sample).map_err(|e| e.to_string())?;
-    let want = shape::of_msg(M::ROS_NAME.replace("/msg/", "/").as_str())?;
+    let want = shape::of_msg(schema::normalize_name(M::ROS_NAME).unwrap().as_str())?;
     if got != want {
         return Err(format!("fields differ from the .msg:\n  rust: {got:?}\n  .msg: {want:?}"));
     }
@@ -112,7 +112,7 @@ fn every_type_has_exactly_one_sample() {
 fn registry_holds_every_msg_file_verbatim() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = BTreeMap::new();
-    let mut add_dir = |package: &str, dir: &Path| {
+    let add_dir = |files: &mut BTreeMap<String, String>, package: &str, dir: &Path| {
         for entry in std::fs::read_dir(dir).unwrap() {
             let path = entry.unwrap().path();
             if path.extension().is_some_and(|e| e == "msg") {
@@ -122,11 +122,24 @@ fn registry_holds_every_msg_file_verbatim() {
             }
         }
     };
-    add_dir("lander_msgs", &root.join("msg"));
+    add_dir(&mut files, "lander_msgs", &root.join("msg"));
     for pkg in std::fs::read_dir(root.join("ros_std")).unwrap() {
         let pkg = pkg.unwrap().path();
         let name = pkg.file_name().unwrap().to_str().unwrap().to_string();
-        add_dir(&name, &pkg.join("msg"));
+        add_dir(&mut files, &name, &pkg.join("msg"));
+        // a service: its request before the `---` line, its response after it
+        let Ok(services) = std::fs::read_dir(pkg.join("srv")) else { continue };
+        for entry in services {
+            let path = entry.unwrap().path();
+            let srv = path.file_stem().unwrap().to_str().unwrap().to_string();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let (request, response) = match text.split_once("\n---\n") {
+                Some((rq, rs)) => (format!("{rq}\n"), rs.to_string()),
+                None => panic!("{} has no --- line", path.display()),
+            };
+            files.insert(format!("{name}/{srv}_Request"), request);
+            files.insert(format!("{name}/{srv}_Response"), response);
+        }
     }
     let registered: BTreeMap<String, String> =
         schema::registry().iter().map(|d| (d.short_name(), d.text.to_string())).collect();
@@ -172,7 +185,7 @@ fn check_schema<M: RosMessage>() -> Result<Vec<String>, String> {
     }
     // Split into sections and check each delimiter and body.
     let mut sections: Vec<(String, String)> = Vec::new();
-    let mut current = (M::ROS_NAME.replace("/msg/", "/"), String::new());
+    let mut current = (schema::normalize_name(M::ROS_NAME).unwrap(), String::new());
     let mut lines = text.split_inclusive('\n').peekable();
     while let Some(line) = lines.next() {
         if line.trim_end_matches('\n').chars().all(|c| c == '=') && line.len() > 3 {

@@ -78,11 +78,14 @@ fn field_json(f: &Field) -> String {
     )
 }
 
-/// `"pkg/Type"` to `"pkg/msg/Type"`.
+/// `"pkg/Type"` to `"pkg/msg/Type"` (`"pkg/srv/Type"` for a service's request or response).
 fn ros_name(short: &str) -> String {
-    match short.split_once('/') {
-        Some((pkg, ty)) => format!("{pkg}/msg/{ty}"),
-        None => short.to_string(),
+    match lookup(short) {
+        Some(def) => def.ros_name(),
+        None => match short.split_once('/') {
+            Some((pkg, ty)) => format!("{pkg}/msg/{ty}"),
+            None => short.to_string(),
+        },
     }
 }
 
@@ -92,12 +95,7 @@ fn individual(short: &str) -> Result<(String, Vec<String>), SchemaError> {
     let def = lookup(short).ok_or_else(|| SchemaError::Unknown(short.to_string()))?;
     let mut fields = parse_def(def)?.fields;
     if fields.is_empty() {
-        fields.push(Field {
-            type_name: "uint8".into(),
-            array: ArrayKind::Scalar,
-            name: "structure_needs_at_least_one_member".into(),
-            string_capacity: 0,
-        });
+        fields.push(Field::placeholder());
     }
     let nested = fields.iter().filter(|f| !f.is_primitive()).map(|f| f.type_name.clone()).collect();
     let list: Vec<String> = fields.iter().map(field_json).collect();

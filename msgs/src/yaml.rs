@@ -75,6 +75,11 @@ fn as_rclpy(v: &mut Value, type_name: &str) -> Result<(), ValueError> {
     let def = crate::schema::lookup(type_name).ok_or_else(|| ValueError(format!("no .msg for {type_name}")))?;
     let parsed = crate::schema::parse_def(def).map_err(|e| ValueError(e.to_string()))?;
     let Value::Map(fields) = v else { return Err(ValueError(format!("{type_name} is not a mapping"))) };
+    // rclpy has no member for rosidl's placeholder of a message with no field
+    let placeholder = crate::schema::Field::placeholder().name;
+    if parsed.fields.is_empty() && fields.len() == 1 && fields[0].0 == placeholder {
+        fields.clear();
+    }
     if fields.len() != parsed.fields.len() {
         return Err(ValueError(format!("{type_name}: {} fields, its .msg has {}", fields.len(), parsed.fields.len())));
     }

@@ -18,6 +18,10 @@ For every sample this script
   5. requires our type hash (REP-2011 RIHS01) to be the one rosbags computes from
      the schema text, and for standard types the one of rosbags' Jazzy store.
 
+"Standard" means a package of rosbags' Jazzy store; `lander_msgs` and
+`simulation_interfaces` (a 2025 package the store does not have) are checked by
+1-3 and the text half of 5.
+
 Exit status 0 only if every sample passes.
 """
 
@@ -34,6 +38,12 @@ from mcap_ros2._dynamic import generate_dynamic
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 CUSTOM_PACKAGE = "lander_msgs"
+
+
+def in_store(name: str, store: Any) -> bool:
+    """Whether `name`'s package is one of the store's."""
+    package = name.split("/")[0]
+    return package != CUSTOM_PACKAGE and any(k.startswith(f"{package}/") for k in store.fielddefs)
 
 
 def to_plain(value: Any) -> Any:
@@ -110,8 +120,14 @@ def check_sample(type_name: str, entry: dict, directory: Path, jazzy: Any) -> li
     if payload[:4] != b"\x00\x01\x00\x00":
         errors.append(f"encapsulation header {payload[:4].hex()} is not CDR_LE 00010000")
 
-    # 1. rosbags, type store built from our schema text only.
-    types = get_types_from_msg(schema, ros_name)
+    # 1. rosbags, type store built from our schema text only. The readers take a message name
+    # (`pkg/msg/Type`, whose package resolves the text's relative names): a service's
+    # `pkg/srv/Type_Request` is read as `pkg/msg/Type_Request` and given its own name back.
+    as_msg = ros_name.replace("/srv/", "/msg/")
+    types = {
+        (ros_name if name == as_msg else name): fields
+        for name, fields in get_types_from_msg(schema, as_msg).items()
+    }
     store = get_typestore(Stores.EMPTY)
     store.register(types)
     message = store.deserialize_cdr(payload, ros_name)
@@ -124,21 +140,22 @@ def check_sample(type_name: str, entry: dict, directory: Path, jazzy: Any) -> li
             f"rosbags re-serialization differs:\n  ours   {payload.hex()}\n  rosbags {again.hex()}"
         )
 
-    # 3. mcap_ros2 from the same schema text.
-    decoders = generate_dynamic(ros_name, schema)
-    compare(expected, to_plain(decoders[ros_name](payload)), "mcap_ros2", errors)
+    # 3. mcap_ros2 from the same schema text (it has no member for rosidl's placeholder).
+    decoders = generate_dynamic(as_msg, schema)
+    placeholder = {"structure_needs_at_least_one_member": 0}
+    compare({} if expected == placeholder else expected, to_plain(decoders[as_msg](payload)), "mcap_ros2", errors)
 
     # 5. The type hash, from our schema text and (standard types) from Jazzy's definitions.
     ours = entry["type_hash"]
     theirs = store.hash_rihs01(ros_name)
     if ours != theirs:
         errors.append(f"type hash {ours} != rosbags' {theirs}")
-    if not ros_name.startswith(f"{CUSTOM_PACKAGE}/") and jazzy.hash_rihs01(ros_name) != ours:
+    if in_store(ros_name, jazzy) and jazzy.hash_rihs01(ros_name) != ours:
         errors.append(f"type hash {ours} != Jazzy's {jazzy.hash_rihs01(ros_name)}")
 
     # 4. Standard definitions are the Jazzy ones.
     for name, definition in types.items():
-        if name.startswith(f"{CUSTOM_PACKAGE}/"):
+        if not in_store(name, jazzy):
             continue
         reference = jazzy.fielddefs.get(name)
         if reference is None:

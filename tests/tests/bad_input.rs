@@ -233,6 +233,16 @@ fn bad_keystore_commands_exit_2_with_one_line() {
         err.contains("world is not enrolled") && err.contains("hopswarm keys enrol") && err.contains("--world"),
         "{err}"
     );
+    // a secure run serves no simulation services, so it cannot start paused
+    let out = Command::new(bin("world_node"))
+        .args(["--scenario", root().join("scenarios/coverage.toml").to_str().unwrap(), "--keystore", ks])
+        .arg("--start-paused")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("--start-paused needs the simulation services"), "{err}");
 }
 
 #[test]

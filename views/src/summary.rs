@@ -9,12 +9,15 @@ use hopswarm_world::{Standing, SwarmMetrics, World};
 pub struct Timing {
     pub discovery_s: f64,
     pub ready_s: f64,
+    /// The stepping loop, pauses excluded.
     pub loop_s: f64,
+    /// Paused by a `simulation_interfaces` call (or `--start-paused`) between steps.
+    pub paused_s: f64,
     pub steps: u64,
 }
 
 impl Timing {
-    /// Steps per second of the stepping loop.
+    /// Steps per second of the stepping loop, pauses excluded.
     pub fn rate(&self) -> f64 {
         self.steps as f64 / self.loop_s.max(1e-9)
     }
@@ -32,6 +35,8 @@ pub struct RunEnd<'a> {
     /// participants DDS Security refused (secure mode; not recorded: intruders come and go with
     /// wall-clock time, the recording must not depend on them)
     pub security_refused: u64,
+    /// `simulation_interfaces` requests that did not deserialise
+    pub service_requests_refused: u64,
     pub last_metrics: Option<SwarmMetrics>,
 }
 
@@ -49,8 +54,9 @@ pub fn end_lines(
         (Some(p), Some(m)) => format!("; recorded {m} messages to {p}"),
         _ => String::new(),
     };
+    let paused = if t.paused_s > 0.0 { format!(", paused {:.1} s", t.paused_s) } else { String::new() };
     let mut lines = vec![format!(
-        "{}/{total_steps} steps in {:.2} s ({:.0} steps/s) after {:.1} s discovery{recorded}",
+        "{}/{total_steps} steps in {:.2} s ({:.0} steps/s) after {:.1} s discovery{paused}{recorded}",
         t.steps,
         t.loop_s,
         t.rate(),
@@ -84,6 +90,7 @@ pub fn summary(world: &World, end: &RunEnd<'_>) -> serde_json::Value {
         "discovery_s": timing.discovery_s,
         "ready_s": timing.ready_s,
         "loop_s": timing.loop_s,
+        "paused_s": timing.paused_s,
         "steps_per_s": timing.rate(),
         "recorded_messages": end.recorded_messages,
         "lost": world.lost_landers(),
@@ -97,6 +104,7 @@ pub fn summary(world: &World, end: &RunEnd<'_>) -> serde_json::Value {
         "rejected_non_finite": c.rejected_non_finite,
         "rejected_impostor": c.rejected_impostor,
         "security_refused": end.security_refused,
+        "service_requests_refused": end.service_requests_refused,
         "impact": impact_summary(world),
         "science": science_summary(world),
         "final_coverage": end.last_metrics.map(|m| m.coverage),

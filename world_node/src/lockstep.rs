@@ -7,6 +7,7 @@ use hopswarm_msgs::visualization_msgs::Marker;
 use hopswarm_record::{Background, Recorder};
 use hopswarm_ros::console::{Cadence, Progress};
 use hopswarm_ros::events::Events;
+use hopswarm_ros::sim_services::SimServer;
 use hopswarm_ros::world_io::{forward, metadata, Endpoints, Inbound};
 use hopswarm_ros::End;
 use hopswarm_views::outbox;
@@ -42,13 +43,18 @@ pub async fn run(
     let spinner = node.spinner().context("node spinner")?;
     let spin = tokio::spawn(spinner.spin());
     let (eps, answers) = Endpoints::create(&mut node, &mut rec, &world).await?;
+    // DDS Security: no enrolment may call the services yet (the world's permissions cover none)
+    let mut sim = match enclave {
+        None => SimServer::start(&mut node, &world, args.start_paused)?,
+        Some(_) => SimServer::off(&world),
+    };
     rec.start()?;
     let (forwarders, mut rx) = forward(answers);
     let mut stepping = Stepping { role: WorldRole::new(&world), progress: None, events };
     let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
     let started = Instant::now();
     let bar = tokio::select! {
-        r = discover(&node, &eps, &mut stepping.role, &mut rx, &world, domain) => r?,
+        r = discover(&node, &eps, &mut stepping.role, &mut rx, &mut sim, &world, domain) => r?,
         _ = &mut stop => return Ok(End::Signalled),
     };
     let (discovery_s, ready_s) = (started.elapsed().as_secs_f64(), launched.elapsed().as_secs_f64());
@@ -60,33 +66,32 @@ pub async fn run(
     eps.write_all(&mut rec, outbox::scene(&world, scene, outbox::Layout::CURRENT))?;
     stepping.events.emit("stepping", serde_json::json!({ "landers": n }));
     stepping.progress = Some(Progress::new("stepping", "steps", world.scenario().steps, Cadence::Tenths, true));
-    let loop_started = Instant::now();
-    let mut signalled = false;
-    while !world.is_done() {
-        match stepping.step(&mut world, &eps, &mut rec, &mut rx, &mut stop).await {
-            Ok(true) => {}
-            Ok(false) => {
-                signalled = true;
-                break;
-            }
-            Err(e) => {
-                // the followers are told and the recording is finished before the error is said
-                eps.shutdown(&world).await;
-                rec.finish().context("finishing the recording")?;
-                return Err(e);
-            }
-        }
+    if args.start_paused {
+        hopswarm_ros::console::say("paused at step 0 (--start-paused)");
     }
-    let loop_s = loop_started.elapsed().as_secs_f64();
+    let loop_started = Instant::now();
+    let (signalled, paused) = match stepping.run(&mut world, &eps, &mut rec, &mut rx, &mut sim, &mut stop).await {
+        Ok(ended) => ended,
+        Err(e) => {
+            // the followers are told and the recording is finished before the error is said
+            sim.stop(&world).await;
+            eps.shutdown(&world).await;
+            rec.finish().context("finishing the recording")?;
+            return Err(e);
+        }
+    };
+    let (quit, services_refused) = (sim.control.quitting(), sim.refused());
+    sim.stop(&world).await;
+    let (paused_s, loop_s) = (paused.as_secs_f64(), (loop_started.elapsed() - paused).as_secs_f64());
     if let Some(bar) = stepping.progress.take() {
         bar.finish("");
     }
     eps.shutdown(&world).await;
     let messages = rec.finish().context("finishing the recording")?;
     let steps = world.step();
-    stepping.events.emit("end", serde_json::json!({ "steps": steps, "signalled": signalled }));
-    let timing = Timing { discovery_s, ready_s, loop_s, steps };
-    report(&world, &args, &stepping.role, timing, messages, enclave.is_some())?;
+    stepping.events.emit("end", serde_json::json!({ "steps": steps, "signalled": signalled, "quit": quit }));
+    let timing = Timing { discovery_s, ready_s, loop_s, paused_s, steps };
+    report(&world, &args, &stepping.role, timing, messages, enclave.is_some(), services_refused)?;
     // Let the shutdown ticks go out before the participant says goodbye.
     tokio::time::sleep(Duration::from_millis(300)).await;
     for f in forwarders {
@@ -113,6 +118,7 @@ async fn discover(
     eps: &Endpoints,
     role: &mut WorldRole<Gid>,
     rx: &mut mpsc::UnboundedReceiver<Inbound>,
+    sim: &mut SimServer,
     world: &World,
     domain: u16,
 ) -> anyhow::Result<Progress> {
@@ -140,6 +146,7 @@ async fn discover(
         }
         tokio::select! {
             m = rx.recv() => role.discovering(m.context("all subscriptions closed")?),
+            call = sim.next() => if let Some(call) = call { sim.answer(world, call) },
             _ = tokio::time::sleep(Duration::from_millis(100)) => {}
         }
     }
@@ -153,6 +160,7 @@ fn report(
     timing: Timing,
     messages: Option<u64>,
     secure: bool,
+    service_requests_refused: u64,
 ) -> anyhow::Result<()> {
     let scenario = world.scenario();
     let end = summary::RunEnd {
@@ -162,6 +170,7 @@ fn report(
         recorded_messages: messages,
         rejoined: role.rejoined(),
         security_refused: hopswarm_ros::security::refusals::count(),
+        service_requests_refused,
         last_metrics: role.last_metrics(),
     };
     let recorded_to = args.record.as_deref().map(|p| p.display().to_string());
@@ -185,6 +194,47 @@ struct Stepping {
 }
 
 impl Stepping {
+    /// Step until the run is over, a quit call or a signal; paused, answer the calls between
+    /// steps and hold the followers (so that none takes the pause for a lost world). Whether a
+    /// signal ended it, and how long it was paused.
+    async fn run(
+        &mut self,
+        world: &mut World,
+        eps: &Endpoints,
+        rec: &mut Background,
+        rx: &mut mpsc::UnboundedReceiver<Inbound>,
+        sim: &mut SimServer,
+        stop: &mut std::pin::Pin<Box<impl std::future::Future<Output = ()>>>,
+    ) -> anyhow::Result<(bool, Duration)> {
+        let mut next_hold = tokio::time::Instant::now();
+        let mut paused = Duration::ZERO;
+        loop {
+            // the calls that came during the last step are answered between steps
+            sim.answer_waiting(world);
+            if world.is_done() || sim.control.quitting() {
+                return Ok((false, paused));
+            }
+            if !sim.control.may_step() {
+                let since = Instant::now();
+                tokio::select! {
+                    call = sim.next() => if let Some(call) = call { sim.answer(world, call) },
+                    _ = tokio::time::sleep_until(next_hold) => {
+                        eps.hold(world).await;
+                        next_hold = tokio::time::Instant::now() + hopswarm_lockstep::Follower::POLL;
+                    }
+                    _ = &mut *stop => return Ok((true, paused + since.elapsed())),
+                }
+                paused += since.elapsed();
+                continue;
+            }
+            if !self.step(world, eps, rec, rx, stop).await? {
+                return Ok((true, paused));
+            }
+            sim.stepped(world);
+            next_hold = tokio::time::Instant::now() + hopswarm_lockstep::Follower::POLL;
+        }
+    }
+
     /// One lockstep step: ticks out, the answers collected until the barrier has them all or
     /// the timeout, the step integrated, what it wrote recorded and what it said said. False
     /// when a signal ended the run.

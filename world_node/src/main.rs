@@ -6,7 +6,9 @@
 //! publishes `/clock`, `/tf`, `/lander_NNN/odom`, `/swarm/metrics`, `/swarm/markers` and
 //! `/diagnostics`; in the rigid-body model it also publishes, once when stepping starts and
 //! latched, `/tf_static` (`asteroid` under `map`) and the terrain's shape on `/asteroid/mesh`.
-//! Everything it publishes or accepts goes to the MCAP recording, in step order.
+//! Everything it publishes or accepts goes to the MCAP recording, in step order. It serves the
+//! `simulation_interfaces` services under `/world/` (features, state, pause, step, entities),
+//! answered between steps, which never change what is recorded.
 //!
 //! Exit codes: 0 run complete, 1 runtime failure (nodes never appeared, recording failed),
 //! 2 bad input, 130 stopped by a signal (the recording is still finished and indexed).
@@ -41,6 +43,12 @@ pub struct Args {
     /// progress bars when it is a terminal).
     #[arg(long)]
     log: Option<PathBuf>,
+    /// Start paused at step 0, once every node has joined: the run steps when
+    /// `/world/set_simulation_state` plays it or `/world/step_simulation` steps it
+    /// (simulation_interfaces; docs/topics.md). Not with `--keystore`: a secure run serves
+    /// no simulation services.
+    #[arg(long)]
+    start_paused: bool,
 }
 
 fn main() -> std::process::ExitCode {
@@ -50,6 +58,11 @@ fn main() -> std::process::ExitCode {
         &node,
         log.as_deref(),
         move |scenario| {
+            if args.start_paused && args.node.keystore.is_some() {
+                return Err(NodeError::input(anyhow::anyhow!(
+                    "--start-paused needs the simulation services, which a secure run (--keystore) does not serve"
+                )));
+            }
             let enclave = hopswarm_ros::enclave(args.node.keystore.as_deref(), &Enclave::World)?;
             let launched = std::time::Instant::now(); // `ready_s` counts from here
             let file = &args.node.scenario;

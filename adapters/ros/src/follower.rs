@@ -91,7 +91,7 @@ pub async fn follow<R: Role>(
                 say_all(&mut lines);
                 break Ok(Ended::Over);
             }
-            Tick::Repeat => continue,
+            Tick::Repeat | Tick::Hold => continue,
             Tick::Answer { first, restart_after } => role.ticked(&tick, first, restart_after, &mut lines),
         }
         let reply = role.answer(&tick, &mut lines);

@@ -10,6 +10,7 @@ pub mod node_main;
 pub use node_main::{enclave, load_scenario, run_node, End, NodeArgs, NodeError};
 pub mod qos;
 pub mod security;
+pub mod sim_services;
 pub mod world_io;
 
 use anyhow::Context as _;

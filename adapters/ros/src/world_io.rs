@@ -203,6 +203,19 @@ impl Endpoints {
         let _ = self.ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
     }
 
+    /// Tell every lander it ticks and the mothership that the world is paused (not recorded):
+    /// a hold, a tick for [`hopswarm_proto::HOLD_STEP`], ends their silence and is not answered.
+    pub async fn hold(&self, world: &World) {
+        for id in world.expected_landers() {
+            let mut tick = world.lander_tick(id);
+            tick.step = hopswarm_proto::HOLD_STEP;
+            let _ = self.ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
+        }
+        let mut mt = world.mothership_tick();
+        mt.step = hopswarm_proto::HOLD_STEP;
+        let _ = self.ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&mt)).await;
+    }
+
     /// Do what the world's lockstep said, in order: say its lines, log its records, write its
     /// events, send its shutdown ticks.
     pub async fn act(&self, world: &World, notes: Vec<Note>, events: &mut Events) {

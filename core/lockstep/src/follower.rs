@@ -6,8 +6,10 @@
 //! endpoints and then every [`Follower::REPEAT`] until ticked. After a tick it answers; a
 //! silence longer than the world takes to count it lost makes a lander ask to rejoin; a tick
 //! far beyond its last one means the world took it back after counting it lost, and its
-//! onboard software starts afresh. The run ends with a shutdown tick, or, when the shutdown
-//! tick of a lossy link never comes, a silence after the run's last step.
+//! onboard software starts afresh. While the world is paused it sends holds (ticks for
+//! [`hopswarm_proto::HOLD_STEP`]), which end a silence and are not answered. The run ends with a
+//! shutdown tick, or, when the shutdown tick of a lossy link never comes, a silence after the
+//! run's last step.
 //!
 //! The node feeds [`Follower::idle`] each time [`Follower::POLL`] passes without a tick and
 //! [`Follower::tick`] with each tick; what to do comes back as a value. No clock is read:
@@ -90,6 +92,8 @@ pub enum Tick {
     Shutdown,
     /// A repeat of a step already answered: ignore it.
     Repeat,
+    /// A hold ([`hopswarm_proto::HOLD_STEP`]): the world is paused; nothing to answer.
+    Hold,
     /// Answer it. `first`: the follower's first tick; `restart_after`: the world took this
     /// lander back after counting it lost (the step it last answered): its onboard software
     /// starts afresh before it answers.
@@ -172,6 +176,13 @@ impl Follower {
     pub fn tick(&mut self, step: u64, shutdown: bool) -> Tick {
         if shutdown {
             return Tick::Shutdown;
+        }
+        if step == hopswarm_proto::HOLD_STEP {
+            // paused before the first step: the wait for the first tick starts again
+            if self.last_step.is_none() {
+                self.waited = Duration::ZERO;
+            }
+            return Tick::Hold;
         }
         match self.last_step {
             Some(s) if step <= s => Tick::Repeat,

@@ -16,7 +16,7 @@ pub mod follower;
 
 pub use barrier::{Answer, Barrier, Join, Mothership, Rejoin};
 pub use follower::{Follower, FollowerConfig, Idle, NoTick, Tick};
-pub use hopswarm_proto::{LanderId, JOIN_STEP};
+pub use hopswarm_proto::{LanderId, HOLD_STEP, JOIN_STEP};
 
 /// Why an answer was refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

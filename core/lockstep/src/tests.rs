@@ -307,3 +307,34 @@ fn a_silent_mothership_is_given_up_after_lost_after_missed_steps_and_waited_for_
     b.mothership_answer();
     assert_eq!(b.end_step(0), M::Answering);
 }
+
+#[test]
+fn holds_keep_a_paused_followers_wait_open_and_are_not_answered() {
+    // paused at step 0: a hold every second poll for longer than the first wait, then the first tick
+    let mut f = Follower::new(config(100, true));
+    let mut gave_up = false;
+    for p in 0..1000 {
+        if p % 2 == 0 {
+            f.heard();
+            assert_eq!(f.tick(HOLD_STEP, false), Tick::Hold);
+        } else {
+            gave_up |= matches!(f.idle(|| true), Idle::GiveUp(_));
+        }
+    }
+    assert!(!gave_up, "500 s of holds before the first tick");
+    assert_eq!(f.tick(0, false), Tick::Answer { first: true, restart_after: None });
+    f.answered(0);
+    // paused later: the holds keep it from asking to rejoin and from giving up (30 s idle)
+    for p in 0..200 {
+        if p % 2 == 0 {
+            f.heard();
+            assert_eq!(f.tick(HOLD_STEP, false), Tick::Hold);
+        } else {
+            assert_eq!(f.idle(|| true), Idle::Wait, "poll {p}");
+        }
+    }
+    assert_eq!(f.last_step(), Some(0), "a hold is not a step");
+    assert_eq!(f.tick(1, false), Tick::Answer { first: false, restart_after: None });
+    // a shutdown is one even when it comes as a hold
+    assert_eq!(f.tick(HOLD_STEP, true), Tick::Shutdown);
+}

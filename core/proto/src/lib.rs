@@ -72,6 +72,10 @@ pub const NO_ROUTE: u16 = u16::MAX;
 /// process restarted after the world counted it lost sends it until it is ticked again.
 pub const JOIN_STEP: u64 = u64::MAX;
 
+/// A tick with this step is no step but a hold: the world is paused between two steps and says
+/// it is still there. A follower's silence ends and it answers nothing.
+pub const HOLD_STEP: u64 = u64::MAX;
+
 /// What a science record holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RecordKind {

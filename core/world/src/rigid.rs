@@ -252,6 +252,14 @@ impl RigidWorld {
         ([xy[0], xy[1], h], self.map_from_terrain * st.terrain_from_body)
     }
 
+    /// Lander `i`'s velocity relative to the terrain and its angular velocity relative to the
+    /// terrain, both in `map` axes (ground truth; no gravity evaluation).
+    pub fn twist_map(&self, i: usize) -> (Vector3<f64>, Vector3<f64>) {
+        let st = &self.states[i];
+        let map_from_body = self.map_from_terrain * st.terrain_from_body;
+        (self.map_from_terrain * st.vel_m_s, map_from_body * st.omega_body_rad_s)
+    }
+
     /// What lander `i`'s sensors and onboard model tell it (map frame).
     pub fn body_state(&self, i: usize) -> BodyState {
         let st = &self.states[i];
