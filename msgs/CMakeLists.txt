@@ -6,10 +6,12 @@ find_package(rosidl_default_generators REQUIRED)
 find_package(builtin_interfaces REQUIRED)
 find_package(geometry_msgs REQUIRED)
 find_package(std_msgs REQUIRED)
+find_package(simulation_interfaces REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Beacon.msg"
   "msg/DataRecord.msg"
+  "msg/EntityStateSet.msg"
   "msg/EvaluationReply.msg"
   "msg/EvaluationRequest.msg"
   "msg/EvaluationWorker.msg"
@@ -25,7 +27,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/MothershipTick.msg"
   "msg/RangeReading.msg"
   "msg/SwarmMetrics.msg"
-  DEPENDENCIES builtin_interfaces geometry_msgs std_msgs
+  DEPENDENCIES builtin_interfaces geometry_msgs std_msgs simulation_interfaces
 )
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -327,3 +327,34 @@ impl EvaluationReply {
     pub const STATUS_FAILED: u8 = 1;
     pub const STATUS_REFUSED: u8 = 2;
 }
+
+/// `lander_msgs/msg/EntityStateSet`: a `SetEntityState` call the world applied between two
+/// steps, recorded at the sim time it took effect; the request's fields.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct EntityStateSet {
+    pub entity: String,
+    pub state: crate::simulation_interfaces::EntityState,
+    pub set_pose: bool,
+    pub set_twist: bool,
+    pub set_acceleration: bool,
+}
+
+impl From<crate::simulation_interfaces::SetEntityStateRequest> for EntityStateSet {
+    fn from(q: crate::simulation_interfaces::SetEntityStateRequest) -> Self {
+        let crate::simulation_interfaces::SetEntityStateRequest {
+            entity,
+            state,
+            set_pose,
+            set_twist,
+            set_acceleration,
+        } = q;
+        EntityStateSet { entity, state, set_pose, set_twist, set_acceleration }
+    }
+}
+
+impl From<EntityStateSet> for crate::simulation_interfaces::SetEntityStateRequest {
+    fn from(m: EntityStateSet) -> Self {
+        let EntityStateSet { entity, state, set_pose, set_twist, set_acceleration } = m;
+        crate::simulation_interfaces::SetEntityStateRequest { entity, state, set_pose, set_twist, set_acceleration }
+    }
+}

@@ -145,6 +145,7 @@ ros_messages! {
     lander_msgs::EvaluationWorker => "lander_msgs", "../msg/EvaluationWorker.msg";
     lander_msgs::EvaluationRequest => "lander_msgs", "../msg/EvaluationRequest.msg";
     lander_msgs::EvaluationReply => "lander_msgs", "../msg/EvaluationReply.msg";
+    lander_msgs::EntityStateSet => "lander_msgs", "../msg/EntityStateSet.msg";
     simulation_interfaces::Result => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/Result.msg";
     simulation_interfaces::SimulationState => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/SimulationState.msg";
     simulation_interfaces::SimulatorFeatures => "simulation_interfaces", "../ros_std/simulation_interfaces/msg/SimulatorFeatures.msg";

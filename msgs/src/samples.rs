@@ -102,13 +102,15 @@ fn visit_simulation<V: SampleVisitor>(visitor: &mut V) {
         entities: vec!["mothership".into(), "lander_000".into()],
         states: vec![entity_state.clone(), EntityState::default()],
     });
-    visitor.visit(&SetEntityStateRequest {
+    let set = SetEntityStateRequest {
         entity: "lander_003".into(),
         state: entity_state,
         set_pose: true,
         set_twist: false,
         set_acceleration: true,
-    });
+    };
+    visitor.visit(&crate::lander_msgs::EntityStateSet::from(set.clone()));
+    visitor.visit(&set);
     visitor.visit(&SetEntityStateResponse { result });
 }
 

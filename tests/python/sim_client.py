@@ -31,6 +31,8 @@ CALLs, in order:
   sphere:X,Y,Z,R                GetEntities with TYPE_SPHERE bounds
   entity:NAME                   GetEntityState
   states:REGEX                  GetEntitiesStates
+  pose:NAME:X,Y,Z,QX,QY,QZ,QW   SetEntityState of the pose (frame map)
+  twist:NAME:VX,VY,VZ,WX,WY,WZ  SetEntityState of the twist
   latency:N                     N calls of StepSimulation(1); only their round trips are kept
   sleep:S                       wait S seconds
 
@@ -259,6 +261,24 @@ class GetEntityStateResponse(IdlStruct, typename=SRV + "GetEntityState_Response_
 
 
 @dataclass
+class SetEntityStateRequest(IdlStruct, typename=SRV + "SetEntityState_Request_"):
+    guid: types.uint64
+    seq: types.int64
+    entity: str
+    state: EntityState
+    set_pose: bool
+    set_twist: bool
+    set_acceleration: bool
+
+
+@dataclass
+class SetEntityStateResponse(IdlStruct, typename=SRV + "SetEntityState_Response_"):
+    guid: types.uint64
+    seq: types.int64
+    result: Result
+
+
+@dataclass
 class GetEntitiesStatesRequest(IdlStruct, typename=SRV + "GetEntitiesStates_Request_"):
     guid: types.uint64
     seq: types.int64
@@ -355,9 +375,11 @@ def main():
         "entities": ("get_entities", GetEntitiesRequest, GetEntitiesResponse),
         "entity": ("get_entity_state", GetEntityStateRequest, GetEntityStateResponse),
         "states": ("get_entities_states", GetEntitiesStatesRequest, GetEntitiesStatesResponse),
+        "pose": ("set_entity_state", SetEntityStateRequest, SetEntityStateResponse),
     }
     services = {k: Service(dp, a.node, name, rq, rs, guid) for k, (name, rq, rs) in kinds.items()}
     services["sphere"] = services["entities"]
+    services["twist"] = services["pose"]
     report, first = [], True
     deadline = time.monotonic() + a.timeout
     for call in a.calls:
@@ -395,6 +417,24 @@ def main():
             fields = {"entity": arg}
         elif kind == "states":
             fields = {"filters": filters(arg)}
+        elif kind in ("pose", "twist"):
+            name, _, values = arg.partition(":")
+            v = [float(x) for x in values.split(",")]
+            zero = Vector3(0.0, 0.0, 0.0)
+            pose = Pose(Point(0.0, 0.0, 0.0), Quaternion(0.0, 0.0, 0.0, 1.0))
+            twist = Twist(zero, zero)
+            if kind == "pose":
+                pose = Pose(Point(*v[:3]), Quaternion(*v[3:7]))
+            else:
+                twist = Twist(Vector3(*v[:3]), Vector3(*v[3:6]))
+            state = EntityState(Header(Time(0, 0), "map"), pose, twist, Accel(zero, zero))
+            fields = {
+                "entity": name,
+                "state": state,
+                "set_pose": kind == "pose",
+                "set_twist": kind == "twist",
+                "set_acceleration": False,
+            }
         # only a first call that changes nothing is repeated
         repeat = 2.0 if first and kind in ("features", "state", "entities", "entity", "states", "sphere") else None
         got = services[kind].call(deadline, repeat_every=repeat, **fields)

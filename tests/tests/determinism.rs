@@ -32,7 +32,8 @@ fn distributed_run_matches_the_in_process_twin_bit_for_bit_and_recordings_repeat
     assert_eq!(events[0]["landers"], 10);
     let steps: Vec<u64> = events.iter().filter(|e| e["event"] == "step").map(|e| e["step"].as_u64().unwrap()).collect();
     assert_eq!(steps, (1..=10).map(|t| t * 6).collect::<Vec<_>>(), "a step event at each tenth of 60 steps");
-    assert_eq!(events.last().unwrap(), &serde_json::json!({"event": "end", "steps": 60, "signalled": false}));
+    let end = serde_json::json!({"event": "end", "steps": 60, "signalled": false, "quit": false});
+    assert_eq!(events.last().unwrap(), &end);
 
     // The in-process twin of the resolved scenario the processes read.
     let resolved = std::fs::read_to_string(a.join("scenario.toml")).unwrap();

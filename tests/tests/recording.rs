@@ -61,8 +61,10 @@ fn every_recorded_message_decodes_with_two_independent_python_readers() {
     assert!(info.status.success(), "{}", String::from_utf8_lossy(&info.stderr));
     let info: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
     let python: BTreeMap<String, u64> = serde_json::from_value(v["mcap_ros2"].clone()).unwrap();
-    let listed: BTreeMap<String, u64> =
+    let mut listed: BTreeMap<String, u64> =
         info["topics"].as_object().unwrap().iter().map(|(k, t)| (k.clone(), t["count"].as_u64().unwrap())).collect();
+    // the channel of the teleports a run's services applied: there, and empty in a run without
+    assert_eq!(listed.remove("/world/set_entity_state"), Some(0));
     assert_eq!(listed, python);
     assert_eq!(info["topics"]["/lander_012/tick"]["type"], "lander_msgs/msg/LanderTick");
     assert_eq!(info["steps"], 200);

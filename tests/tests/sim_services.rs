@@ -2,10 +2,11 @@
 //! from PyPI (`tests/python/sim_client.py`), with the request/reply convention of
 //! `rmw_cyclonedds_cpp` and IDL types of its own. A 40-lander distributed run starts paused
 //! (`--start-paused`); the client asks for the features, steps it 10 steps, reads a lander's
-//! state, plays it, pauses it again wherever it is, reads the state again, steps it one step at
-//! a time, tries what the standard refuses, and plays it to the end. The states it read must be
-//! the recording's, bit for bit, and the recording must be the straight run's: `hopswarm resim`
-//! re-simulates it in-process, bit for bit.
+//! state, teleports it, plays it, pauses it again wherever it is, reads the state again, steps it
+//! one step at a time, tries what the standard refuses, and plays it to the end. The states it
+//! read must be the recording's, bit for bit; the teleport is recorded; and `hopswarm resim`
+//! re-simulates the whole recording in-process, bit for bit: up to the teleport it is the
+//! straight run's, and from it the teleported run's.
 
 use hopswarm_msgs::lander_msgs::LanderTick;
 use hopswarm_msgs::tf2_msgs::TFMessage;
@@ -22,6 +23,8 @@ const OK: u64 = 1;
 const NOT_FOUND: u64 = 2;
 const FEATURE_UNSUPPORTED: u64 = 0;
 const OPERATION_FAILED: u64 = 4;
+/// simulation_interfaces/srv/SetEntityState.srv
+const INVALID_POSE: u64 = 101;
 
 fn f64_of(v: &Value) -> f64 {
     f64::from_bits(v["bits"].as_u64().unwrap_or_else(|| panic!("not a float with bits: {v}")))
@@ -54,30 +57,46 @@ fn a_cyclone_dds_client_pauses_steps_and_reads_a_40_lander_run_which_resimulates
     let domain = domain_for("sim_services");
     let scenario = root().join("scenarios/coverage.toml");
     let mut launcher = spawn_launcher(&scenario, domain, tmp.path(), &["--landers", LANDERS, "--start-paused"]);
+    // where the twin (the distributed run's equal, tests/tests/determinism.rs) has lander 7
+    // after 10 steps; the client moves it from there by (0.3, 0.3) m
+    let twin_scenario = hopswarm_scenario::Scenario::from_toml(
+        &std::fs::read_to_string(&scenario).unwrap(),
+        scenario.to_str().unwrap(),
+    )
+    .unwrap();
+    let mut twin = hopswarm_sim::Sim::new(&twin_scenario, scenario.to_str().unwrap()).unwrap();
+    for _ in 0..10 {
+        twin.step().unwrap();
+    }
+    let at10 = twin.world().bodies()[7].position_m;
+    let target = [at10[0] + 0.3, at10[1] + 0.3];
     let out = tmp.path().join("client.json");
     let calls = [
-        "features",
-        "state",
-        &format!("entity:{WHO}"),
-        "step:10",
-        "state",
-        &format!("entity:{WHO}"),
-        "entities:^lander_00[0-4]$",
-        "entities::5", // the static objects: none in the planar model
-        "step:1000",
-        "entity:lander_999",
-        "set:stopped",
-        "set:playing",
-        "step:5",
-        "set:paused",
-        &format!("entity:{WHO}"),
-        "latency:20",
-        "set:playing",
+        "features".to_string(),
+        "state".into(),
+        format!("entity:{WHO}"),
+        "step:10".into(),
+        "state".into(),
+        format!("entity:{WHO}"),
+        "entities:^lander_00[0-4]$".into(),
+        "entities::5".into(), // the static objects: none in the planar model
+        "step:1000".into(),
+        "entity:lander_999".into(),
+        "set:stopped".into(),
+        format!("pose:{WHO}:{},{},0,0,0,0,2", target[0], target[1]), // not a unit quaternion
+        format!("pose:{WHO}:{},{},0,0,0,0,1", target[0], target[1]),
+        format!("entity:{WHO}"),
+        "set:playing".into(),
+        "step:5".into(),
+        "set:paused".into(),
+        format!("entity:{WHO}"),
+        "latency:20".into(),
+        "set:playing".into(),
     ];
     let client = Command::new(venv_python())
         .arg(root().join("tests/python/sim_client.py"))
         .args([&domain.to_string(), out.to_str().unwrap(), "--timeout", "120"])
-        .args(calls)
+        .args(&calls)
         .output()
         .unwrap();
     let client_log = String::from_utf8_lossy(&client.stderr).to_string();
@@ -95,41 +114,55 @@ fn a_cyclone_dds_client_pauses_steps_and_reads_a_40_lander_run_which_resimulates
     let features: Vec<u64> = serde_json::from_value(response(0)["features"]["features"].clone()).unwrap();
     assert_eq!(
         features,
-        [8, 10, 24, 25, 26, 31, 32],
-        "ENTITY_CATEGORIES, ENTITY_STATE_GETTING, SIMULATION_STATE_*, STEP_*"
+        [8, 10, 11, 24, 25, 26, 31, 32],
+        "ENTITY_CATEGORIES, ENTITY_STATE_*, SIMULATION_STATE_*, STEP_*"
     );
     assert_eq!(response(1)["state"]["state"], 2, "STATE_PAUSED (--start-paused)");
 
-    // the states read at step 0, after 10 steps, and where the second pause stopped it
+    // the states read: at step 0, after 10 steps, after the teleport, where the second pause stopped it
     let run = tmp.path().join("run");
     let mcap = run.join("run.mcap");
-    let resolved = hopswarm_scenario::Scenario::from_toml(
-        &std::fs::read_to_string(run.join("scenario.toml")).unwrap(),
-        "scenario.toml",
-    )
-    .unwrap();
-    let (epoch, dt) = (hopswarm_world::SIM_EPOCH_NS, resolved.dt_ns());
-    let mut stamps = Vec::new();
-    for i in [2, 5, 14] {
+    let (epoch, dt) = (hopswarm_world::SIM_EPOCH_NS, twin_scenario.dt_ns());
+    let read = |i: usize| {
         assert_eq!(result(i), OK, "{}", answers[i]);
         let s = &response(i)["state"];
         let t = s["header"]["stamp"]["sec"].as_u64().unwrap() * 1_000_000_000
             + s["header"]["stamp"]["nanosec"].as_u64().unwrap();
         assert_eq!(s["header"]["frame_id"], "map");
-        assert_eq!((t - epoch) % dt, 0, "{t} ns is not a step's time");
         let position =
             [&s["pose"]["position"]["x"], &s["pose"]["position"]["y"], &s["pose"]["position"]["z"]].map(f64_of);
         let velocity = [&s["twist"]["linear"]["x"], &s["twist"]["linear"]["y"]].map(f64_of);
-        let (p, v, tf) = recorded_at(&mcap, t);
-        assert_eq!(position.map(f64::to_bits), p.map(f64::to_bits), "position at {t} ns vs the recorded tick");
-        assert_eq!(velocity.map(f64::to_bits), v.map(f64::to_bits), "velocity at {t} ns vs the recorded tick");
-        if t > epoch {
-            assert_eq!(tf.map(|p| p.map(f64::to_bits)), Some(position.map(f64::to_bits)), "vs /tf at {t} ns");
-        }
-        stamps.push((t - epoch) / dt);
-    }
-    assert_eq!(stamps[..2], [0, 10], "read at step 0 and after StepSimulation(10)");
-    assert!(stamps[2] >= 10, "the second pause at step {}", stamps[2]);
+        ((t - epoch) / dt, t, position.map(f64::to_bits), velocity.map(f64::to_bits))
+    };
+    let bits = |p: [f64; 3]| p.map(f64::to_bits);
+    // step 0: the tick of step 0
+    let (k, t, p, v) = read(2);
+    let (tick_p, tick_v, _) = recorded_at(&mcap, t);
+    assert_eq!((k, p, v), (0, bits(tick_p), tick_v.map(f64::to_bits)), "state at step 0 vs the recorded tick");
+    // after StepSimulation(10): the /tf after step 9 (the tick of step 10 already has the teleport)
+    let (k, t, p, v) = read(5);
+    let (tick_p, tick_v, tf) = recorded_at(&mcap, t);
+    assert_eq!((k, Some(p), v), (10, tf.map(bits), tick_v.map(f64::to_bits)), "state after 10 steps vs /tf and tick");
+    assert_eq!(p, bits([at10[0], at10[1], 0.0]), "the distributed run is the twin's");
+    // SetEntityState: a quaternion of norm 2 is INVALID_POSE; the teleport is applied at step 10,
+    // recorded, and the tick of step 10 already carries it
+    assert_eq!(result(11), INVALID_POSE, "{}", answers[11]);
+    assert!(response(11)["result"]["error_message"].as_str().unwrap().contains("unit quaternion"), "{}", answers[11]);
+    assert_eq!(result(12), OK, "{}", answers[12]);
+    let (k, _, p, _) = read(13);
+    assert_eq!((k, p), (10, bits([target[0], target[1], 0.0])), "the teleported pose");
+    assert_eq!(bits(tick_p), p, "the tick of step 10 after the teleport");
+    let sets = messages(&mcap, "/world/set_entity_state");
+    assert_eq!(sets.len(), 1, "one SetEntityState recorded");
+    assert_eq!(sets[0].0, epoch + 10 * dt, "recorded at the time it took effect");
+    let set: hopswarm_msgs::lander_msgs::EntityStateSet = hopswarm_msgs::decode(&sets[0].1).unwrap();
+    assert_eq!((set.entity.as_str(), set.set_pose, set.state.pose.position.x), (WHO, true, target[0]));
+    // the second pause, wherever it came: the tick and /tf of that time
+    let (k, t, p, v) = read(17);
+    let (tick_p, tick_v, tf) = recorded_at(&mcap, t);
+    assert!(k >= 10, "the second pause at step {k}");
+    assert_eq!((Some(p), v), (tf.map(bits), tick_v.map(f64::to_bits)), "state at step {k} vs /tf and tick");
+    assert_eq!(bits(tick_p), p, "state at step {k} vs the tick");
     assert_eq!(result(3), OK);
     assert_eq!(response(4)["state"]["state"], 2, "paused again after the steps");
     assert_eq!(
@@ -139,17 +172,17 @@ fn a_cyclone_dds_client_pauses_steps_and_reads_a_40_lander_run_which_resimulates
     assert_eq!(response(7)["entities"], serde_json::json!([]));
 
     // what the standard refuses, with its result codes and a reason
-    for (i, want) in [(8, OPERATION_FAILED), (9, NOT_FOUND), (10, FEATURE_UNSUPPORTED), (12, OPERATION_FAILED)] {
+    for (i, want) in [(8, OPERATION_FAILED), (9, NOT_FOUND), (10, FEATURE_UNSUPPORTED), (15, OPERATION_FAILED)] {
         assert_eq!(result(i), want, "{}", answers[i]);
         assert!(!response(i)["result"]["error_message"].as_str().unwrap().is_empty(), "{}", answers[i]);
     }
     assert!(response(8)["result"]["error_message"].as_str().unwrap().contains("190 left"), "{}", answers[8]);
-    assert!(response(12)["result"]["error_message"].as_str().unwrap().contains("playing"), "{}", answers[12]);
-    for i in [11, 13, 16] {
+    assert!(response(15)["result"]["error_message"].as_str().unwrap().contains("playing"), "{}", answers[15]);
+    for i in [14, 16, 19] {
         assert_eq!(result(i), OK, "{}", answers[i]);
     }
     // 20 single steps, each answered once its step is done
-    let latency = &answers[15];
+    let latency = &answers[18];
     assert_eq!(latency["results"], serde_json::to_value(vec![OK; 20]).unwrap(), "{latency}");
     let mut ms: Vec<f64> = serde_json::from_value(latency["ms"].clone()).unwrap();
     ms.sort_by(f64::total_cmp);
@@ -164,7 +197,12 @@ fn a_cyclone_dds_client_pauses_steps_and_reads_a_40_lander_run_which_resimulates
     assert!(s["paused_s"].as_f64().unwrap() > 0.0, "{s}");
     assert_eq!(s["service_requests_refused"], 0, "{s}");
     let world_log = std::fs::read_to_string(run.join("logs/world.log")).unwrap();
-    for line in ["paused at step 0 (--start-paused)", "playing from step 10 (SetSimulationState)", "paused at step"] {
+    for line in [
+        "paused at step 0 (--start-paused)",
+        "lander_007 set at step 10 (SetEntityState)",
+        "playing from step 10 (SetSimulationState)",
+        "paused at step",
+    ] {
         assert!(world_log.contains(line), "{line:?} not in the world's log:\n{world_log}");
     }
 

@@ -12,13 +12,15 @@
 //! tick); a lander counted lost that the world ticks again is replayed as rejoining (with fresh
 //! onboard software) from that step; a step without the mothership's answer is replayed without it; and
 //! the counts of refused messages (non-finite, impostor, duplicate, ...) in each `/diagnostics`
-//! are the recorded ones. Everything else is re-computed and must match.
+//! are the recorded ones. A state set by `SetEntityState` (`/world/set_entity_state`) is set
+//! again at the recorded time, before that step's ticks. Everything else is re-computed and
+//! must match.
 
 use crate::cli::ResimArgs;
 use crate::common::out;
 use crate::fail::{Failure, OrInput as _};
 use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
-use hopswarm_msgs::lander_msgs::{LanderAction, LanderTick, MothershipAction};
+use hopswarm_msgs::lander_msgs::{EntityStateSet, LanderAction, LanderTick, MothershipAction};
 use hopswarm_proto::LanderId;
 use hopswarm_sim::Sim;
 use hopswarm_views::outbox::{self, Layout, Msg, Stamped, Telemetry};
@@ -62,6 +64,8 @@ struct Network {
     ms_answered: BTreeSet<u64>,
     /// each recorded `/diagnostics`, in order
     diagnostics: Vec<DiagnosticArray>,
+    /// the `SetEntityState` calls the world applied, by the sim time they took effect, in order
+    sets: BTreeMap<u64, Vec<EntityStateSet>>,
 }
 
 fn read(path: &Path) -> anyhow::Result<(hopswarm_scenario::Scenario, Vec<Recorded>, Network, Layout)> {
@@ -83,6 +87,8 @@ fn read(path: &Path) -> anyhow::Result<(hopswarm_scenario::Scenario, Vec<Recorde
             net.ms_answered.insert(hopswarm_msgs::decode::<MothershipAction>(&m.data)?.step);
         } else if topic == hopswarm_views::names::DIAGNOSTICS {
             net.diagnostics.push(hopswarm_msgs::decode(&m.data)?);
+        } else if topic == hopswarm_views::names::SET_ENTITY_STATE {
+            net.sets.entry(m.log_time).or_default().push(hopswarm_msgs::decode(&m.data)?);
         }
         all.push(Recorded { topic: topic.to_string(), log_time: m.log_time, data: m.data.to_vec() });
         Ok(())
@@ -136,6 +142,15 @@ pub fn run(path: &Path) -> anyhow::Result<Report> {
         while !sim.is_done() && !cmp.exhausted() {
             let k = sim.world().step();
             cmp.step = k;
+            // what the services set between the last step and this one, as the world did
+            match set_states(&mut sim, &net, k) {
+                Ok(sets) => {
+                    if let Some(m) = cmp.all(sets) {
+                        break 'run Some(m);
+                    }
+                }
+                Err(m) => break 'run Some(m),
+            }
             let expected = sim.world().expected_landers();
             if let Some(m) = cmp.all(outbox::ticks(sim.world(), &expected, layout)) {
                 break 'run Some(m);
@@ -180,6 +195,26 @@ fn taken_wire(sim: &Sim, t: u64) -> (Vec<(LanderId, LanderAction)>, Option<Mothe
     let landers =
         landers.iter().enumerate().filter_map(|(i, a)| a.map(|a| (i as LanderId, convert::action_to_wire(&a, t))));
     (landers.collect(), ms.map(|m| convert::ms_action_to_wire(m, t)))
+}
+
+/// Apply the `SetEntityState` calls recorded at the start of `step` again; the messages they
+/// were recorded as.
+fn set_states(sim: &mut Sim, net: &Network, step: u64) -> Result<Vec<Stamped>, Mismatch> {
+    let t = sim.world().time_ns();
+    let mut out = Vec::new();
+    for q in net.sets.get(&t).into_iter().flatten() {
+        let r = hopswarm_views::sim_control::set_entity_state(sim.world_mut(), &q.clone().into());
+        if r.result.result != hopswarm_msgs::simulation_interfaces::Result::RESULT_OK {
+            return Err(Mismatch {
+                step,
+                what: format!("{}: SetEntityState", hopswarm_views::names::SET_ENTITY_STATE),
+                recorded: format!("applied to {}", q.entity),
+                resimulated: format!("refused: {}", r.result.error_message),
+            });
+        }
+        out.push((t, Msg::SetEntityState(q.clone())));
+    }
+    Ok(out)
 }
 
 /// Take back the landers counted lost that the world ticks at `step`.

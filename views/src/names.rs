@@ -47,6 +47,11 @@ pub const IMPACT_EVENT: &str = "/impact/event";
 pub const IMPACT_STATUS: &str = "/impact/status";
 /// The in-flight ejecta tracers as a POINTS marker in the `asteroid` frame.
 pub const IMPACT_EJECTA: &str = "/impact/ejecta";
+/// The world's `simulation_interfaces` services, under its node's name.
+pub const SERVICES_NS: &str = "/world";
+/// Recorded only: each `SetEntityState` call the world applied (`lander_msgs/EntityStateSet`,
+/// the request's fields) at the sim time it took effect.
+pub const SET_ENTITY_STATE: &str = "/world/set_entity_state";
 
 /// The ROS name of a DDS topic name (`rt/lander_003/odom` -> `/lander_003/odom`): the inverse
 /// of ros2-client's `Name::to_dds_name("rt", ..)`. `None` for DDS-only topics

@@ -14,7 +14,8 @@ use hopswarm_lockstep::Counters;
 use hopswarm_msgs::builtin_interfaces::Time;
 use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
 use hopswarm_msgs::lander_msgs::{
-    ImpactEvent, ImpactStatus, LanderAction, LanderStatus, LanderTick, MothershipAction, MothershipTick, SwarmMetrics,
+    EntityStateSet, ImpactEvent, ImpactStatus, LanderAction, LanderStatus, LanderTick, MothershipAction,
+    MothershipTick, SwarmMetrics,
 };
 use hopswarm_msgs::nav_msgs::Odometry;
 use hopswarm_msgs::rosgraph_msgs::Clock;
@@ -49,6 +50,9 @@ pub enum Msg {
     ImpactEvent(ImpactEvent),
     ImpactStatus(ImpactStatus),
     Ejecta(Marker),
+    /// A `SetEntityState` call the world applied between two steps (recorded, not published;
+    /// resim applies it again at the same time).
+    SetEntityState(EntityStateSet),
 }
 
 /// A message with the sim time it is stamped and recorded at.
@@ -73,6 +77,7 @@ macro_rules! each {
             Msg::Mesh($x) | Msg::Ejecta($x) => $f,
             Msg::ImpactEvent($x) => $f,
             Msg::ImpactStatus($x) => $f,
+            Msg::SetEntityState($x) => $f,
         }
     };
 }
@@ -98,6 +103,7 @@ macro_rules! rebuild {
             Msg::ImpactEvent($x) => Msg::ImpactEvent($f),
             Msg::ImpactStatus($x) => Msg::ImpactStatus($f),
             Msg::Ejecta($x) => Msg::Ejecta($f),
+            Msg::SetEntityState($x) => Msg::SetEntityState($f),
         }
     };
 }
@@ -123,6 +129,7 @@ impl Msg {
             Msg::ImpactEvent(_) => names::IMPACT_EVENT.into(),
             Msg::ImpactStatus(_) => names::IMPACT_STATUS.into(),
             Msg::Ejecta(_) => names::IMPACT_EJECTA.into(),
+            Msg::SetEntityState(_) => names::SET_ENTITY_STATE.into(),
         }
     }
 
@@ -169,6 +176,7 @@ impl Msg {
             names::IMPACT_EVENT => Msg::ImpactEvent(ImpactEvent::default()),
             names::IMPACT_STATUS => Msg::ImpactStatus(ImpactStatus::default()),
             names::IMPACT_EJECTA => Msg::Ejecta(Marker::default()),
+            names::SET_ENTITY_STATE => Msg::SetEntityState(EntityStateSet::default()),
             _ => {
                 let (ns, leaf) = topic.strip_prefix('/')?.split_once('/')?;
                 let id: LanderId = ns.strip_prefix("lander_")?.parse().ok()?;

@@ -19,7 +19,8 @@ use hopswarm_msgs::geometry_msgs::{Accel, Point, Pose, Quaternion, Twist, Vector
 use hopswarm_msgs::simulation_interfaces::{
     Bounds, EntityCategory, EntityFilters, EntityState, GetEntitiesResponse, GetEntitiesStatesResponse,
     GetEntityStateResponse, GetSimulationStateResponse, GetSimulatorFeaturesResponse, Result as SimResult,
-    SetSimulationStateResponse, SimulationState, SimulatorFeatures, StepSimulationResponse,
+    SetEntityStateRequest, SetEntityStateResponse, SetSimulationStateResponse, SimulationState, SimulatorFeatures,
+    StepSimulationResponse,
 };
 use hopswarm_msgs::std_msgs::Header;
 use hopswarm_proto::LanderId;
@@ -118,6 +119,7 @@ impl SimControl {
         let features = [
             SimulatorFeatures::ENTITY_CATEGORIES,
             SimulatorFeatures::ENTITY_STATE_GETTING,
+            SimulatorFeatures::ENTITY_STATE_SETTING,
             SimulatorFeatures::SIMULATION_STATE_GETTING,
             SimulatorFeatures::SIMULATION_STATE_SETTING,
             SimulatorFeatures::SIMULATION_STATE_PAUSE,
@@ -131,7 +133,9 @@ impl SimControl {
                 custom_info: format!(
                     "hopswarm {}: a lockstep swarm simulator; steps are whole lockstep steps (every lander \
                      answers each); entities lander_NNN, mothership (impact runs), asteroid (rigid-body model); \
-                     states in map; bounds filters: TYPE_SPHERE (landers and the mothership as points)",
+                     states in map; bounds filters: TYPE_SPHERE (landers and the mothership as points); \
+                     SetEntityState moves landers (acceleration ignored), between steps, recorded on \
+                     /world/set_entity_state",
                     env!("CARGO_PKG_VERSION")
                 ),
             },
@@ -283,6 +287,43 @@ impl SimControl {
                 EntityState { header, pose, ..EntityState::default() }
             }
         }
+    }
+}
+
+/// `SetEntityState`: move a lander between steps (its pose and its twist, each if asked; the
+/// acceleration is ignored, as the standard allows). The world node records each request it
+/// applies, and resim applies it again at the same time. The asteroid and the mothership do not
+/// move (`RESULT_OPERATION_FAILED`); a pose that is not finite, not a unit quaternion, inside the
+/// terrain or an obstacle, or off the plane of the planar model is `INVALID_POSE`.
+pub fn set_entity_state(world: &mut World, q: &SetEntityStateRequest) -> SetEntityStateResponse {
+    let failed = |code: u8, message: String| SetEntityStateResponse { result: SimResult::err(code, message) };
+    let id = match Entity::named(world, &q.entity) {
+        Some(Entity::Lander(id)) => id,
+        Some(Entity::Asteroid) => {
+            return failed(SimResult::RESULT_OPERATION_FAILED, "the asteroid is the terrain: it does not move".into())
+        }
+        Some(Entity::Mothership) => {
+            return failed(
+                SimResult::RESULT_OPERATION_FAILED,
+                "the mothership keeps the station of the scenario's [mothership]: it is not moved".into(),
+            )
+        }
+        None => return failed(SimResult::RESULT_NOT_FOUND, not_found(world, &q.entity)),
+    };
+    if !["", names::MAP_FRAME].contains(&q.state.header.frame_id.as_str()) {
+        return failed(
+            SimResult::RESULT_OPERATION_FAILED,
+            format!("frame {:?}: states are set in map (or an empty frame)", q.state.header.frame_id),
+        );
+    }
+    let (p, o) = (q.state.pose.position, q.state.pose.orientation);
+    let (v, w) = (q.state.twist.linear, q.state.twist.angular);
+    let pose = q.set_pose.then_some(([p.x, p.y, p.z], [o.x, o.y, o.z, o.w]));
+    let twist = q.set_twist.then_some(([v.x, v.y, v.z], [w.x, w.y, w.z]));
+    match world.set_lander_state(id, pose, twist) {
+        Ok(()) => SetEntityStateResponse { result: SimResult::ok() },
+        Err(e) if e.is_invalid_pose() => failed(SetEntityStateResponse::INVALID_POSE, format!("{}: {e}", q.entity)),
+        Err(e) => failed(SimResult::RESULT_OPERATION_FAILED, format!("{}: {e}", q.entity)),
     }
 }
 
@@ -495,7 +536,7 @@ mod tests {
     fn the_features_are_the_calls_served_and_nothing_else() {
         let f = SimControl::features().features;
         // the constants of simulation_interfaces/msg/SimulatorFeatures.msg (2.1.0)
-        assert_eq!(f.features, vec![8, 10, 24, 25, 26, 31, 32]);
+        assert_eq!(f.features, vec![8, 10, 11, 24, 25, 26, 31, 32]);
         assert!(f.spawn_formats.is_empty(), "no SPAWNING");
         assert!(f.custom_info.starts_with("hopswarm "));
     }
@@ -641,5 +682,82 @@ mod tests {
         assert!((range - 5000.0).abs() < 1.0, "5 km from the site: {range}");
         let speed = (m.twist.linear.x.powi(2) + m.twist.linear.y.powi(2) + m.twist.linear.z.powi(2)).sqrt();
         assert!(speed > 0.0 && speed.is_finite(), "{speed}");
+    }
+
+    fn set(entity: &str, position: [f64; 3], q: [f64; 4]) -> SetEntityStateRequest {
+        let mut r = SetEntityStateRequest { entity: entity.into(), set_pose: true, ..Default::default() };
+        r.state.pose.position = Point { x: position[0], y: position[1], z: position[2] };
+        r.state.pose.orientation = Quaternion { x: q[0], y: q[1], z: q[2], w: q[3] };
+        r
+    }
+
+    #[test]
+    fn set_entity_state_moves_landers_and_refuses_what_it_cannot_be() {
+        let mut world = planar(4, 5);
+        let c = SimControl::new(&world, true);
+        let yaw = Quaternion::from_yaw(0.5);
+        let q = [yaw.x, yaw.y, yaw.z, yaw.w];
+        assert_eq!(
+            code(&set_entity_state(&mut world, &set("lander_002", [1.5, -2.0, 0.0], q)).result),
+            SimResult::RESULT_OK
+        );
+        let s = c.entity_state(&world, "lander_002").state;
+        assert_eq!((s.pose.position.x, s.pose.position.y), (1.5, -2.0));
+        assert!((world.bodies()[2].heading_rad - 0.5).abs() < 1e-12);
+        let before = world.bodies().to_vec();
+        let refused = |world: &mut World, r: &SetEntityStateRequest| {
+            let got = set_entity_state(world, r).result;
+            assert!(!got.error_message.is_empty());
+            got.result
+        };
+        // off the plane, a non-unit quaternion, not finite, inside an obstacle: INVALID_POSE
+        let o = world.obstacles()[0];
+        for r in [
+            set("lander_001", [0.0, 0.0, 1.0], q),
+            set("lander_001", [0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 2.0]),
+            set("lander_001", [f64::NAN, 0.0, 0.0], q),
+            set("lander_001", [o.center_m[0], o.center_m[1], 0.0], q),
+        ] {
+            assert_eq!(refused(&mut world, &r), SetEntityStateResponse::INVALID_POSE, "{r:?}");
+        }
+        let mut spin = SetEntityStateRequest { entity: "lander_001".into(), set_twist: true, ..Default::default() };
+        spin.state.twist.angular.z = 1.0;
+        assert_eq!(refused(&mut world, &spin), SimResult::RESULT_OPERATION_FAILED, "the planar model does not spin");
+        let mut odom = set("lander_001", [0.0, 0.0, 0.0], q);
+        odom.state.header.frame_id = "odom".into();
+        assert_eq!(refused(&mut world, &odom), SimResult::RESULT_OPERATION_FAILED);
+        assert_eq!(refused(&mut world, &set("lander_009", [0.0; 3], q)), SimResult::RESULT_NOT_FOUND);
+        assert_eq!(world.bodies(), &before[..], "nothing refused changed anything");
+        let mut push = SetEntityStateRequest { entity: "lander_003".into(), set_twist: true, ..Default::default() };
+        push.state.twist.linear.x = 0.25;
+        assert_eq!(code(&set_entity_state(&mut world, &push).result), SimResult::RESULT_OK);
+        assert_eq!(world.bodies()[3].velocity_m_s, [0.25, 0.0]);
+        assert_eq!(world.bodies()[3].position_m, before[3].position_m, "the pose is kept");
+    }
+
+    #[test]
+    fn a_rigid_lander_is_set_above_the_ground_but_not_into_it() {
+        let mut world = rigid();
+        let (p, q) = world.rigid().unwrap().pose_map(0);
+        let q = [q.i, q.j, q.k, q.w];
+        // 2 m up from where it stands: accepted, and the state reads it back
+        let up = [p[0], p[1], p[2] + 2.0];
+        assert_eq!(code(&set_entity_state(&mut world, &set("lander_000", up, q)).result), SimResult::RESULT_OK);
+        let s = SimControl::new(&world, false).entity_state(&world, "lander_000").state;
+        for (got, want) in [s.pose.position.x, s.pose.position.y, s.pose.position.z].iter().zip(up) {
+            assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+        }
+        assert_eq!(world.bodies()[0], world.rigid().unwrap().planar_view(0), "the planar view follows");
+        // 1 m into the ground: INVALID_POSE, nothing moved
+        let before = world.rigid().unwrap().pose_map(0);
+        let down = [p[0], p[1], p[2] - 1.0];
+        let r = set_entity_state(&mut world, &set("lander_000", down, q)).result;
+        assert_eq!(r.result, SetEntityStateResponse::INVALID_POSE, "{}", r.error_message);
+        assert!(r.error_message.contains("inside the terrain"), "{}", r.error_message);
+        assert_eq!(world.rigid().unwrap().pose_map(0), before);
+        for entity in [ASTEROID, MOTHERSHIP] {
+            let r = set_entity_state(&mut world, &set(entity, p, q)).result;
+            assert_eq!(r.result, SimResult::RESULT_OPERATION_FAILED, "{entity}: {}", r.error_message);
+        }
     }
 }

@@ -54,7 +54,7 @@ pub async fn run(
     let mut stop = Box::pin(hopswarm_ros::shutdown_signal());
     let started = Instant::now();
     let bar = tokio::select! {
-        r = discover(&node, &eps, &mut stepping.role, &mut rx, &mut sim, &world, domain) => r?,
+        r = discover(&node, &eps, &mut stepping.role, &mut rx, &mut sim, &mut world, domain) => r?,
         _ = &mut stop => return Ok(End::Signalled),
     };
     let (discovery_s, ready_s) = (started.elapsed().as_secs_f64(), launched.elapsed().as_secs_f64());
@@ -64,6 +64,7 @@ pub async fn run(
          stepping"
     ));
     eps.write_all(&mut rec, outbox::scene(&world, scene, outbox::Layout::CURRENT))?;
+    sim.started();
     stepping.events.emit("stepping", serde_json::json!({ "landers": n }));
     stepping.progress = Some(Progress::new("stepping", "steps", world.scenario().steps, Cadence::Tenths, true));
     if args.start_paused {
@@ -119,7 +120,7 @@ async fn discover(
     role: &mut WorldRole<Gid>,
     rx: &mut mpsc::UnboundedReceiver<Inbound>,
     sim: &mut SimServer,
-    world: &World,
+    world: &mut World,
     domain: u16,
 ) -> anyhow::Result<Progress> {
     let n = eps.landers();
@@ -146,7 +147,8 @@ async fn discover(
         }
         tokio::select! {
             m = rx.recv() => role.discovering(m.context("all subscriptions closed")?),
-            call = sim.next() => if let Some(call) = call { sim.answer(world, call) },
+            // (nothing is set before stepping starts: no state to record)
+            call = sim.next() => if let Some(call) = call { let _ = sim.answer(world, call); },
             _ = tokio::time::sleep(Duration::from_millis(100)) => {}
         }
     }
@@ -210,14 +212,16 @@ impl Stepping {
         let mut paused = Duration::ZERO;
         loop {
             // the calls that came during the last step are answered between steps
-            sim.answer_waiting(world);
+            eps.write_all(rec, sim.answer_waiting(world))?;
             if world.is_done() || sim.control.quitting() {
                 return Ok((false, paused));
             }
             if !sim.control.may_step() {
                 let since = Instant::now();
                 tokio::select! {
-                    call = sim.next() => if let Some(call) = call { sim.answer(world, call) },
+                    call = sim.next() => if let Some(m) = call.and_then(|call| sim.answer(world, call)) {
+                        eps.write(rec, m)?;
+                    },
                     _ = tokio::time::sleep_until(next_hold) => {
                         eps.hold(world).await;
                         next_hold = tokio::time::Instant::now() + hopswarm_lockstep::Follower::POLL;

@@ -8,7 +8,8 @@
 //! - `{"event": "lost", "lander": ID, "step": K, "cause": "silent" | "impact: ..."}`;
 //! - `{"event": "rejoined", "lander": ID, "step": K}`: ticked again from step K;
 //! - `{"event": "impact", "step": K}`: the impact happened at step K;
-//! - `{"event": "end", "steps": K, "signalled": BOOL}`.
+//! - `{"event": "end", "steps": K, "signalled": BOOL, "quit": BOOL}` (quit: a
+//!   `SetSimulationState(STATE_QUITTING)` ended the run).
 //!
 //! The wording of the log lines may change; these keys do not.
 

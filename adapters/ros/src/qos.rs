@@ -41,6 +41,8 @@ pub const TF: QosDesc = QosDesc { reliable: true, transient_local: false, depth:
 pub const TF_STATIC: QosDesc = QosDesc { reliable: true, transient_local: true, depth: 1 };
 /// Published once and kept for late joiners, like `/tf_static` (the terrain's shape).
 pub const LATCHED: QosDesc = QosDesc { reliable: true, transient_local: true, depth: 1 };
+/// Services (rclcpp's `rmw_qos_profile_services_default`): reliable, volatile, the last 10.
+pub const SERVICES: QosDesc = QosDesc { reliable: true, transient_local: false, depth: 10 };
 /// `/clock`.
 pub const CLOCK: QosDesc = QosDesc { reliable: false, transient_local: false, depth: 1 };
 

@@ -14,11 +14,13 @@ use crate::console::say;
 use hopswarm_msgs::simulation_interfaces::{
     GetEntitiesRequest, GetEntitiesResponse, GetEntitiesStatesRequest, GetEntitiesStatesResponse,
     GetEntityStateRequest, GetEntityStateResponse, GetSimulationStateRequest, GetSimulationStateResponse,
-    GetSimulatorFeaturesRequest, GetSimulatorFeaturesResponse, SetSimulationStateRequest, SetSimulationStateResponse,
-    StepSimulationRequest, StepSimulationResponse,
+    GetSimulatorFeaturesRequest, GetSimulatorFeaturesResponse, Result as SimResult, SetEntityStateRequest,
+    SetEntityStateResponse, SetSimulationStateRequest, SetSimulationStateResponse, StepSimulationRequest,
+    StepSimulationResponse,
 };
 use hopswarm_msgs::RosService;
-use hopswarm_views::sim_control::{Run, SimControl, StepCall};
+use hopswarm_views::outbox::{Msg, Stamped};
+use hopswarm_views::sim_control::{self, Run, SimControl, StepCall};
 use hopswarm_world::World;
 use ros2_client::{Name, Node, ServiceMapping, ServiceTypeName};
 use serde::{Deserialize, Serialize};
@@ -39,10 +41,11 @@ pub enum Call {
     Entities(GetEntitiesRequest, Responder<GetEntitiesResponse>),
     EntityState(GetEntityStateRequest, Responder<GetEntityStateResponse>),
     EntitiesStates(GetEntitiesStatesRequest, Responder<GetEntitiesStatesResponse>),
+    SetEntityState(SetEntityStateRequest, Responder<SetEntityStateResponse>),
 }
 
 /// The world's services, by name under the world node (`/world/<name>`).
-pub const SERVICES: [(&str, &str); 7] = [
+pub const SERVICES: [(&str, &str); 8] = [
     ("get_simulator_features", "simulation_interfaces/srv/GetSimulatorFeatures"),
     ("get_simulation_state", "simulation_interfaces/srv/GetSimulationState"),
     ("set_simulation_state", "simulation_interfaces/srv/SetSimulationState"),
@@ -50,6 +53,7 @@ pub const SERVICES: [(&str, &str); 7] = [
     ("get_entities", "simulation_interfaces/srv/GetEntities"),
     ("get_entity_state", "simulation_interfaces/srv/GetEntityState"),
     ("get_entities_states", "simulation_interfaces/srv/GetEntitiesStates"),
+    ("set_entity_state", "simulation_interfaces/srv/SetEntityState"),
 ];
 
 /// A wire type as ros2-client's services want it (its `Message` trait), serialised as itself.
@@ -66,6 +70,8 @@ pub struct SimServer {
     /// `None`: no servers (a secure run).
     calls: Option<mpsc::UnboundedReceiver<Call>>,
     stepping: Option<Responder<StepSimulationResponse>>,
+    /// Stepping has begun (the scene is written): states may be set.
+    started: bool,
     tasks: Vec<tokio::task::JoinHandle<()>>,
     refused: Arc<AtomicU64>,
 }
@@ -78,6 +84,7 @@ impl SimServer {
             control: SimControl::new(world, start_paused),
             calls: Some(calls),
             stepping: None,
+            started: false,
             tasks,
             refused,
         })
@@ -86,7 +93,7 @@ impl SimServer {
     /// No servers, playing: a secure run, where no enrolment may call the services yet.
     pub fn off(world: &World) -> SimServer {
         let (control, refused) = (SimControl::new(world, false), Arc::new(AtomicU64::new(0)));
-        SimServer { control, calls: None, stepping: None, tasks: Vec::new(), refused }
+        SimServer { control, calls: None, stepping: None, started: false, tasks: Vec::new(), refused }
     }
 
     /// Requests that did not deserialise, so far.
@@ -102,15 +109,24 @@ impl SimServer {
         }
     }
 
-    /// Answer every call that came in since the last look, in order.
-    pub fn answer_waiting(&mut self, world: &World) {
-        while let Some(call) = self.calls.as_mut().and_then(|c| c.try_recv().ok()) {
-            self.answer(world, call);
-        }
+    /// Stepping begins (the static scene is written): from now on states may be set.
+    pub fn started(&mut self) {
+        self.started = true;
     }
 
-    /// Answer `call` (a `StepSimulation` that is accepted is answered once its steps are done).
-    pub fn answer(&mut self, world: &World, call: Call) {
+    /// Answer every call that came in since the last look, in order; what they changed, to
+    /// record.
+    pub fn answer_waiting(&mut self, world: &mut World) -> Vec<Stamped> {
+        let mut record = Vec::new();
+        while let Some(call) = self.calls.as_mut().and_then(|c| c.try_recv().ok()) {
+            record.extend(self.answer(world, call));
+        }
+        record
+    }
+
+    /// Answer `call` (a `StepSimulation` that is accepted is answered once its steps are done);
+    /// a state it set, to record.
+    pub fn answer(&mut self, world: &mut World, call: Call) -> Option<Stamped> {
         let before = (self.control.run(), self.control.quitting());
         match call {
             Call::Features(k) => drop(k.send(SimControl::features())),
@@ -123,6 +139,20 @@ impl SimServer {
             Call::Entities(q, k) => drop(k.send(SimControl::entities(world, &q.filters))),
             Call::EntityState(q, k) => drop(k.send(self.control.entity_state(world, &q.entity))),
             Call::EntitiesStates(q, k) => drop(k.send(self.control.entities_states(world, &q.filters))),
+            Call::SetEntityState(q, k) => {
+                let r = if self.started {
+                    sim_control::set_entity_state(world, &q)
+                } else {
+                    let why = "the run has not started (every node has not joined yet)";
+                    SetEntityStateResponse { result: SimResult::err(SimResult::RESULT_INCORRECT_STATE, why) }
+                };
+                let applied = r.result.result == SimResult::RESULT_OK;
+                let _ = k.send(r);
+                if applied {
+                    say(format_args!("{} set at step {} (SetEntityState)", q.entity, world.step()));
+                    return Some((world.time_ns(), Msg::SetEntityState(q.into())));
+                }
+            }
         }
         let k = world.step();
         match (before, (self.control.run(), self.control.quitting())) {
@@ -131,6 +161,7 @@ impl SimServer {
             ((Run::Paused, _), (Run::Playing, _)) => say(format_args!("playing from step {k} (SetSimulationState)")),
             _ => {}
         }
+        None
     }
 
     /// A step was integrated: the `StepSimulation` it completes is answered.
@@ -186,13 +217,13 @@ fn serve(
     add(server::<GetEntitiesRequest>(node, &ns, SERVICES[4].0, &tx, r, Call::Entities))?;
     add(server::<GetEntityStateRequest>(node, &ns, SERVICES[5].0, &tx, r, Call::EntityState))?;
     add(server::<GetEntitiesStatesRequest>(node, &ns, SERVICES[6].0, &tx, r, Call::EntitiesStates))?;
+    add(server::<SetEntityStateRequest>(node, &ns, SERVICES[7].0, &tx, r, Call::SetEntityState))?;
     Ok((tasks, rx, refused))
 }
 
-/// The service QoS of rclcpp and rclpy (`rmw_qos_profile_services_default`): reliable,
-/// volatile, the last 10.
+/// The service QoS of rclcpp and rclpy.
 fn service_qos() -> ros2_client::QosProfile {
-    crate::qos::profile(&crate::QosDesc { reliable: true, transient_local: false, depth: 10 })
+    crate::qos::profile(&crate::qos::SERVICES)
 }
 
 /// One server of `Q` at `ns/name`: each request becomes `wrap(request, responder)` on `tx`, and

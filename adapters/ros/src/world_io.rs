@@ -7,7 +7,8 @@ use crate::{qos, QosDesc};
 use futures::StreamExt;
 use hopswarm_msgs::diagnostic_msgs::DiagnosticArray;
 use hopswarm_msgs::lander_msgs::{
-    ImpactEvent, ImpactStatus, LanderAction, LanderStatus, LanderTick, MothershipAction, MothershipTick, SwarmMetrics,
+    EntityStateSet, ImpactEvent, ImpactStatus, LanderAction, LanderStatus, LanderTick, MothershipAction,
+    MothershipTick, SwarmMetrics,
 };
 use hopswarm_msgs::nav_msgs::Odometry;
 use hopswarm_msgs::rosgraph_msgs::Clock;
@@ -72,6 +73,8 @@ pub struct Endpoints {
     action_channels: Vec<Option<Channel>>,
     ms_tick: Out<MothershipTick>,
     ms_channel: Option<Channel>,
+    /// The `SetEntityState` calls applied (recorded only).
+    set_channel: Option<Channel>,
     clock: Out<Clock>,
     tf: Out<TFMessage>,
     metrics: Out<SwarmMetrics>,
@@ -127,6 +130,7 @@ impl Endpoints {
         let ms_tick = out::<MothershipTick>(node, rec, names::MOTHERSHIP_TICK, qos::LOCKSTEP)?;
         let mothership = crate::subscription::<MothershipAction>(node, names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
         let ms_channel = rec.channel::<MothershipAction>(names::MOTHERSHIP_ACTION, qos::LOCKSTEP)?;
+        let set_channel = rec.channel::<EntityStateSet>(names::SET_ENTITY_STATE, qos::SERVICES)?;
         let clock = out::<Clock>(node, rec, names::CLOCK, qos::CLOCK)?;
         let tf = out::<TFMessage>(node, rec, names::TF, qos::TF)?;
         let metrics = out::<SwarmMetrics>(node, rec, names::METRICS, qos::TELEMETRY)?;
@@ -155,6 +159,7 @@ impl Endpoints {
             action_channels,
             ms_tick,
             ms_channel,
+            set_channel,
             clock,
             tf,
             metrics,
@@ -176,6 +181,7 @@ impl Endpoints {
             Msg::MothershipTick(m) => self.ms_tick.send(rec, t, m),
             Msg::Action(id, m) => Ok(rec.write(self.action_channels[lander(id)], t, &m)?),
             Msg::MothershipAction(m) => Ok(rec.write(self.ms_channel, t, &m)?),
+            Msg::SetEntityState(m) => Ok(rec.write(self.set_channel, t, &m)?),
             Msg::Tf(m) => self.tf.send(rec, t, m),
             Msg::Odom(id, m) => self.odoms[lander(id)].send(rec, t, m),
             Msg::Imu(id, m) => self.imus[lander(id)].send(rec, t, m),

@@ -45,5 +45,5 @@ pub use params::{
     ContactParams, LanderParams, NormalLaw, ParamError, SleepParams, ThrusterParams, WheelParams, CONTACT_POINT_COUNT,
     HULL_POINT_COUNT, SPIKE_COUNT,
 };
-pub use rest::{angular_momentum_com, energy, is_at_rest, rest_on, settle, spikes_touching, Energy};
+pub use rest::{angular_momentum_com, deepest_contact_m, energy, is_at_rest, rest_on, settle, spikes_touching, Energy};
 pub use state::{Actuation, ContactMemory, GravityMemo, LanderState, SleepState};

@@ -133,7 +133,7 @@ pub fn rest_on(
 const PLACEMENT_LIFT_THRESHOLD_M: f64 = 1e-9;
 
 /// The deepest penetration of any contact point of `state` (0 when none touches), m.
-fn deepest_contact_m(terrain: &dyn Terrain, state: &LanderState, params: &LanderParams) -> f64 {
+pub fn deepest_contact_m(terrain: &dyn Terrain, state: &LanderState, params: &LanderParams) -> f64 {
     (0..CONTACT_POINT_COUNT)
         .filter_map(|i| {
             let p = state.pos_m + state.terrain_from_body.transform_vector(&params.contact_point_body_m(i));

@@ -100,6 +100,11 @@ impl Sim {
     pub fn world(&self) -> &World {
         &self.world
     }
+    /// The world, to change between steps what the world node's services change there (a
+    /// `SetEntityState` that resim applies again).
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
     /// Ground-truth metrics of the current state.
     pub fn metrics(&mut self) -> SwarmMetrics {
         self.world.metrics()

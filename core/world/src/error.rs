@@ -13,3 +13,38 @@ pub enum WorldError {
         source: hopswarm_impact::ImpactError,
     },
 }
+
+/// Why a lander's state could not be set ([`crate::World::set_lander_state`]); nothing changed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SetStateError {
+    #[error("no lander {0} in this run")]
+    NoSuchLander(u16),
+    #[error("lander {id} is lost (since step {since}): the world no longer moves it")]
+    Lost { id: u16, since: u64 },
+    #[error("a value is not finite")]
+    NotFinite,
+    #[error("the orientation is not a unit quaternion (norm {norm})")]
+    NotUnit { norm: f64 },
+    #[error("a contact point would be {depth_m:.3} m inside the terrain (at most 0.01 m)")]
+    InsideTerrain { depth_m: f64 },
+    #[error("the position is inside obstacle {index} (centre ({x}, {y}) m, radius {radius_m} m)")]
+    InObstacle { index: usize, x: f64, y: f64, radius_m: f64 },
+    #[error("the planar model has {0}")]
+    Planar(&'static str),
+    #[error("the planar model has {0}")]
+    PlanarMotion(&'static str),
+}
+
+impl SetStateError {
+    /// Whether the pose itself is at fault (simulation_interfaces' `INVALID_POSE`).
+    pub fn is_invalid_pose(&self) -> bool {
+        matches!(
+            self,
+            SetStateError::NotFinite
+                | SetStateError::NotUnit { .. }
+                | SetStateError::InsideTerrain { .. }
+                | SetStateError::InObstacle { .. }
+                | SetStateError::Planar(_)
+        )
+    }
+}

@@ -23,7 +23,7 @@ pub mod rigid;
 pub mod science;
 
 pub use dynamics::{integrate_planar, resolve_contacts, resolve_contacts_with, Body, ContactScratch, PlanarStep};
-pub use error::WorldError;
+pub use error::{SetStateError, WorldError};
 pub use impact::{Damage, Impact, LanderFate, LossCause, StepFates};
 pub use rigid::{build_terrain, RigidSetup, RigidWorld};
 pub use science::{Delivered, ScienceWorld};
@@ -322,6 +322,78 @@ impl World {
         }
         self.standing[i] = Standing::Active;
         self.missed[i] = 0;
+        Ok(())
+    }
+
+    /// Set lander `id`'s pose (`map`: position, m, and attitude `map_from_body` as x, y, z, w)
+    /// and its twist (velocity relative to the terrain and body rates, `map` axes), each when
+    /// given, between two steps (a teleport: the next tick and step start from it). The planar
+    /// model takes the position in the plane (z = 0), a heading (a rotation about z) and a
+    /// velocity in the plane. Refused, changing nothing, for a lost lander, a value that is not
+    /// finite, an orientation that is not a unit quaternion, and a pose inside the terrain or
+    /// an obstacle.
+    pub fn set_lander_state(
+        &mut self,
+        id: LanderId,
+        pose: Option<([f64; 3], [f64; 4])>,
+        twist: Option<([f64; 3], [f64; 3])>,
+    ) -> Result<(), SetStateError> {
+        use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+        let i = usize::from(id);
+        match self.standing.get(i) {
+            None => return Err(SetStateError::NoSuchLander(id)),
+            Some(Standing::Lost { at_step }) => return Err(SetStateError::Lost { id, since: *at_step }),
+            Some(Standing::Active) => {}
+        }
+        let values =
+            pose.iter().flat_map(|(p, q)| p.iter().chain(q)).chain(twist.iter().flat_map(|(v, w)| v.iter().chain(w)));
+        if !values.into_iter().all(|v| v.is_finite()) {
+            return Err(SetStateError::NotFinite);
+        }
+        let attitude = match pose {
+            Some((_, [x, y, z, w])) => {
+                let q = Quaternion::new(w, x, y, z);
+                if (q.norm() - 1.0).abs() > 1e-6 {
+                    return Err(SetStateError::NotUnit { norm: q.norm() });
+                }
+                Some(UnitQuaternion::new_normalize(q))
+            }
+            None => None,
+        };
+        if let Some(rigid) = &mut self.rigid {
+            let (position, q) = match (pose, attitude) {
+                (Some((p, _)), Some(q)) => (p, q),
+                _ => rigid.pose_map(i),
+            };
+            rigid.teleport(i, position, q, twist.map(|(v, w)| (Vector3::from(v), Vector3::from(w))))?;
+            self.bodies[i] = rigid.planar_view(i);
+            return Ok(());
+        }
+        let mut body = self.bodies[i];
+        if let (Some((p, _)), Some(q)) = (pose, attitude) {
+            let (roll, pitch, yaw) = q.euler_angles();
+            if p[2] != 0.0 || roll.abs() > 1e-9 || pitch.abs() > 1e-9 {
+                return Err(SetStateError::Planar("no height and no roll or pitch: z = 0 and a rotation about z only"));
+            }
+            if let Some((index, o)) = self.obstacles.iter().enumerate().find(|(_, o)| {
+                let (dx, dy) = (p[0] - o.center_m[0], p[1] - o.center_m[1]);
+                dx * dx + dy * dy < o.radius_m * o.radius_m
+            }) {
+                let [x, y] = o.center_m;
+                return Err(SetStateError::InObstacle { index, x, y, radius_m: o.radius_m });
+            }
+            body.position_m = [p[0], p[1]];
+            body.heading_rad = yaw;
+        }
+        if let Some((v, w)) = twist {
+            if v[2] != 0.0 || w != [0.0; 3] {
+                return Err(SetStateError::PlanarMotion(
+                    "no vertical velocity and no rotation: linear z and angular 0",
+                ));
+            }
+            body.velocity_m_s = [v[0], v[1]];
+        }
+        self.bodies[i] = body;
         Ok(())
     }
 

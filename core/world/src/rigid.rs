@@ -187,6 +187,10 @@ impl LanderLog {
     }
 }
 
+/// How deep a teleported lander's contact points may be inside the terrain, m: a lander put on
+/// the ground sits on its spikes' springs (millimetres at most on an asteroid).
+pub const TELEPORT_PENETRATION_M: f64 = 0.01;
+
 /// Every lander's rigid body and the terrain they stand on.
 #[derive(Clone, Debug)]
 pub struct RigidWorld {
@@ -258,6 +262,42 @@ impl RigidWorld {
         let st = &self.states[i];
         let map_from_body = self.map_from_terrain * st.terrain_from_body;
         (self.map_from_terrain * st.vel_m_s, map_from_body * st.omega_body_rad_s)
+    }
+
+    /// Put lander `i` at `position_map` (m) with attitude `map_from_body` and, when given, the
+    /// velocity relative to the terrain and the body rates (`map` axes), as a teleport between
+    /// steps: its contact and sleep memories start afresh (the ground it stood on is gone), and
+    /// so do those of its pairs with other landers; wheels and propellant are kept. Refused,
+    /// changing nothing, when a contact point would be more than [`TELEPORT_PENETRATION_M`]
+    /// inside the terrain.
+    pub fn teleport(
+        &mut self,
+        i: usize,
+        position_map: [f64; 3],
+        map_from_body: UnitQuaternion<f64>,
+        twist_map: Option<(Vector3<f64>, Vector3<f64>)>,
+    ) -> Result<(), crate::SetStateError> {
+        let old = &self.states[i];
+        let pos = self.setup.site.from_map([position_map[0], position_map[1]], position_map[2]);
+        let terrain_from_body = self.map_from_terrain.inverse() * map_from_body;
+        let mut st = LanderState::new(&self.params, pos, terrain_from_body);
+        st.wheel_speed_rad_s = old.wheel_speed_rad_s;
+        st.propellant_kg = old.propellant_kg;
+        (st.vel_m_s, st.omega_body_rad_s) = match twist_map {
+            Some((v, w)) => (self.map_from_terrain.inverse() * v, map_from_body.inverse() * w),
+            None => {
+                // the same motion, seen in the new attitude's axes
+                let w_map = self.map_from_terrain * (old.terrain_from_body * old.omega_body_rad_s);
+                (old.vel_m_s, map_from_body.inverse() * w_map)
+            }
+        };
+        let depth = dynamics::deepest_contact_m(self.setup.terrain.as_ref(), &st, &self.params);
+        if depth > TELEPORT_PENETRATION_M {
+            return Err(crate::SetStateError::InsideTerrain { depth_m: depth });
+        }
+        self.states[i] = st;
+        self.pair_memory.retain(|&(a, b), _| a != i && b != i);
+        Ok(())
     }
 
     /// What lander `i`'s sensors and onboard model tell it (map frame).
