@@ -49,6 +49,7 @@ import argparse
 import dataclasses
 import json
 import os
+import struct
 import sys
 import time
 from dataclasses import dataclass
@@ -61,60 +62,10 @@ from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
 from cyclonedds.util import duration
+from ros_idl import Accel, Header, Point, Pose, Quaternion, Time, Twist, Vector3
 
-# --- IDL types, as rosidl generates them for DDS (module pkg::msg::dds_, struct Name_) ---
-
-
-@dataclass
-class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
-    sec: types.int32
-    nanosec: types.uint32
-
-
-@dataclass
-class Header(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
-    stamp: Time
-    frame_id: str
-
-
-@dataclass
-class Vector3(IdlStruct, typename="geometry_msgs::msg::dds_::Vector3_"):
-    x: types.float64
-    y: types.float64
-    z: types.float64
-
-
-@dataclass
-class Point(IdlStruct, typename="geometry_msgs::msg::dds_::Point_"):
-    x: types.float64
-    y: types.float64
-    z: types.float64
-
-
-@dataclass
-class Quaternion(IdlStruct, typename="geometry_msgs::msg::dds_::Quaternion_"):
-    x: types.float64
-    y: types.float64
-    z: types.float64
-    w: types.float64
-
-
-@dataclass
-class Pose(IdlStruct, typename="geometry_msgs::msg::dds_::Pose_"):
-    position: Point
-    orientation: Quaternion
-
-
-@dataclass
-class Twist(IdlStruct, typename="geometry_msgs::msg::dds_::Twist_"):
-    linear: Vector3
-    angular: Vector3
-
-
-@dataclass
-class Accel(IdlStruct, typename="geometry_msgs::msg::dds_::Accel_"):
-    linear: Vector3
-    angular: Vector3
+# --- IDL types, as rosidl generates them for DDS (module pkg::msg::dds_, struct Name_); the
+# standard ones are in ros_idl.py ---
 
 
 @dataclass
@@ -304,7 +255,7 @@ def plain(value):
     if isinstance(value, (list, tuple)):
         return [plain(v) for v in value]
     if isinstance(value, float):
-        return {"value": value, "bits": int.from_bytes(__import__("struct").pack("<d", value), "little")}
+        return {"value": value, "bits": int.from_bytes(struct.pack("<d", value), "little")}
     return value
 
 

@@ -151,6 +151,9 @@ pub fn run(path: &Path) -> anyhow::Result<Report> {
                 }
                 Err(m) => break 'run Some(m),
             }
+            if cmp.exhausted() {
+                break 'run None; // the recording ended there (a quit right after a teleport)
+            }
             let expected = sim.world().expected_landers();
             if let Some(m) = cmp.all(outbox::ticks(sim.world(), &expected, layout)) {
                 break 'run Some(m);

@@ -257,13 +257,15 @@ impl SimControl {
             Entity::Lander(id) => {
                 let i = usize::from(id);
                 let (position, attitude) = lander_pose(world, i);
-                let [prev, now] = [&self.kinematics[0][i], &self.kinematics[1][i]];
+                let [prev, last] = [&self.kinematics[0][i], &self.kinematics[1][i]];
                 let dt_s = world.scenario().dynamics.dt_s;
-                let accel = |k: usize| if world.step() == 0 { V3::zeros() } else { (now[k] - prev[k]) / dt_s };
+                let accel = |k: usize| if world.step() == 0 { V3::zeros() } else { (last[k] - prev[k]) / dt_s };
+                // the twist now (a SetEntityState may have changed it since the last step)
+                let [v, w] = twist_of(world, i);
                 EntityState {
                     header,
                     pose: Pose { position: point(position), orientation: quaternion(&attitude) },
-                    twist: Twist { linear: vector(now[0]), angular: vector(now[1]) },
+                    twist: Twist { linear: vector(v), angular: vector(w) },
                     acceleration: Accel { linear: vector(accel(0)), angular: vector(accel(1)) },
                 }
             }
@@ -460,18 +462,21 @@ fn lander_pose(world: &World, i: usize) -> ([f64; 3], UnitQuaternion<f64>) {
 /// Every lander's velocity relative to the terrain and body rates, in `map` axes (the planar
 /// model has no rotational dynamics: zero rates).
 fn velocities(world: &World) -> Vec<[V3<f64>; 2]> {
-    (0..world.lander_count())
-        .map(|i| match world.rigid() {
-            Some(r) => {
-                let (v, w) = r.twist_map(i);
-                [v, w]
-            }
-            None => {
-                let [vx, vy] = world.bodies()[i].velocity_m_s;
-                [V3::new(vx, vy, 0.0), V3::zeros()]
-            }
-        })
-        .collect()
+    (0..world.lander_count()).map(|i| twist_of(world, i)).collect()
+}
+
+/// Lander `i`'s velocity relative to the terrain and body rates, `map` axes.
+fn twist_of(world: &World, i: usize) -> [V3<f64>; 2] {
+    match world.rigid() {
+        Some(r) => {
+            let (v, w) = r.twist_map(i);
+            [v, w]
+        }
+        None => {
+            let [vx, vy] = world.bodies()[i].velocity_m_s;
+            [V3::new(vx, vy, 0.0), V3::zeros()]
+        }
+    }
 }
 
 /// The mothership's position, velocity and acceleration in `map` now (central differences of
@@ -710,13 +715,19 @@ mod tests {
             assert!(!got.error_message.is_empty());
             got.result
         };
-        // off the plane, a non-unit quaternion, not finite, inside an obstacle: INVALID_POSE
+        // off the plane, a non-unit quaternion, not finite, on an obstacle, on another lander,
+        // outside the area: INVALID_POSE
         let o = world.obstacles()[0];
+        let r = world.scenario().dynamics.lander_radius_m;
+        let other = world.bodies()[0].position_m;
+        let edge = world.area().max_m;
         for r in [
             set("lander_001", [0.0, 0.0, 1.0], q),
             set("lander_001", [0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 2.0]),
             set("lander_001", [f64::NAN, 0.0, 0.0], q),
-            set("lander_001", [o.center_m[0], o.center_m[1], 0.0], q),
+            set("lander_001", [o.center_m[0] + o.radius_m + 0.5 * r, o.center_m[1], 0.0], q),
+            set("lander_001", [other[0] + r, other[1], 0.0], q),
+            set("lander_001", [edge[0] - 0.5 * r, edge[1] - 2.0 * r, 0.0], q),
         ] {
             assert_eq!(refused(&mut world, &r), SetEntityStateResponse::INVALID_POSE, "{r:?}");
         }
@@ -732,6 +743,7 @@ mod tests {
         push.state.twist.linear.x = 0.25;
         assert_eq!(code(&set_entity_state(&mut world, &push).result), SimResult::RESULT_OK);
         assert_eq!(world.bodies()[3].velocity_m_s, [0.25, 0.0]);
+        assert_eq!(c.entity_state(&world, "lander_003").state.twist.linear.x, 0.25, "the state reads the set twist");
         assert_eq!(world.bodies()[3].position_m, before[3].position_m, "the pose is kept");
     }
 

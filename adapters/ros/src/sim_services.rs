@@ -15,8 +15,8 @@ use hopswarm_msgs::simulation_interfaces::{
     GetEntitiesRequest, GetEntitiesResponse, GetEntitiesStatesRequest, GetEntitiesStatesResponse,
     GetEntityStateRequest, GetEntityStateResponse, GetSimulationStateRequest, GetSimulationStateResponse,
     GetSimulatorFeaturesRequest, GetSimulatorFeaturesResponse, Result as SimResult, SetEntityStateRequest,
-    SetEntityStateResponse, SetSimulationStateRequest, SetSimulationStateResponse, StepSimulationRequest,
-    StepSimulationResponse,
+    SetEntityStateResponse, SetSimulationStateRequest, SetSimulationStateResponse, SimulationState,
+    StepSimulationRequest, StepSimulationResponse,
 };
 use hopswarm_msgs::RosService;
 use hopswarm_views::outbox::{Msg, Stamped};
@@ -42,6 +42,32 @@ pub enum Call {
     EntityState(GetEntityStateRequest, Responder<GetEntityStateResponse>),
     EntitiesStates(GetEntitiesStatesRequest, Responder<GetEntitiesStatesResponse>),
     SetEntityState(SetEntityStateRequest, Responder<SetEntityStateResponse>),
+}
+
+impl Call {
+    /// Answer the call of a run that is over: `RESULT_INCORRECT_STATE`, the state
+    /// `STATE_QUITTING` (the features as ever).
+    fn refuse(self, world: &World) {
+        let over =
+            || SimResult::err(SimResult::RESULT_INCORRECT_STATE, format!("the run is over (step {})", world.step()));
+        let _ = match self {
+            Call::Features(k) => k.send(SimControl::features()).map_err(drop),
+            Call::GetState(k) => {
+                let state = SimulationState { state: SimulationState::STATE_QUITTING };
+                k.send(GetSimulationStateResponse { state, result: SimResult::ok() }).map_err(drop)
+            }
+            Call::SetState(_, k) => k.send(SetSimulationStateResponse { result: over() }).map_err(drop),
+            Call::Step(_, k) => k.send(StepSimulationResponse { result: over() }).map_err(drop),
+            Call::Entities(_, k) => k.send(GetEntitiesResponse { result: over(), ..Default::default() }).map_err(drop),
+            Call::EntityState(_, k) => {
+                k.send(GetEntityStateResponse { result: over(), ..Default::default() }).map_err(drop)
+            }
+            Call::EntitiesStates(_, k) => {
+                k.send(GetEntitiesStatesResponse { result: over(), ..Default::default() }).map_err(drop)
+            }
+            Call::SetEntityState(_, k) => k.send(SetEntityStateResponse { result: over() }).map_err(drop),
+        };
+    }
 }
 
 /// The world's services, by name under the world node (`/world/<name>`).
@@ -103,10 +129,12 @@ impl SimServer {
 
     /// The next call (`None` once every server is gone; never without servers).
     pub async fn next(&mut self) -> Option<Call> {
-        match &mut self.calls {
-            Some(calls) => calls.recv().await,
-            None => std::future::pending().await,
+        let Some(calls) = &mut self.calls else { return std::future::pending().await };
+        let call = calls.recv().await;
+        if call.is_none() {
+            self.calls = None; // every server is gone: wait for nothing from now on
         }
+        call
     }
 
     /// Stepping begins (the static scene is written): from now on states may be set.
@@ -140,11 +168,15 @@ impl SimServer {
             Call::EntityState(q, k) => drop(k.send(self.control.entity_state(world, &q.entity))),
             Call::EntitiesStates(q, k) => drop(k.send(self.control.entities_states(world, &q.filters))),
             Call::SetEntityState(q, k) => {
-                let r = if self.started {
-                    sim_control::set_entity_state(world, &q)
+                let not_now = |why: &str| SetEntityStateResponse {
+                    result: SimResult::err(SimResult::RESULT_INCORRECT_STATE, why.to_string()),
+                };
+                let r = if !self.started {
+                    not_now("the run has not started (every node has not joined yet)")
+                } else if world.is_done() || self.control.quitting() {
+                    not_now("the run is over: no step follows")
                 } else {
-                    let why = "the run has not started (every node has not joined yet)";
-                    SetEntityStateResponse { result: SimResult::err(SimResult::RESULT_INCORRECT_STATE, why) }
+                    sim_control::set_entity_state(world, &q)
                 };
                 let applied = r.result.result == SimResult::RESULT_OK;
                 let _ = k.send(r);
@@ -178,6 +210,10 @@ impl SimServer {
     pub async fn stop(mut self, world: &World) {
         if let (Some(r), Some(k)) = (self.control.abandon(world), self.stepping.take()) {
             let _ = k.send(r);
+        }
+        // the calls still queued: the run is over
+        while let Some(call) = self.calls.as_mut().and_then(|c| c.try_recv().ok()) {
+            call.refuse(world);
         }
         // let the last answers go out
         tokio::time::sleep(std::time::Duration::from_millis(100)).await;
@@ -260,6 +296,8 @@ where
                 Err(e) => {
                     let n = refused.fetch_add(1, Ordering::Relaxed) + 1;
                     tracing::warn!(target: "world_node::services", "{full}: unreadable request refused ({e:?}), {n} so far");
+                    // (a reader that keeps failing must not spin)
+                    tokio::time::sleep(std::time::Duration::from_millis(10)).await;
                     continue;
                 }
             };

@@ -209,10 +209,13 @@ impl Endpoints {
         let _ = self.ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
     }
 
-    /// Tell every lander it ticks and the mothership that the world is paused (not recorded):
-    /// a hold, a tick for [`hopswarm_proto::HOLD_STEP`], ends their silence and is not answered.
+    /// Tell every lander and the mothership that the world is paused (not recorded): a hold, a
+    /// tick for [`hopswarm_proto::HOLD_STEP`], ends their silence and is not answered. A lander
+    /// counted lost gets it too (its requests to rejoin wait for the next step, and it must not
+    /// give up meanwhile); one the impact destroyed does not (it was told the run is over).
     pub async fn hold(&self, world: &World) {
-        for id in world.expected_landers() {
+        let destroyed = |id: LanderId| world.impact().is_some_and(|imp| imp.fates[usize::from(id)].lost.is_some());
+        for id in (0..world.lander_count() as LanderId).filter(|&id| !destroyed(id)) {
             let mut tick = world.lander_tick(id);
             tick.step = hopswarm_proto::HOLD_STEP;
             let _ = self.ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;

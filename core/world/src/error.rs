@@ -27,8 +27,12 @@ pub enum SetStateError {
     NotUnit { norm: f64 },
     #[error("a contact point would be {depth_m:.3} m inside the terrain (at most 0.01 m)")]
     InsideTerrain { depth_m: f64 },
-    #[error("the position is inside obstacle {index} (centre ({x}, {y}) m, radius {radius_m} m)")]
+    #[error("the lander would overlap obstacle {index} (centre ({x}, {y}) m, radius {radius_m} m)")]
     InObstacle { index: usize, x: f64, y: f64, radius_m: f64 },
+    #[error("the lander would overlap lander {other}")]
+    OnLander { other: u16 },
+    #[error("the lander would not be inside the area ({min:?} to {max:?} m, less its radius {radius_m} m)")]
+    OutsideArea { min: [f64; 2], max: [f64; 2], radius_m: f64 },
     #[error("the planar model has {0}")]
     Planar(&'static str),
     #[error("the planar model has {0}")]
@@ -44,6 +48,8 @@ impl SetStateError {
                 | SetStateError::NotUnit { .. }
                 | SetStateError::InsideTerrain { .. }
                 | SetStateError::InObstacle { .. }
+                | SetStateError::OnLander { .. }
+                | SetStateError::OutsideArea { .. }
                 | SetStateError::Planar(_)
         )
     }

@@ -361,11 +361,15 @@ impl World {
             None => None,
         };
         if let Some(rigid) = &mut self.rigid {
-            let (position, q) = match (pose, attitude) {
-                (Some((p, _)), Some(q)) => (p, q),
-                _ => rigid.pose_map(i),
-            };
-            rigid.teleport(i, position, q, twist.map(|(v, w)| (Vector3::from(v), Vector3::from(w))))?;
+            let twist = twist.map(|(v, w)| (Vector3::from(v), Vector3::from(w)));
+            match (pose, attitude) {
+                (Some((p, _)), Some(q)) => rigid.teleport(i, p, q, twist)?,
+                _ => {
+                    if let Some((v, w)) = twist {
+                        rigid.set_twist(i, v, w);
+                    }
+                }
+            }
             self.bodies[i] = rigid.planar_view(i);
             return Ok(());
         }
@@ -375,13 +379,7 @@ impl World {
             if p[2] != 0.0 || roll.abs() > 1e-9 || pitch.abs() > 1e-9 {
                 return Err(SetStateError::Planar("no height and no roll or pitch: z = 0 and a rotation about z only"));
             }
-            if let Some((index, o)) = self.obstacles.iter().enumerate().find(|(_, o)| {
-                let (dx, dy) = (p[0] - o.center_m[0], p[1] - o.center_m[1]);
-                dx * dx + dy * dy < o.radius_m * o.radius_m
-            }) {
-                let [x, y] = o.center_m;
-                return Err(SetStateError::InObstacle { index, x, y, radius_m: o.radius_m });
-            }
+            self.planar_room(i, [p[0], p[1]])?;
             body.position_m = [p[0], p[1]];
             body.heading_rad = yaw;
         }
@@ -394,6 +392,27 @@ impl World {
             body.velocity_m_s = [v[0], v[1]];
         }
         self.bodies[i] = body;
+        Ok(())
+    }
+
+    /// Whether lander `i` fits at `p` in the planar model: inside the area and clear of every
+    /// obstacle and every other lander by the lander's radius (as the contacts resolve them).
+    fn planar_room(&self, i: usize, p: [f64; 2]) -> Result<(), SetStateError> {
+        let r = self.scenario.dynamics.lander_radius_m;
+        let a = &self.area;
+        if (0..2).any(|k| p[k] < a.min_m[k] + r || p[k] > a.max_m[k] - r) {
+            return Err(SetStateError::OutsideArea { min: a.min_m, max: a.max_m, radius_m: r });
+        }
+        let d2 = |c: [f64; 2]| (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2);
+        if let Some((index, o)) =
+            self.obstacles.iter().enumerate().find(|(_, o)| d2(o.center_m) < (o.radius_m + r).powi(2))
+        {
+            let [x, y] = o.center_m;
+            return Err(SetStateError::InObstacle { index, x, y, radius_m: o.radius_m });
+        }
+        if let Some(j) = (0..self.bodies.len()).find(|&j| j != i && d2(self.bodies[j].position_m) < (2.0 * r).powi(2)) {
+            return Err(SetStateError::OnLander { other: j as LanderId });
+        }
         Ok(())
     }
 

@@ -297,7 +297,22 @@ impl RigidWorld {
         }
         self.states[i] = st;
         self.pair_memory.retain(|&(a, b), _| a != i && b != i);
+        // the last step's report was of the old place: the next tick reads the new state (the
+        // gyro as before a first step, no contact, touching the ground only if it does)
+        self.logs[i].report = StepReport::default();
+        self.logs[i].airborne = depth <= 0.0;
+        self.logs[i].left_ground = false;
         Ok(())
+    }
+
+    /// Set lander `i`'s velocity relative to the terrain and its body rates (`map` axes), where
+    /// it is: it wakes, and keeps its contacts.
+    pub fn set_twist(&mut self, i: usize, v_map: Vector3<f64>, w_map: Vector3<f64>) {
+        let map_from_terrain = self.map_from_terrain;
+        let st = &mut self.states[i];
+        st.vel_m_s = map_from_terrain.inverse() * v_map;
+        st.omega_body_rad_s = (map_from_terrain * st.terrain_from_body).inverse() * w_map;
+        st.wake();
     }
 
     /// What lander `i`'s sensors and onboard model tell it (map frame).
