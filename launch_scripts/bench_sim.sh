@@ -4,6 +4,9 @@
 #      not recorded) with this checkout, whose world serves the services (idle: nobody calls),
 #      and with a baseline checkout without them, alternating, median of --repeats; the ratio
 #      (target: at most 5 % slower);
+#      and the same run of this checkout while the client below asks for 4 landers' states
+#      (GetEntitiesStates) call after call (a larger answer does not reach Cyclone DDS: RustDDS's
+#      fragmented samples, docs/topics.md);
 #   2. StepSimulation of 1 step while paused, 40 landers: the round trip from an independent
 #      client (Cyclone DDS from PyPI, tests/python/sim_client.py, rmw_cyclonedds' convention)
 #      over --calls calls (default 200): median and p99 (targets: 20 ms and 100 ms on 2 cores).
@@ -45,22 +48,32 @@ python="$root/.venv/bin/python"
 [ -x "$python" ] || { echo "$bench_name: no test venv (run tests/python/setup_venv.sh)" >&2; exit 2; }
 bench_args="$bench_args --calls $calls"
 
-# rate SWARM_SH: one 40-lander run's steps/s
+# rate SWARM_SH [polled]: one 40-lander run's steps/s; "polled": with the client asking for every
+# entity's state all along (its calls answered in the file $tmp/polls)
 rate() {
   local dir="$tmp/run-$RANDOM"
   "$1" "$scenario" --landers 40 --steps "$steps" --per-process 1 --no-record --domain "$domain" \
-    --run-dir "$dir" --no-build >/dev/null 2>&1
+    --run-dir "$dir" --no-build >/dev/null 2>&1 &
+  local swarm=$!
+  if [ "${2:-}" = polled ]; then
+    "$python" "$root/tests/python/sim_client.py" "$domain" "$dir.json" --timeout 600 features 'poll:600:^lander_00[0-3]$' 2>/dev/null || true
+    python3 -c "import json,sys; c=json.load(open(sys.argv[1]))['calls']; print(len(c[-1]['ms']))" "$dir.json" >>"$tmp/polls"
+  fi
+  wait "$swarm"
   python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps_per_s'])" "$dir/summary.json"
 }
 
 echo "$bench_name: $(nproc) cores; 40 landers, $steps steps, $repeats repeats against $rev; $calls StepSimulation calls" >&2
-ours=() theirs=()
+ours=() theirs=() polled=()
 for _ in $(seq 1 "$repeats"); do
   ours+=("$(rate "$root/launch_scripts/swarm.sh")")
   theirs+=("$(rate "$base_dir/launch_scripts/swarm.sh")")
+  polled+=("$(rate "$root/launch_scripts/swarm.sh" polled)")
 done
-a=$(median "${ours[@]}") b=$(median "${theirs[@]}")
+a=$(median "${ours[@]}") b=$(median "${theirs[@]}") c=$(median "${polled[@]}")
 ratio=$(python3 -c "import sys; print(round(float(sys.argv[1]) / float(sys.argv[2]), 3))" "$a" "$b")
+ratio_polled=$(python3 -c "import sys; print(round(float(sys.argv[1]) / float(sys.argv[2]), 3))" "$c" "$b")
+calls_per_run=$(median $(cat "$tmp/polls"))
 
 # StepSimulation(1) while paused, then played to the end
 dir="$tmp/latency"
@@ -81,8 +94,9 @@ EOF
 
 table="| benchmark | this checkout | baseline $rev (same run) | ratio | target |\n|---|---|---|---|---|\n"
 table+="| steps/s, 40 landers distributed, services served (idle) | $a | $b (no services) | $ratio | >= 0.95 |\n"
+table+="| the same, a client asking for 4 landers' states all along ($calls_per_run calls a run) | $c | $b (no services) | $ratio_polled | - |\n"
 table+="| StepSimulation(1) round trip while paused, 40 landers, $calls calls: median | $med ms | - | - | <= 20 ms |\n"
 table+="| the same: p99 (slowest) | $p99 ms ($worst ms) | - | - | <= 100 ms |\n"
 publish_table "Simulation services (bench_sim.sh)" \
-  "Steps/s of the same 40-lander run (one process per lander, not recorded) with this checkout's world, which serves the simulation_interfaces services, and with the baseline's, alternating, median of $repeats; then the round trip of StepSimulation(1) from the Cyclone DDS client of tests/python/sim_client.py while the 40-lander run is paused." \
+  "Steps/s of the same 40-lander run (one process per lander, not recorded) with this checkout's world, which serves the simulation_interfaces services, and with the baseline's, alternating, median of $repeats, and with this checkout's while the Cyclone DDS client of tests/python/sim_client.py calls GetEntitiesStates (4 landers) call after call; then the round trip of StepSimulation(1) from the Cyclone DDS client of tests/python/sim_client.py while the 40-lander run is paused." \
   "$table"

@@ -34,6 +34,9 @@ CALLs, in order:
   pose:NAME:X,Y,Z,QX,QY,QZ,QW   SetEntityState of the pose (frame map)
   twist:NAME:VX,VY,VZ,WX,WY,WZ  SetEntityState of the twist
   latency:N                     N calls of StepSimulation(1); only their round trips are kept
+  poll:S[:REGEX]                GetEntitiesStates (of the entities REGEX names, default all), call
+                                after call, for S seconds or until a call gets no answer within
+                                2 s (the run ended)
   sleep:S                       wait S seconds
 
 OUT.json: {"calls": [{"call": "...", "ms": round trip, "response": {...}}, ...]}; a latency
@@ -290,7 +293,8 @@ class Service:
         self.writer.write(request)
         while time.monotonic() < deadline:
             for reply in self.reader.take(N=16):
-                if reply.guid == self.guid and reply.seq == self.seq:
+                # (an InvalidSample, a writer gone, has no header)
+                if getattr(reply, "guid", None) == self.guid and reply.seq == self.seq:
                     return reply, (time.monotonic() - sent) * 1e3
             if repeat_every is not None and time.monotonic() - sent > repeat_every:
                 self.writer.write(request)
@@ -348,6 +352,16 @@ def main():
                 times.append(got[1])
                 codes.append(got[0].result.result)
             report.append({"call": call, "ms": times, "results": codes})
+            continue
+        if kind == "poll":
+            seconds, _, regex = arg.partition(":")
+            times, end = [], time.monotonic() + float(seconds)
+            while time.monotonic() < end:
+                got = services["states"].call(min(deadline, time.monotonic() + 2.0), filters=filters(regex))
+                if got is None:
+                    break
+                times.append(got[1])
+            report.append({"call": call, "ms": times})
             continue
         if kind not in services:
             print(f"sim_client: unknown call {call!r}", file=sys.stderr)
