@@ -5,8 +5,7 @@
 #      and with a baseline checkout without them, alternating, median of --repeats; the ratio
 #      (target: at most 5 % slower);
 #      and the same run of this checkout while the client below asks for 4 landers' states
-#      (GetEntitiesStates) call after call (a larger answer does not reach Cyclone DDS: RustDDS's
-#      fragmented samples, docs/topics.md);
+#      (GetEntitiesStates) call after call;
 #   2. StepSimulation of 1 step while paused, 40 landers: the round trip from an independent
 #      client (Cyclone DDS from PyPI, tests/python/sim_client.py, rmw_cyclonedds' convention)
 #      over --calls calls (default 200): median and p99 (targets: 20 ms and 100 ms on 2 cores).

@@ -91,6 +91,7 @@ fn a_cyclone_dds_client_pauses_steps_and_reads_a_40_lander_run_which_resimulates
         "set:paused".into(),
         format!("entity:{WHO}"),
         "latency:20".into(),
+        "states:".into(), // every entity: an answer of about 7 kB, sent in fragments
         "set:playing".into(),
     ];
     let client = Command::new(venv_python())
@@ -178,7 +179,9 @@ fn a_cyclone_dds_client_pauses_steps_and_reads_a_40_lander_run_which_resimulates
     }
     assert!(response(8)["result"]["error_message"].as_str().unwrap().contains("190 left"), "{}", answers[8]);
     assert!(response(15)["result"]["error_message"].as_str().unwrap().contains("playing"), "{}", answers[15]);
-    for i in [14, 16, 19] {
+    assert_eq!(result(19), OK, "{}", answers[19]);
+    assert_eq!(response(19)["states"].as_array().map(Vec::len), Some(40), "every lander's state");
+    for i in [14, 16, 20] {
         assert_eq!(result(i), OK, "{}", answers[i]);
     }
     // 20 single steps, each answered once its step is done
