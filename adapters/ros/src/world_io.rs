@@ -204,9 +204,7 @@ impl Endpoints {
 
     /// Tell lander `id` the run is over for it (not recorded).
     pub async fn shutdown_tick(&self, world: &World, id: LanderId) {
-        let mut tick = world.lander_tick(id);
-        tick.shutdown = true;
-        let _ = self.ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
+        self.send_tick(world, id, |t| t.shutdown = true).await;
     }
 
     /// Tell every lander and the mothership that the world is paused (not recorded): a hold, a
@@ -214,15 +212,24 @@ impl Endpoints {
     /// counted lost gets it too (its requests to rejoin wait for the next step, and it must not
     /// give up meanwhile); one the impact destroyed does not (it was told the run is over).
     pub async fn hold(&self, world: &World) {
-        let destroyed = |id: LanderId| world.impact().is_some_and(|imp| imp.fates[usize::from(id)].lost.is_some());
-        for id in (0..world.lander_count() as LanderId).filter(|&id| !destroyed(id)) {
-            let mut tick = world.lander_tick(id);
-            tick.step = hopswarm_proto::HOLD_STEP;
-            let _ = self.ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
+        for id in (0..world.lander_count() as LanderId).filter(|&id| !world.destroyed(id)) {
+            self.send_tick(world, id, |t| t.step = hopswarm_proto::HOLD_STEP).await;
         }
-        let mut mt = world.mothership_tick();
-        mt.step = hopswarm_proto::HOLD_STEP;
-        let _ = self.ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&mt)).await;
+        self.send_ms_tick(world, |t| t.step = hopswarm_proto::HOLD_STEP).await;
+    }
+
+    /// Publish lander `id`'s tick of the world's state as `edit` changes it (not recorded).
+    async fn send_tick(&self, world: &World, id: LanderId, edit: impl FnOnce(&mut hopswarm_proto::LanderTick)) {
+        let mut tick = world.lander_tick(id);
+        edit(&mut tick);
+        let _ = self.ticks[usize::from(id)].publisher.async_publish(convert::tick_to_wire(&tick)).await;
+    }
+
+    /// Publish the mothership's tick of the world's state as `edit` changes it (not recorded).
+    async fn send_ms_tick(&self, world: &World, edit: impl FnOnce(&mut hopswarm_proto::MothershipTick)) {
+        let mut tick = world.mothership_tick();
+        edit(&mut tick);
+        let _ = self.ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&tick)).await;
     }
 
     /// Do what the world's lockstep said, in order: say its lines, log its records, write its
@@ -244,9 +251,7 @@ impl Endpoints {
         for id in world.expected_landers() {
             self.shutdown_tick(world, id).await;
         }
-        let mut mt = world.mothership_tick();
-        mt.shutdown = true;
-        let _ = self.ms_tick.publisher.async_publish(convert::ms_tick_to_wire(&mt)).await;
+        self.send_ms_tick(world, |t| t.shutdown = true).await;
     }
 }
 

@@ -317,7 +317,7 @@ impl World {
             Some(Standing::Active) => return Err(RejoinRefused::NotLost),
             Some(Standing::Lost { .. }) => {}
         }
-        if self.impact.as_ref().is_some_and(|imp| imp.fates[i].lost.is_some()) {
+        if self.destroyed(id) {
             return Err(RejoinRefused::Destroyed);
         }
         self.standing[i] = Standing::Active;
@@ -414,6 +414,11 @@ impl World {
             return Err(SetStateError::OnLander { other: j as LanderId });
         }
         Ok(())
+    }
+
+    /// Whether the impact destroyed lander `id` (it never comes back).
+    pub fn destroyed(&self, id: LanderId) -> bool {
+        self.impact.as_ref().is_some_and(|imp| imp.fates.get(usize::from(id)).is_some_and(|f| f.lost.is_some()))
     }
 
     /// Landers counted lost, ascending.
